@@ -1,0 +1,131 @@
+//! The interface every generated robot model implements.
+//!
+//! Generated code (crate `codegen`) writes one module per robot that implements
+//! [`RobotModel`]; the task-space controller and the plant FMU are generic over it.
+//! The crate has no dependencies so that generated crates build in seconds.
+//!
+//! # Conventions (shared with the C ABI of generated crates)
+//! - Joint coordinates `q`, velocities `dq` are in the order of the chain, base → tip.
+//! - All matrices are stored **column-major** as arrays of columns: `m[col][row]`.
+//!   This is the memory layout of nalgebra's `SMatrix` (and of Eigen, Fortran), so a
+//!   controller can view them as matrices without copying, and a C caller sees a flat
+//!   column-major `double` array.
+//! - The Jacobian is the geometric Jacobian of the tip frame origin, expressed in the
+//!   base frame, **linear rows first** (rows 0..3 = v, rows 3..6 = ω).
+//! - `jacobian_dot_qdot` is J̇q̇: the classical acceleration of the tip (linear d²p/dt²,
+//!   angular ω̇) at q̈ = 0, in the base frame.
+//! - `coriolis` is c(q, q̇) = C(q, q̇) q̇, and `gravity` is g(q), so that the equation of
+//!   motion reads M(q) q̈ + c(q, q̇) + g(q) = τ.
+
+/// Position and velocity/effort limits of one joint, as read from the URDF `<limit>`.
+///
+/// Continuous joints have infinite position limits; a missing limit is infinite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointLimit {
+    /// Lower position limit [rad or m].
+    pub lower: f64,
+    /// Upper position limit [rad or m].
+    pub upper: f64,
+    /// Maximum absolute effort [N·m or N].
+    pub effort: f64,
+    /// Maximum absolute velocity [rad/s or m/s].
+    pub velocity: f64,
+}
+
+/// Kind of a movable joint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointType {
+    /// Rotation about an axis (URDF `revolute` or `continuous`).
+    Revolute,
+    /// Translation along an axis (URDF `prismatic`).
+    Prismatic,
+}
+
+/// Pose of the tip frame in the base frame: p and R (column-major, `rotation[col][row]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Position of the tip frame origin in the base frame [m].
+    pub position: [f64; 3],
+    /// Rotation matrix from tip to base frame, column-major.
+    pub rotation: [[f64; 3]; 3],
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Pose {
+            position: [0.0; 3],
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        }
+    }
+}
+
+/// Every model term at one state (q, q̇): what the fused function computes at once.
+///
+/// Layout (also the C ABI layout of `*_terms`, as consecutive `double`s, in this order):
+/// position (3), rotation (9, column-major), jacobian (6·N, column-major),
+/// jacobian_dot_qdot (6), mass_matrix (N·N, column-major), coriolis (N), gravity (N).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct Terms<const N: usize> {
+    /// Tip position p(q) in the base frame [m].
+    pub position: [f64; 3],
+    /// Tip rotation R(q), column-major.
+    pub rotation: [[f64; 3]; 3],
+    /// Geometric Jacobian J(q), 6×N column-major, linear rows first.
+    pub jacobian: [[f64; 6]; N],
+    /// J̇(q, q̇) q̇: tip classical acceleration at q̈ = 0.
+    pub jacobian_dot_qdot: [f64; 6],
+    /// Joint-space mass matrix M(q), N×N column-major (symmetric).
+    pub mass_matrix: [[f64; N]; N],
+    /// Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇.
+    pub coriolis: [f64; N],
+    /// Gravity torques g(q).
+    pub gravity: [f64; N],
+}
+
+impl<const N: usize> Default for Terms<N> {
+    fn default() -> Self {
+        Terms {
+            position: [0.0; 3],
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            jacobian: [[0.0; 6]; N],
+            jacobian_dot_qdot: [0.0; 6],
+            mass_matrix: [[0.0; N]; N],
+            coriolis: [0.0; N],
+            gravity: [0.0; N],
+        }
+    }
+}
+
+/// Kinematics and dynamics of one serial robot with `N` joints.
+///
+/// Every method writes into caller-provided storage and never allocates.
+pub trait RobotModel<const N: usize> {
+    /// Robot name (from the URDF).
+    const NAME: &'static str;
+    /// Joint names, base → tip.
+    const JOINT_NAMES: [&'static str; N];
+    /// Joint types, base → tip.
+    const JOINT_TYPES: [JointType; N];
+    /// Joint limits, base → tip.
+    const JOINT_LIMITS: [JointLimit; N];
+    /// Gravity vector used for `gravity`, in the base frame [m/s²].
+    const GRAVITY: [f64; 3];
+
+    /// Forward kinematics of the tip: (p, R)(q).
+    fn forward_kinematics(&self, q: &[f64; N], pose: &mut Pose);
+    /// Geometric Jacobian J(q) (6×N, base frame, linear rows first), column-major.
+    fn jacobian(&self, q: &[f64; N], jacobian: &mut [[f64; 6]; N]);
+    /// Time derivative of the Jacobian, J̇(q, q̇) = Σᵢ ∂J/∂qᵢ q̇ᵢ, column-major.
+    fn jacobian_derivative(&self, q: &[f64; N], dq: &[f64; N], jacobian_dot: &mut [[f64; 6]; N]);
+    /// J̇(q, q̇) q̇, the tip classical acceleration at q̈ = 0.
+    fn jacobian_dot_qdot(&self, q: &[f64; N], dq: &[f64; N], out: &mut [f64; 6]);
+    /// Joint-space mass matrix M(q), column-major.
+    fn mass_matrix(&self, q: &[f64; N], mass_matrix: &mut [[f64; N]; N]);
+    /// Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇.
+    fn coriolis(&self, q: &[f64; N], dq: &[f64; N], coriolis: &mut [f64; N]);
+    /// Gravity torques g(q) = ∂U/∂q.
+    fn gravity(&self, q: &[f64; N], gravity: &mut [f64; N]);
+    /// Every term at once, sharing all common work (the fastest way to get several).
+    fn terms(&self, q: &[f64; N], dq: &[f64; N], terms: &mut Terms<N>);
+}

@@ -1,0 +1,1 @@
+//! Generated models of models/*.urdf (to be wired).

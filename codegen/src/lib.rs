@@ -1,0 +1,6 @@
+//! Symbolic derivation of a robot's kinematics and dynamics from its URDF, and
+//! emission of optimized, allocation-free Rust for it.
+
+pub mod scalar;
+
+pub use scalar::Scalar;

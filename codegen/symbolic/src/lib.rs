@@ -1,0 +1,1 @@
+//! Hash-consed scalar expression graph (to be written).
