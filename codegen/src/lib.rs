@@ -1,6 +1,8 @@
 //! Symbolic derivation of a robot's kinematics and dynamics from its URDF, and
 //! emission of optimized, allocation-free Rust for it.
 
+pub mod model_exprs;
 pub mod scalar;
 
+pub use model_exprs::ModelExprs;
 pub use scalar::Scalar;
