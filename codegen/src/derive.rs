@@ -1,0 +1,1 @@
+//! Runs the algorithms on symbolic scalars to fill [`crate::ModelExprs`] (to be written).
