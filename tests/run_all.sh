@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# THE test command: every Rust and Python test. Fails on the first failing stage.
+# Needs only the Rust toolchain and python3; creates .venv from tests/requirements.txt.
+set -euo pipefail
+repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo_root"
+
+stage() { echo; echo "=== $* ($(date -u +%H:%M:%S))"; }
+
+stage "python virtualenv"
+bash tests/setup_venv.sh
+python=.venv/bin/python
+EXAMPLE_ROBOT_DATA_DIR="$("$python" tests/repo_paths.py)"
+export EXAMPLE_ROBOT_DATA_DIR
+echo "EXAMPLE_ROBOT_DATA_DIR=$EXAMPLE_ROBOT_DATA_DIR"
+
+stage "cargo fmt"
+cargo fmt --all -- --check
+
+stage "cargo clippy"
+cargo clippy --workspace --all-targets -- -D warnings
+
+stage "cargo test"
+cargo test --workspace --release
+
+stage "build FMUs"
+bash tests/fmu_builds.sh arm7 panda ur5
+
+stage "pytest"
+"$python" -m pytest -q tests/
+
+stage "all tests passed"
