@@ -1,0 +1,92 @@
+"""The compiled generated code (through its C ABI) agrees with Pinocchio.
+
+For every chain of robot_catalog.CHAINS: generate the crate with the `codegen` CLI,
+build it, and compare FK (p, R), J, J̇, J̇q̇, M, c, g and the fused `robot_terms` on
+100 random states (q within the finite joint limits or ±π, q̇ ∈ [−2, 2]), elementwise
+|ours − pinocchio| ≤ 1e-10 + 1e-9·|pinocchio|. Joints are matched by name.
+"""
+
+from __future__ import annotations
+
+import zlib
+
+import numpy as np
+import pytest
+
+from generated_model import GeneratedModel, build_crate, generate_crate, joint_names_of_crate
+from pinocchio_oracle import PinocchioChain
+from robot_catalog import CHAINS
+
+STATES = 100
+RTOL, ATOL = 1e-9, 1e-10
+QUANTITIES = ["position", "rotation", "jacobian", "jacobian_derivative", "jacobian_dot_qdot",
+              "mass_matrix", "coriolis", "gravity"]
+
+
+class Pair:
+    """A generated model and its Pinocchio oracle, with the random states to compare on."""
+
+    def __init__(self, case):
+        urdf = case.urdf()
+        crate_dir = generate_crate(urdf, case.name, case.base, case.tip)
+        names = joint_names_of_crate(crate_dir)
+        self.ours = GeneratedModel(build_crate(crate_dir), names)
+        self.oracle = PinocchioChain(urdf, case.resolved_base(), case.resolved_tip(), names)
+        rng = np.random.default_rng(zlib.crc32(case.name.encode()))
+        self.states = [self.oracle.random_state(rng) for _ in range(STATES)]
+
+    def ours_by_function(self, q, dq) -> dict[str, np.ndarray]:
+        position, rotation = self.ours.forward_kinematics(q)
+        return {
+            "position": position, "rotation": rotation,
+            "jacobian": self.ours.jacobian(q),
+            "jacobian_derivative": self.ours.jacobian_derivative(q, dq),
+            "jacobian_dot_qdot": self.ours.jacobian_dot_qdot(q, dq),
+            "mass_matrix": self.ours.mass_matrix(q),
+            "coriolis": self.ours.coriolis(q, dq),
+            "gravity": self.ours.gravity(q),
+        }
+
+
+@pytest.fixture(scope="module", params=CHAINS, ids=lambda case: case.name)
+def pair(request) -> Pair:
+    return Pair(request.param)
+
+
+def worst_relative_error(ours: np.ndarray, reference: np.ndarray) -> float:
+    """max |ours − ref| / (ATOL/RTOL + |ref|): ≤ RTOL exactly when assert_allclose passes."""
+    return float(np.max(np.abs(ours - reference) / (ATOL / RTOL + np.abs(reference))))
+
+
+def test_dof_and_joint_names_match(pair):
+    assert pair.ours.dof == pair.oracle.dof
+    assert len(set(pair.ours.joint_names)) == pair.ours.dof
+
+
+@pytest.mark.parametrize("quantity", QUANTITIES)
+def test_function_agrees_with_pinocchio(pair, quantity):
+    worst = 0.0
+    for q, dq in pair.states:
+        ours = pair.ours_by_function(q, dq)[quantity]
+        reference = getattr(pair.oracle.terms(q, dq), quantity)
+        assert ours.shape == reference.shape
+        assert np.all(np.isfinite(ours))
+        np.testing.assert_allclose(ours, reference, rtol=RTOL, atol=ATOL, err_msg=f"{quantity} at q={q}, dq={dq}")
+        worst = max(worst, worst_relative_error(ours, reference))
+    print(f"{quantity}: worst scaled error {worst:.2e} over {len(pair.states)} states")
+
+
+def test_fused_terms_agree_with_pinocchio(pair):
+    for q, dq in pair.states:
+        fused = pair.ours.terms(q, dq)
+        reference = pair.oracle.terms(q, dq)
+        for quantity, ours in fused.items():
+            np.testing.assert_allclose(ours, getattr(reference, quantity), rtol=RTOL, atol=ATOL,
+                                       err_msg=f"robot_terms.{quantity}")
+
+
+def test_rotation_is_orthonormal(pair):
+    for q, _ in pair.states[:10]:
+        _, rotation = pair.ours.forward_kinematics(q)
+        np.testing.assert_allclose(rotation.T @ rotation, np.eye(3), atol=1e-12)
+        assert np.linalg.det(rotation) == pytest.approx(1.0, abs=1e-12)
