@@ -1,0 +1,108 @@
+//! The chain's constant data as scalars, and the joint transforms at a configuration.
+
+use super::joint_transform::joint_transform;
+use super::spatial::{SpatialInertia, Transform, Vec3};
+use super::{check_length, AlgorithmError};
+use crate::Scalar;
+use urdf_model::{Chain, ChainJointKind};
+
+/// One joint of the chain with its constants converted to scalars.
+#[derive(Clone, Debug)]
+pub struct JointModel<S> {
+    /// Revolute or prismatic.
+    pub kind: ChainJointKind,
+    /// Transform from the previous body (or the base) to the joint frame at q = 0.
+    pub parent_to_joint: Transform<S>,
+    /// Unit joint axis in the joint frame (constants).
+    pub axis: Vec3<S>,
+    /// The same axis as numbers, to choose the cheapest rotation formula.
+    pub axis_value: [f64; 3],
+    /// Spatial inertia of the body moved by the joint, about the joint frame origin.
+    pub inertia: SpatialInertia<S>,
+}
+
+/// A serial chain's constants as scalars.
+#[derive(Clone, Debug)]
+pub struct ChainModel<S> {
+    /// Movable joints, base → tip.
+    pub joints: Vec<JointModel<S>>,
+    /// Transform from the last body (or the base) to the tip frame.
+    pub tip: Transform<S>,
+}
+
+impl<S: Scalar> ChainModel<S> {
+    /// Converts the chain's f64 data to scalar constants.
+    pub fn new(chain: &Chain) -> Self {
+        let joints = chain
+            .joints
+            .iter()
+            .map(|j| JointModel {
+                kind: j.kind,
+                parent_to_joint: Transform::constant(&j.parent_to_joint),
+                axis: Vec3::constant(j.axis),
+                axis_value: j.axis,
+                inertia: SpatialInertia::constant(&j.body),
+            })
+            .collect();
+        ChainModel {
+            joints,
+            tip: Transform::constant(&chain.tip),
+        }
+    }
+
+    /// Number of degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+}
+
+/// A chain at a configuration q: the parent-from-child transform of every body.
+#[derive(Clone, Debug)]
+pub struct Configuration<'a, S> {
+    model: &'a ChainModel<S>,
+    q: Vec<S>,
+    transforms: Vec<Transform<S>>,
+}
+
+impl<'a, S: Scalar> Configuration<'a, S> {
+    /// Builds the joint transforms ^{i−1}T_i(q_i) of every joint.
+    pub fn new(model: &'a ChainModel<S>, q: &[S]) -> Result<Self, AlgorithmError> {
+        check_length("q", q, model.dof())?;
+        let transforms = model
+            .joints
+            .iter()
+            .zip(q)
+            .map(|(joint, &qi)| joint_transform(joint, qi))
+            .collect();
+        Ok(Configuration {
+            model,
+            q: q.to_vec(),
+            transforms,
+        })
+    }
+
+    /// The chain's constants.
+    pub fn model(&self) -> &'a ChainModel<S> {
+        self.model
+    }
+
+    /// Joint positions.
+    pub fn q(&self) -> &[S] {
+        &self.q
+    }
+
+    /// Number of degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.transforms.len()
+    }
+
+    /// Joints with their transform at q, base → tip.
+    pub fn joints(&self) -> impl DoubleEndedIterator<Item = (&JointModel<S>, &Transform<S>)> {
+        self.model.joints.iter().zip(&self.transforms)
+    }
+
+    /// The parent-from-child transforms, base → tip.
+    pub fn transforms(&self) -> &[Transform<S>] {
+        &self.transforms
+    }
+}

@@ -1,0 +1,65 @@
+//! The transform across one joint, ^{i−1}T_i(q) = T_fixed · T_joint(q).
+
+use super::chain_model::JointModel;
+use super::spatial::{Mat3, Transform};
+use crate::Scalar;
+use urdf_model::ChainJointKind;
+
+/// ^{i−1}T_i(q) = parent_to_joint · (Rot(axis, q) or Trans(axis · q)).
+pub fn joint_transform<S: Scalar>(joint: &JointModel<S>, q: S) -> Transform<S> {
+    let fixed = &joint.parent_to_joint;
+    match joint.kind {
+        ChainJointKind::Revolute => Transform {
+            rotation: fixed
+                .rotation
+                .mul_mat(&axis_rotation(joint.axis_value, q.sin(), q.cos())),
+            translation: fixed.translation,
+        },
+        ChainJointKind::Prismatic => Transform {
+            rotation: fixed.rotation,
+            translation: fixed.translation + fixed.rotation.mul_vec(joint.axis).scale(q),
+        },
+    }
+}
+
+/// Rotation by angle q about a unit axis from (sin q, cos q): for ±x/±y/±z the planar
+/// rotation with exact zeros and ones, otherwise Rodrigues' formula
+/// R = a aᵀ + (1 − a aᵀ) cos q + [a]× sin q with the constant coefficients folded.
+pub fn axis_rotation<S: Scalar>(axis: [f64; 3], sin: S, cos: S) -> Mat3<S> {
+    if let Some((k, positive)) = coordinate_axis(axis) {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let mut m = Mat3::identity();
+        let (s_ij, s_ji) = if positive { (-sin, sin) } else { (sin, -sin) };
+        m.0[i][i] = cos;
+        m.0[j][j] = cos;
+        m.0[i][j] = s_ij;
+        m.0[j][i] = s_ji;
+        return m;
+    }
+    let a = axis;
+    // [a]× entries: skew[i][j] = −ε_ijk a_k.
+    let skew = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
+    Mat3([0, 1, 2].map(|i| {
+        [0, 1, 2].map(|j| {
+            let outer = a[i] * a[j];
+            let identity = if i == j { 1.0 } else { 0.0 };
+            S::constant(outer) + S::constant(identity - outer) * cos + S::constant(skew[i][j]) * sin
+        })
+    }))
+}
+
+/// `Some((k, positive))` when the axis is exactly ±e_k.
+fn coordinate_axis(axis: [f64; 3]) -> Option<(usize, bool)> {
+    (0..3).find_map(|k| {
+        let others_zero = (0..3).filter(|&i| i != k).all(|i| axis[i] == 0.0);
+        if !others_zero {
+            None
+        } else if axis[k] == 1.0 {
+            Some((k, true))
+        } else if axis[k] == -1.0 {
+            Some((k, false))
+        } else {
+            None
+        }
+    })
+}
