@@ -43,3 +43,17 @@ impl Scalar for f64 {
         f64::cos(self)
     }
 }
+
+/// Symbolic scalars: every operation adds a node to the graph installed by
+/// [`symbolic::with_graph`] (using them outside it panics: a programmer error).
+impl Scalar for symbolic::Expr {
+    fn constant(value: f64) -> Self {
+        symbolic::Expr::constant(value)
+    }
+    fn sin(self) -> Self {
+        symbolic::Expr::sin(self)
+    }
+    fn cos(self) -> Self {
+        symbolic::Expr::cos(self)
+    }
+}
