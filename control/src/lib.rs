@@ -1,1 +1,32 @@
-//! Task-space control laws (to be written).
+//! Task-space (operational-space) control of serial robots, generic over
+//! [`robot_model::RobotModel`]; knows nothing of FMI.
+//!
+//! Equations cite the lecture notes in `shared/seeds/` by file and section title:
+//! seed 000 (Haddadin, "Task Space Modeling and Control"), seed 001 ("Cartesian Space
+//! Control"), seed 002 ("Operational Space PD / Inverse Dynamics Control"), seed 004
+//! ("Operational Space Control", IK and resolved motion rate control). A newcomer's
+//! overview is `docs/control.md`.
+//!
+//! The entry point is [`Controller`]: parameters [`Params`], signals [`Inputs`] /
+//! [`Outputs`], one allocation-free [`Controller::step`] per sample.
+
+pub mod damped_least_squares;
+pub mod damped_pseudo_inverse;
+pub mod error;
+pub mod ik;
+pub mod io;
+pub mod laws;
+pub mod limits;
+pub mod nullspace_projection;
+pub mod operational_space_inertia;
+pub mod orientation_error;
+pub mod params;
+pub mod quaternion;
+pub mod reference;
+
+mod controller;
+
+pub use controller::Controller;
+pub use error::ControlError;
+pub use io::{Inputs, Outputs};
+pub use params::{Law, NullProjector, Params, ReferenceKind, TaskKind};

@@ -1,0 +1,401 @@
+//! The task-space controller: model terms → reference → task error → law → nullspace →
+//! limits, in one allocation-free, panic-free step.
+
+use nalgebra::{Cholesky, SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
+use robot_model::{RobotModel, Terms};
+
+use crate::damped_least_squares::{damping_squared, smallest_singular_value};
+use crate::damped_pseudo_inverse::DampedPseudoInverse;
+use crate::error::ControlError;
+use crate::io::{Inputs, Outputs};
+use crate::laws;
+use crate::limits::{clip_norm, joint_limit_repulsion, limit_torque_rate, saturate_torque};
+use crate::nullspace_projection::{
+    clamp_nullspace_torque, posture_torque, project_dynamically_consistent, project_kinematic,
+};
+use crate::operational_space_inertia::OperationalSpaceInertia;
+use crate::orientation_error::orientation_error;
+use crate::params::{Law, NullProjector, Params, ReferenceKind};
+use crate::quaternion::{from_column_major_rotation, normalized_from_wxyz, to_wxyz_positive_w};
+use crate::reference::{Circle, FigureEight, MinimumJerk, ReferenceSample};
+
+/// State captured at the first step after construction or [`Controller::reset`].
+#[derive(Clone, Copy, Debug)]
+struct StartState<const N: usize> {
+    time: f64,
+    posture: [f64; N],
+    minimum_jerk: MinimumJerk,
+}
+
+/// Task-space controller for a robot model `R` with `N` joints.
+#[derive(Clone, Debug)]
+pub struct Controller<R: RobotModel<N>, const N: usize> {
+    model: R,
+    params: Params<N>,
+    terms: Terms<N>,
+    previous_tau: Option<[f64; N]>,
+    start: Option<StartState<N>>,
+}
+
+fn check_finite(values: &[f64], name: &'static str) -> Result<(), ControlError> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(ControlError::NonFiniteInput(name))
+    }
+}
+
+fn check_model<const N: usize>(terms: &Terms<N>) -> Result<(), ControlError> {
+    let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
+    if !finite(&terms.position) || !terms.rotation.iter().all(|c| finite(c)) {
+        return Err(ControlError::NonFiniteModel("forward_kinematics"));
+    }
+    if !terms.jacobian.iter().all(|c| finite(c)) || !finite(&terms.jacobian_dot_qdot) {
+        return Err(ControlError::NonFiniteModel("jacobian"));
+    }
+    if !terms.mass_matrix.iter().all(|c| finite(c)) {
+        return Err(ControlError::NonFiniteModel("mass_matrix"));
+    }
+    if !finite(&terms.coriolis) || !finite(&terms.gravity) {
+        return Err(ControlError::NonFiniteModel("coriolis/gravity"));
+    }
+    Ok(())
+}
+
+impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
+    /// Controller with validated parameters; q₀ and the start pose are taken at the first step.
+    pub fn new(model: R, params: Params<N>) -> Result<Self, ControlError> {
+        params.validate()?;
+        Ok(Controller {
+            model,
+            params,
+            terms: Terms::default(),
+            previous_tau: None,
+            start: None,
+        })
+    }
+
+    /// Current parameters.
+    pub fn params(&self) -> &Params<N> {
+        &self.params
+    }
+
+    /// Replace the parameters (tunable at run time); rejected sets leave the old ones.
+    pub fn set_params(&mut self, params: Params<N>) -> Result<(), ControlError> {
+        params.validate()?;
+        self.params = params;
+        Ok(())
+    }
+
+    /// The wrapped robot model.
+    pub fn model(&self) -> &R {
+        &self.model
+    }
+
+    /// Forget the previous torque, the start posture q₀ and the reference start.
+    pub fn reset(&mut self) {
+        self.previous_tau = None;
+        self.start = None;
+    }
+
+    /// Posture target q₀ captured at the first step (None before it).
+    pub fn start_posture(&self) -> Option<[f64; N]> {
+        self.start.map(|start| start.posture)
+    }
+
+    /// Model terms of the last step (for telemetry and tests).
+    pub fn terms(&self) -> &Terms<N> {
+        &self.terms
+    }
+
+    /// One control step at time `t` with step `dt` (used by the torque-rate limit).
+    ///
+    /// On error `out.tau` holds the previous torque (zero before the first good step),
+    /// `out.status` the error code, and every output stays finite.
+    pub fn step(
+        &mut self,
+        t: f64,
+        dt: f64,
+        input: &Inputs<N>,
+        out: &mut Outputs<N>,
+    ) -> Result<(), ControlError> {
+        match self.try_step(t, dt, input, out) {
+            Ok(()) => {
+                out.status = 0;
+                Ok(())
+            }
+            Err(error) => {
+                out.tau = self.previous_tau.unwrap_or([0.0; N]);
+                out.saturated = false;
+                out.status = error.status_code();
+                Err(error)
+            }
+        }
+    }
+
+    fn reference(
+        &self,
+        t: f64,
+        input: &Inputs<N>,
+        start: &StartState<N>,
+    ) -> Result<ReferenceSample, ControlError> {
+        let params = &self.params;
+        let elapsed = t - start.time;
+        let orientation = || normalized_from_wxyz(&params.ref_quat, "ref_quat");
+        Ok(match params.reference {
+            ReferenceKind::External => {
+                check_finite(&input.p_d, "p_d")?;
+                check_finite(&input.v_d, "v_d")?;
+                check_finite(&input.a_d, "a_d")?;
+                ReferenceSample {
+                    position: Vector3::from(input.p_d),
+                    orientation: normalized_from_wxyz(&input.quat_d, "quat_d")?,
+                    twist: Vector6::from(input.v_d),
+                    acceleration: Vector6::from(input.a_d),
+                }
+            }
+            ReferenceKind::MinimumJerk => start.minimum_jerk.sample(elapsed),
+            ReferenceKind::Circle => Circle {
+                center: Vector3::from(params.ref_center),
+                radius: params.ref_radius,
+                frequency: params.ref_frequency,
+                orientation: orientation()?,
+            }
+            .sample(elapsed),
+            ReferenceKind::FigureEight => FigureEight {
+                center: Vector3::from(params.ref_center),
+                radius: params.ref_radius,
+                frequency: params.ref_frequency,
+                orientation: orientation()?,
+                amplitude: params.ref_ori_amplitude,
+            }
+            .sample(elapsed),
+        })
+    }
+
+    fn try_step(
+        &mut self,
+        t: f64,
+        dt: f64,
+        input: &Inputs<N>,
+        out: &mut Outputs<N>,
+    ) -> Result<(), ControlError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ControlError::InvalidTimeStep(dt));
+        }
+        check_finite(&[t], "t")?;
+        check_finite(&input.q, "q")?;
+        check_finite(&input.dq, "dq")?;
+        if self.params.use_q_null_input {
+            check_finite(&input.q_null, "q_null")?;
+        }
+        self.model.terms(&input.q, &input.dq, &mut self.terms);
+        check_model(&self.terms)?;
+        let params = self.params;
+        let terms = &self.terms;
+
+        let position = Vector3::from(terms.position);
+        let orientation: UnitQuaternion<f64> = from_column_major_rotation(&terms.rotation);
+        let start = match self.start {
+            Some(start) => start,
+            None => {
+                let start = StartState {
+                    time: t,
+                    posture: input.q,
+                    minimum_jerk: MinimumJerk::new(
+                        position,
+                        orientation,
+                        Vector3::from(params.ref_p),
+                        normalized_from_wxyz(&params.ref_quat, "ref_quat")?,
+                        params.ref_duration,
+                    ),
+                };
+                self.start = Some(start);
+                start
+            }
+        };
+        let reference = self.reference(t, input, &start)?;
+
+        // Task error e = (p_d − p, log(q_d q⁻¹)) and its rate ė = ẋ_d − Jq̇, clipped, selected.
+        let q = SVector::<f64, N>::from(input.q);
+        let dq = SVector::<f64, N>::from(input.dq);
+        let posture = SVector::<f64, N>::from(if params.use_q_null_input {
+            input.q_null
+        } else {
+            start.posture
+        });
+        let jacobian = SMatrix::<f64, 6, N>::from_fn(|row, col| terms.jacobian[col][row]);
+        let selection = params.selection();
+        let selection_vector = Vector6::from(selection);
+        let mut position_error = reference.position - position;
+        let mut orientation_err = orientation_error(&reference.orientation, &orientation);
+        out.err_pos = position_error.norm();
+        out.err_ori = orientation_err.norm();
+        clip_norm(&mut position_error, params.err_clip_pos);
+        clip_norm(&mut orientation_err, params.err_clip_ori);
+        let error = crate::reference::stack(position_error, orientation_err)
+            .component_mul(&selection_vector);
+        let error_rate = (reference.twist - jacobian * dq).component_mul(&selection_vector);
+        let desired_acceleration = reference.acceleration.component_mul(&selection_vector);
+        let jacobian_dot_qdot =
+            Vector6::from(terms.jacobian_dot_qdot).component_mul(&selection_vector);
+        let mut selected_jacobian = jacobian;
+        for (axis, &selected) in selection.iter().enumerate() {
+            if selected == 0.0 {
+                selected_jacobian.row_mut(axis).fill(0.0);
+            }
+        }
+
+        // Singularity robustness: σ_min of S J and the DLS damping λ²(σ_min).
+        let gram = selected_jacobian * selected_jacobian.transpose();
+        let sigma_min = smallest_singular_value(&gram, &selection);
+        let lambda_squared =
+            damping_squared(sigma_min, params.dls_sigma_threshold, params.dls_lambda_max);
+
+        let mass = SMatrix::<f64, N, N>::from_fn(|row, col| terms.mass_matrix[col][row]);
+        let gravity = if params.gravity_comp {
+            SVector::<f64, N>::from(terms.gravity)
+        } else {
+            SVector::zeros()
+        };
+        let coriolis = if params.coriolis_comp {
+            SVector::<f64, N>::from(terms.coriolis)
+        } else {
+            SVector::zeros()
+        };
+        let kp = Vector6::from(params.kp);
+        let kd = Vector6::from(params.effective_kd());
+        let kp_joint = SVector::<f64, N>::from(params.kp_joint);
+        let kd_joint = SVector::<f64, N>::from(params.kd_joint);
+        let acceleration_command =
+            laws::task_acceleration_command(&desired_acceleration, &error, &error_rate, &kp, &kd);
+
+        let needs_inertia = !matches!(
+            params.law,
+            Law::JointPdGravity | Law::JointComputedTorque | Law::ResolvedAcceleration
+        ) && (params.law == Law::OperationalSpaceInverseDynamics
+            || params.null_projector == NullProjector::DynamicallyConsistent);
+        let needs_pseudo_inverse = params.law == Law::ResolvedAcceleration
+            || (params.null_projector == NullProjector::Kinematic
+                && !matches!(params.law, Law::JointPdGravity | Law::JointComputedTorque));
+        let inertia = if needs_inertia {
+            let mass_cholesky =
+                Cholesky::new(mass).ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
+            Some(OperationalSpaceInertia::compute(
+                &mass_cholesky,
+                &selected_jacobian,
+                &selection,
+                lambda_squared,
+            )?)
+        } else {
+            None
+        };
+        let pseudo_inverse = if needs_pseudo_inverse {
+            Some(DampedPseudoInverse::new(&gram, &selection, lambda_squared)?)
+        } else {
+            None
+        };
+
+        let tau0 = posture_torque(&q, &dq, &posture, params.kp_null, params.kd_null);
+        let project = |tau0: &SVector<f64, N>| -> SVector<f64, N> {
+            let mut projected = match (params.null_projector, &inertia, &pseudo_inverse) {
+                (NullProjector::DynamicallyConsistent, Some(inertia), _) => {
+                    project_dynamically_consistent(&selected_jacobian, inertia, tau0)
+                }
+                (NullProjector::Kinematic, _, Some(pseudo_inverse)) => {
+                    project_kinematic(&selected_jacobian, pseudo_inverse, tau0)
+                }
+                _ => SVector::zeros(),
+            };
+            clamp_nullspace_torque(&mut projected, params.tau_null_max);
+            projected
+        };
+        let tau = match params.law {
+            Law::JointPdGravity => {
+                laws::joint_pd_gravity(&q, &dq, &posture, &kp_joint, &kd_joint, &gravity)
+            }
+            Law::JointComputedTorque => laws::joint_computed_torque(
+                &q, &dq, &posture, &kp_joint, &kd_joint, &mass, &coriolis, &gravity,
+            ),
+            Law::CartesianPdGravity => {
+                laws::cartesian_pd_gravity(
+                    &selected_jacobian,
+                    &error,
+                    &error_rate,
+                    &kp,
+                    &kd,
+                    &gravity,
+                ) + project(&tau0)
+            }
+            Law::CartesianPdJointDamping => {
+                laws::cartesian_pd_joint_damping(
+                    &selected_jacobian,
+                    &error,
+                    &kp,
+                    &dq,
+                    &kd_joint,
+                    &gravity,
+                ) + project(&tau0)
+            }
+            Law::OperationalSpaceInverseDynamics => match &inertia {
+                Some(inertia) => {
+                    laws::operational_space_inverse_dynamics(
+                        &selected_jacobian,
+                        inertia,
+                        &acceleration_command,
+                        &jacobian_dot_qdot,
+                        &coriolis,
+                        &gravity,
+                    ) + project(&tau0)
+                }
+                None => return Err(ControlError::TaskInertiaSingular),
+            },
+            Law::ResolvedAcceleration => match &pseudo_inverse {
+                Some(pseudo_inverse) => {
+                    let posture_acceleration =
+                        posture_torque(&q, &dq, &posture, params.kp_null, params.kd_null);
+                    let (task, mut null) = laws::resolved_acceleration(
+                        &selected_jacobian,
+                        pseudo_inverse,
+                        &acceleration_command,
+                        &jacobian_dot_qdot,
+                        &posture_acceleration,
+                        &mass,
+                        &coriolis,
+                        &gravity,
+                    );
+                    clamp_nullspace_torque(&mut null, params.tau_null_max);
+                    task + null
+                }
+                None => return Err(ControlError::TaskInertiaSingular),
+            },
+        };
+
+        let mut tau: [f64; N] = tau.into();
+        joint_limit_repulsion(
+            &input.q,
+            &R::JOINT_LIMITS,
+            params.joint_limit_gain,
+            params.joint_limit_margin,
+            &mut tau,
+        );
+        let rate_limited = match &self.previous_tau {
+            Some(previous) => limit_torque_rate(&mut tau, previous, &params.tau_rate_max, dt),
+            None => false,
+        };
+        let saturated = saturate_torque(&mut tau, &params.tau_max);
+        if !tau.iter().all(|v| v.is_finite()) {
+            return Err(ControlError::NonFiniteModel("tau"));
+        }
+
+        out.tau = tau;
+        out.p = terms.position;
+        out.quat = to_wxyz_positive_w(&orientation);
+        out.p_ref = reference.position.into();
+        out.quat_ref = to_wxyz_positive_w(&reference.orientation);
+        out.sigma_min = sigma_min;
+        out.saturated = saturated || rate_limited;
+        self.previous_tau = Some(tau);
+        Ok(())
+    }
+}
