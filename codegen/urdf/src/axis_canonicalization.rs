@@ -1,0 +1,59 @@
+//! Axis canonicalisation: a joint whose axis a is not ±x/±y/±z gets its frame rotated
+//! by R (R·e_z = a) so the axis becomes +z; the rotation is absorbed into the joint's
+//! `parent_to_joint`, its body inertia and the next transform, so FK/M/c/g are unchanged.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::chain::{ChainJoint, Transform};
+use crate::lumping::rotate_inertia;
+use crate::snapping::Snapper;
+use crate::transform_algebra::{compose, pure_rotation};
+
+/// Whether `axis` is ±x, ±y or ±z exactly.
+fn is_coordinate_axis(axis: &[f64; 3]) -> bool {
+    axis.iter().filter(|v| **v == 0.0).count() == 2
+}
+
+/// Minimal rotation taking e_z to unit `a` (Rodrigues): R = E + [v]× + [v]×²/(1 + c),
+/// v = e_z × a, c = e_z · a (requires a ≠ −e_z).
+pub(crate) fn rotation_taking_z_to(a: &Vector3<f64>) -> Matrix3<f64> {
+    let v = Vector3::z().cross(a);
+    let c = a[2];
+    let skew = v.cross_matrix();
+    Matrix3::identity() + skew + skew * skew / (1.0 + c)
+}
+
+/// Snaps axis components, then rotates every non-coordinate-axis joint frame so its axis
+/// is +z. Returns the names of the joints whose frames were rotated.
+pub(crate) fn canonicalize_axes(
+    joints: &mut [ChainJoint],
+    tip: &mut Transform,
+    snapper: &mut Snapper,
+    rotate_frames: bool,
+) -> Vec<String> {
+    let mut rotated = Vec::new();
+    for k in 0..joints.len() {
+        let mut axis = joints[k].axis.map(|v| snapper.unit_value(v));
+        let norm = axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if norm > 0.0 {
+            axis = axis.map(|v| v / norm);
+        }
+        joints[k].axis = axis;
+        if !rotate_frames || is_coordinate_axis(&axis) {
+            continue;
+        }
+        let rotation = rotation_taking_z_to(&Vector3::from(axis));
+        let old_to_new = pure_rotation(&rotation);
+        let new_to_old = pure_rotation(&rotation.transpose());
+        let joint = &mut joints[k];
+        joint.parent_to_joint = compose(&joint.parent_to_joint, &old_to_new);
+        joint.axis = [0.0, 0.0, 1.0];
+        joint.body = rotate_inertia(&joint.body, &rotation);
+        rotated.push(joint.name.clone());
+        match joints.get_mut(k + 1) {
+            Some(next) => next.parent_to_joint = compose(&new_to_old, &next.parent_to_joint),
+            None => *tip = compose(&new_to_old, tip),
+        }
+    }
+    rotated
+}

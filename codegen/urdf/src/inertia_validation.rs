@@ -1,0 +1,53 @@
+//! Physical validity of a link inertia: m ≥ 0, principal moments λ₁ ≤ λ₂ ≤ λ₃ with
+//! λ₁ ≥ 0 (positive semi-definite) and λ₁ + λ₂ ≥ λ₃ (triangle inequality).
+
+use nalgebra::Matrix3;
+
+use crate::error::UrdfError;
+use crate::model::Inertial;
+
+/// Relative tolerance (of the largest principal moment) for both checks: real URDFs
+/// print inertias rounded to a few digits.
+pub const INERTIA_RELATIVE_TOLERANCE: f64 = 1e-5;
+
+/// Principal moments of a symmetric inertia tensor, ascending (eigenvalues of I).
+pub fn principal_moments(inertia: &[[f64; 3]; 3]) -> [f64; 3] {
+    let matrix = Matrix3::from_fn(|r, c| inertia[r][c]);
+    let eigen = matrix.symmetric_eigenvalues();
+    let mut moments = [eigen[0], eigen[1], eigen[2]];
+    moments.sort_by(f64::total_cmp);
+    moments
+}
+
+/// Checks m ≥ 0, λ₁ ≥ −ε·λ₃ and λ₁ + λ₂ ≥ λ₃ − ε·λ₃ for one link's inertial.
+pub(crate) fn validate_inertial(
+    link: &str,
+    line: usize,
+    inertial: &Inertial,
+) -> Result<(), UrdfError> {
+    if inertial.mass < 0.0 {
+        return Err(UrdfError::NegativeMass {
+            link: link.to_owned(),
+            mass: inertial.mass,
+            line,
+        });
+    }
+    let moments = principal_moments(&inertial.inertia);
+    let scale = moments.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let tolerance = INERTIA_RELATIVE_TOLERANCE * scale;
+    if moments[0] < -tolerance {
+        return Err(UrdfError::InertiaNotPositiveDefinite {
+            link: link.to_owned(),
+            moments,
+            line,
+        });
+    }
+    if moments[0] + moments[1] < moments[2] - tolerance {
+        return Err(UrdfError::InertiaTriangleInequality {
+            link: link.to_owned(),
+            moments,
+            line,
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,36 @@
+//! URDF roll-pitch-yaw to rotation matrix: R = Rz(yaw) · Ry(pitch) · Rx(roll)
+//! (fixed axes x, y, z), with snapped sines/cosines.
+
+use nalgebra::Matrix3;
+
+use crate::chain::Transform;
+use crate::model::Origin;
+use crate::snapping::Snapper;
+use crate::transform_algebra::from_parts;
+
+/// R = Rz(y)·Ry(p)·Rx(r) (URDF rpy convention), angles snapped by `snapper`.
+pub(crate) fn rotation_from_rpy(rpy: [f64; 3], snapper: &mut Snapper) -> Matrix3<f64> {
+    let (cr, sr) = snapper.cos_sin(rpy[0]);
+    let (cp, sp) = snapper.cos_sin(rpy[1]);
+    let (cy, sy) = snapper.cos_sin(rpy[2]);
+    Matrix3::new(
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+        -sp,
+        cp * sr,
+        cp * cr,
+    )
+}
+
+/// The transform of an `<origin>`: x_parent = R(rpy) x + xyz, all constants snapped.
+pub(crate) fn origin_transform(origin: &Origin, snapper: &mut Snapper) -> Transform {
+    let rotation = rotation_from_rpy(origin.rpy, snapper);
+    let translation = origin.xyz.map(|v| snapper.unit_value(v));
+    let mut t = from_parts(&rotation, &translation.into());
+    snapper.transform(&mut t);
+    t
+}
