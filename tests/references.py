@@ -93,10 +93,11 @@ class MinimumJerkPose:
 
 @dataclass(frozen=True)
 class PeriodicPath:
-    """p = c + f(θ) in the base x-y plane, orientation R_z(α·sin θ)·R₀, θ = ramped 2π·frequency·t.
+    """p = p₀ + f(θ) in the plane spanned by unit vectors u, v; orientation R_z(α·sin θ)·R₀;
+    θ = 2π·frequency·t after a minimum-jerk speed-up of `ramp` seconds.
 
-    `shape` 'circle': f(θ) = r(cos θ − 1, sin θ, 0) (starts at c); 'figure_eight':
-    f(θ) = (r sin θ, (r/2) sin 2θ, 0). α = `tilt` rad (0 keeps the orientation constant).
+    `shape` 'circle': f(θ) = r((1 − cos θ) u + sin θ v) (centre p₀ + r u); 'figure_eight':
+    f(θ) = r(sin θ u + ½ sin 2θ v). α = `tilt` rad (0 keeps the orientation constant).
     """
 
     shape: str
@@ -106,19 +107,20 @@ class PeriodicPath:
     frequency: float = 0.5
     tilt: float = 0.0
     ramp: float = 1.0
+    u: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    v: tuple[float, float, float] = (0.0, 1.0, 0.0)
 
     def _path(self, theta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        r = self.radius
+        r, u, v = self.radius, np.asarray(self.u, float), np.asarray(self.v, float)
         if self.shape == "circle":
-            f = r * np.array([np.cos(theta) - 1, np.sin(theta), 0.0])
-            df = r * np.array([-np.sin(theta), np.cos(theta), 0.0])
-            ddf = r * np.array([-np.cos(theta), -np.sin(theta), 0.0])
+            coefficients = [(1 - np.cos(theta), np.sin(theta)), (np.sin(theta), np.cos(theta)),
+                            (np.cos(theta), -np.sin(theta))]
         elif self.shape == "figure_eight":
-            f = r * np.array([np.sin(theta), 0.5 * np.sin(2 * theta), 0.0])
-            df = r * np.array([np.cos(theta), np.cos(2 * theta), 0.0])
-            ddf = r * np.array([-np.sin(theta), -2 * np.sin(2 * theta), 0.0])
+            coefficients = [(np.sin(theta), 0.5 * np.sin(2 * theta)), (np.cos(theta), np.cos(2 * theta)),
+                            (-np.sin(theta), -2 * np.sin(2 * theta))]
         else:
             raise ValueError(f"unknown path shape {self.shape!r}")
+        f, df, ddf = (r * (a * u + b * v) for a, b in coefficients)
         return f, df, ddf
 
     def __call__(self, t: float) -> TaskReference:

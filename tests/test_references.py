@@ -47,7 +47,7 @@ def test_references_start_at_rest_at_the_start_pose():
 
 def test_circle_has_the_requested_radius_and_frequency():
     circle = REFERENCES["circle"]
-    center = np.array([0.3, 0.0, 0.5])
+    center = np.array([0.5, 0.0, 0.5])
     for t in np.linspace(1.0, 5.0, 20):
         assert np.linalg.norm(circle(t).position - center) == pytest.approx(0.1, abs=1e-12)
     assert ramped_phase(3.0, np.pi, 1.0)[0] - ramped_phase(1.0, np.pi, 1.0)[0] == pytest.approx(2 * np.pi)

@@ -1,0 +1,220 @@
+"""Project issue 5: co-simulate each robot's controller FMU with its plant FMU and verify tracking.
+
+All runs start from rest at the robot's home configuration; the plant is the same
+generated model as the controller's unless a payload is added. Errors are measured
+from the *plant's* pose outputs against the reference fed to the controller.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cosim import ParameterChange, read_plant_pose, vector_names
+from references import MinimumJerkPose, PoseHold
+from rotations import quaternion_from_axis_angle, quaternion_multiply
+from scenarios import (LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_NAMES,
+                       LAW_OPERATIONAL_SPACE_INVERSE_DYNAMICS, LAW_RESOLVED_ACCELERATION, ROBOTS,
+                       assert_finite, periodic_path, run_tracking)
+from tracking_metrics import figures_dict, pose_errors, report, tracking_figures
+
+ARMS = ["arm7", "panda", "ur5"]
+REDUNDANT_ARMS = ["arm7", "panda"]
+# Issue 5: perfect model, OSID at 1 kHz, after a 1 s settling window.
+MAX_RMS_POSITION = 50e-6
+MAX_POSITION = 100e-6
+MAX_ORIENTATION = 1e-3
+SETTLING = 1.0
+
+
+def osid_circle(robot, **kwargs):
+    return run_tracking(robot, periodic_path(robot, "circle"), stop_time=5.0, **kwargs)
+
+
+@pytest.mark.parametrize("robot_name", ["arm7"])
+def test_controller_and_plant_report_the_same_pose(robot_name):
+    """The controller's p/quat outputs (from its q input) equal the plant's; err_pos matches ours."""
+    robot = ROBOTS[robot_name]
+    result = run_tracking(robot, periodic_path(robot, "circle"), stop_time=1.5)
+    np.testing.assert_allclose(result.vector("controller.p", 3), result.vector("plant.p", 3), atol=1e-12)
+    same_sign = np.sign(np.sum(result.vector("controller.quat", 4) * result.vector("plant.quat", 4), axis=1))
+    np.testing.assert_allclose(result.vector("controller.quat", 4) * same_sign[:, None],
+                               result.vector("plant.quat", 4), atol=1e-12)
+    position_error, orientation_error = pose_errors(result)
+    np.testing.assert_allclose(result.signal("controller.err_pos"), position_error, atol=1e-12)
+    np.testing.assert_allclose(result.signal("controller.err_ori"), orientation_error, atol=1e-9)
+
+
+@pytest.mark.parametrize("law", [LAW_CARTESIAN_PD, LAW_OPERATIONAL_SPACE_INVERSE_DYNAMICS])
+@pytest.mark.parametrize("robot_name", ARMS)
+def test_regulation_to_a_distant_pose(robot_name, law):
+    """Step to a pose 0.17 m and 0.3 rad away: within 1 mm / 0.01 rad after 3.5 s, no NaN."""
+    robot = ROBOTS[robot_name]
+    position, quaternion = robot.home_pose()
+    goal = PoseHold(position + np.array([0.1, 0.1, -0.1]),
+                    quaternion_multiply(quaternion_from_axis_angle([1.0, 0.0, 0.0], 0.3), quaternion))
+    result = run_tracking(robot, goal, stop_time=4.0, law=law)
+    assert_finite(result)
+    final = tracking_figures(result, start=3.5)
+    report("regulation", robot_name, law=LAW_NAMES[law], **figures_dict(final))
+    assert final.max_position <= 1e-3
+    assert final.max_orientation <= 1e-2
+    assert result.signal("controller.status")[-1] == 0
+
+
+@pytest.mark.parametrize("robot_name", ARMS)
+def test_circle_tracking_with_operational_space_inverse_dynamics(robot_name):
+    """Circle r = 0.1 m at 0.5 Hz, constant orientation: RMS ≤ 50 µm, max ≤ 100 µm, ≤ 1 mrad."""
+    robot = ROBOTS[robot_name]
+    result = osid_circle(robot)
+    assert_finite(result)
+    figures = tracking_figures(result, start=SETTLING)
+    report("circle OSID 1 ms", robot_name, **figures_dict(figures))
+    assert figures.rms_position <= MAX_RMS_POSITION
+    assert figures.max_position <= MAX_POSITION
+    assert figures.max_orientation <= MAX_ORIENTATION
+    assert np.all(result.signal("controller.status") == 0)
+
+
+@pytest.mark.parametrize("robot_name", ARMS)
+def test_figure_eight_with_orientation_change(robot_name):
+    """Figure-eight with ±0.3 rad yaw: same thresholds as the circle."""
+    robot = ROBOTS[robot_name]
+    result = run_tracking(robot, periodic_path(robot, "figure_eight", tilt=0.3), stop_time=5.0)
+    assert_finite(result)
+    figures = tracking_figures(result, start=SETTLING)
+    report("figure-eight OSID 1 ms", robot_name, **figures_dict(figures))
+    assert figures.rms_position <= MAX_RMS_POSITION
+    assert figures.max_position <= MAX_POSITION
+    assert figures.max_orientation <= MAX_ORIENTATION
+
+
+@pytest.mark.parametrize("law", [LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_RESOLVED_ACCELERATION])
+@pytest.mark.parametrize("robot_name", ["arm7", "panda"])
+def test_circle_tracking_with_the_other_laws(robot_name, law):
+    """The same circle with the other task-space laws: finite, bounded (≤ 5 cm), figures reported."""
+    robot = ROBOTS[robot_name]
+    result = osid_circle(robot, law=law)
+    assert_finite(result)
+    figures = tracking_figures(result, start=SETTLING)
+    report("circle other law", robot_name, law=LAW_NAMES[law], **figures_dict(figures))
+    assert figures.max_position <= 0.05
+    if law == LAW_RESOLVED_ACCELERATION:  # model-based with feed-forward, like OSID
+        assert figures.max_position <= MAX_POSITION
+
+
+@pytest.mark.parametrize("robot_name", ["arm7"])
+def test_internal_circle_generator(robot_name):
+    """reference = 2: the controller's own circle; p_ref stays on the circle, the plant tracks it."""
+    robot = ROBOTS[robot_name]
+    position, quaternion = robot.home_pose()
+    center = position + np.array([0.1, 0.0, 0.0])
+    parameters = {"reference": 2, "ref_radius": 0.1, "ref_frequency": 0.5}
+    parameters.update(zip(vector_names("ref_center", 3), center))
+    result = run_tracking(robot, PoseHold(position, quaternion), stop_time=5.0, controller_parameters=parameters)
+    assert_finite(result)
+    radius = np.linalg.norm(result.vector("controller.p_ref", 3) - center, axis=1)
+    np.testing.assert_allclose(radius[result.time >= 2.0], 0.1, atol=1e-9)
+    travelled = np.ptp(result.vector("controller.p_ref", 3), axis=0)
+    assert np.max(travelled) >= 0.19  # it really moves around the circle
+    figures = tracking_figures(result, start=2.0, source="controller")
+    report("internal circle generator", robot_name, **figures_dict(figures))
+    assert figures.rms_position <= MAX_RMS_POSITION
+    assert figures.max_position <= MAX_POSITION
+
+
+@pytest.mark.parametrize("robot_name", REDUNDANT_ARMS)
+def test_nullspace_posture_change_keeps_the_end_effector(robot_name):
+    """q_null steps by 0.5 rad on joint 1 at t = 0.5 s: posture moves, tip drifts ≤ 0.5 mm."""
+    robot = ROBOTS[robot_name]
+    position, quaternion = robot.home_pose()
+    home = np.asarray(robot.home)
+    target = home + np.array([0.5, 0, 0, 0, 0, 0, 0])
+    result = run_tracking(robot, PoseHold(position, quaternion), stop_time=4.0,
+                          q_null=lambda t: home if t < 0.5 else target)
+    assert_finite(result)
+    q = result.vector("plant.q", len(home))
+    position_error, orientation_error = pose_errors(result)
+    moved = float(np.linalg.norm(q[-1] - home))
+    before, after = float(np.linalg.norm(home - target)), float(np.linalg.norm(q[-1] - target))
+    report("nullspace posture", robot_name, drift_max_um=float(position_error.max() * 1e6),
+           ori_max_rad=float(orientation_error.max()), joint_motion_rad=moved,
+           posture_error_before=before, posture_error_after=after)
+    assert position_error.max() <= 0.5e-3
+    assert moved >= 0.05
+    assert after < before
+
+
+@pytest.mark.parametrize("robot_name", ["ur5", "arm7"])
+def test_path_near_a_singularity(robot_name):
+    """Out to a (near-)singular pose and back: no NaN, |τ| ≤ τ_max, tracking recovers (≤ 1 mm)."""
+    robot = ROBOTS[robot_name]
+    dof = len(robot.home)
+    home_position, home_quaternion = robot.home_pose()
+    singular_position, singular_quaternion = read_plant_pose(robot.plant, robot.near_singular)
+    out = MinimumJerkPose(home_position, home_quaternion, singular_position, singular_quaternion, 2.0)
+    back = MinimumJerkPose(singular_position, singular_quaternion, home_position, home_quaternion, 2.0,
+                           start_time=2.5)
+    parameters = dict(zip(vector_names("tau_max", dof), robot.effort_limits))
+    result = run_tracking(robot, lambda t: out(t) if t < 2.5 else back(t), stop_time=6.0,
+                          controller_parameters=parameters)
+    assert_finite(result)
+    tau = result.vector("controller.tau", dof)
+    assert np.all(np.abs(tau) <= np.asarray(robot.effort_limits) * (1 + 1e-12))
+    final = tracking_figures(result, start=5.5)
+    position_error, _ = pose_errors(result)
+    report("near-singular path", robot_name, sigma_min_min=float(result.signal("controller.sigma_min").min()),
+           max_pos_err_mm=float(position_error.max() * 1e3), final_max_pos_um=final.max_position * 1e6,
+           final_max_ori_rad=final.max_orientation,
+           saturated_fraction=float(result.signal("controller.saturated").mean()))
+    assert final.max_position <= 1e-3
+    assert final.max_orientation <= 1e-2
+
+
+@pytest.mark.parametrize("robot_name", ARMS)
+def test_unknown_payload_keeps_errors_bounded(robot_name):
+    """Plant carries 1 kg at 5 cm along the tip z axis, unknown to the controller: bounded errors."""
+    robot = ROBOTS[robot_name]
+    plant = {"payload_mass": 1.0, "payload_com[1]": 0.0, "payload_com[2]": 0.0, "payload_com[3]": 0.05}
+    result = run_tracking(robot, periodic_path(robot, "circle"), stop_time=7.0, plant_parameters=plant)
+    assert_finite(result)
+    first = tracking_figures(result, start=1.0, end=3.0)
+    last = tracking_figures(result, start=5.0, end=7.0)
+    report("1 kg payload mismatch", robot_name, **figures_dict(tracking_figures(result, start=SETTLING)))
+    assert last.max_position <= 0.02
+    assert last.max_position <= 1.2 * first.max_position  # not growing from one period to the next
+
+
+@pytest.mark.parametrize("robot_name", ["arm7", "panda"])
+def test_communication_step_sizes(robot_name):
+    """Circle with OSID at 1, 2 and 5 ms: stable (≤ 1 mm), error growth reported."""
+    robot = ROBOTS[robot_name]
+    growth = {}
+    for step in (1e-3, 2e-3, 5e-3):
+        result = osid_circle(robot, step=step)
+        assert_finite(result)
+        figures = tracking_figures(result, start=SETTLING)
+        growth[step] = figures
+        report("communication step", robot_name, step_ms=step * 1e3, **figures_dict(figures))
+        assert figures.max_position <= 1e-3
+        assert figures.max_orientation <= 1e-2
+    assert growth[1e-3].max_position <= MAX_POSITION
+
+
+@pytest.mark.parametrize("robot_name", ["arm7"])
+def test_gain_change_mid_run_takes_effect(robot_name):
+    """Holding a pose against an unknown 1 kg payload, kp ×4 at t = 2 s cuts the offset by > 2×."""
+    robot = ROBOTS[robot_name]
+    position, quaternion = robot.home_pose()
+    soft = {f"kp[{i}]": 100.0 for i in range(1, 7)}
+    stiff = {f"kp[{i}]": 400.0 for i in range(1, 7)}
+    result = run_tracking(robot, PoseHold(position, quaternion), stop_time=4.0, controller_parameters=soft,
+                          plant_parameters={"payload_mass": 1.0},
+                          changes=(ParameterChange(2.0, "controller", stiff),))
+    assert_finite(result)
+    before = tracking_figures(result, start=1.5, end=2.0)
+    after = tracking_figures(result, start=3.5, end=4.0)
+    report("gain change", robot_name, offset_before_um=before.rms_position * 1e6,
+           offset_after_um=after.rms_position * 1e6, ratio=after.rms_position / before.rms_position)
+    assert before.rms_position > 0
+    assert after.rms_position <= 0.5 * before.rms_position
