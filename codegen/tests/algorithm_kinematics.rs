@@ -137,7 +137,7 @@ fn prismatic_only_chain_has_constant_orientation_and_axis_columns() {
             assert_close("angular", &column[3..], &[0.0; 3], 0.0);
             assert!((norm([column[0], column[1], column[2]]) - 1.0).abs() < 1e-12);
         }
-        assert_close("J̇", &flat(&t.jacobian_derivative), &vec![0.0; 24], 0.0);
+        assert_close("J̇", &flat(&t.jacobian_derivative), &[0.0; 24], 0.0);
         assert_close("J̇q̇", &t.jacobian_dot_qdot, &[0.0; 6], 0.0);
     }
 }
