@@ -72,7 +72,7 @@ pub(crate) fn read_element_tree(text: &str) -> Result<Element, UrdfError> {
         let event_start = reader.buffer_position();
         let event = reader.read_event().map_err(|e| UrdfError::Xml {
             line: lines.line(reader.error_position()),
-            message: e.to_string(),
+            message: format!("{e}{}", open_context(&stack)),
         })?;
         // Skip leading whitespace so the line is that of the '<'.
         let tag_offset = text
@@ -105,13 +105,10 @@ pub(crate) fn read_element_tree(text: &str) -> Result<Element, UrdfError> {
                 }
             }
             Event::Eof => {
-                if let Some(open) = stack.last() {
+                if !stack.is_empty() {
                     return Err(xml_error(
                         lines.line(reader.buffer_position()),
-                        &format!(
-                            "document truncated: <{}> opened on line {} is not closed",
-                            open.name, open.line
-                        ),
+                        &format!("document truncated{}", open_context(&stack)),
                     ));
                 }
                 return root.ok_or_else(|| xml_error(line, "no document element"));
@@ -129,6 +126,16 @@ pub(crate) fn read_element_tree(text: &str) -> Result<Element, UrdfError> {
             | Event::GeneralRef(_) => {}
         }
     }
+}
+
+/// " inside <joint name=\"j1\"> (line 12)": the innermost open element, for messages.
+fn open_context(stack: &[Element]) -> String {
+    stack.last().map_or(String::new(), |open| {
+        let name = open
+            .attribute("name")
+            .map_or(String::new(), |n| format!(" name=\"{n}\""));
+        format!(" inside <{}{name}> (line {})", open.name, open.line)
+    })
 }
 
 fn xml_error(line: usize, message: &str) -> UrdfError {
