@@ -1,0 +1,152 @@
+//! Acceptance: operational-space inverse dynamics with a perfect model gives the linear
+//! error dynamics ë + K_D ė + K_P e = 0 (seed 001 "Computed torque in Cartesian space").
+
+mod common;
+
+use common::closed_loop::{simulate, Sample, Sampling};
+use common::planar_chain::{four_link, two_link};
+use common::rk4_plant::State;
+use control::quaternion::{from_rotation_vector, to_wxyz_positive_w};
+use control::{Controller, Inputs, Law, Params, TaskKind};
+use nalgebra::{UnitQuaternion, Vector3};
+use robot_model::{Pose, RobotModel};
+
+const KP: f64 = 100.0;
+
+/// Critically damped response from rest, e(t) = e₀(1 + ωt)e^{−ωt}, ω = √K_P.
+fn analytic_error(e0: f64, t: f64) -> f64 {
+    let omega = KP.sqrt();
+    e0 * (1.0 + omega * t) * (-omega * t).exp()
+}
+
+struct Outcome {
+    position_deviation: f64,
+    orientation_monotone: bool,
+    final_orientation_error: f64,
+}
+
+/// Run OSID from rest at `q0` towards a pose displaced by `dp`, `dphi` (rotation vector).
+fn run<R: RobotModel<N> + Copy, const N: usize>(
+    model: R,
+    q0: [f64; N],
+    params: Params<N>,
+    dp: Vector3<f64>,
+    dphi: Vector3<f64>,
+    sampling: Sampling,
+) -> Outcome {
+    let mut pose = Pose::default();
+    model.forward_kinematics(&q0, &mut pose);
+    let p0 = Vector3::from(pose.position);
+    let orientation0 = control::quaternion::from_column_major_rotation(&pose.rotation);
+    let target_p = p0 + dp;
+    let target_quat: UnitQuaternion<f64> = from_rotation_vector(&dphi) * orientation0;
+    let mut controller = Controller::new(model, params).expect("valid params");
+    let samples: Vec<Sample<N>> = simulate(
+        &model,
+        &mut controller,
+        State {
+            q: q0,
+            dq: [0.0; N],
+        },
+        1.5,
+        sampling,
+        |_| Inputs {
+            p_d: target_p.into(),
+            quat_d: to_wxyz_positive_w(&target_quat),
+            ..Inputs::default()
+        },
+    );
+    let e0 = dp.norm();
+    let mut position_deviation: f64 = 0.0;
+    let mut orientation_monotone = true;
+    let mut previous_orientation = f64::INFINITY;
+    for sample in &samples {
+        let mut pose = Pose::default();
+        model.forward_kinematics(&sample.state.q, &mut pose);
+        let error = target_p - Vector3::from(pose.position);
+        let expected = dp * (analytic_error(e0, sample.t) / e0);
+        position_deviation = position_deviation.max((error - expected).norm() / e0);
+        let orientation_error = sample.outputs.err_ori;
+        if orientation_error > previous_orientation + 1e-12 {
+            orientation_monotone = false;
+        }
+        previous_orientation = orientation_error;
+    }
+    Outcome {
+        position_deviation,
+        orientation_monotone,
+        final_orientation_error: previous_orientation,
+    }
+}
+
+fn osid_params<const N: usize>(task: TaskKind, mask: [bool; 6]) -> Params<N> {
+    Params {
+        law: Law::OperationalSpaceInverseDynamics,
+        task,
+        axis_mask: mask,
+        kp: [KP; 6],
+        err_clip_pos: f64::INFINITY,
+        err_clip_ori: f64::INFINITY,
+        ..Params::default()
+    }
+}
+
+#[test]
+fn two_link_position_error_follows_linear_dynamics() {
+    let params = osid_params::<2>(TaskKind::Position, [true, true, false, true, true, true]);
+    let every_stage = run(
+        two_link(),
+        [0.4, 1.2],
+        params,
+        Vector3::new(0.1, -0.05, 0.0),
+        Vector3::zeros(),
+        Sampling::EveryStage { h: 1e-3 },
+    );
+    let held = run(
+        two_link(),
+        [0.4, 1.2],
+        params,
+        Vector3::new(0.1, -0.05, 0.0),
+        Vector3::zeros(),
+        Sampling::ZeroOrderHold {
+            period: 1e-3,
+            substeps: 10,
+        },
+    );
+    println!(
+        "2R OSID: max deviation from analytic response {:.3e} (every stage), {:.3e} (1 kHz ZOH) of e0",
+        every_stage.position_deviation, held.position_deviation
+    );
+    assert!(every_stage.position_deviation <= 5e-3);
+}
+
+#[test]
+fn redundant_planar_pose_error_follows_linear_dynamics() {
+    let params = osid_params::<4>(TaskKind::Pose, [true, true, false, false, false, true]);
+    let every_stage = run(
+        four_link(),
+        [0.5, 0.9, 0.7, 0.6],
+        params,
+        Vector3::new(-0.05, 0.04, 0.0),
+        Vector3::new(0.0, 0.0, 0.3),
+        Sampling::EveryStage { h: 1e-3 },
+    );
+    let held = run(
+        four_link(),
+        [0.5, 0.9, 0.7, 0.6],
+        params,
+        Vector3::new(-0.05, 0.04, 0.0),
+        Vector3::new(0.0, 0.0, 0.3),
+        Sampling::ZeroOrderHold {
+            period: 1e-3,
+            substeps: 10,
+        },
+    );
+    println!(
+        "4R OSID: max deviation {:.3e} (every stage), {:.3e} (1 kHz ZOH) of e0",
+        every_stage.position_deviation, held.position_deviation
+    );
+    assert!(every_stage.position_deviation <= 5e-3);
+    assert!(every_stage.orientation_monotone);
+    assert!(every_stage.final_orientation_error < 1e-3 * 0.5);
+}
