@@ -1,5 +1,6 @@
 //! Checks of the analytic planar test model itself (so the acceptance tests rest on
 //! a verified plant): J, J̇q̇ and g by finite differences, M and c by energy conservation.
+#![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 mod common;
 

@@ -7,6 +7,8 @@
 //! c = Σ m_i J_iᵀ J̇_i q̇ (point masses, d'Alembert), g = −Σ m_i J_iᵀ g₀.
 //! It is an independent check of the generated models (no shared code).
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the Σ formulas
+
 use robot_model::{JointLimit, JointType, Pose, RobotModel, Terms};
 
 /// Gravity of the planar test arm: in the plane of motion.
