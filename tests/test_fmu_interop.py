@@ -1,0 +1,94 @@
+"""The FMUs work with more than our own master: fmpy.validate_fmu, fmpy.simulate_fmu, FMPy's SSP master."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.validation import validate_fmu
+from fmpy.ssp.simulation import simulate_ssp
+from fmpy.ssp.ssd import Parameter, ParameterSet
+
+from cosim import vector_names
+from pinocchio_oracle import PinocchioChain
+from repo_paths import MODELS_DIR, example_robot_data_dir, fmu_path
+from rotations import rotation_angle_between
+from scenarios import ROBOTS
+from ssp_system import write_ssp
+
+ALL_FMUS = [(robot, role) for robot in ("arm7", "panda", "ur5") for role in ("controller", "plant")]
+# Pinocchio models of the plants (URDF, base, tip) for the free-fall cross-check.
+PLANT_MODELS = {
+    "arm7": (lambda: MODELS_DIR / "arm7.urdf", "base_link", "tcp"),
+    "panda": (lambda: example_robot_data_dir() / "panda_description/urdf/panda.urdf", "panda_link0", "panda_hand_tcp"),
+}
+
+
+@pytest.mark.parametrize(("robot_name", "role"), ALL_FMUS, ids=lambda value: str(value))
+def test_validate_fmu_finds_no_problem(robot_name, role):
+    problems = validate_fmu(str(fmu_path(robot_name, role)))
+    assert problems == []
+
+
+def rk4_free_fall(oracle: PinocchioChain, q0: np.ndarray, duration: float, step: float) -> np.ndarray:
+    """q(duration) for τ = 0 by classical RK4 on (q, q̇)' = (q̇, aba(q, q̇, 0))."""
+    state = np.concatenate([q0, np.zeros_like(q0)])
+    n = len(q0)
+    zero = np.zeros(n)
+
+    def derivative(x):
+        return np.concatenate([x[n:], oracle.forward_dynamics(x[:n], x[n:], zero)])
+
+    for _ in range(int(round(duration / step))):
+        k1 = derivative(state)
+        k2 = derivative(state + 0.5 * step * k1)
+        k3 = derivative(state + 0.5 * step * k2)
+        k4 = derivative(state + step * k3)
+        state = state + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return state[:n]
+
+
+@pytest.mark.parametrize("robot_name", list(PLANT_MODELS))
+def test_plant_alone_with_simulate_fmu_falls_like_pinocchio(robot_name):
+    """fmpy.simulate_fmu of the plant with τ = 0 from home: q(0.2 s) = Pinocchio RK4 (same 1e-4 s step)."""
+    robot = ROBOTS[robot_name]
+    dof = len(robot.home)
+    integrator_step, duration = 1e-4, 0.2
+    start = dict(zip(vector_names("q0", dof), robot.home))
+    start["integrator_step"] = integrator_step
+    result = simulate_fmu(str(robot.plant), stop_time=duration, step_size=1e-3, start_values=start,
+                          output=vector_names("q", dof))
+    q_fmu = np.array([result[name][-1] for name in vector_names("q", dof)])
+    assert result["time"][-1] == pytest.approx(duration)
+    locate, base, tip = PLANT_MODELS[robot_name]
+    oracle = PinocchioChain(locate(), base, tip)
+    q_reference = rk4_free_fall(oracle, np.asarray(robot.home), duration, integrator_step)
+    print(f"free fall {robot_name}: |Δq| = {np.linalg.norm(q_reference - np.asarray(robot.home)):.3f} rad, "
+          f"FMU vs Pinocchio max {np.max(np.abs(q_fmu - q_reference)):.2e} rad")
+    assert np.linalg.norm(q_reference - np.asarray(robot.home)) > 1e-2  # it really fell
+    np.testing.assert_allclose(q_fmu, q_reference, atol=1e-8)
+
+
+@pytest.mark.parametrize("robot_name", ["arm7"])
+def test_ssp_coupling_with_fmpy_master_reaches_the_goal(robot_name, tmp_path):
+    """FMPy's SSP master (Jacobi coupling, one-step delay) with the controller's minimum-jerk generator."""
+    robot = ROBOTS[robot_name]
+    dof = len(robot.home)
+    position, quaternion = robot.home_pose()
+    goal = position + np.array([0.05, -0.05, 0.05])
+    values = {"controller.reference": 1, "controller.ref_duration": 1.5}
+    values.update({f"controller.ref_p[{i + 1}]": goal[i] for i in range(3)})
+    values.update({f"controller.ref_quat[{i + 1}]": quaternion[i] for i in range(4)})
+    values.update({f"controller.q_null[{i + 1}]": robot.home[i] for i in range(dof)})
+    values.update({f"plant.q0[{i + 1}]": robot.home[i] for i in range(dof)})
+    parameters = ParameterSet(name="scenario", parameters=[Parameter(name=k, value=v) for k, v in values.items()])
+    ssp = write_ssp(tmp_path / f"{robot_name}.ssp", robot.controller, robot.plant)
+    result = simulate_ssp(str(ssp), stop_time=3.0, step_size=1e-3, parameter_set=parameters)
+    p = np.column_stack([result[f"plant.p[{i}]"] for i in range(1, 4)])
+    quat = np.column_stack([result[f"plant.quat[{i}]"] for i in range(1, 5)])
+    final_error = np.linalg.norm(p[-1] - goal)
+    print(f"SSP {robot_name}: final position error {final_error * 1e6:.1f} µm")
+    assert np.all(np.isfinite(p))
+    assert np.linalg.norm(p[-1] - position) > 0.05  # it really moved
+    assert final_error <= 1e-3
+    assert rotation_angle_between(quaternion, quat[-1])[0] <= 1e-2
