@@ -1,1 +1,30 @@
-//! FMI 2.0 Co-Simulation layer (to be written).
+//! Robot-agnostic FMI 2.0 Co-Simulation layer.
+//!
+//! A model implements [`FmuModel`] (a [`VariableTable`] plus the code computing its
+//! variables) and exports the 34 standard C functions with [`export_fmi2!`]. The layer
+//! does the rest: the state machine, argument and value-reference checks, panic catching,
+//! logging through `"%s"`, FMU state save/restore/serialization, and — from the same
+//! table — modelDescription.xml and documentation/index.html. [`fmu_archive`] zips an
+//! `.fmu`; the `build-fmus` binary builds and packages the FMUs of a URDF.
+
+pub mod documentation;
+pub mod entry_points;
+pub mod export_macro;
+pub mod fmi2_types;
+pub mod fmu_archive;
+pub mod fmu_state_serialization;
+pub mod guid;
+pub mod instance;
+pub mod logger;
+pub mod model;
+pub mod model_description;
+pub mod resource_uri;
+pub mod state_machine;
+pub mod variable;
+
+#[cfg(feature = "conformance")]
+pub mod conformance;
+
+pub use export_macro::FMI2_CS_FUNCTIONS;
+pub use model::{read_real_array, write_real_array, FmuModel, ModelError, ModelInfo};
+pub use variable::{Attributes, BaseType, Causality, Initial, SlotRange, Values, Variability, VariableTable};

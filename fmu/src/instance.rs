@@ -1,0 +1,418 @@
+//! One FMU instance: the state machine, the variable values and the model, and the
+//! behaviour of every FMI 2.0 Co-Simulation function on safe Rust arguments.
+
+use crate::fmi2_types::Fmi2Status;
+use crate::fmu_state_serialization::{deserialize_state, serialize_state, StateSnapshot};
+use crate::logger::{Logger, LOG_EVENTS, LOG_STATUS_WARNING};
+use crate::model::FmuModel;
+use crate::state_machine::{Call, MachineState};
+use crate::variable::{BaseType, Causality, Initial, ScalarVariable, Values, Variability, VariableKind};
+use std::path::PathBuf;
+
+/// Tag at the start of every live instance, checked on each call.
+pub const INSTANCE_MAGIC: u64 = 0x5254_5343_464d_5549;
+/// Tag at the start of every saved FMU state.
+pub const SAVED_STATE_MAGIC: u64 = 0x5254_5343_464d_5553;
+
+/// A value of one base type passed to `set_values`.
+pub trait FmiValue: Copy {
+    /// The base type.
+    const BASE_TYPE: BaseType;
+    /// Reads the value of `variable` from `values`.
+    fn load(values: &Values, slot: usize) -> Self;
+    /// Stores into `values`.
+    fn store(self, values: &mut Values, slot: usize);
+    /// Why `self` is not acceptable for `variable`, if it is not.
+    fn rejection(self, variable: &ScalarVariable) -> Option<&'static str>;
+}
+
+impl FmiValue for f64 {
+    const BASE_TYPE: BaseType = BaseType::Real;
+    fn load(values: &Values, slot: usize) -> Self {
+        values.real.get(slot).copied().unwrap_or(f64::NAN)
+    }
+    fn store(self, values: &mut Values, slot: usize) {
+        if let Some(v) = values.real.get_mut(slot) {
+            *v = self;
+        }
+    }
+    fn rejection(self, variable: &ScalarVariable) -> Option<&'static str> {
+        if !self.is_finite() {
+            return Some("is not finite");
+        }
+        if let VariableKind::Real { min, max, .. } = variable.kind {
+            if min.is_some_and(|m| self < m) {
+                return Some("is below the minimum");
+            }
+            if max.is_some_and(|m| self > m) {
+                return Some("is above the maximum");
+            }
+        }
+        None
+    }
+}
+
+impl FmiValue for i32 {
+    const BASE_TYPE: BaseType = BaseType::Integer;
+    fn load(values: &Values, slot: usize) -> Self {
+        values.integer.get(slot).copied().unwrap_or(0)
+    }
+    fn store(self, values: &mut Values, slot: usize) {
+        if let Some(v) = values.integer.get_mut(slot) {
+            *v = self;
+        }
+    }
+    fn rejection(self, variable: &ScalarVariable) -> Option<&'static str> {
+        if let VariableKind::Integer { min, max, .. } = variable.kind {
+            if min.is_some_and(|m| self < m) {
+                return Some("is below the minimum");
+            }
+            if max.is_some_and(|m| self > m) {
+                return Some("is above the maximum");
+            }
+        }
+        None
+    }
+}
+
+impl FmiValue for bool {
+    const BASE_TYPE: BaseType = BaseType::Boolean;
+    fn load(values: &Values, slot: usize) -> Self {
+        values.boolean.get(slot).copied().unwrap_or(false)
+    }
+    fn store(self, values: &mut Values, slot: usize) {
+        if let Some(v) = values.boolean.get_mut(slot) {
+            *v = self;
+        }
+    }
+    fn rejection(self, _variable: &ScalarVariable) -> Option<&'static str> {
+        None
+    }
+}
+
+/// What `fmi2GetFMUstate` saves: everything needed to continue exactly from this point.
+#[derive(Clone, Debug)]
+#[repr(C)]
+pub struct SavedState<M: FmuModel> {
+    pub(crate) magic: u64,
+    time: f64,
+    machine_state: MachineState,
+    outputs_stale: bool,
+    values: Values,
+    model: M,
+}
+
+/// A live FMU instance (what an `fmi2Component` points to).
+#[repr(C)]
+pub struct Instance<M: FmuModel> {
+    pub(crate) magic: u64,
+    /// The importer's logger.
+    pub logger: Logger,
+    state: MachineState,
+    model: M,
+    values: Values,
+    time: f64,
+    stop_time: Option<f64>,
+    outputs_stale: bool,
+    resource_dir: Option<PathBuf>,
+}
+
+/// Whether `variable` may be set in `state` (FMI 2.0 CS, fmi2SetXXX footnotes 7–9).
+pub fn settable_in(variable: &ScalarVariable, state: MachineState) -> bool {
+    if variable.variability == Variability::Constant {
+        return false;
+    }
+    let is_input = variable.causality == Causality::Input;
+    match state {
+        MachineState::Instantiated => is_input || matches!(variable.effective_initial(), Some(Initial::Exact | Initial::Approx)),
+        MachineState::InitializationMode => is_input || variable.effective_initial() == Some(Initial::Exact),
+        MachineState::StepComplete => is_input || (variable.causality == Causality::Parameter && variable.variability == Variability::Tunable),
+        _ => false,
+    }
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// A new instance with start values, in state Instantiated.
+    pub fn new(logger: Logger, resource_dir: Option<PathBuf>) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            logger,
+            state: MachineState::Instantiated,
+            model: M::new(),
+            values: M::variables().start_values(),
+            time: 0.0,
+            stop_time: None,
+            outputs_stale: true,
+            resource_dir,
+        }
+    }
+
+    /// Current state-machine state.
+    pub fn state(&self) -> MachineState {
+        self.state
+    }
+
+    /// Current communication time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The resource directory from `fmuResourceLocation`, if one was given and valid.
+    pub fn resource_dir(&self) -> Option<&std::path::Path> {
+        self.resource_dir.as_deref()
+    }
+
+    /// Logs `message` as an error, moves to the Error state and returns `fmi2Error`.
+    pub fn fail(&mut self, message: &str) -> Fmi2Status {
+        self.logger.error(message);
+        self.state = MachineState::Error;
+        Fmi2Status::Error
+    }
+
+    /// Checks that `call` (named `function`) is legal now; logs and fails if not.
+    pub fn check_state(&mut self, call: Call, function: &str) -> Result<(), Fmi2Status> {
+        if self.state.allows(call) {
+            Ok(())
+        } else {
+            let message = format!("{function} is not allowed in state {:?}", self.state);
+            Err(self.fail(&message))
+        }
+    }
+
+    fn transition(&mut self, to: MachineState) {
+        if self.logger.is_enabled(LOG_EVENTS) {
+            self.logger.log(LOG_EVENTS, Fmi2Status::Ok, &format!("{:?} -> {to:?}", self.state));
+        }
+        self.state = to;
+    }
+
+    /// `fmi2SetupExperiment`: start time and optional stop time (tolerance is not used).
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Fmi2Status {
+        if let Err(s) = self.check_state(Call::SetupExperiment, "fmi2SetupExperiment") {
+            return s;
+        }
+        if !start_time.is_finite() || stop_time.is_some_and(|t| t < start_time || !t.is_finite()) {
+            return self.fail(&format!("fmi2SetupExperiment: invalid times start={start_time} stop={stop_time:?}"));
+        }
+        self.time = start_time;
+        self.stop_time = stop_time;
+        Fmi2Status::Ok
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) -> Fmi2Status {
+        if let Err(s) = self.check_state(Call::EnterInitializationMode, "fmi2EnterInitializationMode") {
+            return s;
+        }
+        self.outputs_stale = true;
+        self.transition(MachineState::InitializationMode);
+        Fmi2Status::Ok
+    }
+
+    /// `fmi2ExitInitializationMode`: computes the initial unknowns and starts stepping.
+    pub fn exit_initialization_mode(&mut self) -> Fmi2Status {
+        if let Err(s) = self.check_state(Call::ExitInitializationMode, "fmi2ExitInitializationMode") {
+            return s;
+        }
+        if let Err(e) = self.model.initialize(&mut self.values) {
+            return self.fail(&format!("initialization failed: {e}"));
+        }
+        self.outputs_stale = false;
+        self.transition(MachineState::StepComplete);
+        Fmi2Status::Ok
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> Fmi2Status {
+        if let Err(s) = self.check_state(Call::Terminate, "fmi2Terminate") {
+            return s;
+        }
+        self.transition(MachineState::Terminated);
+        Fmi2Status::Ok
+    }
+
+    /// `fmi2Reset`: back to Instantiated with every start value.
+    pub fn reset(&mut self) -> Fmi2Status {
+        self.model = M::new();
+        self.values = M::variables().start_values();
+        self.time = 0.0;
+        self.stop_time = None;
+        self.outputs_stale = true;
+        self.transition(MachineState::Instantiated);
+        Fmi2Status::Ok
+    }
+
+    fn refresh_outputs(&mut self) -> Result<(), Fmi2Status> {
+        if !self.outputs_stale {
+            return Ok(());
+        }
+        let result = match self.state {
+            MachineState::InitializationMode => self.model.initialize(&mut self.values),
+            MachineState::StepComplete => self.model.calculate_outputs(&mut self.values),
+            _ => return Ok(()),
+        };
+        match result {
+            Ok(()) => {
+                self.outputs_stale = false;
+                Ok(())
+            }
+            Err(e) => Err(self.fail(&format!("computing outputs failed: {e}"))),
+        }
+    }
+
+    /// `fmi2Get{Real,Integer,Boolean}`: `sink(i, value of vrs[i])` for every i.
+    pub fn get_values<T: FmiValue>(&mut self, function: &str, vrs: &[u32], mut sink: impl FnMut(usize, T)) -> Fmi2Status {
+        if let Err(s) = self.check_state(Call::GetValues, function) {
+            return s;
+        }
+        if let Err(s) = self.refresh_outputs() {
+            return s;
+        }
+        let table = M::variables();
+        for (i, vr) in vrs.iter().enumerate() {
+            match table.get(*vr) {
+                Some(v) if v.base_type() == T::BASE_TYPE => sink(i, T::load(&self.values, v.slot)),
+                Some(v) => return self.fail(&format!("{function}: value reference {vr} ({}) is not of type {:?}", v.name, T::BASE_TYPE)),
+                None => return self.fail(&format!("{function}: unknown value reference {vr}")),
+            }
+        }
+        Fmi2Status::Ok
+    }
+
+    /// `fmi2Set{Real,Integer,Boolean}`: all-or-nothing, after checking every reference,
+    /// the state rules and finiteness/min/max of every value `source(i)` for `vrs[i]`.
+    pub fn set_values<T: FmiValue>(&mut self, function: &str, vrs: &[u32], source: impl Fn(usize) -> T) -> Fmi2Status {
+        if let Err(s) = self.check_state(Call::SetValues, function) {
+            return s;
+        }
+        let table = M::variables();
+        for (i, vr) in vrs.iter().enumerate() {
+            let value = source(i);
+            let Some(v) = table.get(*vr) else {
+                return self.fail(&format!("{function}: unknown value reference {vr}"));
+            };
+            if v.base_type() != T::BASE_TYPE {
+                return self.fail(&format!("{function}: value reference {vr} ({}) is not of type {:?}", v.name, T::BASE_TYPE));
+            }
+            if !settable_in(v, self.state) {
+                return self.fail(&format!("{function}: {} ({:?}, {:?}) cannot be set in state {:?}", v.name, v.causality, v.variability, self.state));
+            }
+            if let Some(reason) = value.rejection(v) {
+                return self.fail(&format!("{function}: value for {} {reason}", v.name));
+            }
+        }
+        for (i, vr) in vrs.iter().enumerate() {
+            if let Some(v) = table.get(*vr) {
+                source(i).store(&mut self.values, v.slot);
+            }
+        }
+        self.outputs_stale = true;
+        Fmi2Status::Ok
+    }
+
+    /// `fmi2DoStep` from `current` over `step` seconds.
+    pub fn do_step(&mut self, current: f64, step: f64) -> Fmi2Status {
+        if let Err(s) = self.check_state(Call::DoStep, "fmi2DoStep") {
+            return s;
+        }
+        if step <= 0.0 || !step.is_finite() {
+            return self.fail(&format!("fmi2DoStep: communication step size {step} is not positive and finite"));
+        }
+        let tolerance = 1e-9 * self.time.abs().max(1.0);
+        if !current.is_finite() || (current - self.time).abs() > tolerance {
+            return self.fail(&format!("fmi2DoStep: communication point {current} differs from the FMU time {}", self.time));
+        }
+        if let Some(stop) = self.stop_time {
+            if current + step > stop + tolerance {
+                return self.fail(&format!("fmi2DoStep: step to {} passes the stop time {stop}", current + step));
+            }
+        }
+        if let Err(s) = self.refresh_outputs() {
+            return s;
+        }
+        match self.model.do_step(&mut self.values, current, step) {
+            Ok(()) => {
+                self.time = current + step;
+                self.outputs_stale = false;
+                Fmi2Status::Ok
+            }
+            Err(e) => {
+                let message = format!("fmi2DoStep at t = {current}: {e}");
+                self.fail(&message)
+            }
+        }
+    }
+
+    /// `fmi2GetRealStatus`: only `fmi2LastSuccessfulTime` is supported.
+    pub fn last_successful_time(&mut self) -> Result<f64, Fmi2Status> {
+        self.check_state(Call::GetStatus, "fmi2GetRealStatus")?;
+        Ok(self.time)
+    }
+
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`: the FMU never requests termination.
+    pub fn terminated_status(&mut self) -> Result<bool, Fmi2Status> {
+        self.check_state(Call::GetStatus, "fmi2GetBooleanStatus")?;
+        Ok(false)
+    }
+
+    /// Logs that `function` is not supported and returns `fmi2Error` (the state is kept).
+    pub fn unsupported(&self, function: &str) -> Fmi2Status {
+        self.logger.error(&format!("{function} is not supported by this FMU"));
+        Fmi2Status::Error
+    }
+
+    /// Logs a warning.
+    pub fn warn(&self, message: &str) {
+        self.logger.log(LOG_STATUS_WARNING, Fmi2Status::Warning, message);
+    }
+
+    /// `fmi2GetFMUstate`: a copy of everything that determines the continuation.
+    pub fn save_state(&self) -> SavedState<M> {
+        SavedState {
+            magic: SAVED_STATE_MAGIC,
+            time: self.time,
+            machine_state: self.state,
+            outputs_stale: self.outputs_stale,
+            values: self.values.clone(),
+            model: self.model.clone(),
+        }
+    }
+
+    /// `fmi2SetFMUstate`: continues exactly from `saved`.
+    pub fn restore_state(&mut self, saved: &SavedState<M>) {
+        self.time = saved.time;
+        self.state = saved.machine_state;
+        self.outputs_stale = saved.outputs_stale;
+        self.values.clone_from(&saved.values);
+        self.model = saved.model.clone();
+    }
+
+    /// `fmi2SerializeFMUstate`: the versioned byte form of `saved`.
+    pub fn serialize(saved: &SavedState<M>) -> Vec<u8> {
+        let mut model_state = Vec::new();
+        saved.model.write_state(&mut model_state);
+        let snapshot = StateSnapshot {
+            time: saved.time,
+            machine_state: saved.machine_state,
+            outputs_stale: saved.outputs_stale,
+            values: saved.values.clone(),
+            model_state,
+        };
+        serialize_state(&M::info().guid, &snapshot)
+    }
+
+    /// `fmi2DeSerializeFMUstate`: parses bytes written by [`Instance::serialize`].
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<SavedState<M>, String> {
+        let snapshot = deserialize_state(&M::info().guid, M::variables().slot_counts(), bytes).map_err(|e| e.to_string())?;
+        let mut model = M::new();
+        model.read_state(&snapshot.model_state).map_err(|e| e.to_string())?;
+        Ok(SavedState {
+            magic: SAVED_STATE_MAGIC,
+            time: snapshot.time,
+            machine_state: snapshot.machine_state,
+            outputs_stale: snapshot.outputs_stale,
+            values: snapshot.values,
+            model,
+        })
+    }
+}
