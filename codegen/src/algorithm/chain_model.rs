@@ -68,17 +68,22 @@ impl<'a, S: Scalar> Configuration<'a, S> {
     /// Builds the joint transforms ^{i−1}T_i(q_i) of every joint.
     pub fn new(model: &'a ChainModel<S>, q: &[S]) -> Result<Self, AlgorithmError> {
         check_length("q", q, model.dof())?;
+        Ok(Self::with_checked_length(model, q))
+    }
+
+    /// [`Configuration::new`] for a `q` whose length the caller has checked.
+    pub(crate) fn with_checked_length(model: &'a ChainModel<S>, q: &[S]) -> Self {
         let transforms = model
             .joints
             .iter()
             .zip(q)
             .map(|(joint, &qi)| joint_transform(joint, qi))
             .collect();
-        Ok(Configuration {
+        Configuration {
             model,
             q: q.to_vec(),
             transforms,
-        })
+        }
     }
 
     /// The chain's constants.

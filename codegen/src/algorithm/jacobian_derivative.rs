@@ -34,8 +34,17 @@ pub fn chain_velocities<S: Scalar>(
     kinematics: &Kinematics<S>,
     dq: &[S],
 ) -> Result<ChainVelocities<S>, AlgorithmError> {
+    check_length("dq", dq, config.dof())?;
+    Ok(velocities_with_checked_length(config, kinematics, dq))
+}
+
+/// [`chain_velocities`] for a `dq` whose length the caller has checked.
+pub(crate) fn velocities_with_checked_length<S: Scalar>(
+    config: &Configuration<'_, S>,
+    kinematics: &Kinematics<S>,
+    dq: &[S],
+) -> ChainVelocities<S> {
     let n = config.dof();
-    check_length("dq", dq, n)?;
     let axes = joint_axes_world(config, kinematics);
     let mut out = ChainVelocities {
         dq: dq.to_vec(),
@@ -73,7 +82,7 @@ pub fn chain_velocities<S: Scalar>(
     out.offsets.push(offset);
     out.transports.push(transport);
     out.linear.push(velocity + transport);
-    Ok(out)
+    out
 }
 
 /// Column i: revolute [ż_i × (p − p_i) + z_i × (ṗ − ṗ_i); ż_i], prismatic [ż_i; 0].

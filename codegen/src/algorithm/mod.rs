@@ -40,8 +40,8 @@ pub enum AlgorithmError {
     },
 }
 
-/// Checks that a joint-space vector has `expected` entries.
-pub(crate) fn check_length<T>(
+/// Checks that a joint-space vector has `expected` entries (else [`AlgorithmError::Length`]).
+pub fn check_length<T>(
     what: &'static str,
     values: &[T],
     expected: usize,

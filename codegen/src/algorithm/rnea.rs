@@ -22,8 +22,8 @@ pub fn inverse_dynamics<S: Scalar>(
     Ok(newton_euler(config, dq, ddq, gravity))
 }
 
-/// The RNEA passes for inputs whose lengths are already checked.
-fn newton_euler<S: Scalar>(
+/// The RNEA passes for inputs whose lengths the caller has checked.
+pub(crate) fn newton_euler<S: Scalar>(
     config: &Configuration<'_, S>,
     dq: &[S],
     ddq: &[S],

@@ -296,3 +296,52 @@ pub fn flat<const R: usize>(m: &[[f64; R]]) -> Vec<f64> {
 pub fn flat_vec(m: &[Vec<f64>]) -> Vec<f64> {
     m.iter().flat_map(|c| c.iter().copied()).collect()
 }
+
+/// A Panda-like 7-DOF arm (modified-DH frames with exact ±π/2 rotations, all axes z,
+/// full inertias with products), the shape of the project's default robot.
+pub fn panda_like_chain() -> Chain {
+    let x_rotation = |sign: f64| [[1.0, 0.0, 0.0], [0.0, 0.0, -sign], [0.0, sign, 0.0]];
+    let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let frames: [(M3, [f64; 3]); 7] = [
+        (identity, [0.0, 0.0, 0.333]),
+        (x_rotation(-1.0), [0.0, 0.0, 0.0]),
+        (x_rotation(1.0), [0.0, -0.316, 0.0]),
+        (x_rotation(1.0), [0.0825, 0.0, 0.0]),
+        (x_rotation(-1.0), [-0.0825, 0.384, 0.0]),
+        (x_rotation(1.0), [0.0, 0.0, 0.0]),
+        (x_rotation(1.0), [0.088, 0.0, 0.0]),
+    ];
+    let mut rng = Rng::new(7_777);
+    let joints = frames
+        .iter()
+        .enumerate()
+        .map(|(i, &(rotation, translation))| ChainJoint {
+            name: format!("panda_joint{}", i + 1),
+            child_link: format!("panda_link{}", i + 1),
+            kind: ChainJointKind::Revolute,
+            parent_to_joint: Transform {
+                rotation,
+                translation,
+            },
+            axis: [0.0, 0.0, 1.0],
+            limit: ChainLimit {
+                lower: -2.8,
+                upper: 2.8,
+                effort: 87.0,
+                velocity: 2.1,
+            },
+            body: random_inertia(&mut rng),
+        })
+        .collect();
+    let (s, c) = (-std::f64::consts::FRAC_PI_4).sin_cos();
+    Chain {
+        robot_name: "panda_like".into(),
+        base_link: "base_link".into(),
+        tip_link: "tcp".into(),
+        joints,
+        tip: Transform {
+            rotation: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.2104],
+        },
+    }
+}
