@@ -73,4 +73,5 @@ CHAINS = [
     ChainCase("arm7", _model("arm7.urdf")),
     ChainCase("chain12", _spatial_chain(12)),
 ]
-THIRD_PARTY_CHAINS = [case for case in CHAINS if case.name in {"panda_link8", "panda_tcp", "ur5", "ur10", "kinova"}]
+# The oracle self-checks need no generator: every chain whose URDF is a file already.
+ORACLE_CHAINS = [case for case in CHAINS if case.name != "chain12"]

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from pinocchio_oracle import PinocchioChain
-from robot_catalog import THIRD_PARTY_CHAINS
+from robot_catalog import ORACLE_CHAINS
 
 STATES = 20
 TIGHT = dict(rtol=1e-9, atol=1e-10)
@@ -20,7 +20,7 @@ FINITE_DIFFERENCE_STEP = 1e-6
 FINITE_DIFFERENCE = dict(rtol=1e-7, atol=1e-7)
 
 
-@pytest.fixture(scope="module", params=THIRD_PARTY_CHAINS, ids=lambda case: case.name)
+@pytest.fixture(scope="module", params=ORACLE_CHAINS, ids=lambda case: case.name)
 def oracle(request) -> PinocchioChain:
     case = request.param
     return PinocchioChain(case.urdf(), case.resolved_base(), case.resolved_tip())
