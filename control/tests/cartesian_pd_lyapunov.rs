@@ -4,6 +4,7 @@
 mod common;
 
 use common::closed_loop::{simulate, Sampling};
+use common::energy::kinetic_energy;
 use common::planar_chain::{four_link, two_link};
 use common::rk4_plant::State;
 use control::{Controller, Inputs, Law, Params, TaskKind};
@@ -32,16 +33,9 @@ fn regulate<R: RobotModel<N> + Copy, const N: usize>(
         },
     );
     let lyapunov = |state: &State<N>| {
-        let mut mass = [[0.0; N]; N];
-        model.mass_matrix(&state.q, &mut mass);
         let mut pose = Pose::default();
         model.forward_kinematics(&state.q, &mut pose);
-        let mut kinetic = 0.0;
-        for col in 0..N {
-            for row in 0..N {
-                kinetic += 0.5 * state.dq[row] * mass[col][row] * state.dq[col];
-            }
-        }
+        let kinetic = kinetic_energy(&model, &state.q, &state.dq);
         let potential: f64 = (0..2)
             .map(|i| 0.5 * params.kp[i] * (target[i] - pose.position[i]).powi(2))
             .sum();

@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::energy::kinetic_energy;
 use common::planar_chain::{four_link, potential_energy, PlanarChain};
 use common::rk4_plant::{rk4_step, State};
 use robot_model::{Pose, RobotModel};
@@ -80,14 +81,7 @@ fn jacobian_dot_qdot_and_gravity_match_finite_differences() {
 fn free_motion_conserves_energy() {
     let model = four_link();
     let energy = |s: &State<4>| {
-        let mut mass = [[0.0; 4]; 4];
-        model.mass_matrix(&s.q, &mut mass);
-        let mut kinetic = 0.0;
-        for col in 0..4 {
-            for row in 0..4 {
-                kinetic += 0.5 * s.dq[row] * mass[col][row] * s.dq[col];
-            }
-        }
+        let kinetic = kinetic_energy(&model, &s.q, &s.dq);
         kinetic + potential_energy(&model, &s.q)
     };
     let mut state = State { q: Q, dq: DQ };

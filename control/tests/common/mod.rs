@@ -2,5 +2,6 @@
 #![allow(dead_code)]
 
 pub mod closed_loop;
+pub mod energy;
 pub mod planar_chain;
 pub mod rk4_plant;
