@@ -78,7 +78,13 @@ fn composite_matches_hand_computation() {
     lumped.sort();
     assert_eq!(
         lumped,
-        ["attached_link", "beyond_tip", "body_link", "slider_link", "tip_link"]
+        [
+            "attached_link",
+            "beyond_tip",
+            "body_link",
+            "slider_link",
+            "tip_link"
+        ]
     );
     assert!(report.ignored_links.iter().any(|l| l == "pedestal"));
 
@@ -109,11 +115,19 @@ fn composite_matches_hand_computation() {
         [[0.004, 0.0, 0.0], [0.0, 0.005, 0.0], [0.0, 0.0, 0.006]],
     ];
     let mass = 3.75;
-    let com = [0.3 / mass, (0.1 + 0.0125) / mass, (0.2 + 0.25 + 0.075) / mass];
+    let com = [
+        0.3 / mass,
+        (0.1 + 0.0125) / mass,
+        (0.2 + 0.25 + 0.075) / mass,
+    ];
     let body = chain.joints[0].body;
     assert!((body.mass - mass).abs() < 1e-14);
     for axis in 0..3 {
-        assert!((body.com[axis] - com[axis]).abs() < 1e-14, "com {:?}", body.com);
+        assert!(
+            (body.com[axis] - com[axis]).abs() < 1e-14,
+            "com {:?}",
+            body.com
+        );
     }
     // Steiner per component: Ixx = Σ Iᵢxx + mᵢ(dy² + dz²), Ixy = −Σ mᵢ dx dy, ...
     let d: Vec<[f64; 3]> = coms
@@ -143,10 +157,15 @@ fn composite_matches_hand_computation() {
 #[test]
 fn second_moment_about_the_origin_is_conserved() {
     // Σ (Iᵢ + mᵢ S(cᵢ)) = I + m S(c) with S(c) = |c|²E − ccᵀ, for the arm7 hand lumping.
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/arm7.urdf"))
-        .expect("arm7.urdf");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/arm7.urdf"
+    ))
+    .expect("arm7.urdf");
     let urdf = parse_urdf(&text).expect("parses");
-    let start = text.find("<link name=\"hand\">").expect("hand link in arm7.urdf");
+    let start = text
+        .find("<link name=\"hand\">")
+        .expect("hand link in arm7.urdf");
     let end = start + text[start..].find("</link>").expect("hand link closed") + "</link>".len();
     let no_hand = format!("{}<link name=\"hand\"/>{}", &text[..start], &text[end..]);
     assert_ne!(no_hand, text, "hand inertial not found in arm7.urdf");
@@ -198,7 +217,11 @@ fn second_moment_about_the_origin_is_conserved() {
     for r in 0..3 {
         for k in 0..3 {
             let sum = part_a[r][k] + part_b[r][k];
-            assert!((total[r][k] - sum).abs() < 1e-14, "[{r}][{k}] {} vs {sum}", total[r][k]);
+            assert!(
+                (total[r][k] - sum).abs() < 1e-14,
+                "[{r}][{k}] {} vs {sum}",
+                total[r][k]
+            );
         }
     }
     assert!((body.mass - link7.mass - hand.mass).abs() < 1e-14);

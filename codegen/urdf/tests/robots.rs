@@ -73,26 +73,46 @@ fn two_link_model() {
     let urdf = load(&models_dir().join("two_link.urdf"));
     check_chain(&urdf, None, None, 2, &["joint1", "joint2"]);
     let (chain, _) = urdf.chain(&ChainOptions::default()).expect("chain");
-    assert_eq!((chain.base_link.as_str(), chain.tip_link.as_str()), ("base_link", "tip"));
+    assert_eq!(
+        (chain.base_link.as_str(), chain.tip_link.as_str()),
+        ("base_link", "tip")
+    );
     assert!(chain.joints.iter().all(|j| j.axis == [0.0, 0.0, 1.0]));
 }
 
 #[test]
 fn planar_4dof_model() {
     let urdf = load(&models_dir().join("planar_4dof.urdf"));
-    check_chain(&urdf, None, None, 4, &["joint1", "joint2", "joint3", "joint4"]);
+    check_chain(
+        &urdf,
+        None,
+        None,
+        4,
+        &["joint1", "joint2", "joint3", "joint4"],
+    );
 }
 
 #[test]
 fn arm7_model_uses_defaults_and_lumps_the_hand() {
     let urdf = load(&models_dir().join("arm7.urdf"));
-    let joints = ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "joint7"];
+    let joints = [
+        "joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "joint7",
+    ];
     check_chain(&urdf, None, None, 7, &joints);
     let (chain, report) = urdf.chain(&ChainOptions::default()).expect("chain");
-    assert_eq!((chain.base_link.as_str(), chain.tip_link.as_str()), ("base_link", "tcp"));
+    assert_eq!(
+        (chain.base_link.as_str(), chain.tip_link.as_str()),
+        ("base_link", "tcp")
+    );
     assert_eq!(report.bodies[6].links, ["link7", "flange", "hand", "tcp"]);
-    let link7 = urdf.link("link7").and_then(|l| l.inertial).expect("link7 inertial");
-    let hand = urdf.link("hand").and_then(|l| l.inertial).expect("hand inertial");
+    let link7 = urdf
+        .link("link7")
+        .and_then(|l| l.inertial)
+        .expect("link7 inertial");
+    let hand = urdf
+        .link("hand")
+        .and_then(|l| l.inertial)
+        .expect("hand inertial");
     assert!((chain.joints[6].body.mass - (link7.mass + hand.mass)).abs() < 1e-12);
     // Limits are finite and consistent, as a controller needs them.
     for joint in &chain.joints {
@@ -122,9 +142,14 @@ fn panda_parses_with_fingers_lumped() {
     let joints: Vec<&str> = joints.iter().map(String::as_str).collect();
     for tip in ["panda_link8", "panda_hand_tcp"] {
         check_chain(&urdf, Some("panda_link0"), Some(tip), 7, &joints);
-        let (_, report) = urdf.chain(&options(Some("panda_link0"), Some(tip))).expect("chain");
+        let (_, report) = urdf
+            .chain(&options(Some("panda_link0"), Some(tip)))
+            .expect("chain");
         for finger in ["panda_leftfinger", "panda_rightfinger", "panda_hand"] {
-            assert!(report.bodies[6].links.iter().any(|l| l == finger), "{finger}");
+            assert!(
+                report.bodies[6].links.iter().any(|l| l == finger),
+                "{finger}"
+            );
         }
     }
 }
