@@ -27,4 +27,5 @@ pub use inertia_validation::{principal_moments, INERTIA_RELATIVE_TOLERANCE};
 pub use lumping::combine_inertias;
 pub use model::{Inertial, Joint, JointType, Limit, Link, Mimic, Origin, Urdf};
 pub use parse::parse_urdf;
+pub use rpy_rotation::rotation_from_rpy_row_major;
 pub use spatial_chain::spatial_chain_urdf;

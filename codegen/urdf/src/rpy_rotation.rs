@@ -34,3 +34,13 @@ pub(crate) fn origin_transform(origin: &Origin, snapper: &mut Snapper) -> Transf
     snapper.transform(&mut t);
     t
 }
+
+/// R = Rz(y)·Ry(p)·Rx(r) (URDF rpy convention), unsnapped, row-major `[row][col]`.
+pub fn rotation_from_rpy_row_major(rpy: [f64; 3]) -> [[f64; 3]; 3] {
+    let r = rotation_from_rpy(rpy, &mut Snapper::new(0.0));
+    [
+        [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+        [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+        [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+    ]
+}
