@@ -2,6 +2,9 @@
 //! FK computed straight from the URDF joints (fixed joints, rpy, lumping), and axis
 //! canonicalisation changes neither FK nor the base-frame body inertias (hence M, c, g).
 
+// Index loops mirror the component formulas of the hand computations.
+#![allow(clippy::needless_range_loop)]
+
 use urdf_model::{parse_urdf, spatial_chain_urdf, Chain, ChainJointKind, ChainOptions, Urdf};
 
 type Mat = [[f64; 3]; 3];

@@ -3,6 +3,9 @@
 //! π/2 about z, its inertial frame by a further 0.3 rad), a locked prismatic link (inertial frame rotated by π/2 about x) and a
 //! link beyond the tip; a link fixed to the base is ignored.
 
+// Index loops mirror the component formulas of the hand computations.
+#![allow(clippy::needless_range_loop)]
+
 use urdf_model::{parse_urdf, ChainOptions};
 
 const URDF: &str = r#"<?xml version="1.0"?>
