@@ -76,11 +76,8 @@ def periodic_path(robot: ScenarioRobot, shape: str, tilt: float = 0.0) -> Period
     return PeriodicPath(shape, position, quaternion, radius=0.1, frequency=0.5, tilt=tilt, u=u, v=v)
 
 
-def default_parameter(fmu, name: str) -> float:
-    for variable in read_model_description(str(fmu)).modelVariables:
-        if variable.name == name:
-            return float(variable.start)
-    raise KeyError(name)
+def fmu_has_variable(fmu, name: str) -> bool:
+    return any(variable.name == name for variable in read_model_description(str(fmu)).modelVariables)
 
 
 def run_tracking(robot: ScenarioRobot, reference: Callable[[float], TaskReference], stop_time: float,
