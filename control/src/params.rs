@@ -288,7 +288,12 @@ impl<const N: usize> Params<N> {
         non_negative("kd_joint", &self.kd_joint)?;
         non_negative("kp_null", &[self.kp_null])?;
         non_negative("kd_null", &[self.kd_null])?;
-        non_negative("tau_null_max", &[self.tau_null_max])?;
+        if self.tau_null_max.is_nan() || self.tau_null_max < 0.0 {
+            return Err(ControlError::InvalidParameter {
+                name: "tau_null_max",
+                reason: "must be >= 0 (infinity disables the clamp)",
+            });
+        }
         positive_or_infinite("dls_sigma_threshold", &[self.dls_sigma_threshold])?;
         non_negative("dls_lambda_max", &[self.dls_lambda_max])?;
         positive_or_infinite("tau_max", &self.tau_max)?;
