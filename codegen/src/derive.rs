@@ -1,11 +1,13 @@
 //! Runs the rigid-body algorithms on a chain to fill every term of [`ModelExprs`]:
 //! numerically with `f64`, or as expressions with symbolic scalars.
 
-use crate::algorithm::jacobian_derivative::velocities_with_checked_length;
+use crate::algorithm::jacobian_derivative::{
+    tip_acceleration_with_checked_length, velocities_with_checked_length,
+};
 use crate::algorithm::rnea::newton_euler;
 use crate::algorithm::{
-    check_length, forward_kinematics, jacobian, jacobian_derivative, jacobian_dot_qdot,
-    mass_matrix, AlgorithmError, ChainModel, Configuration,
+    check_length, forward_kinematics, jacobian, jacobian_derivative, mass_matrix, AlgorithmError,
+    ChainModel, Configuration,
 };
 use crate::{ModelExprs, Scalar};
 use symbolic::{with_graph, Expr, Graph};
@@ -55,7 +57,7 @@ fn derive_with_checked_lengths<S: Scalar>(
         rotation: [0, 1, 2].map(|col| tip.rotation.column(col).0),
         jacobian: jacobian(&config, &kinematics),
         jacobian_derivative: jacobian_derivative(&config, &kinematics, &velocities),
-        jacobian_dot_qdot: jacobian_dot_qdot(&config, &velocities),
+        jacobian_dot_qdot: tip_acceleration_with_checked_length(&config, &kinematics, dq),
         mass_matrix: mass_matrix(&config),
         coriolis: newton_euler(&config, dq, &zeros, [0.0; 3]),
         gravity: newton_euler(&config, &zeros, &zeros, gravity),

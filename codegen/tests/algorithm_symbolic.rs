@@ -131,6 +131,36 @@ fn op_counts(graph: &Graph, exprs: &ModelExprs<Expr>) -> (Vec<(&'static str, OpC
     (each, graph.schedule(&all).op_count())
 }
 
+/// Operations of the fused `terms` function: FK, J, J̇q̇, M, c, g (not J̇).
+fn terms_count(graph: &Graph, exprs: &ModelExprs<Expr>) -> OpCount {
+    let outputs: Vec<Expr> = terms_of(exprs)
+        .into_iter()
+        .filter(|(name, _)| *name != "jacobian_derivative")
+        .flat_map(|(_, o)| o)
+        .collect();
+    graph.schedule(&outputs).op_count()
+}
+
+/// What each term adds to the fused `terms` function (total minus total without it).
+fn marginal_counts(graph: &Graph, exprs: &ModelExprs<Expr>) -> Vec<(&'static str, usize)> {
+    let terms: Vec<_> = terms_of(exprs)
+        .into_iter()
+        .filter(|(name, _)| *name != "jacobian_derivative")
+        .collect();
+    let total = terms_count(graph, exprs).total;
+    terms
+        .iter()
+        .map(|(name, _)| {
+            let rest: Vec<Expr> = terms
+                .iter()
+                .filter(|(other, _)| other != name)
+                .flat_map(|(_, o)| o.iter().copied())
+                .collect();
+            (*name, total - graph.schedule(&rest).op_count().total)
+        })
+        .collect()
+}
+
 #[test]
 fn panda_like_arm_operation_counts() {
     let chain = panda_like_chain();
@@ -141,6 +171,10 @@ fn panda_like_arm_operation_counts() {
         println!("  {name:<20} {count}");
     }
     println!("  {:<20} {total}", "all (fused)");
+    println!("  {:<20} {}", "terms (no J̇)", terms_count(&graph, &exprs));
+    for (name, marginal) in marginal_counts(&graph, &exprs) {
+        println!("  marginal in terms: {name:<20} {marginal}");
+    }
     // Sharing: the fused total is at most the sum of the parts.
     let sum: usize = each.iter().map(|(_, c)| c.total).sum();
     assert!(total.total <= sum);

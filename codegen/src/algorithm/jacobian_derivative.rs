@@ -1,6 +1,8 @@
-//! Time derivative of the geometric Jacobian, J̇(q, q̇), and the tip's classical
-//! acceleration at q̈ = 0, J̇q̇, by a forward recursion in the base frame.
+//! Time derivative of the geometric Jacobian, J̇(q, q̇), by a forward velocity
+//! recursion in the base frame, and the tip's classical acceleration at q̈ = 0, J̇q̇,
+//! by a forward acceleration recursion in the body frames.
 
+use super::body_accelerations::body_accelerations;
 use super::chain_model::Configuration;
 use super::forward_kinematics::Kinematics;
 use super::jacobian::{joint_axes_world, stack};
@@ -12,16 +14,10 @@ use urdf_model::ChainJointKind;
 /// Base-frame velocities of every body frame at (q, q̇).
 #[derive(Clone, Debug)]
 pub struct ChainVelocities<S> {
-    /// Joint velocities q̇.
-    pub dq: Vec<S>,
     /// World joint axes z_i.
     pub axes: Vec<Vec3<S>>,
     /// ż_i = ω_{i−1} × z_i (the joint's own motion does not turn its axis).
     pub axis_rates: Vec<Vec3<S>>,
-    /// Offsets d_i = p_i − p_{i−1} (p_{−1} = base origin); the last entry is p_tip − p_n.
-    pub offsets: Vec<Vec3<S>>,
-    /// Transport terms u_i = ω_{i−1} × d_i; the last entry is ω_n × (p_tip − p_n).
-    pub transports: Vec<Vec3<S>>,
     /// Angular velocities ω_i of the bodies.
     pub angular: Vec<Vec3<S>>,
     /// Linear velocities ṗ_i of the body origins; the last entry is the tip's ṗ.
@@ -47,11 +43,8 @@ pub(crate) fn velocities_with_checked_length<S: Scalar>(
     let n = config.dof();
     let axes = joint_axes_world(config, kinematics);
     let mut out = ChainVelocities {
-        dq: dq.to_vec(),
         axes: axes.clone(),
         axis_rates: Vec::with_capacity(n),
-        offsets: Vec::with_capacity(n + 1),
-        transports: Vec::with_capacity(n + 1),
         angular: Vec::with_capacity(n),
         linear: Vec::with_capacity(n + 1),
     };
@@ -63,25 +56,18 @@ pub(crate) fn velocities_with_checked_length<S: Scalar>(
         .zip(&kinematics.bodies)
         .zip(axes.iter().zip(dq))
     {
-        let offset = body.translation - previous;
-        let transport = omega.cross(offset);
         out.axis_rates.push(omega.cross(z));
-        velocity = velocity + transport;
+        velocity = velocity + omega.cross(body.translation - previous);
         match joint.kind {
             ChainJointKind::Revolute => omega = omega + z.scale(rate),
             ChainJointKind::Prismatic => velocity = velocity + z.scale(rate),
         }
-        out.offsets.push(offset);
-        out.transports.push(transport);
         out.angular.push(omega);
         out.linear.push(velocity);
         previous = body.translation;
     }
-    let offset = kinematics.tip.translation - previous;
-    let transport = omega.cross(offset);
-    out.offsets.push(offset);
-    out.transports.push(transport);
-    out.linear.push(velocity + transport);
+    out.linear
+        .push(velocity + omega.cross(kinematics.tip.translation - previous));
     out
 }
 
@@ -110,36 +96,32 @@ pub fn jacobian_derivative<S: Scalar>(
         .collect()
 }
 
-/// Tip classical acceleration at q̈ = 0 by the recursion
-/// p̈_i = p̈_{i−1} + ω̇_{i−1} × d_i + ω_{i−1} × u_i (+ 2 ż_i q̇_i, prismatic),
-/// ω̇_i = ω̇_{i−1} + ż_i q̇_i (revolute); returns [p̈_tip; ω̇_n].
+/// Tip classical acceleration at q̈ = 0: the local forward recursion
+/// [`body_accelerations`] (q̈ = 0, no gravity) to the last body n, then
+/// a_tip = a_n + ω̇_n × r + ω_n × (ω_n × r) with r the tip offset, rotated to the base:
+/// [^0R_n a_tip; ^0R_n ω̇_n].
 pub fn jacobian_dot_qdot<S: Scalar>(
     config: &Configuration<'_, S>,
-    velocities: &ChainVelocities<S>,
+    kinematics: &Kinematics<S>,
+    dq: &[S],
+) -> Result<[S; 6], AlgorithmError> {
+    check_length("dq", dq, config.dof())?;
+    Ok(tip_acceleration_with_checked_length(config, kinematics, dq))
+}
+
+/// [`jacobian_dot_qdot`] for a `dq` whose length the caller has checked.
+pub(crate) fn tip_acceleration_with_checked_length<S: Scalar>(
+    config: &Configuration<'_, S>,
+    kinematics: &Kinematics<S>,
+    dq: &[S],
 ) -> [S; 6] {
-    let mut omega = Vec3::zero();
-    let mut omega_dot = Vec3::zero();
-    let mut acceleration = Vec3::zero();
-    let steps = config
-        .joints()
-        .zip(velocities.axis_rates.iter().zip(&velocities.dq))
-        .zip(velocities.offsets.iter().zip(&velocities.transports))
-        .zip(&velocities.angular);
-    for ((((joint, _), (&z_dot, &rate)), (&offset, &transport)), &omega_i) in steps {
-        acceleration = acceleration + omega_dot.cross(offset) + omega.cross(transport);
-        match joint.kind {
-            ChainJointKind::Revolute => omega_dot = omega_dot + z_dot.scale(rate),
-            ChainJointKind::Prismatic => {
-                let coriolis = z_dot.scale(rate);
-                acceleration = acceleration + coriolis + coriolis;
-            }
-        }
-        omega = omega_i;
-    }
-    if let (Some(&offset), Some(&transport)) =
-        (velocities.offsets.last(), velocities.transports.last())
-    {
-        acceleration = acceleration + omega_dot.cross(offset) + omega.cross(transport);
-    }
-    stack(acceleration, omega_dot)
+    let zeros = vec![S::zero(); dq.len()];
+    let motions = body_accelerations(config, dq, &zeros, Vec3::zero());
+    let Some(last) = motions.last() else {
+        return [S::zero(); 6];
+    };
+    let r = config.model().tip.translation;
+    let tip = last.acceleration + last.omega_dot.cross(r) + last.omega.cross(last.omega.cross(r));
+    let rotation = kinematics.last_body().rotation;
+    stack(rotation.mul_vec(tip), rotation.mul_vec(last.omega_dot))
 }

@@ -5,6 +5,7 @@
 //! Start from [`ChainModel::new`] (the chain's constants as scalars) and
 //! [`Configuration::new`] (the joint transforms at q); every algorithm takes these.
 
+pub mod body_accelerations;
 pub mod chain_model;
 pub mod crba;
 pub mod forward_kinematics;

@@ -1,15 +1,15 @@
 //! Inverse dynamics τ = M(q)q̈ + c(q, q̇) + g(q) by the recursive Newton–Euler
-//! algorithm in local body frames.
+//! algorithm in local body frames, in its classical-acceleration form (Luh, Walker,
+//! Paul 1980): no linear velocities are propagated, which keeps expressions small.
 
+use super::body_accelerations::{body_accelerations, BodyMotion};
 use super::chain_model::Configuration;
-use super::crba::motion_subspace;
-use super::spatial::{Force, Motion, Vec3};
+use super::spatial::{Force, Vec3};
 use super::{check_length, AlgorithmError};
 use crate::Scalar;
+use urdf_model::ChainJointKind;
 
-/// RNEA (Featherstone Table 5.1): v_i = X_i v_{i−1} + S_i q̇_i,
-/// a_i = X_i a_{i−1} + S_i q̈_i + v_i ×ₘ S_i q̇_i with a_0 = −g,
-/// f_i = I_i a_i + v_i ×* I_i v_i, τ_i = S_iᵀ f_i, f_{i−1} += X_iᵀ f_i.
+/// RNEA with the base accelerating at −g (gravity as a fictitious acceleration).
 pub fn inverse_dynamics<S: Scalar>(
     config: &Configuration<'_, S>,
     dq: &[S],
@@ -22,7 +22,9 @@ pub fn inverse_dynamics<S: Scalar>(
     Ok(newton_euler(config, dq, ddq, gravity))
 }
 
-/// The RNEA passes for inputs whose lengths the caller has checked.
+/// Forward pass [`body_accelerations`] from a base accelerating at −g; per body f_i = m a_i + ω̇_i × h + ω_i × (ω_i × h), n_i = Ī ω̇_i + ω_i × Ī ω_i + h × a_i;
+/// backward f_{i−1} += R f_i, n_{i−1} += R n_i + r × R f_i, τ_i = aᵀn_i or aᵀf_i.
+/// Lengths of `dq`, `ddq` must equal the configuration's (checked by the callers).
 pub(crate) fn newton_euler<S: Scalar>(
     config: &Configuration<'_, S>,
     dq: &[S],
@@ -30,33 +32,40 @@ pub(crate) fn newton_euler<S: Scalar>(
     gravity: [f64; 3],
 ) -> Vec<S> {
     let n = config.dof();
-    let mut velocity = Motion::zero();
-    let mut acceleration = Motion {
-        angular: Vec3::zero(),
-        linear: Vec3::constant(gravity.map(|g| -g)),
-    };
-    let mut forces: Vec<Force<S>> = Vec::with_capacity(n);
-    for ((joint, transform), (&rate, &accel)) in config.joints().zip(dq.iter().zip(ddq)) {
-        let subspace = motion_subspace(joint);
-        let joint_velocity = subspace.scale(rate);
-        velocity = transform.motion_to_child(velocity) + joint_velocity;
-        acceleration = transform.motion_to_child(acceleration)
-            + subspace.scale(accel)
-            + velocity.cross_motion(joint_velocity);
-        let momentum = joint.inertia.mul_motion(velocity);
-        forces.push(joint.inertia.mul_motion(acceleration) + velocity.cross_force(momentum));
-    }
+    let base = Vec3::constant(gravity.map(|g| -g));
+    let forces: Vec<Force<S>> = body_accelerations(config, dq, ddq, base)
+        .iter()
+        .zip(config.joints())
+        .map(|(motion, (joint, _))| {
+            let BodyMotion {
+                omega,
+                omega_dot,
+                acceleration,
+            } = *motion;
+            let inertia = &joint.inertia;
+            let h = inertia.first_moment;
+            let force =
+                acceleration.scale(inertia.mass) + omega_dot.cross(h) + omega.cross(omega.cross(h));
+            let moment = inertia.rotational.mul_vec(omega_dot)
+                + omega.cross(inertia.rotational.mul_vec(omega))
+                + h.cross(acceleration);
+            Force { moment, force }
+        })
+        .collect();
     let mut tau = vec![S::zero(); n];
     let joints: Vec<_> = config.joints().collect();
     let mut carried: Option<Force<S>> = None;
     for i in (0..n).rev() {
-        let (joint, _) = joints[i];
+        let (joint, transform) = joints[i];
         let force = match carried {
             Some(child) => forces[i] + child,
             None => forces[i],
         };
-        tau[i] = force.dot_motion(motion_subspace(joint));
-        carried = Some(joints[i].1.force_to_parent(force));
+        tau[i] = match joint.kind {
+            ChainJointKind::Revolute => joint.axis.dot(force.moment),
+            ChainJointKind::Prismatic => joint.axis.dot(force.force),
+        };
+        carried = Some(transform.force_to_parent(force));
     }
     tau
 }
