@@ -44,3 +44,13 @@ pub fn rotation_from_rpy_row_major(rpy: [f64; 3]) -> [[f64; 3]; 3] {
         [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
     ]
 }
+
+impl Transform {
+    /// The transform of a URDF-style origin: x_parent = R(rpy)·x + xyz (no snapping).
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Transform {
+        Transform {
+            rotation: rotation_from_rpy_row_major(rpy),
+            translation: xyz,
+        }
+    }
+}

@@ -333,3 +333,34 @@ fn spatial_chain_scales_to_thirty_dof() {
     let reference = urdf_fk(&urdf, "base_link", "tip", &q);
     assert_frames_close(&tip, &reference, 1e-12, "30-DOF");
 }
+
+#[test]
+fn tool_offset_is_appended_to_the_tip() {
+    let urdf = parse_urdf(&spatial_chain_urdf(6)).expect("parses");
+    let tool = urdf_model::Transform::from_xyz_rpy([0.01, -0.02, 0.15], [0.3, -0.2, 0.1]);
+    let options = ChainOptions {
+        tool: Some(tool),
+        ..ChainOptions::default()
+    };
+    let (with_tool, _) = urdf.chain(&options).expect("chain");
+    let (plain, _) = urdf.chain(&ChainOptions::default()).expect("chain");
+    let r = rpy(0.3, -0.2, 0.1);
+    for (row, expected_row) in tool.rotation.iter().zip(&r) {
+        for (a, b) in row.iter().zip(expected_row) {
+            assert!((a - b).abs() < 1e-15);
+        }
+    }
+    for seed in 0..5 {
+        let q = sample_q(6, seed);
+        let (_, tip) = chain_fk(&with_tool, &q);
+        let (_, plain_tip) = chain_fk(&plain, &q);
+        let expected = then(
+            &plain_tip,
+            &Frame {
+                r,
+                p: [0.01, -0.02, 0.15],
+            },
+        );
+        assert_frames_close(&tip, &expected, 1e-12, "tool");
+    }
+}
