@@ -2,6 +2,10 @@
 
 use rustc_hash::FxHashMap;
 
+/// A fast hash map keyed by [`Expr`] (ids hash trivially; not DoS-resistant, and
+/// its iteration order is arbitrary: never let it decide output order).
+pub type ExprMap<V> = FxHashMap<Expr, V>;
+
 /// A handle to a node of a [`Graph`]: cheap to copy, compare and hash.
 ///
 /// Handles are indices; a handle is only meaningful for the graph that created it.

@@ -36,5 +36,5 @@ mod simplify;
 
 pub use context::{with_current_graph, with_graph};
 pub use error::SymbolicError;
-pub use graph::{Expr, Graph, Node};
+pub use graph::{Expr, ExprMap, Graph, Node};
 pub use schedule::{OpCount, Schedule};

@@ -1,0 +1,391 @@
+//! Assembles the generated module: header, constants, one function per term, the
+//! fused `terms`, and the `Model` type implementing `robot_model::RobotModel`.
+
+use std::fmt::Write as _;
+
+use robot_model::{JointLimit, JointType};
+use symbolic::{Expr, Graph};
+
+use super::float_literal::float_literal;
+use super::rustfmt_layout::array_statement;
+use super::straight_line::{straight_line_body, StraightLineBody};
+use super::{EmitError, EmittedModule, FunctionOpCount, ModuleMeta};
+use crate::ModelExprs;
+
+/// Which joint-space inputs a function takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Inputs {
+    /// `q` only.
+    Position,
+    /// `q` and `dq`.
+    PositionVelocity,
+}
+
+/// One generated function: signature pieces, doc line and output slots.
+struct FunctionPlan {
+    name: &'static str,
+    doc: &'static str,
+    inputs: Inputs,
+    /// Output parameter, e.g. `out: &mut [[f64; 6]; DOF]`.
+    output_param: &'static str,
+    outputs: Vec<(String, Expr)>,
+}
+
+fn column_major<const R: usize>(target: &str, columns: &[[Expr; R]]) -> Vec<(String, Expr)> {
+    let mut slots = Vec::with_capacity(columns.len() * R);
+    for (col, column) in columns.iter().enumerate() {
+        for (row, &expr) in column.iter().enumerate() {
+            slots.push((format!("{target}[{col}][{row}]"), expr));
+        }
+    }
+    slots
+}
+
+fn vector(target: &str, entries: &[Expr]) -> Vec<(String, Expr)> {
+    entries
+        .iter()
+        .enumerate()
+        .map(|(i, &e)| (format!("{target}[{i}]"), e))
+        .collect()
+}
+
+fn mass_matrix_slots(target: &str, columns: &[Vec<Expr>]) -> Vec<(String, Expr)> {
+    let mut slots = Vec::new();
+    for (col, column) in columns.iter().enumerate() {
+        for (row, &expr) in column.iter().enumerate() {
+            slots.push((format!("{target}[{col}][{row}]"), expr));
+        }
+    }
+    slots
+}
+
+fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), EmitError> {
+    if expected == found {
+        Ok(())
+    } else {
+        Err(EmitError::DimensionMismatch {
+            what,
+            expected,
+            found,
+        })
+    }
+}
+
+/// Whether `name` is a plain Rust identifier ([A-Za-z_][A-Za-z0-9_]*, not `_`).
+pub(crate) fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && name != "_"
+}
+
+/// Checks that every size matches the DOF (the joint-name count).
+fn validate(exprs: &ModelExprs<Expr>, meta: &ModuleMeta) -> Result<usize, EmitError> {
+    if !is_identifier(&meta.module_name) {
+        return Err(EmitError::InvalidModuleName(meta.module_name.clone()));
+    }
+    let dof = meta.joint_names.len();
+    if dof == 0 {
+        return Err(EmitError::NoJoints);
+    }
+    check_len("joint_types", dof, meta.joint_types.len())?;
+    check_len("joint_limits", dof, meta.joint_limits.len())?;
+    check_len("jacobian columns", dof, exprs.jacobian.len())?;
+    check_len(
+        "jacobian_derivative columns",
+        dof,
+        exprs.jacobian_derivative.len(),
+    )?;
+    check_len("mass_matrix columns", dof, exprs.mass_matrix.len())?;
+    for column in &exprs.mass_matrix {
+        check_len("mass_matrix column", dof, column.len())?;
+    }
+    check_len("coriolis", dof, exprs.coriolis.len())?;
+    check_len("gravity", dof, exprs.gravity.len())?;
+    Ok(dof)
+}
+
+fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
+    let mut fk = vector("pose.position", &exprs.position);
+    fk.extend(column_major("pose.rotation", &exprs.rotation));
+    let mut terms = vector("out.position", &exprs.position);
+    terms.extend(column_major("out.rotation", &exprs.rotation));
+    terms.extend(column_major("out.jacobian", &exprs.jacobian));
+    terms.extend(vector("out.jacobian_dot_qdot", &exprs.jacobian_dot_qdot));
+    terms.extend(mass_matrix_slots("out.mass_matrix", &exprs.mass_matrix));
+    terms.extend(vector("out.coriolis", &exprs.coriolis));
+    terms.extend(vector("out.gravity", &exprs.gravity));
+    vec![
+        FunctionPlan {
+            name: "forward_kinematics",
+            doc: "Forward kinematics of the tip: position p(q) and rotation R(q) (column-major).",
+            inputs: Inputs::Position,
+            output_param: "pose: &mut robot_model::Pose",
+            outputs: fk,
+        },
+        FunctionPlan {
+            name: "jacobian",
+            doc: "Geometric Jacobian J(q), `out[col][row]`, linear rows first, base frame.",
+            inputs: Inputs::Position,
+            output_param: "out: &mut [[f64; 6]; DOF]",
+            outputs: column_major("out", &exprs.jacobian),
+        },
+        FunctionPlan {
+            name: "jacobian_derivative",
+            doc: "Jacobian time derivative J̇(q, q̇) = Σᵢ ∂J/∂qᵢ q̇ᵢ, `out[col][row]`.",
+            inputs: Inputs::PositionVelocity,
+            output_param: "out: &mut [[f64; 6]; DOF]",
+            outputs: column_major("out", &exprs.jacobian_derivative),
+        },
+        FunctionPlan {
+            name: "jacobian_dot_qdot",
+            doc: "J̇(q, q̇) q̇: the tip's classical acceleration at q̈ = 0 (linear, angular).",
+            inputs: Inputs::PositionVelocity,
+            output_param: "out: &mut [f64; 6]",
+            outputs: vector("out", &exprs.jacobian_dot_qdot),
+        },
+        FunctionPlan {
+            name: "mass_matrix",
+            doc: "Joint-space mass matrix M(q), `out[col][row]`.",
+            inputs: Inputs::Position,
+            output_param: "out: &mut [[f64; DOF]; DOF]",
+            outputs: mass_matrix_slots("out", &exprs.mass_matrix),
+        },
+        FunctionPlan {
+            name: "coriolis",
+            doc: "Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇.",
+            inputs: Inputs::PositionVelocity,
+            output_param: "out: &mut [f64; DOF]",
+            outputs: vector("out", &exprs.coriolis),
+        },
+        FunctionPlan {
+            name: "gravity",
+            doc: "Gravity torques g(q) for `GRAVITY`.",
+            inputs: Inputs::Position,
+            output_param: "out: &mut [f64; DOF]",
+            outputs: vector("out", &exprs.gravity),
+        },
+        FunctionPlan {
+            name: "terms",
+            doc: "Every term of `robot_model::Terms` at once, sharing all common work.",
+            inputs: Inputs::PositionVelocity,
+            output_param: "out: &mut robot_model::Terms<DOF>",
+            outputs: terms,
+        },
+    ]
+}
+
+/// Whether `name` is `{prefix}[i]` with i < dof.
+fn is_indexed_input(name: &str, prefix: &str, dof: usize) -> bool {
+    name.strip_prefix(prefix)
+        .and_then(|rest| rest.strip_prefix('['))
+        .and_then(|rest| rest.strip_suffix(']'))
+        .and_then(|index| index.parse::<usize>().ok())
+        .is_some_and(|index| index < dof)
+}
+
+/// Emits the function text of `plan`, checking handles and variables.
+fn function_text(
+    graph: &Graph,
+    plan: &FunctionPlan,
+    dof: usize,
+) -> Result<(String, StraightLineBody), EmitError> {
+    if let Some((_, foreign)) = plan.outputs.iter().find(|(_, e)| e.id() >= graph.len()) {
+        return Err(EmitError::ForeignExpr {
+            function: plan.name,
+            id: foreign.id(),
+        });
+    }
+    let body = straight_line_body(graph, &plan.outputs);
+    let reads_dq = plan.inputs == Inputs::PositionVelocity;
+    let mut uses_q = false;
+    let mut uses_dq = false;
+    for variable in &body.variables {
+        if is_indexed_input(variable, "q", dof) {
+            uses_q = true;
+        } else if reads_dq && is_indexed_input(variable, "dq", dof) {
+            uses_dq = true;
+        } else {
+            return Err(EmitError::UnexpectedVariable {
+                function: plan.name,
+                variable: variable.clone(),
+            });
+        }
+    }
+    let q = if uses_q { "q" } else { "_q" };
+    let mut params = format!("{q}: &[f64; DOF]");
+    if reads_dq {
+        let dq = if uses_dq { "dq" } else { "_dq" };
+        let _ = write!(params, ", {dq}: &[f64; DOF]");
+    }
+    let mut text = String::new();
+    let _ = writeln!(text, "/// {} {} operations.", plan.doc, body.op_count.total);
+    text.push_str("#[allow(clippy::approx_constant, clippy::excessive_precision)]\n");
+    let _ = writeln!(
+        text,
+        "pub fn {}({params}, {}) {{",
+        plan.name, plan.output_param
+    );
+    for statement in &body.statements {
+        text.push_str("    ");
+        text.push_str(statement);
+        text.push('\n');
+    }
+    text.push_str("}\n");
+    Ok((text, body))
+}
+
+fn joint_type_path(joint_type: JointType) -> &'static str {
+    match joint_type {
+        JointType::Revolute => "robot_model::JointType::Revolute",
+        JointType::Prismatic => "robot_model::JointType::Prismatic",
+    }
+}
+
+fn joint_limit_literal(limit: &JointLimit) -> String {
+    format!(
+        "robot_model::JointLimit {{\n    lower: {},\n    upper: {},\n    effort: {},\n    velocity: {},\n}}",
+        float_literal(limit.lower),
+        float_literal(limit.upper),
+        float_literal(limit.effort),
+        float_literal(limit.velocity)
+    )
+}
+
+fn constants_text(meta: &ModuleMeta, dof: usize) -> String {
+    let names: Vec<String> = meta.joint_names.iter().map(|n| format!("{n:?}")).collect();
+    let types: Vec<String> = meta
+        .joint_types
+        .iter()
+        .map(|&t| joint_type_path(t).to_owned())
+        .collect();
+    let limits: Vec<String> = meta.joint_limits.iter().map(joint_limit_literal).collect();
+    let gravity: Vec<String> = meta.gravity.iter().map(|&g| float_literal(g)).collect();
+    let mut text = String::new();
+    let _ = writeln!(text, "/// Robot name (from the URDF).");
+    let _ = writeln!(text, "pub const NAME: &str = {:?};", meta.robot_name);
+    let _ = writeln!(text, "/// Degrees of freedom.");
+    let _ = writeln!(text, "pub const DOF: usize = {dof};");
+    let _ = writeln!(text, "/// Joint names, base → tip.");
+    let _ = writeln!(
+        text,
+        "{}",
+        array_statement("pub const JOINT_NAMES: [&str; DOF] = ", &names)
+    );
+    let _ = writeln!(text, "/// Joint types, base → tip.");
+    let _ = writeln!(
+        text,
+        "{}",
+        array_statement(
+            "pub const JOINT_TYPES: [robot_model::JointType; DOF] = ",
+            &types
+        )
+    );
+    let _ = writeln!(text, "/// Joint limits, base → tip.");
+    let _ = writeln!(
+        text,
+        "{}",
+        array_statement(
+            "pub const JOINT_LIMITS: [robot_model::JointLimit; DOF] = ",
+            &limits
+        )
+    );
+    let _ = writeln!(text, "/// Gravity vector in the base frame [m/s²].");
+    let _ = writeln!(
+        text,
+        "{}",
+        array_statement("pub const GRAVITY: [f64; 3] = ", &gravity)
+    );
+    text
+}
+
+/// The `Model` unit struct delegating `RobotModel` to the free functions.
+fn model_impl_text(plans: &[FunctionPlan]) -> String {
+    let mut text = String::from(
+        "/// The generated model as a `robot_model::RobotModel`.\n\
+         #[derive(Clone, Copy, Debug, Default)]\n\
+         pub struct Model;\n\n\
+         impl robot_model::RobotModel<DOF> for Model {\n\
+         \x20   const NAME: &'static str = NAME;\n\
+         \x20   const JOINT_NAMES: [&'static str; DOF] = JOINT_NAMES;\n\
+         \x20   const JOINT_TYPES: [robot_model::JointType; DOF] = JOINT_TYPES;\n\
+         \x20   const JOINT_LIMITS: [robot_model::JointLimit; DOF] = JOINT_LIMITS;\n\
+         \x20   const GRAVITY: [f64; 3] = GRAVITY;\n",
+    );
+    for plan in plans {
+        let (params, args) = match plan.inputs {
+            Inputs::Position => ("q: &[f64; DOF]", "q"),
+            Inputs::PositionVelocity => ("q: &[f64; DOF], dq: &[f64; DOF]", "q, dq"),
+        };
+        let out_name = plan.output_param.split(':').next().unwrap_or("out");
+        let _ = write!(
+            text,
+            "\n    fn {name}(&self, {params}, {output}) {{\n        {name}({args}, {out_name});\n    }}\n",
+            name = plan.name,
+            output = plan.output_param,
+        );
+    }
+    text.push_str("}\n");
+    text
+}
+
+fn header_text(meta: &ModuleMeta, counts: &[FunctionOpCount]) -> String {
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
+        "// Generated by codegen {}: do not edit, regenerate instead.",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        text,
+        "// Robot: {}",
+        meta.robot_name.replace(['\n', '\r'], " ")
+    );
+    for line in meta.header_lines.iter().flat_map(|l| l.lines()) {
+        let line = line.trim_end();
+        if line.is_empty() {
+            text.push_str("//\n");
+        } else {
+            let _ = writeln!(text, "// {line}");
+        }
+    }
+    text.push_str("//\n// Operations per call (a sin/cos pair of one argument is one trig):\n");
+    for count in counts {
+        let _ = writeln!(text, "//   {}: {}", count.function, count.ops);
+    }
+    text
+}
+
+/// Emits the module text for `exprs` (nodes of `graph`) with `meta`, per the
+/// "Generated module" contract: one straight-line function per term (each with only
+/// the nodes it needs), the fused `terms`, and `Model: RobotModel<DOF>`.
+pub fn emit_module(
+    graph: &Graph,
+    exprs: &ModelExprs<Expr>,
+    meta: &ModuleMeta,
+) -> Result<EmittedModule, EmitError> {
+    let dof = validate(exprs, meta)?;
+    let plans = plans(exprs);
+    let mut functions = Vec::with_capacity(plans.len());
+    let mut op_counts = Vec::with_capacity(plans.len());
+    for plan in &plans {
+        let (text, body) = function_text(graph, plan, dof)?;
+        functions.push(text);
+        op_counts.push(FunctionOpCount {
+            function: plan.name,
+            ops: body.op_count,
+        });
+    }
+    let mut code = header_text(meta, &op_counts);
+    code.push('\n');
+    code.push_str(&constants_text(meta, dof));
+    for function in &functions {
+        code.push('\n');
+        code.push_str(function);
+    }
+    code.push('\n');
+    code.push_str(&model_impl_text(&plans));
+    Ok(EmittedModule { code, op_counts })
+}

@@ -1,0 +1,269 @@
+//! Emitter tests on a hand-built planar 2R model: the text is rustfmt-clean,
+//! deterministic, free of trivial operations, and states what it computes.
+
+use std::process::Command;
+
+use codegen::emit::{emit_module, EmitError, EmittedModule, ModuleMeta};
+use codegen::ModelExprs;
+use robot_model::{JointLimit, JointType};
+use symbolic::{with_graph, Expr, Graph};
+
+/// A planar 2R arm (link lengths 0.5, 0.3) with textbook dynamics, built symbolically.
+pub fn planar_two_link() -> (Graph, ModelExprs<Expr>) {
+    let mut graph = Graph::new();
+    let q = [graph.variable("q[0]"), graph.variable("q[1]")];
+    let dq = [graph.variable("dq[0]"), graph.variable("dq[1]")];
+    let exprs = with_graph(&mut graph, || {
+        let (l1, l2) = (0.5, 0.3);
+        let (c1, s1) = (q[0].cos(), q[0].sin());
+        let q12 = q[0] + q[1];
+        let (c12, s12) = (q12.cos(), q12.sin());
+        let zero = Expr::constant(0.0);
+        let one = Expr::constant(1.0);
+        let position = [l1 * c1 + l2 * c12, l1 * s1 + l2 * s12, zero];
+        let rotation = [[c12, s12, zero], [-s12, c12, zero], [zero, zero, one]];
+        let jacobian: Vec<[Expr; 6]> = q
+            .iter()
+            .map(|&qi| {
+                let mut column = [zero; 6];
+                for row in 0..3 {
+                    column[row] = position[row].derivative(qi);
+                }
+                column[5] = one;
+                column
+            })
+            .collect();
+        let seeds = [(q[0], dq[0]), (q[1], dq[1])];
+        let jacobian_derivative: Vec<[Expr; 6]> = jacobian
+            .iter()
+            .map(|column| {
+                let mut derived = [zero; 6];
+                symbolic::with_current_graph(|g| {
+                    let d = g.directional_derivative(column, &seeds);
+                    derived.copy_from_slice(&d);
+                });
+                derived
+            })
+            .collect();
+        let mut jacobian_dot_qdot = [zero; 6];
+        for row in 0..6 {
+            jacobian_dot_qdot[row] =
+                jacobian_derivative[0][row] * dq[0] + jacobian_derivative[1][row] * dq[1];
+        }
+        let a = 2.0 * l1 * l2;
+        let (c2, s2) = (q[1].cos(), q[1].sin());
+        let m01 = 0.09 + 0.5 * a * c2;
+        let mass_matrix = vec![vec![1.25 + a * c2, m01], vec![m01, Expr::constant(0.09)]];
+        let coriolis = vec![
+            -(0.5 * a) * s2 * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]),
+            0.5 * a * s2 * dq[0] * dq[0],
+        ];
+        let gravity = vec![9.81 * (1.5 * c1 + 0.3 * c12), 9.81 * 0.3 * c12];
+        ModelExprs {
+            position,
+            rotation,
+            jacobian,
+            jacobian_derivative,
+            jacobian_dot_qdot,
+            mass_matrix,
+            coriolis,
+            gravity,
+        }
+    });
+    (graph, exprs)
+}
+
+pub fn planar_meta() -> ModuleMeta {
+    let limit = JointLimit {
+        lower: -2.5,
+        upper: 2.5,
+        effort: 1e-5,
+        velocity: f64::INFINITY,
+    };
+    ModuleMeta {
+        module_name: "planar2".into(),
+        robot_name: "planar \"two\" link".into(),
+        joint_names: vec!["shoulder".into(), "elbow".into()],
+        joint_types: vec![JointType::Revolute, JointType::Revolute],
+        joint_limits: vec![limit, limit],
+        gravity: [0.0, 0.0, -9.81],
+        header_lines: vec!["URDF SHA-256: 00ff".into(), "options: defaults\n".into()],
+    }
+}
+
+fn emitted() -> EmittedModule {
+    let (graph, exprs) = planar_two_link();
+    emit_module(&graph, &exprs, &planar_meta()).expect("valid model")
+}
+
+/// Body of the generated function `name` (between its signature and the closing brace).
+fn function_body<'a>(code: &'a str, name: &str) -> &'a str {
+    let start = code
+        .find(&format!("pub fn {name}("))
+        .expect("function present");
+    let end = code[start..].find("\n}\n").expect("function end") + start;
+    &code[start..end]
+}
+
+#[test]
+fn output_is_rustfmt_clean() {
+    let module = emitted();
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("emit_rustfmt_check.rs");
+    std::fs::write(&path, &module.code).unwrap();
+    let result = Command::new("rustfmt")
+        .args(["--check", "--edition", "2021"])
+        .arg(&path)
+        .output()
+        .expect("rustfmt runs");
+    assert!(
+        result.status.success(),
+        "rustfmt would change the module:\n{}",
+        String::from_utf8_lossy(&result.stdout)
+    );
+}
+
+#[test]
+fn output_is_deterministic() {
+    assert_eq!(emitted().code, emitted().code);
+}
+
+#[test]
+fn no_trivial_operations_are_emitted() {
+    let code = emitted().code;
+    let tokens: Vec<&str> = code
+        .split(|c: char| c.is_whitespace() || "();,[]".contains(c))
+        .filter(|t| !t.is_empty())
+        .collect();
+    for pair in tokens.windows(2) {
+        let trivial = matches!(
+            (pair[0], pair[1]),
+            ("0.0", "*" | "+" | "-" | "/")
+                | ("*" | "+" | "-" | "/", "0.0")
+                | ("1.0", "*")
+                | ("*" | "/", "1.0")
+                | ("-", "-")
+        );
+        assert!(
+            !trivial,
+            "trivial operation `{} {}` emitted",
+            pair[0], pair[1]
+        );
+    }
+}
+
+#[test]
+fn structural_zeros_are_written_not_computed() {
+    let code = emitted().code;
+    let fk = function_body(&code, "forward_kinematics");
+    assert!(fk.contains("pose.position[2] = 0.0;"), "{fk}");
+    assert!(fk.contains("pose.rotation[2][2] = 1.0;"), "{fk}");
+    let jacobian = function_body(&code, "jacobian");
+    assert!(jacobian.contains("out[1][5] = 1.0;"), "{jacobian}");
+    assert!(jacobian.contains("out[0][3] = 0.0;"), "{jacobian}");
+}
+
+#[test]
+fn sine_and_cosine_of_a_variable_share_one_sin_cos() {
+    let code = emitted().code;
+    let fk = function_body(&code, "forward_kinematics");
+    assert_eq!(fk.matches("q[0].sin_cos()").count(), 1, "{fk}");
+    assert!(
+        !fk.contains("q[0].sin()") && !fk.contains("q[0].cos()"),
+        "{fk}"
+    );
+    // gravity needs only cosines: no sin_cos there.
+    let gravity = function_body(&code, "gravity");
+    assert!(!gravity.contains("sin"), "{gravity}");
+}
+
+#[test]
+fn each_function_only_computes_what_it_needs() {
+    let module = emitted();
+    let count = |name: &str| {
+        module
+            .op_counts
+            .iter()
+            .find(|c| c.function == name)
+            .map(|c| c.ops)
+            .expect("counted")
+    };
+    let mass = count("mass_matrix");
+    assert_eq!(mass.trig, 1, "only cos q1 is needed");
+    let terms = count("terms");
+    assert!(
+        terms.total
+            < count("forward_kinematics").total
+                + count("jacobian").total
+                + mass.total
+                + count("coriolis").total
+                + count("gravity").total
+                + count("jacobian_dot_qdot").total,
+        "fused terms share work"
+    );
+    let mass_body = function_body(&module.code, "mass_matrix");
+    assert!(!mass_body.contains("q[0]"), "{mass_body}");
+    assert!(
+        mass_body.contains("pub fn mass_matrix(q: &[f64; DOF]"),
+        "{mass_body}"
+    );
+    for count in &module.op_counts {
+        let line = format!("//   {}: {}", count.function, count.ops);
+        assert!(module.code.contains(&line), "header lacks `{line}`");
+    }
+}
+
+#[test]
+fn metadata_is_stated() {
+    let code = emitted().code;
+    assert!(code.contains("// URDF SHA-256: 00ff\n// options: defaults\n"));
+    assert!(code.contains(r#"pub const NAME: &str = "planar \"two\" link";"#));
+    assert!(code.contains("pub const DOF: usize = 2;"));
+    assert!(code.contains(r#"pub const JOINT_NAMES: [&str; DOF] = ["shoulder", "elbow"];"#));
+    assert!(code.contains("effort: 1e-5,") && code.contains("velocity: f64::INFINITY,"));
+    assert!(code.contains("pub const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];"));
+    assert!(code.contains("impl robot_model::RobotModel<DOF> for Model {"));
+}
+
+#[test]
+fn invalid_input_is_a_typed_error() {
+    let (mut graph, exprs) = planar_two_link();
+    let mut meta = planar_meta();
+    meta.module_name = "2bad-name".into();
+    assert!(matches!(
+        emit_module(&graph, &exprs, &meta),
+        Err(EmitError::InvalidModuleName(_))
+    ));
+    let mut short = exprs.clone();
+    short.coriolis.pop();
+    assert!(matches!(
+        emit_module(&graph, &short, &planar_meta()),
+        Err(EmitError::DimensionMismatch {
+            what: "coriolis",
+            expected: 2,
+            found: 1
+        })
+    ));
+    let mut velocity_in_mass = exprs.clone();
+    velocity_in_mass.mass_matrix[1][1] = graph.variable("dq[0]");
+    assert!(matches!(
+        emit_module(&graph, &velocity_in_mass, &planar_meta()),
+        Err(EmitError::UnexpectedVariable {
+            function: "mass_matrix",
+            ..
+        })
+    ));
+    let mut out_of_range = exprs;
+    out_of_range.gravity[0] = graph.variable("q[2]");
+    assert!(matches!(
+        emit_module(&graph, &out_of_range, &planar_meta()),
+        Err(EmitError::UnexpectedVariable {
+            function: "gravity",
+            ..
+        })
+    ));
+    let tiny = Graph::new();
+    assert!(matches!(
+        emit_module(&tiny, &planar_two_link().1, &planar_meta()),
+        Err(EmitError::ForeignExpr { .. })
+    ));
+}
