@@ -6,14 +6,15 @@ use crate::algorithm::jacobian_derivative::{
 };
 use crate::algorithm::rnea::newton_euler;
 use crate::algorithm::{
-    check_length, forward_kinematics, jacobian, jacobian_derivative, mass_matrix, AlgorithmError,
-    ChainModel, Configuration,
+    check_length, forward_kinematics, gravity as gravity_torques, jacobian, jacobian_derivative,
+    mass_matrix, AlgorithmError, ChainModel, Configuration,
 };
 use crate::{ModelExprs, Scalar};
 use symbolic::{with_graph, Expr, Graph};
 use urdf_model::Chain;
 
-/// All terms at (q, q̇): FK, J, J̇, J̇q̇, M (CRBA), c = RNEA(q, q̇, 0, 0), g = RNEA(q, 0, 0, g).
+/// All terms at (q, q̇): FK, J, J̇, J̇q̇, M (CRBA), c = RNEA(q, q̇, 0, 0), g from
+/// composite first moments (equal to RNEA(q, 0, 0, g)).
 pub fn derive<S: Scalar>(
     chain: &Chain,
     q: &[S],
@@ -60,6 +61,6 @@ fn derive_with_checked_lengths<S: Scalar>(
         jacobian_dot_qdot: tip_acceleration_with_checked_length(&config, &kinematics, dq),
         mass_matrix: mass_matrix(&config),
         coriolis: newton_euler(&config, dq, &zeros, [0.0; 3]),
-        gravity: newton_euler(&config, &zeros, &zeros, gravity),
+        gravity: gravity_torques(&config, &kinematics, gravity),
     }
 }

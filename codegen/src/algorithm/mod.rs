@@ -9,6 +9,7 @@ pub mod body_accelerations;
 pub mod chain_model;
 pub mod crba;
 pub mod forward_kinematics;
+pub mod gravity;
 pub mod jacobian;
 pub mod jacobian_derivative;
 pub mod joint_transform;
@@ -18,11 +19,12 @@ pub mod spatial;
 pub use chain_model::{ChainModel, Configuration, JointModel};
 pub use crba::mass_matrix;
 pub use forward_kinematics::{forward_kinematics, Kinematics};
+pub use gravity::gravity;
 pub use jacobian::jacobian;
 pub use jacobian_derivative::{
     chain_velocities, jacobian_derivative, jacobian_dot_qdot, ChainVelocities,
 };
-pub use rnea::{coriolis, gravity, inverse_dynamics};
+pub use rnea::{coriolis, inverse_dynamics};
 
 use thiserror::Error;
 

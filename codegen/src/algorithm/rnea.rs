@@ -79,9 +79,3 @@ pub fn coriolis<S: Scalar>(
     let zeros = vec![S::zero(); config.dof()];
     Ok(newton_euler(config, dq, &zeros, [0.0; 3]))
 }
-
-/// g(q) = RNEA(q, 0, 0, gravity).
-pub fn gravity<S: Scalar>(config: &Configuration<'_, S>, gravity: [f64; 3]) -> Vec<S> {
-    let zeros = vec![S::zero(); config.dof()];
-    newton_euler(config, &zeros, &zeros, gravity)
-}
