@@ -3,93 +3,12 @@
 
 use std::process::Command;
 
-use codegen::emit::{emit_module, EmitError, EmittedModule, ModuleMeta};
-use codegen::ModelExprs;
-use robot_model::{JointLimit, JointType};
-use symbolic::{with_graph, Expr, Graph};
+#[path = "emit_fixture.rs"]
+mod emit_fixture;
 
-/// A planar 2R arm (link lengths 0.5, 0.3) with textbook dynamics, built symbolically.
-pub fn planar_two_link() -> (Graph, ModelExprs<Expr>) {
-    let mut graph = Graph::new();
-    let q = [graph.variable("q[0]"), graph.variable("q[1]")];
-    let dq = [graph.variable("dq[0]"), graph.variable("dq[1]")];
-    let exprs = with_graph(&mut graph, || {
-        let (l1, l2) = (0.5, 0.3);
-        let (c1, s1) = (q[0].cos(), q[0].sin());
-        let q12 = q[0] + q[1];
-        let (c12, s12) = (q12.cos(), q12.sin());
-        let zero = Expr::constant(0.0);
-        let one = Expr::constant(1.0);
-        let position = [l1 * c1 + l2 * c12, l1 * s1 + l2 * s12, zero];
-        let rotation = [[c12, s12, zero], [-s12, c12, zero], [zero, zero, one]];
-        let jacobian: Vec<[Expr; 6]> = q
-            .iter()
-            .map(|&qi| {
-                let mut column = [zero; 6];
-                for row in 0..3 {
-                    column[row] = position[row].derivative(qi);
-                }
-                column[5] = one;
-                column
-            })
-            .collect();
-        let seeds = [(q[0], dq[0]), (q[1], dq[1])];
-        let jacobian_derivative: Vec<[Expr; 6]> = jacobian
-            .iter()
-            .map(|column| {
-                let mut derived = [zero; 6];
-                symbolic::with_current_graph(|g| {
-                    let d = g.directional_derivative(column, &seeds);
-                    derived.copy_from_slice(&d);
-                });
-                derived
-            })
-            .collect();
-        let mut jacobian_dot_qdot = [zero; 6];
-        for row in 0..6 {
-            jacobian_dot_qdot[row] =
-                jacobian_derivative[0][row] * dq[0] + jacobian_derivative[1][row] * dq[1];
-        }
-        let a = 2.0 * l1 * l2;
-        let (c2, s2) = (q[1].cos(), q[1].sin());
-        let m01 = 0.09 + 0.5 * a * c2;
-        let mass_matrix = vec![vec![1.25 + a * c2, m01], vec![m01, Expr::constant(0.09)]];
-        let coriolis = vec![
-            -(0.5 * a) * s2 * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]),
-            0.5 * a * s2 * dq[0] * dq[0],
-        ];
-        let gravity = vec![9.81 * (1.5 * c1 + 0.3 * c12), 9.81 * 0.3 * c12];
-        ModelExprs {
-            position,
-            rotation,
-            jacobian,
-            jacobian_derivative,
-            jacobian_dot_qdot,
-            mass_matrix,
-            coriolis,
-            gravity,
-        }
-    });
-    (graph, exprs)
-}
-
-pub fn planar_meta() -> ModuleMeta {
-    let limit = JointLimit {
-        lower: -2.5,
-        upper: 2.5,
-        effort: 1e-5,
-        velocity: f64::INFINITY,
-    };
-    ModuleMeta {
-        module_name: "planar2".into(),
-        robot_name: "planar \"two\" link".into(),
-        joint_names: vec!["shoulder".into(), "elbow".into()],
-        joint_types: vec![JointType::Revolute, JointType::Revolute],
-        joint_limits: vec![limit, limit],
-        gravity: [0.0, 0.0, -9.81],
-        header_lines: vec!["URDF SHA-256: 00ff".into(), "options: defaults\n".into()],
-    }
-}
+use codegen::emit::{emit_module, EmitError, EmittedModule};
+use emit_fixture::{planar_meta, planar_two_link};
+use symbolic::Graph;
 
 fn emitted() -> EmittedModule {
     let (graph, exprs) = planar_two_link();

@@ -350,7 +350,7 @@ fn robot_h(meta: &ModuleMeta) -> String {
          \n\
          #endif /* ROBOT_{guard}_H */\n",
         version = env!("CARGO_PKG_VERSION"),
-        robot = meta.robot_name,
+        robot = meta.robot_name.replace("*/", "* /"),
         lib = format_args!("{}_model", meta.module_name),
     )
 }

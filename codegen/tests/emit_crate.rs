@@ -1,0 +1,154 @@
+//! The emitted crate builds, and both its Rust API and its C ABI compute bit for bit
+//! what the symbolic graph evaluates to (the emitted code performs the same
+//! operations in the same order).
+
+#[path = "emit_fixture.rs"]
+mod emit_fixture;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use codegen::emit::{emit_crate, emit_module, EmitError};
+use emit_fixture::{planar_meta, planar_two_link};
+use symbolic::Expr;
+
+const Q: [f64; 2] = [0.7, -1.3];
+const DQ: [f64; 2] = [0.25, 2.0];
+
+/// Prints every term (Terms layout, then J̇) from the generated Rust API, one per line.
+const DUMP_RS: &str = r#"use robot_model::RobotModel;
+fn main() {
+    let v: Vec<f64> = std::env::args().skip(1).map(|a| a.parse().unwrap()).collect();
+    let (q, dq) = ([v[0], v[1]], [v[2], v[3]]);
+    let mut terms = robot_model::Terms::<2>::default();
+    planar2_model::Model.terms(&q, &dq, &mut terms);
+    let mut jd = [[0.0; 6]; 2];
+    planar2_model::Model.jacobian_derivative(&q, &dq, &mut jd);
+    let mut m = [[0.0; 2]; 2];
+    planar2_model::mass_matrix(&q, &mut m);
+    assert_eq!(m, terms.mass_matrix, "mass_matrix and terms agree");
+    let flat = terms.position.iter()
+        .chain(terms.rotation.as_flattened())
+        .chain(terms.jacobian.as_flattened())
+        .chain(&terms.jacobian_dot_qdot)
+        .chain(terms.mass_matrix.as_flattened())
+        .chain(&terms.coriolis)
+        .chain(&terms.gravity)
+        .chain(jd.as_flattened());
+    for x in flat {
+        println!("{x:?}");
+    }
+}
+"#;
+
+/// Calls the C ABI: NULL handling, then every term in the `robot_terms` layout.
+const MAIN_C: &str = r#"#include <stdio.h>
+#include "robot.h"
+int main(void) {
+    double q[ROBOT_DOF] = {0.7, -1.3}, dq[ROBOT_DOF] = {0.25, 2.0};
+    double terms[ROBOT_TERMS_SIZE], m[ROBOT_DOF * ROBOT_DOF];
+    if (robot_dof() != ROBOT_DOF) return 2;
+    if (robot_mass_matrix(NULL, m) != -1 || robot_terms(q, NULL, terms) != -1) return 3;
+    if (robot_terms(q, dq, terms) != 0 || robot_mass_matrix(q, m) != 0) return 4;
+    for (int i = 0; i < ROBOT_DOF * ROBOT_DOF; ++i)
+        if (m[i] != terms[ROBOT_TERMS_MASS_MATRIX + i]) return 5;
+    for (int i = 0; i < ROBOT_TERMS_SIZE; ++i) printf("%.17g\n", terms[i]);
+    return 0;
+}
+"#;
+
+fn expected_values(with_jacobian_derivative: bool) -> Vec<f64> {
+    let (mut graph, exprs) = planar_two_link();
+    let mut outputs: Vec<Expr> = exprs.position.to_vec();
+    outputs.extend(exprs.rotation.iter().flatten());
+    outputs.extend(exprs.jacobian.iter().flatten());
+    outputs.extend(exprs.jacobian_dot_qdot);
+    outputs.extend(exprs.mass_matrix.iter().flatten());
+    outputs.extend(&exprs.coriolis);
+    outputs.extend(&exprs.gravity);
+    if with_jacobian_derivative {
+        outputs.extend(exprs.jacobian_derivative.iter().flatten());
+    }
+    let names = ["q[0]", "q[1]", "dq[0]", "dq[1]"];
+    let values = [Q[0], Q[1], DQ[0], DQ[1]];
+    let bindings: Vec<(Expr, f64)> = names
+        .iter()
+        .zip(values)
+        .map(|(name, value)| (graph.variable(name), value))
+        .collect();
+    graph.eval(&outputs, &bindings).unwrap()
+}
+
+fn parse_lines(text: &[u8]) -> Vec<f64> {
+    String::from_utf8_lossy(text)
+        .lines()
+        .map(|line| line.trim().parse().expect("a number per line"))
+        .collect()
+}
+
+fn run(command: &mut Command) -> std::process::Output {
+    let output = command.output().expect("command starts");
+    assert!(
+        output.status.success(),
+        "{command:?} failed ({}):\n{}\n{}",
+        output.status,
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+fn build_crate() -> PathBuf {
+    let (graph, exprs) = planar_two_link();
+    let meta = planar_meta();
+    let module = emit_module(&graph, &exprs, &meta).unwrap();
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("planar2-model");
+    emit_crate(&dir, &module, &meta).unwrap();
+    std::fs::create_dir_all(dir.join("src/bin")).unwrap();
+    std::fs::write(dir.join("src/bin/dump.rs"), DUMP_RS).unwrap();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    run(Command::new(cargo)
+        .args(["build", "--offline", "--quiet"])
+        .current_dir(&dir)
+        .env("CARGO_TARGET_DIR", dir.join("target")));
+    dir
+}
+
+#[test]
+fn emitted_crate_matches_the_graph_bit_for_bit_through_rust_and_c() {
+    let dir = build_crate();
+    let args = [Q[0], Q[1], DQ[0], DQ[1]].map(|x| format!("{x:?}"));
+    let rust = run(Command::new(dir.join("target/debug/dump")).args(&args));
+    assert_eq!(parse_lines(&rust.stdout), expected_values(true));
+
+    let exe = dir.join("target/c_abi_check");
+    std::fs::write(dir.join("main.c"), MAIN_C).unwrap();
+    let lib_dir = dir.join("target/debug");
+    run(Command::new("cc")
+        .arg(dir.join("main.c"))
+        .arg("-I")
+        .arg(&dir)
+        .arg("-L")
+        .arg(&lib_dir)
+        .arg("-lplanar2_model")
+        .arg(format!("-Wl,-rpath,{}", lib_dir.display()))
+        .arg("-o")
+        .arg(&exe));
+    let c = run(&mut Command::new(&exe));
+    assert_eq!(parse_lines(&c.stdout), expected_values(false));
+}
+
+#[test]
+fn crate_for_an_invalid_name_is_refused() {
+    let (graph, exprs) = planar_two_link();
+    let meta = planar_meta();
+    let module = emit_module(&graph, &exprs, &meta).unwrap();
+    let mut bad = meta;
+    bad.module_name = "no spaces".into();
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("never-written");
+    assert!(matches!(
+        emit_crate(&dir, &module, &bad),
+        Err(EmitError::InvalidModuleName(_))
+    ));
+    assert!(!dir.exists());
+}
