@@ -108,15 +108,17 @@ pub struct Joint {
     pub line: usize,
 }
 
-/// A parsed and validated URDF: a tree of links connected by joints.
+/// A parsed and validated URDF: a tree of links connected by joints. Read-only (the
+/// indices below must stay consistent with the links and joints), built by
+/// [`crate::parse_urdf`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Urdf {
     /// Robot name.
-    pub name: String,
+    pub(crate) name: String,
     /// Links in document order.
-    pub links: Vec<Link>,
+    pub(crate) links: Vec<Link>,
     /// Joints in document order.
-    pub joints: Vec<Joint>,
+    pub(crate) joints: Vec<Joint>,
     /// Index of the root link in `links`.
     pub(crate) root: usize,
     /// Link name → index in `links`.
@@ -130,6 +132,21 @@ pub struct Urdf {
 }
 
 impl Urdf {
+    /// Robot name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Links in document order.
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// Joints in document order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
     /// The root link (the only link without a parent joint).
     pub fn root_link(&self) -> &Link {
         &self.links[self.root]

@@ -19,7 +19,7 @@ fn seeds() -> Vec<String> {
 fn exercise(text: &str) {
     if let Ok(urdf) = parse_urdf(text) {
         let _ = urdf.chain(&ChainOptions::default());
-        let first = urdf.links.first().map(|l| l.name.clone());
+        let first = urdf.links().first().map(|l| l.name.clone());
         let _ = urdf.chain(&ChainOptions {
             tip: first,
             canonicalize_axes: false,

@@ -111,7 +111,7 @@ fn urdf_fk(urdf: &Urdf, base: &str, tip: &str, q: &[f64]) -> Frame {
     let mut link = tip.to_owned();
     while link != base {
         let joint = urdf
-            .joints
+            .joints()
             .iter()
             .find(|j| j.child == link)
             .expect("path to base");
@@ -196,7 +196,7 @@ fn chain_fk_matches_urdf_fk() {
             let q = sample_q(chain.dof(), seed);
             let (_, tip) = chain_fk(&chain, &q);
             let reference = urdf_fk(&urdf, &chain.base_link, &chain.tip_link, &q);
-            assert_frames_close(&tip, &reference, 1e-12, &urdf.name);
+            assert_frames_close(&tip, &reference, 1e-12, urdf.name());
         }
     }
 }

@@ -28,7 +28,7 @@ fn mass_below(urdf: &Urdf, base: &str) -> f64 {
     let mut below = vec![base.to_owned()];
     let mut total = 0.0;
     while let Some(link) = below.pop() {
-        for joint in urdf.joints.iter().filter(|j| j.parent == link) {
+        for joint in urdf.joints().iter().filter(|j| j.parent == link) {
             total += urdf
                 .link(&joint.child)
                 .and_then(|l| l.inertial)
@@ -42,8 +42,8 @@ fn mass_below(urdf: &Urdf, base: &str) -> f64 {
 fn check_chain(urdf: &Urdf, base: Option<&str>, tip: Option<&str>, dof: usize, joints: &[&str]) {
     let (chain, report) = urdf
         .chain(&options(base, tip))
-        .unwrap_or_else(|e| panic!("{}: {e}", urdf.name));
-    assert_eq!(chain.dof(), dof, "{}", urdf.name);
+        .unwrap_or_else(|e| panic!("{}: {e}", urdf.name()));
+    assert_eq!(chain.dof(), dof, "{}", urdf.name());
     let names: Vec<&str> = chain.joints.iter().map(|j| j.name.as_str()).collect();
     assert_eq!(names, joints);
     let chain_mass: f64 = chain.joints.iter().map(|j| j.body.mass).sum();
@@ -58,7 +58,7 @@ fn check_chain(urdf: &Urdf, base: Option<&str>, tip: Option<&str>, dof: usize, j
     assert!(
         (chain_mass - expected).abs() <= 1e-12 * expected.max(1.0),
         "{}: chain mass {chain_mass} vs {expected}",
-        urdf.name
+        urdf.name()
     );
     for (joint, body) in chain.joints.iter().zip(&report.bodies) {
         assert_eq!(joint.body.mass, body.mass);
