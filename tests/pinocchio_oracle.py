@@ -129,6 +129,10 @@ class PinocchioChain:
                 upper[i] = self.model.upperPositionLimit[joint.idx_q]
         return lower, upper
 
+    def effort_limits(self) -> np.ndarray:
+        """URDF effort limits in our order."""
+        return np.array([self.model.effortLimit[self.model.joints[j].idx_v] for j in self.joint_ids])
+
     def random_state(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
         """q uniform within the finite joint limits (else ±π), q̇ uniform in [−2, 2]."""
         lower, upper = self.position_limits()

@@ -72,6 +72,11 @@ def outward_plane(position: np.ndarray) -> tuple[tuple[float, ...], tuple[float,
 def periodic_path(robot: ScenarioRobot, shape: str, tilt: float = 0.0) -> PeriodicPath:
     """Circle/figure-eight (r 0.1 m, 0.5 Hz) starting at the home pose, in its outward horizontal plane."""
     position, quaternion = robot.home_pose()
+    return periodic_path_at(position, quaternion, shape, tilt)
+
+
+def periodic_path_at(position: np.ndarray, quaternion: np.ndarray, shape: str, tilt: float = 0.0) -> PeriodicPath:
+    """Circle/figure-eight (r 0.1 m, 0.5 Hz) starting at the given pose, in its outward horizontal plane."""
     u, v = outward_plane(position)
     return PeriodicPath(shape, position, quaternion, radius=0.1, frequency=0.5, tilt=tilt, u=u, v=v)
 
