@@ -120,7 +120,7 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
     vec![
         FunctionPlan {
             name: "forward_kinematics",
-            doc: "Forward kinematics of the tip: position p(q) and rotation R(q) (column-major).",
+            doc: "Forward kinematics of the tip: position p(q), rotation R(q) (column-major).",
             inputs: Inputs::Position,
             output_param: "pose: &mut robot_model::Pose",
             outputs: fk,
@@ -221,7 +221,8 @@ fn function_text(
         let _ = write!(params, ", {dq}: &[f64; DOF]");
     }
     let mut text = String::new();
-    let _ = writeln!(text, "/// {} {} operations.", plan.doc, body.op_count.total);
+    let _ = writeln!(text, "/// {}", plan.doc);
+    let _ = writeln!(text, "///\n/// {}.", body.op_count);
     text.push_str("#[allow(clippy::approx_constant, clippy::excessive_precision)]\n");
     let _ = writeln!(
         text,
