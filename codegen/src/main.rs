@@ -1,0 +1,183 @@
+//! `codegen`: generate optimized Rust for a robot from its URDF, or inspect the chain.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use codegen::{emit, generate, Options};
+
+#[derive(Parser)]
+#[command(
+    name = "codegen",
+    version,
+    about = "Symbolic robot model derivation and Rust code generation from URDF"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Derive the model and write a Rust module (--module) or a ready-to-build crate (--crate).
+    Generate {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Tool frame offset on the tip, translation "x,y,z" [m].
+        #[arg(long, value_parser = parse_vec3, default_value = "0,0,0")]
+        tool_xyz: [f64; 3],
+        /// Tool frame offset on the tip, roll-pitch-yaw "r,p,y" [rad].
+        #[arg(long, value_parser = parse_vec3, default_value = "0,0,0")]
+        tool_rpy: [f64; 3],
+        /// Gravity vector in the base frame "gx,gy,gz" [m/s²].
+        #[arg(long, value_parser = parse_vec3, default_value = "0,0,-9.81")]
+        gravity: [f64; 3],
+        /// Snap URDF constants within this distance of 0, ±1 or exact angles (0 disables).
+        #[arg(long, default_value_t = urdf_model::DEFAULT_SNAP_TOLERANCE)]
+        snap_tolerance: f64,
+        /// Module name (default: from the robot name).
+        #[arg(long)]
+        name: Option<String>,
+        /// Write the module to this file.
+        #[arg(
+            long,
+            conflicts_with = "crate_dir",
+            required_unless_present = "crate_dir"
+        )]
+        module: Option<PathBuf>,
+        /// Write a crate (module + C ABI + robot.h) into this directory.
+        #[arg(long = "crate")]
+        crate_dir: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Print the URDF tree, the chosen chain, DOF, lumped masses and operation counts.
+    Inspect {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Only the tree and chain: skip the derivation (and the operation counts).
+        #[arg(long)]
+        no_counts: bool,
+    },
+    /// Print the URDF of the deterministic n-DOF spatial test arm.
+    ChainUrdf {
+        /// Degrees of freedom.
+        #[arg(long)]
+        dof: usize,
+    },
+}
+
+#[derive(Args)]
+struct ChainArgs {
+    /// The robot's URDF file.
+    urdf: PathBuf,
+    /// Base link (default: the root link).
+    #[arg(long)]
+    base: Option<String>,
+    /// Tip link (default: the single leaf below the base).
+    #[arg(long)]
+    tip: Option<String>,
+}
+
+fn parse_vec3(text: &str) -> Result<[f64; 3], String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|part| part.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("`{text}`: {e} (expected \"x,y,z\")"))?;
+    match values.as_slice() {
+        [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok([*x, *y, *z]),
+        [_, _, _] => Err(format!("`{text}`: values must be finite")),
+        _ => Err(format!(
+            "`{text}`: expected 3 comma-separated numbers, got {}",
+            values.len()
+        )),
+    }
+}
+
+fn read_urdf(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Generate {
+            chain,
+            tool_xyz,
+            tool_rpy,
+            gravity,
+            snap_tolerance,
+            name,
+            module,
+            crate_dir,
+            quiet,
+        } => {
+            let text = read_urdf(&chain.urdf)?;
+            let options = Options {
+                base: chain.base,
+                tip: chain.tip,
+                tool_xyz,
+                tool_rpy,
+                gravity,
+                snap_tolerance,
+                name,
+            };
+            let mut progress = |stage: &str| {
+                if !quiet {
+                    eprintln!("codegen: {stage}");
+                }
+            };
+            let generated = generate::generate_module_with_progress(&text, &options, &mut progress)
+                .map_err(|e| format!("{}: {e}", chain.urdf.display()))?;
+            if let Some(path) = module {
+                std::fs::write(&path, &generated.code)
+                    .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+                progress(&format!("wrote {}", path.display()));
+            }
+            if let Some(dir) = crate_dir {
+                emit::emit_crate(&dir, &generated.module, &generated.meta)
+                    .map_err(|e| e.to_string())?;
+                progress(&format!("wrote crate {}", dir.display()));
+            }
+            if !quiet {
+                eprint!("{}", generated.report);
+            }
+            Ok(())
+        }
+        Command::Inspect { chain, no_counts } => {
+            let text = read_urdf(&chain.urdf)?;
+            let options = Options {
+                base: chain.base,
+                tip: chain.tip,
+                ..Options::default()
+            };
+            let (_, chain_report) = generate::inspect_chain(&text, &options)
+                .map_err(|e| format!("{}: {e}", chain.urdf.display()))?;
+            print!("{}", chain_report.tree);
+            if !no_counts {
+                let generated = generate::generate_module(&text, &options)
+                    .map_err(|e| format!("{}: {e}", chain.urdf.display()))?;
+                print!("{}", generated.report);
+            }
+            Ok(())
+        }
+        Command::ChainUrdf { dof } => {
+            if dof == 0 {
+                return Err("--dof must be at least 1".to_owned());
+            }
+            print!("{}", urdf_model::spatial_chain_urdf(dof));
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("codegen: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
