@@ -14,13 +14,20 @@ fn is_coordinate_axis(axis: &[f64; 3]) -> bool {
     axis.iter().filter(|v| **v == 0.0).count() == 2
 }
 
-/// Minimal rotation taking e_z to unit `a` (Rodrigues): R = E + [v]× + [v]×²/(1 + c),
-/// v = e_z × a, c = e_z · a (requires a ≠ −e_z).
+/// A rotation R with R·e_z = a for unit `a`: Rodrigues' minimal rotation
+/// R = E + [v]× + [v]×²/(1 + c), v = e_z × a, c = e_z · a, when a_z ≥ 0; otherwise
+/// R = R'·Rx(π) with R' the minimal rotation taking e_z to −a (avoids 1 + c → 0).
 pub(crate) fn rotation_taking_z_to(a: &Vector3<f64>) -> Matrix3<f64> {
-    let v = Vector3::z().cross(a);
-    let c = a[2];
-    let skew = v.cross_matrix();
-    Matrix3::identity() + skew + skew * skew / (1.0 + c)
+    let minimal = |target: &Vector3<f64>| {
+        let skew = Vector3::z().cross(target).cross_matrix();
+        Matrix3::identity() + skew + skew * skew / (1.0 + target[2])
+    };
+    if a[2] >= 0.0 {
+        minimal(a)
+    } else {
+        let flip_about_x = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0));
+        minimal(&-a) * flip_about_x
+    }
 }
 
 /// Snaps axis components, then rotates every non-coordinate-axis joint frame so its axis
@@ -56,4 +63,32 @@ pub(crate) fn canonicalize_axes(
         }
     }
     rotated
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_takes_z_to_the_axis_and_is_orthonormal() {
+        let axes = [
+            [0.0, 0.6, 0.8],
+            [0.0, 0.6, -0.8],
+            [1e-13, 0.0, -1.0],
+            [0.0, -1e-12, 1.0],
+            [0.3, -0.4, 0.5],
+            [-0.2, 0.1, -0.9],
+            [1.0, 1e-14, 0.0],
+        ];
+        for axis in axes {
+            let a = Vector3::from(axis).normalize();
+            let r = rotation_taking_z_to(&a);
+            assert!((r * Vector3::z() - a).norm() < 1e-15, "{axis:?}");
+            assert!(
+                (r.transpose() * r - Matrix3::identity()).norm() < 1e-15,
+                "{axis:?}"
+            );
+            assert!((r.determinant() - 1.0).abs() < 1e-15, "{axis:?}");
+        }
+    }
 }

@@ -51,3 +51,40 @@ pub(crate) fn validate_inertial(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn principal_moments_of_a_rotated_tensor() {
+        // diag(1, 2, 3) rotated by 30° about z: the moments are unchanged.
+        let (s, c) = 30f64.to_radians().sin_cos();
+        let ixx = c * c * 1.0 + s * s * 2.0;
+        let iyy = s * s * 1.0 + c * c * 2.0;
+        let ixy = c * s * (1.0 - 2.0);
+        let moments = principal_moments(&[[ixx, ixy, 0.0], [ixy, iyy, 0.0], [0.0, 0.0, 3.0]]);
+        for (m, expected) in moments.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((m - expected).abs() < 1e-14, "{moments:?}");
+        }
+    }
+
+    #[test]
+    fn rounding_within_tolerance_is_accepted() {
+        // λ₁ + λ₂ = λ₃ (1 − 5e-6): a flat plate printed with rounding.
+        let inertial = Inertial {
+            origin: Default::default(),
+            mass: 1.0,
+            inertia: [[0.5, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.000005]],
+        };
+        assert!(validate_inertial("plate", 1, &inertial).is_ok());
+        let broken = Inertial {
+            inertia: [[0.5, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.001]],
+            ..inertial
+        };
+        assert!(matches!(
+            validate_inertial("plate", 1, &broken),
+            Err(UrdfError::InertiaTriangleInequality { .. })
+        ));
+    }
+}

@@ -203,20 +203,37 @@ fn chain_fk_matches_urdf_fk() {
 
 #[test]
 fn canonicalisation_preserves_kinematics_and_inertia() {
-    let urdf = parse_urdf(&spatial_chain_urdf(12)).expect("parses");
+    let text = spatial_chain_urdf(12);
+    assert_canonicalisation_is_invisible(&text, ChainOptions::default().snap_tolerance);
+    // Oblique axes pointing down, and one a hair off −z, without snapping.
+    let downward = text.replace("0 0.6 0.8", "0.3 -0.4 -0.5").replacen(
+        "<axis xyz=\"0 0 1\"/>",
+        "<axis xyz=\"0 1e-13 -1\"/>",
+        1,
+    );
+    assert_ne!(downward, text);
+    assert_canonicalisation_is_invisible(&downward, 0.0);
+}
+
+fn assert_canonicalisation_is_invisible(text: &str, snap_tolerance: f64) {
+    let urdf = parse_urdf(text).expect("parses");
     let raw_options = ChainOptions {
         canonicalize_axes: false,
+        snap_tolerance,
+        ..ChainOptions::default()
+    };
+    let canonical_options = ChainOptions {
+        snap_tolerance,
         ..ChainOptions::default()
     };
     let (raw, raw_report) = urdf.chain(&raw_options).expect("raw chain");
-    let (canonical, report) = urdf
-        .chain(&ChainOptions::default())
-        .expect("canonical chain");
+    let (canonical, report) = urdf.chain(&canonical_options).expect("canonical chain");
     assert!(raw_report.canonicalized_joints.is_empty());
-    assert_eq!(
-        report.canonicalized_joints,
-        ["joint_4", "joint_8", "joint_12"]
-    );
+    let mut expected = vec!["joint_4", "joint_8", "joint_12"];
+    if snap_tolerance == 0.0 {
+        expected.insert(0, "joint_1");
+    }
+    assert_eq!(report.canonicalized_joints, expected);
     assert!(raw
         .joints
         .iter()
