@@ -5,6 +5,11 @@
 //! the child link frame equals the joint frame). At q = 0 the transform from body
 //! i−1 (or the base link for i = 0) to body i is `parent_to_joint`; the joint then
 //! rotates about / translates along `axis` (unit, in body i's frame).
+//!
+//! With axis canonicalisation (the default), a joint whose URDF axis is not ±x/±y/±z
+//! gets a frame rotated so that its axis is +z: its body frame then differs from the
+//! URDF link frame by that constant rotation (listed in `ChainReport`), while the
+//! kinematics and the dynamics of the chain are those of the URDF.
 
 /// A rigid transform: x_parent = rotation · x_child + translation.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,7 +1,14 @@
 //! URDF reader, validation, chain selection and lumping (see `chain` for the output).
 //!
-//! The reader walks quick-xml events into a small element tree that keeps line
-//! numbers, so every validation error can point at the offending element.
+//! - [`parse_urdf`]: the reader walks quick-xml events into a small element tree that
+//!   keeps the line of every element (serde deserialisation would lose positions and
+//!   turn every problem into one generic message), then reads links and joints,
+//!   validating every number, the tree topology and the inertias ([`UrdfError`]).
+//! - [`Urdf::chain`]: cuts the serial chain base → tip, folds fixed joints into constant
+//!   transforms, lumps every rigidly attached link into its chain body (as Pinocchio's
+//!   `buildReducedModel` at q = 0), snaps constants and canonicalises joint axes
+//!   ([`ChainOptions`], [`ChainReport`]).
+//! - [`spatial_chain_urdf`]: a deterministic n-DOF test arm for scaling tests.
 
 mod axis_canonicalization;
 pub mod chain;
