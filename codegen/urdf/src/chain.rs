@@ -16,7 +16,7 @@
 pub struct Transform {
     /// Rotation matrix, row-major: `rotation[row][col]`.
     pub rotation: [[f64; 3]; 3],
-    /// Translation [m].
+    /// Translation \[m\].
     pub translation: [f64; 3],
 }
 
@@ -40,13 +40,13 @@ pub enum ChainJointKind {
 /// Limits of a chain joint (infinite where the URDF gives none).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ChainLimit {
-    /// Lower position limit [rad or m].
+    /// Lower position limit \[rad or m\].
     pub lower: f64,
-    /// Upper position limit [rad or m].
+    /// Upper position limit \[rad or m\].
     pub upper: f64,
-    /// Effort limit [N·m or N].
+    /// Effort limit \[N·m or N\].
     pub effort: f64,
-    /// Velocity limit [rad/s or m/s].
+    /// Velocity limit \[rad/s or m/s\].
     pub velocity: f64,
 }
 
@@ -54,11 +54,11 @@ pub struct ChainLimit {
 /// mass, all expressed in the body frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RigidInertia {
-    /// Mass [kg] (≥ 0; 0 for a massless body).
+    /// Mass \[kg\] (≥ 0; 0 for a massless body).
     pub mass: f64,
-    /// Centre of mass in the body frame [m].
+    /// Centre of mass in the body frame \[m\].
     pub com: [f64; 3],
-    /// Inertia tensor about the centre of mass, body-frame axes, symmetric [kg·m²].
+    /// Inertia tensor about the centre of mass, body-frame axes, symmetric \[kg·m²\].
     pub inertia: [[f64; 3]; 3],
 }
 

@@ -16,7 +16,7 @@ pub struct LumpedBody {
     pub body: String,
     /// Every URDF link rigidly attached to the body, itself included.
     pub links: Vec<String>,
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub mass: f64,
 }
 

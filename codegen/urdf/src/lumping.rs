@@ -68,3 +68,10 @@ pub(crate) fn rotate_inertia(body: &RigidInertia, rotation: &Matrix3<f64>) -> Ri
         inertia: inertia_array(&inertia),
     }
 }
+
+impl Inertial {
+    /// This inertial in its link frame: c = xyz, I = R(rpy) I' R(rpy)ᵀ (no snapping).
+    pub fn inertia_in_link_frame(&self) -> RigidInertia {
+        inertial_in_body_frame(self, &Transform::IDENTITY, &mut Snapper::new(0.0))
+    }
+}

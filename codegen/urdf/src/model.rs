@@ -2,13 +2,13 @@
 
 use std::collections::HashMap;
 
-/// A URDF `<origin>`: translation `xyz` [m] and fixed-axis roll-pitch-yaw `rpy` [rad]
+/// A URDF `<origin>`: translation `xyz` \[m\] and fixed-axis roll-pitch-yaw `rpy` \[rad\]
 /// (R = Rz(yaw)·Ry(pitch)·Rx(roll)); both default to zero.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Origin {
-    /// Translation [m].
+    /// Translation \[m\].
     pub xyz: [f64; 3],
-    /// Roll, pitch, yaw [rad].
+    /// Roll, pitch, yaw \[rad\].
     pub rpy: [f64; 3],
 }
 
@@ -18,9 +18,9 @@ pub struct Origin {
 pub struct Inertial {
     /// Pose of the centre-of-mass frame in the link frame.
     pub origin: Origin,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
-    /// Inertia tensor about the centre of mass, `origin`-frame axes, symmetric [kg·m²].
+    /// Inertia tensor about the centre of mass, `origin`-frame axes, symmetric \[kg·m²\].
     pub inertia: [[f64; 3]; 3],
 }
 
@@ -64,13 +64,13 @@ impl JointType {
 /// `effort`/`velocity` are infinite.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limit {
-    /// Lower position limit [rad or m].
+    /// Lower position limit \[rad or m\].
     pub lower: f64,
-    /// Upper position limit [rad or m].
+    /// Upper position limit \[rad or m\].
     pub upper: f64,
-    /// Effort limit [N·m or N].
+    /// Effort limit \[N·m or N\].
     pub effort: f64,
-    /// Velocity limit [rad/s or m/s].
+    /// Velocity limit \[rad/s or m/s\].
     pub velocity: f64,
 }
 
