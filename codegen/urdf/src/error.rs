@@ -167,12 +167,16 @@ pub enum UrdfError {
         line: usize,
     },
     /// The joints form a cycle.
-    #[error("the kinematic tree has a cycle through link '{link}' (joints: {joints})")]
+    #[error(
+        "line {line}: the kinematic tree has a cycle through link '{link}' (joints: {joints})"
+    )]
     Cycle {
         /// A link on the cycle.
         link: String,
         /// The joints on the cycle, comma-separated.
         joints: String,
+        /// 1-based line of the joint that closes the cycle (whose child is `link`).
+        line: usize,
     },
     /// More than one link has no parent joint.
     #[error("the robot has several root links: {}", roots.join(", "))]

@@ -125,6 +125,7 @@ fn find_cycle(
                     return Err(UrdfError::Cycle {
                         link: links[link].name.clone(),
                         joints: cycle_joints.join(", "),
+                        line: parent_joint[link].map_or(links[link].line, |j| joints[j].line),
                     });
                 }
                 State::Unvisited => {

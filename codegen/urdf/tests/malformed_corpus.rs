@@ -94,14 +94,14 @@ parse_failure!(
     "cycle",
     UrdfError::Cycle { .. },
     ["link_b", "j2", "j3"],
-    None
+    Some(("<joint name=\"j3\"", 0))
 );
 parse_failure!(
     self_loop,
     "self_loop",
     UrdfError::Cycle { .. },
     ["link_b", "j_loop"],
-    None
+    Some(("<joint name=\"j_loop\"", 0))
 );
 parse_failure!(
     two_roots,
