@@ -61,6 +61,10 @@ impl LineIndex {
     }
 }
 
+/// Deepest element nesting accepted (URDF needs 4); bounds the recursion of dropping
+/// the tree, so hostile input cannot overflow the stack.
+pub(crate) const MAX_DEPTH: usize = 64;
+
 /// Reads `text` into an element tree rooted at the document element.
 pub(crate) fn read_element_tree(text: &str) -> Result<Element, UrdfError> {
     let lines = LineIndex::new(text);
@@ -84,6 +88,15 @@ pub(crate) fn read_element_tree(text: &str) -> Result<Element, UrdfError> {
                 let element = element_from_tag(&start, line)?;
                 if root.is_some() && stack.is_empty() {
                     return Err(xml_error(line, "content after the document element"));
+                }
+                if stack.len() >= MAX_DEPTH {
+                    return Err(xml_error(
+                        line,
+                        &format!(
+                            "elements nested deeper than {MAX_DEPTH}{}",
+                            open_context(&stack)
+                        ),
+                    ));
                 }
                 stack.push(element);
             }
@@ -164,4 +177,31 @@ fn element_from_tag(tag: &BytesStart<'_>, line: usize) -> Result<Element, UrdfEr
         children: Vec::new(),
         line,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_are_those_of_the_start_tags() {
+        let tree =
+            read_element_tree("<robot>\n  <link name=\"a\"/>\n\n  <joint>\n  </joint>\n</robot>")
+                .expect("well-formed");
+        assert_eq!(tree.line, 1);
+        let lines: Vec<usize> = tree.children.iter().map(|c| c.line).collect();
+        assert_eq!(lines, [2, 4]);
+    }
+
+    #[test]
+    fn hostile_nesting_is_an_error_not_a_stack_overflow() {
+        let depth = 100_000;
+        let text = format!("{}{}", "<a>".repeat(depth), "</a>".repeat(depth));
+        match read_element_tree(&text) {
+            Err(UrdfError::Xml { message, .. }) => assert!(message.contains("nested deeper")),
+            other => panic!("expected a nesting error, got {other:?}"),
+        }
+        let text = format!("{}{}", "<a>".repeat(MAX_DEPTH), "</a>".repeat(MAX_DEPTH));
+        assert!(read_element_tree(&text).is_ok());
+    }
 }
