@@ -16,6 +16,7 @@ import pytest
 from generated_model import GeneratedModel, build_crate, generate_crate, joint_names_of_crate
 from pinocchio_oracle import PinocchioChain
 from robot_catalog import CHAINS
+from tracking_metrics import report
 
 STATES = 100
 RTOL, ATOL = 1e-9, 1e-10
@@ -27,6 +28,7 @@ class Pair:
     """A generated model and its Pinocchio oracle, with the random states to compare on."""
 
     def __init__(self, case):
+        self.name = case.name
         urdf = case.urdf()
         crate_dir = generate_crate(urdf, case.name, case.base, case.tip)
         names = joint_names_of_crate(crate_dir)
@@ -73,7 +75,7 @@ def test_function_agrees_with_pinocchio(pair, quantity):
         assert np.all(np.isfinite(ours))
         np.testing.assert_allclose(ours, reference, rtol=RTOL, atol=ATOL, err_msg=f"{quantity} at q={q}, dq={dq}")
         worst = max(worst, worst_relative_error(ours, reference))
-    print(f"{quantity}: worst scaled error {worst:.2e} over {len(pair.states)} states")
+    report("pinocchio agreement", pair.name, quantity=quantity, worst_scaled_error=worst, states=len(pair.states))
 
 
 def test_fused_terms_agree_with_pinocchio(pair):
