@@ -19,6 +19,8 @@ pub struct JointModel<S> {
     pub axis_value: [f64; 3],
     /// Spatial inertia of the body moved by the joint, about the joint frame origin.
     pub inertia: SpatialInertia<S>,
+    /// Whether the fixed rotation is a signed permutation (entries 0, ±1 only).
+    pub fixed_rotation_is_permutation: bool,
 }
 
 /// A serial chain's constants as scalars.
@@ -42,6 +44,12 @@ impl<S: Scalar> ChainModel<S> {
                 axis: Vec3::constant(j.axis),
                 axis_value: j.axis,
                 inertia: SpatialInertia::constant(&j.body),
+                fixed_rotation_is_permutation: j
+                    .parent_to_joint
+                    .rotation
+                    .iter()
+                    .flatten()
+                    .all(|&x| x == 0.0 || x.abs() == 1.0),
             })
             .collect();
         ChainModel {

@@ -1,6 +1,7 @@
 //! Joint-space mass matrix M(q) by the composite-rigid-body algorithm, in local frames.
 
 use super::chain_model::{Configuration, JointModel};
+use super::joint_transform::inertia_to_parent;
 use super::spatial::{Force, Motion, Vec3};
 use crate::Scalar;
 use urdf_model::ChainJointKind;
@@ -44,7 +45,7 @@ pub fn mass_matrix<S: Scalar>(config: &Configuration<'_, S>) -> Vec<Vec<S>> {
             m[i][j] = value;
         }
         let (_, transform) = joints[j];
-        composite = Some(inertia.to_parent(transform));
+        composite = Some(inertia_to_parent(joint, transform, config.q()[j], &inertia));
     }
     m
 }

@@ -1,7 +1,7 @@
 //! The transform across one joint, ^{i−1}T_i(q) = T_fixed · T_joint(q).
 
 use super::chain_model::JointModel;
-use super::spatial::{Mat3, Transform};
+use super::spatial::{Mat3, SpatialInertia, Transform, Vec3};
 use crate::Scalar;
 use urdf_model::ChainJointKind;
 
@@ -49,7 +49,7 @@ pub fn axis_rotation<S: Scalar>(axis: [f64; 3], sin: S, cos: S) -> Mat3<S> {
 }
 
 /// `Some((k, positive))` when the axis is exactly ±e_k.
-fn coordinate_axis(axis: [f64; 3]) -> Option<(usize, bool)> {
+pub fn coordinate_axis(axis: [f64; 3]) -> Option<(usize, bool)> {
     (0..3).find_map(|k| {
         let others_zero = (0..3).filter(|&i| i != k).all(|i| axis[i] == 0.0);
         if !others_zero {
@@ -62,4 +62,33 @@ fn coordinate_axis(axis: [f64; 3]) -> Option<(usize, bool)> {
             None
         }
     })
+}
+
+/// A body inertia expressed in the parent frame, Xᵀ I X. For a revolute joint about
+/// ±x/±y/±z behind a signed-permutation fixed rotation, in two steps (the planar
+/// congruence across the joint rotation, then the fixed transform, which only permutes);
+/// otherwise in one step through the joint's full transform `transform`.
+pub fn inertia_to_parent<S: Scalar>(
+    joint: &JointModel<S>,
+    transform: &Transform<S>,
+    q: S,
+    inertia: &SpatialInertia<S>,
+) -> SpatialInertia<S> {
+    let axis = coordinate_axis(joint.axis_value);
+    match (joint.kind, axis) {
+        (ChainJointKind::Revolute, Some((k, positive))) if joint.fixed_rotation_is_permutation => {
+            let (sin, cos) = (q.sin(), q.cos());
+            let motion = Transform {
+                rotation: axis_rotation(joint.axis_value, sin, cos),
+                translation: Vec3::zero(),
+            };
+            let rotated = inertia
+                .rotational
+                .rotate_about_coordinate_axis(k, positive, sin, cos);
+            inertia
+                .rotated_to_parent(&motion, rotated)
+                .to_parent(&joint.parent_to_joint)
+        }
+        _ => inertia.to_parent(transform),
+    }
 }

@@ -166,6 +166,40 @@ impl<S: Scalar> SymMat3<S> {
     }
 }
 
+impl<S: Scalar> SymMat3<S> {
+    /// Congruence R A Rᵀ for R the rotation by θ about ±e_k (`positive` for +e_k), with
+    /// (i, j) = (k+1, k+2) mod 3, C = cos 2θ, S = sin 2θ, σ = (A_ii + A_jj)/2,
+    /// δ = (A_ii − A_jj)/2: A'_ii = σ + Cδ − S A_ij, A'_jj = 2σ − A'_ii,
+    /// A'_ij = Sδ + C A_ij, A'_ik = c A_ik − s A_jk, A'_jk = s A_ik + c A_jk, A'_kk = A_kk.
+    pub fn rotate_about_coordinate_axis(&self, k: usize, positive: bool, sin: S, cos: S) -> Self {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let sin = if positive { sin } else { -sin };
+        let double_cos = cos * cos - sin * sin;
+        let double_sin = S::constant(2.0) * (cos * sin);
+        let half = S::constant(0.5);
+        let (a_ii, a_jj, a_ij) = (self.get(i, i), self.get(j, j), self.get(i, j));
+        let (a_ik, a_jk) = (self.get(i, k), self.get(j, k));
+        let trace = a_ii + a_jj;
+        let delta = half * (a_ii - a_jj);
+        let new_ii = half * trace + double_cos * delta - double_sin * a_ij;
+        let new_jj = trace - new_ii;
+        let new_ij = double_sin * delta + double_cos * a_ij;
+        let new_ik = cos * a_ik - sin * a_jk;
+        let new_jk = sin * a_ik + cos * a_jk;
+        let value = |a: usize, b: usize| -> S {
+            match (a, b) {
+                _ if a == i && b == i => new_ii,
+                _ if a == j && b == j => new_jj,
+                _ if (a, b) == (i, j) || (a, b) == (j, i) => new_ij,
+                _ if (a, b) == (i, k) || (a, b) == (k, i) => new_ik,
+                _ if (a, b) == (j, k) || (a, b) == (k, j) => new_jk,
+                _ => self.get(k, k),
+            }
+        };
+        Self::from_upper(value)
+    }
+}
+
 impl<S: Scalar> Add for SymMat3<S> {
     type Output = Self;
     fn add(self, o: Self) -> Self {
@@ -353,9 +387,13 @@ impl<S: Scalar> SpatialInertia<S> {
     /// The same inertia expressed in the parent frame of `x` (Xᵀ I X): m' = m,
     /// h' = R h + m p, Ī' = R Ī Rᵀ + m((pᵀp)1 − p pᵀ) + 2(pᵀRh)1 − Rh pᵀ − p (Rh)ᵀ.
     pub fn to_parent(&self, x: &Transform<S>) -> Self {
+        self.rotated_to_parent(x, self.rotational.rotate(&x.rotation))
+    }
+
+    /// [`SpatialInertia::to_parent`] given R Ī Rᵀ (when a cheaper formula computed it).
+    pub fn rotated_to_parent(&self, x: &Transform<S>, rotated: SymMat3<S>) -> Self {
         let p = x.translation;
         let rh = x.rotation.mul_vec(self.first_moment);
-        let rotated = self.rotational.rotate(&x.rotation);
         let m = self.mass;
         let pp = p.dot(p);
         let prh = p.dot(rh);
