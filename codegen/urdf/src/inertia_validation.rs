@@ -10,6 +10,10 @@ use crate::model::Inertial;
 /// print inertias rounded to a few digits.
 pub const INERTIA_RELATIVE_TOLERANCE: f64 = 1e-5;
 
+/// Absolute tolerance floor [kg·m²]: tensors that are zero up to round-off (e.g. moments
+/// of ±1e-35) are accepted as the point masses they describe.
+pub const INERTIA_ABSOLUTE_TOLERANCE: f64 = 1e-12;
+
 /// Principal moments of a symmetric inertia tensor, ascending (eigenvalues of I).
 pub fn principal_moments(inertia: &[[f64; 3]; 3]) -> [f64; 3] {
     let matrix = Matrix3::from_fn(|r, c| inertia[r][c]);
@@ -19,7 +23,7 @@ pub fn principal_moments(inertia: &[[f64; 3]; 3]) -> [f64; 3] {
     moments
 }
 
-/// Checks m ≥ 0, λ₁ ≥ −ε·λ₃ and λ₁ + λ₂ ≥ λ₃ − ε·λ₃ for one link's inertial.
+/// Checks m ≥ 0, λ₁ ≥ −ε and λ₁ + λ₂ ≥ λ₃ − ε, ε = max(ε_rel·|λ|max, ε_abs), for one link's inertial.
 pub(crate) fn validate_inertial(
     link: &str,
     line: usize,
@@ -34,7 +38,7 @@ pub(crate) fn validate_inertial(
     }
     let moments = principal_moments(&inertial.inertia);
     let scale = moments.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let tolerance = INERTIA_RELATIVE_TOLERANCE * scale;
+    let tolerance = (INERTIA_RELATIVE_TOLERANCE * scale).max(INERTIA_ABSOLUTE_TOLERANCE);
     if moments[0] < -tolerance {
         return Err(UrdfError::InertiaNotPositiveDefinite {
             link: link.to_owned(),
@@ -86,5 +90,11 @@ mod tests {
             validate_inertial("plate", 1, &broken),
             Err(UrdfError::InertiaTriangleInequality { .. })
         ));
+        // Round-off around a zero tensor is a point mass, not an error.
+        let noise = Inertial {
+            inertia: [[1e-35, 2e-35, 0.0], [2e-35, 1e-35, 0.0], [0.0, 0.0, 0.0]],
+            ..inertial
+        };
+        assert!(validate_inertial("point", 1, &noise).is_ok());
     }
 }

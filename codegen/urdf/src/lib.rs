@@ -30,7 +30,9 @@ pub use chain::{Chain, ChainJoint, ChainJointKind, ChainLimit, RigidInertia, Tra
 pub use chain_report::{ChainReport, LumpedBody, SnapReport};
 pub use chain_selection::{ChainOptions, DEFAULT_SNAP_TOLERANCE};
 pub use error::UrdfError;
-pub use inertia_validation::{principal_moments, INERTIA_RELATIVE_TOLERANCE};
+pub use inertia_validation::{
+    principal_moments, INERTIA_ABSOLUTE_TOLERANCE, INERTIA_RELATIVE_TOLERANCE,
+};
 pub use lumping::combine_inertias;
 pub use model::{Inertial, Joint, JointType, Limit, Link, Mimic, Origin, Urdf};
 pub use parse::parse_urdf;
