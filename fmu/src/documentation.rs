@@ -6,7 +6,10 @@ use crate::variable::{VariableKind, VariableTable};
 
 /// Escapes `&`, `<`, `>` and `"` for HTML text and attributes.
 pub fn escape_html(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// The HTML page listing every variable with causality, variability, type, start, unit and range.
@@ -14,17 +17,30 @@ pub fn documentation_html(info: &ModelInfo, table: &VariableTable) -> String {
     let mut rows = String::new();
     for (vr, v) in table.variables().iter().enumerate() {
         let (kind, start, unit, range) = match v.kind {
-            VariableKind::Real { start, unit, min, max } => (
+            VariableKind::Real {
+                start,
+                unit,
+                min,
+                max,
+            } => (
                 "Real",
                 format_real(start),
                 unit.unwrap_or(""),
-                format!("{} … {}", min.map(format_real).unwrap_or_default(), max.map(format_real).unwrap_or_default()),
+                format!(
+                    "{} … {}",
+                    min.map(format_real).unwrap_or_default(),
+                    max.map(format_real).unwrap_or_default()
+                ),
             ),
             VariableKind::Integer { start, min, max } => (
                 "Integer",
                 start.to_string(),
                 "",
-                format!("{} … {}", min.map(|m| m.to_string()).unwrap_or_default(), max.map(|m| m.to_string()).unwrap_or_default()),
+                format!(
+                    "{} … {}",
+                    min.map(|m| m.to_string()).unwrap_or_default(),
+                    max.map(|m| m.to_string()).unwrap_or_default()
+                ),
             ),
             VariableKind::Boolean { start } => ("Boolean", start.to_string(), "", String::new()),
         };

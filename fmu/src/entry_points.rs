@@ -11,7 +11,9 @@
 
 use crate::fmi2_types::*;
 use crate::instance::{FmiValue, Instance, SavedState, INSTANCE_MAGIC, SAVED_STATE_MAGIC};
-use crate::logger::{send, to_c_string, Logger, LOG_FMI_CALLS, LOG_STATUS_ERROR, LOG_STATUS_WARNING};
+use crate::logger::{
+    send, to_c_string, Logger, LOG_FMI_CALLS, LOG_STATUS_ERROR, LOG_STATUS_WARNING,
+};
 use crate::model::FmuModel;
 use crate::resource_uri::parse_resource_location;
 use crate::state_machine::Call;
@@ -38,7 +40,11 @@ unsafe fn instance_ptr<M: FmuModel>(c: Fmi2Component) -> Option<*mut Instance<M>
 }
 
 /// Runs `body` on the instance `c` with panics caught (a panic becomes a logged `fmi2Error`).
-unsafe fn with_instance<M: FmuModel>(c: Fmi2Component, function: &str, body: impl FnOnce(&mut Instance<M>) -> Fmi2Status) -> Fmi2Status {
+unsafe fn with_instance<M: FmuModel>(
+    c: Fmi2Component,
+    function: &str,
+    body: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
+) -> Fmi2Status {
     let Some(ptr) = instance_ptr::<M>(c) else {
         return Fmi2Status::Error;
     };
@@ -52,7 +58,10 @@ unsafe fn with_instance<M: FmuModel>(c: Fmi2Component, function: &str, body: imp
     match result {
         Ok(status) => status,
         Err(payload) => {
-            let message = format!("{function}: internal error: {}", panic_text(payload.as_ref()));
+            let message = format!(
+                "{function}: internal error: {}",
+                panic_text(payload.as_ref())
+            );
             let _ = catch_unwind(AssertUnwindSafe(|| (*ptr).fail(&message)));
             Fmi2Status::Error
         }
@@ -119,9 +128,18 @@ pub unsafe fn instantiate<M: FmuModel>(
             return null_mut();
         }
         let environment = callbacks.component_environment;
-        let name = c_str(instance_name).map(|n| n.into_owned()).unwrap_or_default();
+        let name = c_str(instance_name)
+            .map(|n| n.into_owned())
+            .unwrap_or_default();
         let reject = |message: &str| {
-            send(callbacks.logger, environment, &to_c_string(&name), LOG_STATUS_ERROR, Fmi2Status::Error, message);
+            send(
+                callbacks.logger,
+                environment,
+                &to_c_string(&name),
+                LOG_STATUS_ERROR,
+                Fmi2Status::Error,
+                message,
+            );
             null_mut()
         };
         if name.is_empty() {
@@ -133,16 +151,29 @@ pub unsafe fn instantiate<M: FmuModel>(
         let expected = &M::info().guid;
         match c_str(fmu_guid) {
             Some(given) if given == expected.as_str() => {}
-            Some(given) => return reject(&format!("fmi2Instantiate: wrong GUID {given:?}, this binary is {expected:?}")),
+            Some(given) => {
+                return reject(&format!(
+                    "fmi2Instantiate: wrong GUID {given:?}, this binary is {expected:?}"
+                ))
+            }
             None => return reject("fmi2Instantiate: missing GUID"),
         }
-        let logger = Logger::new(callbacks.logger, environment, &name, logging_on != FMI2_FALSE);
+        let logger = Logger::new(
+            callbacks.logger,
+            environment,
+            &name,
+            logging_on != FMI2_FALSE,
+        );
         let resource_dir = match c_str(fmu_resource_location) {
             None => None,
             Some(uri) => match parse_resource_location(&uri) {
                 Ok(dir) => Some(dir),
                 Err(e) => {
-                    logger.log(LOG_STATUS_WARNING, Fmi2Status::Warning, &format!("fmi2Instantiate: {e}; continuing without resources"));
+                    logger.log(
+                        LOG_STATUS_WARNING,
+                        Fmi2Status::Warning,
+                        &format!("fmi2Instantiate: {e}; continuing without resources"),
+                    );
                     None
                 }
             },
@@ -163,7 +194,12 @@ pub unsafe fn free_instance<M: FmuModel>(c: Fmi2Component) {
 }
 
 /// `fmi2SetDebugLogging`: all categories when `nCategories == 0`, else the listed ones.
-pub unsafe fn set_debug_logging<M: FmuModel>(c: Fmi2Component, logging_on: Fmi2Boolean, n_categories: usize, categories: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn set_debug_logging<M: FmuModel>(
+    c: Fmi2Component,
+    logging_on: Fmi2Boolean,
+    n_categories: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SetDebugLogging", |inst| {
         let on = logging_on != FMI2_FALSE;
         if n_categories == 0 {
@@ -179,7 +215,8 @@ pub unsafe fn set_debug_logging<M: FmuModel>(c: Fmi2Component, logging_on: Fmi2B
             match c_str(name) {
                 Some(n) if inst.logger.set_category(&n, on) => {}
                 Some(n) => {
-                    inst.logger.error(&format!("fmi2SetDebugLogging: unknown log category {n:?}"));
+                    inst.logger
+                        .error(&format!("fmi2SetDebugLogging: unknown log category {n:?}"));
                     status = Fmi2Status::Error;
                 }
                 None => {
@@ -193,18 +230,34 @@ pub unsafe fn set_debug_logging<M: FmuModel>(c: Fmi2Component, logging_on: Fmi2B
 }
 
 /// `fmi2SetupExperiment`.
-pub unsafe fn setup_experiment<M: FmuModel>(c: Fmi2Component, _tolerance_defined: Fmi2Boolean, _tolerance: Fmi2Real, start_time: Fmi2Real, stop_time_defined: Fmi2Boolean, stop_time: Fmi2Real) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2SetupExperiment", |inst| inst.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time)))
+pub unsafe fn setup_experiment<M: FmuModel>(
+    c: Fmi2Component,
+    _tolerance_defined: Fmi2Boolean,
+    _tolerance: Fmi2Real,
+    start_time: Fmi2Real,
+    stop_time_defined: Fmi2Boolean,
+    stop_time: Fmi2Real,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2SetupExperiment", |inst| {
+        inst.setup_experiment(
+            start_time,
+            (stop_time_defined != FMI2_FALSE).then_some(stop_time),
+        )
+    })
 }
 
 /// `fmi2EnterInitializationMode`.
 pub unsafe fn enter_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2EnterInitializationMode", |inst| inst.enter_initialization_mode())
+    with_instance::<M>(c, "fmi2EnterInitializationMode", |inst| {
+        inst.enter_initialization_mode()
+    })
 }
 
 /// `fmi2ExitInitializationMode`.
 pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2ExitInitializationMode", |inst| inst.exit_initialization_mode())
+    with_instance::<M>(c, "fmi2ExitInitializationMode", |inst| {
+        inst.exit_initialization_mode()
+    })
 }
 
 /// `fmi2Terminate`.
@@ -217,79 +270,147 @@ pub unsafe fn reset<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2Reset", |inst| inst.reset())
 }
 
-unsafe fn get_typed<M: FmuModel, T: FmiValue>(function: &str, c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut T) -> Fmi2Status {
-    with_instance::<M>(c, function, |inst| match (slice(vr, nvr), slice_mut(value, nvr)) {
-        (Some(vrs), Some(out)) => inst.get_values(function, vrs, |i, v| out[i] = v),
-        _ => inst.fail(&format!("{function}: NULL array with nvr = {nvr}")),
+unsafe fn get_typed<M: FmuModel, T: FmiValue>(
+    function: &str,
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+) -> Fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        match (slice(vr, nvr), slice_mut(value, nvr)) {
+            (Some(vrs), Some(out)) => inst.get_values(function, vrs, |i, v| out[i] = v),
+            _ => inst.fail(&format!("{function}: NULL array with nvr = {nvr}")),
+        }
     })
 }
 
-unsafe fn set_typed<M: FmuModel, T: FmiValue>(function: &str, c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const T) -> Fmi2Status {
-    with_instance::<M>(c, function, |inst| match (slice(vr, nvr), slice(value, nvr)) {
-        (Some(vrs), Some(values)) => inst.set_values(function, vrs, |i| values[i]),
-        _ => inst.fail(&format!("{function}: NULL array with nvr = {nvr}")),
+unsafe fn set_typed<M: FmuModel, T: FmiValue>(
+    function: &str,
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+) -> Fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        match (slice(vr, nvr), slice(value, nvr)) {
+            (Some(vrs), Some(values)) => inst.set_values(function, vrs, |i| values[i]),
+            _ => inst.fail(&format!("{function}: NULL array with nvr = {nvr}")),
+        }
     })
 }
 
 /// `fmi2GetReal`.
-pub unsafe fn get_real<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status {
+pub unsafe fn get_real<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
     get_typed::<M, f64>("fmi2GetReal", c, vr, nvr, value)
 }
 
 /// `fmi2GetInteger`.
-pub unsafe fn get_integer<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status {
+pub unsafe fn get_integer<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Integer,
+) -> Fmi2Status {
     get_typed::<M, i32>("fmi2GetInteger", c, vr, nvr, value)
 }
 
 /// `fmi2GetBoolean` (values 0/1 as `int`).
-pub unsafe fn get_boolean<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2GetBoolean", |inst| match (slice(vr, nvr), slice_mut(value, nvr)) {
-        (Some(vrs), Some(out)) => inst.get_values("fmi2GetBoolean", vrs, |i, v: bool| out[i] = Fmi2Boolean::from(v)),
-        _ => inst.fail(&format!("fmi2GetBoolean: NULL array with nvr = {nvr}")),
+pub unsafe fn get_boolean<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2GetBoolean", |inst| {
+        match (slice(vr, nvr), slice_mut(value, nvr)) {
+            (Some(vrs), Some(out)) => inst.get_values("fmi2GetBoolean", vrs, |i, v: bool| {
+                out[i] = Fmi2Boolean::from(v)
+            }),
+            _ => inst.fail(&format!("fmi2GetBoolean: NULL array with nvr = {nvr}")),
+        }
     })
 }
 
 /// `fmi2GetString`: this layer declares no String variables, so every reference is unknown.
-pub unsafe fn get_string<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status {
+pub unsafe fn get_string<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetString", |inst| {
         if let Err(s) = inst.check_state(Call::GetValues, "fmi2GetString") {
             return s;
         }
         match (slice(vr, nvr), slice_mut(value, nvr)) {
             (Some([]), _) => Fmi2Status::Ok,
-            (Some([first, ..]), Some(_)) => inst.fail(&format!("fmi2GetString: unknown value reference {first}")),
+            (Some([first, ..]), Some(_)) => {
+                inst.fail(&format!("fmi2GetString: unknown value reference {first}"))
+            }
             _ => inst.fail(&format!("fmi2GetString: NULL array with nvr = {nvr}")),
         }
     })
 }
 
 /// `fmi2SetReal`.
-pub unsafe fn set_real<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status {
+pub unsafe fn set_real<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Real,
+) -> Fmi2Status {
     set_typed::<M, f64>("fmi2SetReal", c, vr, nvr, value)
 }
 
 /// `fmi2SetInteger`.
-pub unsafe fn set_integer<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status {
+pub unsafe fn set_integer<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Integer,
+) -> Fmi2Status {
     set_typed::<M, i32>("fmi2SetInteger", c, vr, nvr, value)
 }
 
 /// `fmi2SetBoolean` (any non-zero `int` is true).
-pub unsafe fn set_boolean<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2SetBoolean", |inst| match (slice(vr, nvr), slice(value, nvr)) {
-        (Some(vrs), Some(values)) => inst.set_values("fmi2SetBoolean", vrs, |i| values[i] != FMI2_FALSE),
-        _ => inst.fail(&format!("fmi2SetBoolean: NULL array with nvr = {nvr}")),
+pub unsafe fn set_boolean<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2SetBoolean", |inst| {
+        match (slice(vr, nvr), slice(value, nvr)) {
+            (Some(vrs), Some(values)) => {
+                inst.set_values("fmi2SetBoolean", vrs, |i| values[i] != FMI2_FALSE)
+            }
+            _ => inst.fail(&format!("fmi2SetBoolean: NULL array with nvr = {nvr}")),
+        }
     })
 }
 
 /// `fmi2SetString`: no String variables, so every reference is unknown.
-pub unsafe fn set_string<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn set_string<M: FmuModel>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SetString", |inst| {
         if let Err(s) = inst.check_state(Call::SetValues, "fmi2SetString") {
             return s;
         }
         match (slice(vr, nvr), slice(value, nvr)) {
             (Some([]), _) => Fmi2Status::Ok,
-            (Some([first, ..]), Some(_)) => inst.fail(&format!("fmi2SetString: unknown value reference {first}")),
+            (Some([first, ..]), Some(_)) => {
+                inst.fail(&format!("fmi2SetString: unknown value reference {first}"))
+            }
             _ => inst.fail(&format!("fmi2SetString: NULL array with nvr = {nvr}")),
         }
     })
@@ -311,7 +432,10 @@ unsafe fn store_state<M: FmuModel>(slot: *mut Fmi2FmuState, saved: SavedState<M>
 }
 
 /// `fmi2GetFMUstate`: saves the instance into `*fmu_state` (reused when it holds a state).
-pub unsafe fn get_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn get_fmu_state<M: FmuModel>(
+    c: Fmi2Component,
+    fmu_state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetFMUstate", |inst| {
         if fmu_state.is_null() {
             return inst.fail("fmi2GetFMUstate: FMUstate is NULL");
@@ -323,17 +447,22 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: *mut Fmi2F
 
 /// `fmi2SetFMUstate`: continues from a state saved by this library.
 pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: Fmi2FmuState) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2SetFMUstate", |inst| match saved_state::<M>(fmu_state) {
-        Some(saved) => {
-            inst.restore_state(saved);
-            Fmi2Status::Ok
+    with_instance::<M>(c, "fmi2SetFMUstate", |inst| {
+        match saved_state::<M>(fmu_state) {
+            Some(saved) => {
+                inst.restore_state(saved);
+                Fmi2Status::Ok
+            }
+            None => inst.fail("fmi2SetFMUstate: not an FMU state of this FMU"),
         }
-        None => inst.fail("fmi2SetFMUstate: not an FMU state of this FMU"),
     })
 }
 
 /// `fmi2FreeFMUstate`: releases `*fmu_state` and sets it to NULL.
-pub unsafe fn free_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn free_fmu_state<M: FmuModel>(
+    c: Fmi2Component,
+    fmu_state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2FreeFMUstate", |inst| {
         if fmu_state.is_null() {
             return inst.fail("fmi2FreeFMUstate: FMUstate is NULL");
@@ -354,18 +483,29 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: *mut Fmi2
 }
 
 /// `fmi2SerializedFMUstateSize`.
-pub unsafe fn serialized_fmu_state_size<M: FmuModel>(c: Fmi2Component, fmu_state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2SerializedFMUstateSize", |inst| match (saved_state::<M>(fmu_state), size.is_null()) {
-        (Some(saved), false) => {
-            *size = Instance::<M>::serialize(saved).len();
-            Fmi2Status::Ok
+pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
+    c: Fmi2Component,
+    fmu_state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2SerializedFMUstateSize", |inst| {
+        match (saved_state::<M>(fmu_state), size.is_null()) {
+            (Some(saved), false) => {
+                *size = Instance::<M>::serialize(saved).len();
+                Fmi2Status::Ok
+            }
+            _ => inst.fail("fmi2SerializedFMUstateSize: invalid FMUstate or NULL size"),
         }
-        _ => inst.fail("fmi2SerializedFMUstateSize: invalid FMUstate or NULL size"),
     })
 }
 
 /// `fmi2SerializeFMUstate`: writes the versioned byte form into `serialized_state[..size]`.
-pub unsafe fn serialize_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: Fmi2FmuState, serialized_state: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+pub unsafe fn serialize_fmu_state<M: FmuModel>(
+    c: Fmi2Component,
+    fmu_state: Fmi2FmuState,
+    serialized_state: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SerializeFMUstate", |inst| {
         let Some(saved) = saved_state::<M>(fmu_state) else {
             return inst.fail("fmi2SerializeFMUstate: not an FMU state of this FMU");
@@ -376,13 +516,21 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: Fmi2
                 out[..bytes.len()].copy_from_slice(&bytes);
                 Fmi2Status::Ok
             }
-            _ => inst.fail(&format!("fmi2SerializeFMUstate: buffer of {size} bytes, {} needed", bytes.len())),
+            _ => inst.fail(&format!(
+                "fmi2SerializeFMUstate: buffer of {size} bytes, {} needed",
+                bytes.len()
+            )),
         }
     })
 }
 
 /// `fmi2DeSerializeFMUstate`: parses a serialized state into `*fmu_state`.
-pub unsafe fn deserialize_fmu_state<M: FmuModel>(c: Fmi2Component, serialized_state: *const Fmi2Byte, size: usize, fmu_state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn deserialize_fmu_state<M: FmuModel>(
+    c: Fmi2Component,
+    serialized_state: *const Fmi2Byte,
+    size: usize,
+    fmu_state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2DeSerializeFMUstate", |inst| {
         let Some(bytes) = slice(serialized_state.cast::<u8>(), size) else {
             return inst.fail("fmi2DeSerializeFMUstate: serializedState is NULL");
@@ -402,36 +550,61 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(c: Fmi2Component, serialized_st
 
 /// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative="false"`).
 pub unsafe fn get_directional_derivative<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2GetDirectionalDerivative", |inst| inst.unsupported("fmi2GetDirectionalDerivative"))
+    with_instance::<M>(c, "fmi2GetDirectionalDerivative", |inst| {
+        inst.unsupported("fmi2GetDirectionalDerivative")
+    })
 }
 
 /// `fmi2SetRealInputDerivatives`: not provided (`canInterpolateInputs="false"`).
 pub unsafe fn set_real_input_derivatives<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2SetRealInputDerivatives", |inst| inst.unsupported("fmi2SetRealInputDerivatives"))
+    with_instance::<M>(c, "fmi2SetRealInputDerivatives", |inst| {
+        inst.unsupported("fmi2SetRealInputDerivatives")
+    })
 }
 
 /// `fmi2GetRealOutputDerivatives`: not provided (`maxOutputDerivativeOrder="0"`).
 pub unsafe fn get_real_output_derivatives<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2GetRealOutputDerivatives", |inst| inst.unsupported("fmi2GetRealOutputDerivatives"))
+    with_instance::<M>(c, "fmi2GetRealOutputDerivatives", |inst| {
+        inst.unsupported("fmi2GetRealOutputDerivatives")
+    })
 }
 
 /// `fmi2DoStep`.
-pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, current_communication_point: Fmi2Real, communication_step_size: Fmi2Real, _no_set_fmu_state_prior: Fmi2Boolean) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2DoStep", |inst| inst.do_step(current_communication_point, communication_step_size))
+pub unsafe fn do_step<M: FmuModel>(
+    c: Fmi2Component,
+    current_communication_point: Fmi2Real,
+    communication_step_size: Fmi2Real,
+    _no_set_fmu_state_prior: Fmi2Boolean,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2DoStep", |inst| {
+        inst.do_step(current_communication_point, communication_step_size)
+    })
 }
 
 /// `fmi2CancelStep`: steps are synchronous, so there is never a step to cancel.
 pub unsafe fn cancel_step<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2CancelStep", |inst| inst.unsupported("fmi2CancelStep (steps are synchronous)"))
+    with_instance::<M>(c, "fmi2CancelStep", |inst| {
+        inst.unsupported("fmi2CancelStep (steps are synchronous)")
+    })
 }
 
 /// `fmi2GetStatus`: only meaningful after `fmi2Pending`, which this FMU never returns.
-pub unsafe fn get_status<M: FmuModel>(c: Fmi2Component, _kind: Fmi2StatusKind, _value: *mut Fmi2Status) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2GetStatus", |inst| inst.unsupported("fmi2GetStatus (no asynchronous step)"))
+pub unsafe fn get_status<M: FmuModel>(
+    c: Fmi2Component,
+    _kind: Fmi2StatusKind,
+    _value: *mut Fmi2Status,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2GetStatus", |inst| {
+        inst.unsupported("fmi2GetStatus (no asynchronous step)")
+    })
 }
 
 /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
-pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Real) -> Fmi2Status {
+pub unsafe fn get_real_status<M: FmuModel>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetRealStatus", |inst| {
         if kind != FMI2_LAST_SUCCESSFUL_TIME || value.is_null() {
             return inst.unsupported(&format!("fmi2GetRealStatus with kind {kind} or NULL value"));
@@ -447,15 +620,27 @@ pub unsafe fn get_real_status<M: FmuModel>(c: Fmi2Component, kind: Fmi2StatusKin
 }
 
 /// `fmi2GetIntegerStatus`: no Integer status kind exists in FMI 2.0.
-pub unsafe fn get_integer_status<M: FmuModel>(c: Fmi2Component, _kind: Fmi2StatusKind, _value: *mut Fmi2Integer) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2GetIntegerStatus", |inst| inst.unsupported("fmi2GetIntegerStatus"))
+pub unsafe fn get_integer_status<M: FmuModel>(
+    c: Fmi2Component,
+    _kind: Fmi2StatusKind,
+    _value: *mut Fmi2Integer,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2GetIntegerStatus", |inst| {
+        inst.unsupported("fmi2GetIntegerStatus")
+    })
 }
 
 /// `fmi2GetBooleanStatus(fmi2Terminated)`: always false.
-pub unsafe fn get_boolean_status<M: FmuModel>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn get_boolean_status<M: FmuModel>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetBooleanStatus", |inst| {
         if kind != FMI2_TERMINATED || value.is_null() {
-            return inst.unsupported(&format!("fmi2GetBooleanStatus with kind {kind} or NULL value"));
+            return inst.unsupported(&format!(
+                "fmi2GetBooleanStatus with kind {kind} or NULL value"
+            ));
         }
         match inst.terminated_status() {
             Ok(t) => {
@@ -468,6 +653,12 @@ pub unsafe fn get_boolean_status<M: FmuModel>(c: Fmi2Component, kind: Fmi2Status
 }
 
 /// `fmi2GetStringStatus(fmi2PendingStatus)`: there is never a pending step.
-pub unsafe fn get_string_status<M: FmuModel>(c: Fmi2Component, _kind: Fmi2StatusKind, _value: *mut Fmi2String) -> Fmi2Status {
-    with_instance::<M>(c, "fmi2GetStringStatus", |inst| inst.unsupported("fmi2GetStringStatus (no asynchronous step)"))
+pub unsafe fn get_string_status<M: FmuModel>(
+    c: Fmi2Component,
+    _kind: Fmi2StatusKind,
+    _value: *mut Fmi2String,
+) -> Fmi2Status {
+    with_instance::<M>(c, "fmi2GetStringStatus", |inst| {
+        inst.unsupported("fmi2GetStringStatus (no asynchronous step)")
+    })
 }

@@ -29,11 +29,21 @@ pub fn write_fmu_archive(entries: &[(String, Vec<u8>)]) -> Result<Vec<u8>, Archi
             return Err(ArchiveError::BadEntryName(pair[0].0.clone()));
         }
     }
-    let timestamp = DateTime::from_date_and_time(1980, 1, 1, 0, 0, 0).map_err(|_| ArchiveError::BadEntryName(String::from("timestamp")))?;
-    let options = SimpleFileOptions::default().compression_method(CompressionMethod::Stored).last_modified_time(timestamp).unix_permissions(0o644);
+    let timestamp = DateTime::from_date_and_time(1980, 1, 1, 0, 0, 0)
+        .map_err(|_| ArchiveError::BadEntryName(String::from("timestamp")))?;
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Stored)
+        .last_modified_time(timestamp)
+        .unix_permissions(0o644);
     let mut writer = ZipWriter::new(Cursor::new(Vec::new()));
     for (name, content) in sorted {
-        if name.is_empty() || name.starts_with('/') || name.ends_with('/') || name.split('/').any(|c| c.is_empty() || c == "." || c == "..") {
+        if name.is_empty()
+            || name.starts_with('/')
+            || name.ends_with('/')
+            || name
+                .split('/')
+                .any(|c| c.is_empty() || c == "." || c == "..")
+        {
             return Err(ArchiveError::BadEntryName(name.clone()));
         }
         writer.start_file(name.as_str(), options)?;
@@ -48,20 +58,31 @@ mod tests {
 
     #[test]
     fn is_reproducible_and_order_independent() {
-        let a = vec![("modelDescription.xml".to_owned(), b"<x/>".to_vec()), ("binaries/linux64/m.so".to_owned(), vec![1, 2, 3])];
+        let a = vec![
+            ("modelDescription.xml".to_owned(), b"<x/>".to_vec()),
+            ("binaries/linux64/m.so".to_owned(), vec![1, 2, 3]),
+        ];
         let mut b = a.clone();
         b.reverse();
         let first = write_fmu_archive(&a).unwrap();
         assert_eq!(first, write_fmu_archive(&b).unwrap());
         let mut archive = zip::ZipArchive::new(Cursor::new(first)).unwrap();
-        let names: Vec<String> = (0..archive.len()).map(|i| archive.by_index(i).unwrap().name().unwrap().into_owned()).collect();
+        let names: Vec<String> = (0..archive.len())
+            .map(|i| archive.by_index(i).unwrap().name().unwrap().into_owned())
+            .collect();
         assert_eq!(names, ["binaries/linux64/m.so", "modelDescription.xml"]);
     }
 
     #[test]
     fn rejects_dot_and_absolute_entries() {
         for bad in ["./modelDescription.xml", "/abs", "a/../b", "dir/"] {
-            assert!(matches!(write_fmu_archive(&[(bad.to_owned(), vec![])]), Err(ArchiveError::BadEntryName(_))), "{bad}");
+            assert!(
+                matches!(
+                    write_fmu_archive(&[(bad.to_owned(), vec![])]),
+                    Err(ArchiveError::BadEntryName(_))
+                ),
+                "{bad}"
+            );
         }
     }
 }

@@ -64,7 +64,12 @@ pub enum StateFormatError {
 /// Serializes `snapshot` of the FMU with `guid` into the versioned byte format.
 pub fn serialize_state(guid: &str, snapshot: &StateSnapshot) -> Vec<u8> {
     let v = &snapshot.values;
-    let mut out = Vec::with_capacity(64 + guid.len() + 8 * (v.real.len() + snapshot.model_state.len()) + 4 * v.integer.len() + v.boolean.len());
+    let mut out = Vec::with_capacity(
+        64 + guid.len()
+            + 8 * (v.real.len() + snapshot.model_state.len())
+            + 4 * v.integer.len()
+            + v.boolean.len(),
+    );
     out.extend_from_slice(&MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     write_len(&mut out, guid.len());
@@ -73,13 +78,20 @@ pub fn serialize_state(guid: &str, snapshot: &StateSnapshot) -> Vec<u8> {
     out.push(snapshot.machine_state.code());
     out.push(u8::from(snapshot.outputs_stale));
     write_len(&mut out, v.real.len());
-    v.real.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+    v.real
+        .iter()
+        .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
     write_len(&mut out, v.integer.len());
-    v.integer.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+    v.integer
+        .iter()
+        .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
     write_len(&mut out, v.boolean.len());
     v.boolean.iter().for_each(|&x| out.push(u8::from(x)));
     write_len(&mut out, snapshot.model_state.len());
-    snapshot.model_state.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
+    snapshot
+        .model_state
+        .iter()
+        .for_each(|x| out.extend_from_slice(&x.to_le_bytes()));
     out
 }
 
@@ -111,7 +123,11 @@ impl<'a> Reader<'a> {
     fn count(&mut self, kind: &'static str, expected: usize) -> Result<usize, StateFormatError> {
         let found = self.u32()? as usize;
         if found != expected {
-            return Err(StateFormatError::CountMismatch { kind, expected, found });
+            return Err(StateFormatError::CountMismatch {
+                kind,
+                expected,
+                found,
+            });
         }
         Ok(found)
     }
@@ -119,7 +135,11 @@ impl<'a> Reader<'a> {
 
 /// Parses a buffer written by [`serialize_state`] for the FMU with `guid` and the given
 /// numbers of (Real, Integer, Boolean) slots.
-pub fn deserialize_state(guid: &str, slot_counts: (usize, usize, usize), bytes: &[u8]) -> Result<StateSnapshot, StateFormatError> {
+pub fn deserialize_state(
+    guid: &str,
+    slot_counts: (usize, usize, usize),
+    bytes: &[u8],
+) -> Result<StateSnapshot, StateFormatError> {
     let mut r = Reader { bytes };
     if r.array::<8>()? != MAGIC {
         return Err(StateFormatError::BadMagic);
@@ -131,19 +151,26 @@ pub fn deserialize_state(guid: &str, slot_counts: (usize, usize, usize), bytes: 
     let guid_len = r.u32()? as usize;
     let stored_guid = r.take(guid_len)?;
     if stored_guid != guid.as_bytes() {
-        return Err(StateFormatError::ForeignGuid(String::from_utf8_lossy(stored_guid).into_owned()));
+        return Err(StateFormatError::ForeignGuid(
+            String::from_utf8_lossy(stored_guid).into_owned(),
+        ));
     }
     let time = f64::from_le_bytes(r.array()?);
-    let machine_state = MachineState::from_code(r.array::<1>()?[0]).ok_or(StateFormatError::BadField("machine state"))?;
+    let machine_state = MachineState::from_code(r.array::<1>()?[0])
+        .ok_or(StateFormatError::BadField("machine state"))?;
     let outputs_stale = match r.array::<1>()?[0] {
         0 => false,
         1 => true,
         _ => return Err(StateFormatError::BadField("stale flag")),
     };
     let n = r.count("Real", slot_counts.0)?;
-    let real = (0..n).map(|_| Ok(f64::from_le_bytes(r.array()?))).collect::<Result<Vec<_>, _>>()?;
+    let real = (0..n)
+        .map(|_| Ok(f64::from_le_bytes(r.array()?)))
+        .collect::<Result<Vec<_>, _>>()?;
     let n = r.count("Integer", slot_counts.1)?;
-    let integer = (0..n).map(|_| Ok(i32::from_le_bytes(r.array()?))).collect::<Result<Vec<_>, _>>()?;
+    let integer = (0..n)
+        .map(|_| Ok(i32::from_le_bytes(r.array()?)))
+        .collect::<Result<Vec<_>, _>>()?;
     let n = r.count("Boolean", slot_counts.2)?;
     let boolean = (0..n)
         .map(|_| match r.array::<1>()?[0] {
@@ -156,8 +183,20 @@ pub fn deserialize_state(guid: &str, slot_counts: (usize, usize, usize), bytes: 
     if r.bytes.len() != n * 8 {
         return Err(StateFormatError::BadLength);
     }
-    let model_state = (0..n).map(|_| Ok(f64::from_le_bytes(r.array()?))).collect::<Result<Vec<_>, _>>()?;
-    Ok(StateSnapshot { time, machine_state, outputs_stale, values: Values { real, integer, boolean }, model_state })
+    let model_state = (0..n)
+        .map(|_| Ok(f64::from_le_bytes(r.array()?)))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(StateSnapshot {
+        time,
+        machine_state,
+        outputs_stale,
+        values: Values {
+            real,
+            integer,
+            boolean,
+        },
+        model_state,
+    })
 }
 
 #[cfg(test)]
@@ -169,7 +208,11 @@ mod tests {
             time: 0.25,
             machine_state: MachineState::StepComplete,
             outputs_stale: true,
-            values: Values { real: vec![1.5, -2.0, f64::MIN_POSITIVE], integer: vec![4, -7], boolean: vec![true, false] },
+            values: Values {
+                real: vec![1.5, -2.0, f64::MIN_POSITIVE],
+                integer: vec![4, -7],
+                boolean: vec![true, false],
+            },
             model_state: vec![3.0, 9.5],
         }
     }
@@ -183,14 +226,29 @@ mod tests {
     #[test]
     fn rejects_foreign_truncated_and_mismatched_buffers() {
         let bytes = serialize_state("{g}", &snapshot());
-        assert!(matches!(deserialize_state("{h}", (3, 2, 2), &bytes), Err(StateFormatError::ForeignGuid(_))));
-        assert_eq!(deserialize_state("{g}", (3, 2, 2), &bytes[..bytes.len() - 1]), Err(StateFormatError::BadLength));
-        assert!(matches!(deserialize_state("{g}", (4, 2, 2), &bytes), Err(StateFormatError::CountMismatch { .. })));
+        assert!(matches!(
+            deserialize_state("{h}", (3, 2, 2), &bytes),
+            Err(StateFormatError::ForeignGuid(_))
+        ));
+        assert_eq!(
+            deserialize_state("{g}", (3, 2, 2), &bytes[..bytes.len() - 1]),
+            Err(StateFormatError::BadLength)
+        );
+        assert!(matches!(
+            deserialize_state("{g}", (4, 2, 2), &bytes),
+            Err(StateFormatError::CountMismatch { .. })
+        ));
         let mut wrong_version = bytes.clone();
         wrong_version[8] = 9;
-        assert_eq!(deserialize_state("{g}", (3, 2, 2), &wrong_version), Err(StateFormatError::UnsupportedVersion(9)));
+        assert_eq!(
+            deserialize_state("{g}", (3, 2, 2), &wrong_version),
+            Err(StateFormatError::UnsupportedVersion(9))
+        );
         let mut wrong_magic = bytes;
         wrong_magic[0] = b'X';
-        assert_eq!(deserialize_state("{g}", (3, 2, 2), &wrong_magic), Err(StateFormatError::BadMagic));
+        assert_eq!(
+            deserialize_state("{g}", (3, 2, 2), &wrong_magic),
+            Err(StateFormatError::BadMagic)
+        );
     }
 }

@@ -6,7 +6,9 @@ use crate::fmu_state_serialization::{deserialize_state, serialize_state, StateSn
 use crate::logger::{Logger, LOG_EVENTS, LOG_STATUS_WARNING};
 use crate::model::FmuModel;
 use crate::state_machine::{Call, MachineState};
-use crate::variable::{BaseType, Causality, Initial, ScalarVariable, Values, Variability, VariableKind};
+use crate::variable::{
+    BaseType, Causality, Initial, ScalarVariable, Values, Variability, VariableKind,
+};
 use std::path::PathBuf;
 
 /// Tag at the start of every live instance, checked on each call.
@@ -124,9 +126,21 @@ pub fn settable_in(variable: &ScalarVariable, state: MachineState) -> bool {
     }
     let is_input = variable.causality == Causality::Input;
     match state {
-        MachineState::Instantiated => is_input || matches!(variable.effective_initial(), Some(Initial::Exact | Initial::Approx)),
-        MachineState::InitializationMode => is_input || variable.effective_initial() == Some(Initial::Exact),
-        MachineState::StepComplete => is_input || (variable.causality == Causality::Parameter && variable.variability == Variability::Tunable),
+        MachineState::Instantiated => {
+            is_input
+                || matches!(
+                    variable.effective_initial(),
+                    Some(Initial::Exact | Initial::Approx)
+                )
+        }
+        MachineState::InitializationMode => {
+            is_input || variable.effective_initial() == Some(Initial::Exact)
+        }
+        MachineState::StepComplete => {
+            is_input
+                || (variable.causality == Causality::Parameter
+                    && variable.variability == Variability::Tunable)
+        }
         _ => false,
     }
 }
@@ -181,7 +195,11 @@ impl<M: FmuModel> Instance<M> {
 
     fn transition(&mut self, to: MachineState) {
         if self.logger.is_enabled(LOG_EVENTS) {
-            self.logger.log(LOG_EVENTS, Fmi2Status::Ok, &format!("{:?} -> {to:?}", self.state));
+            self.logger.log(
+                LOG_EVENTS,
+                Fmi2Status::Ok,
+                &format!("{:?} -> {to:?}", self.state),
+            );
         }
         self.state = to;
     }
@@ -192,7 +210,9 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         if !start_time.is_finite() || stop_time.is_some_and(|t| t < start_time || !t.is_finite()) {
-            return self.fail(&format!("fmi2SetupExperiment: invalid times start={start_time} stop={stop_time:?}"));
+            return self.fail(&format!(
+                "fmi2SetupExperiment: invalid times start={start_time} stop={stop_time:?}"
+            ));
         }
         self.time = start_time;
         self.stop_time = stop_time;
@@ -201,7 +221,9 @@ impl<M: FmuModel> Instance<M> {
 
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Fmi2Status {
-        if let Err(s) = self.check_state(Call::EnterInitializationMode, "fmi2EnterInitializationMode") {
+        if let Err(s) =
+            self.check_state(Call::EnterInitializationMode, "fmi2EnterInitializationMode")
+        {
             return s;
         }
         self.outputs_stale = true;
@@ -211,7 +233,8 @@ impl<M: FmuModel> Instance<M> {
 
     /// `fmi2ExitInitializationMode`: computes the initial unknowns and starts stepping.
     pub fn exit_initialization_mode(&mut self) -> Fmi2Status {
-        if let Err(s) = self.check_state(Call::ExitInitializationMode, "fmi2ExitInitializationMode") {
+        if let Err(s) = self.check_state(Call::ExitInitializationMode, "fmi2ExitInitializationMode")
+        {
             return s;
         }
         if let Err(e) = self.model.initialize(&mut self.values) {
@@ -261,7 +284,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// `fmi2Get{Real,Integer,Boolean}`: `sink(i, value of vrs[i])` for every i.
-    pub fn get_values<T: FmiValue>(&mut self, function: &str, vrs: &[u32], mut sink: impl FnMut(usize, T)) -> Fmi2Status {
+    pub fn get_values<T: FmiValue>(
+        &mut self,
+        function: &str,
+        vrs: &[u32],
+        mut sink: impl FnMut(usize, T),
+    ) -> Fmi2Status {
         if let Err(s) = self.check_state(Call::GetValues, function) {
             return s;
         }
@@ -272,7 +300,13 @@ impl<M: FmuModel> Instance<M> {
         for (i, vr) in vrs.iter().enumerate() {
             match table.get(*vr) {
                 Some(v) if v.base_type() == T::BASE_TYPE => sink(i, T::load(&self.values, v.slot)),
-                Some(v) => return self.fail(&format!("{function}: value reference {vr} ({}) is not of type {:?}", v.name, T::BASE_TYPE)),
+                Some(v) => {
+                    return self.fail(&format!(
+                        "{function}: value reference {vr} ({}) is not of type {:?}",
+                        v.name,
+                        T::BASE_TYPE
+                    ))
+                }
                 None => return self.fail(&format!("{function}: unknown value reference {vr}")),
             }
         }
@@ -281,7 +315,12 @@ impl<M: FmuModel> Instance<M> {
 
     /// `fmi2Set{Real,Integer,Boolean}`: all-or-nothing, after checking every reference,
     /// the state rules and finiteness/min/max of every value `source(i)` for `vrs[i]`.
-    pub fn set_values<T: FmiValue>(&mut self, function: &str, vrs: &[u32], source: impl Fn(usize) -> T) -> Fmi2Status {
+    pub fn set_values<T: FmiValue>(
+        &mut self,
+        function: &str,
+        vrs: &[u32],
+        source: impl Fn(usize) -> T,
+    ) -> Fmi2Status {
         if let Err(s) = self.check_state(Call::SetValues, function) {
             return s;
         }
@@ -292,10 +331,17 @@ impl<M: FmuModel> Instance<M> {
                 return self.fail(&format!("{function}: unknown value reference {vr}"));
             };
             if v.base_type() != T::BASE_TYPE {
-                return self.fail(&format!("{function}: value reference {vr} ({}) is not of type {:?}", v.name, T::BASE_TYPE));
+                return self.fail(&format!(
+                    "{function}: value reference {vr} ({}) is not of type {:?}",
+                    v.name,
+                    T::BASE_TYPE
+                ));
             }
             if !settable_in(v, self.state) {
-                return self.fail(&format!("{function}: {} ({:?}, {:?}) cannot be set in state {:?}", v.name, v.causality, v.variability, self.state));
+                return self.fail(&format!(
+                    "{function}: {} ({:?}, {:?}) cannot be set in state {:?}",
+                    v.name, v.causality, v.variability, self.state
+                ));
             }
             if let Some(reason) = value.rejection(v) {
                 return self.fail(&format!("{function}: value for {} {reason}", v.name));
@@ -316,15 +362,23 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         if step <= 0.0 || !step.is_finite() {
-            return self.fail(&format!("fmi2DoStep: communication step size {step} is not positive and finite"));
+            return self.fail(&format!(
+                "fmi2DoStep: communication step size {step} is not positive and finite"
+            ));
         }
         let tolerance = 1e-9 * self.time.abs().max(1.0);
         if !current.is_finite() || (current - self.time).abs() > tolerance {
-            return self.fail(&format!("fmi2DoStep: communication point {current} differs from the FMU time {}", self.time));
+            return self.fail(&format!(
+                "fmi2DoStep: communication point {current} differs from the FMU time {}",
+                self.time
+            ));
         }
         if let Some(stop) = self.stop_time {
             if current + step > stop + tolerance {
-                return self.fail(&format!("fmi2DoStep: step to {} passes the stop time {stop}", current + step));
+                return self.fail(&format!(
+                    "fmi2DoStep: step to {} passes the stop time {stop}",
+                    current + step
+                ));
             }
         }
         if let Err(s) = self.refresh_outputs() {
@@ -357,13 +411,15 @@ impl<M: FmuModel> Instance<M> {
 
     /// Logs that `function` is not supported and returns `fmi2Error` (the state is kept).
     pub fn unsupported(&self, function: &str) -> Fmi2Status {
-        self.logger.error(&format!("{function} is not supported by this FMU"));
+        self.logger
+            .error(&format!("{function} is not supported by this FMU"));
         Fmi2Status::Error
     }
 
     /// Logs a warning.
     pub fn warn(&self, message: &str) {
-        self.logger.log(LOG_STATUS_WARNING, Fmi2Status::Warning, message);
+        self.logger
+            .log(LOG_STATUS_WARNING, Fmi2Status::Warning, message);
     }
 
     /// `fmi2GetFMUstate`: a copy of everything that determines the continuation.
@@ -403,9 +459,12 @@ impl<M: FmuModel> Instance<M> {
 
     /// `fmi2DeSerializeFMUstate`: parses bytes written by [`Instance::serialize`].
     pub fn deserialize(&self, bytes: &[u8]) -> Result<SavedState<M>, String> {
-        let snapshot = deserialize_state(&M::info().guid, M::variables().slot_counts(), bytes).map_err(|e| e.to_string())?;
+        let snapshot = deserialize_state(&M::info().guid, M::variables().slot_counts(), bytes)
+            .map_err(|e| e.to_string())?;
         let mut model = M::new();
-        model.read_state(&snapshot.model_state).map_err(|e| e.to_string())?;
+        model
+            .read_state(&snapshot.model_state)
+            .map_err(|e| e.to_string())?;
         Ok(SavedState {
             magic: SAVED_STATE_MAGIC,
             time: snapshot.time,

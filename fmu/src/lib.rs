@@ -27,4 +27,6 @@ pub mod conformance;
 
 pub use export_macro::FMI2_CS_FUNCTIONS;
 pub use model::{read_real_array, write_real_array, FmuModel, ModelError, ModelInfo};
-pub use variable::{Attributes, BaseType, Causality, Initial, SlotRange, Values, Variability, VariableTable};
+pub use variable::{
+    Attributes, BaseType, Causality, Initial, SlotRange, Values, Variability, VariableTable,
+};

@@ -24,10 +24,22 @@ pub const LOG_EVENTS: usize = 3;
 
 /// The categories every FMU of this layer declares, indexed by the `LOG_*` constants.
 pub const LOG_CATEGORIES: [LogCategory; 4] = [
-    LogCategory { name: "logStatusError", description: "Errors: illegal calls, invalid arguments, failed computations" },
-    LogCategory { name: "logStatusWarning", description: "Warnings" },
-    LogCategory { name: "logFmiCalls", description: "Every FMI function call" },
-    LogCategory { name: "logEvents", description: "State-machine transitions" },
+    LogCategory {
+        name: "logStatusError",
+        description: "Errors: illegal calls, invalid arguments, failed computations",
+    },
+    LogCategory {
+        name: "logStatusWarning",
+        description: "Warnings",
+    },
+    LogCategory {
+        name: "logFmiCalls",
+        description: "Every FMI function call",
+    },
+    LogCategory {
+        name: "logEvents",
+        description: "State-machine transitions",
+    },
 ];
 
 /// The importer's logger, its environment, the instance name and the enabled categories.
@@ -46,10 +58,20 @@ unsafe impl Send for Logger {}
 
 impl Logger {
     /// A logger with errors always enabled, and every category enabled when `logging_on`.
-    pub fn new(callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(
+        callback: Fmi2CallbackLogger,
+        environment: Fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         let mut enabled = [logging_on; LOG_CATEGORIES.len()];
         enabled[LOG_STATUS_ERROR] = true;
-        Logger { callback, environment, instance_name: to_c_string(instance_name), enabled }
+        Logger {
+            callback,
+            environment,
+            instance_name: to_c_string(instance_name),
+            enabled,
+        }
     }
 
     /// The instance name as given to `fmi2Instantiate`.
@@ -81,7 +103,14 @@ impl Logger {
     /// Sends `message` in `category` with `status`, if the category is enabled.
     pub fn log(&self, category: usize, status: Fmi2Status, message: &str) {
         if self.is_enabled(category) {
-            send(self.callback, self.environment, &self.instance_name, category, status, message);
+            send(
+                self.callback,
+                self.environment,
+                &self.instance_name,
+                category,
+                status,
+                message,
+            );
         }
     }
 
@@ -93,14 +122,33 @@ impl Logger {
 
 /// Calls the C logger as `logger(env, name, status, category, "%s", message)` so that a
 /// `%` in the message is never interpreted as a format directive.
-pub(crate) fn send(callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, instance_name: &CString, category: usize, status: Fmi2Status, message: &str) {
+pub(crate) fn send(
+    callback: Fmi2CallbackLogger,
+    environment: Fmi2ComponentEnvironment,
+    instance_name: &CString,
+    category: usize,
+    status: Fmi2Status,
+    message: &str,
+) {
     let Some(logger) = callback else { return };
-    let category_name = to_c_string(LOG_CATEGORIES.get(category).map(|c| c.name).unwrap_or("logStatusError"));
+    let category_name = to_c_string(
+        LOG_CATEGORIES
+            .get(category)
+            .map(|c| c.name)
+            .unwrap_or("logStatusError"),
+    );
     let text = to_c_string(message);
     // SAFETY: every pointer is a valid NUL-terminated string alive for the call; the
     // format consumes exactly one `const char*` argument.
     unsafe {
-        logger(environment, instance_name.as_ptr(), status, category_name.as_ptr(), c"%s".as_ptr(), text.as_ptr());
+        logger(
+            environment,
+            instance_name.as_ptr(),
+            status,
+            category_name.as_ptr(),
+            c"%s".as_ptr(),
+            text.as_ptr(),
+        );
     }
 }
 

@@ -84,7 +84,10 @@ pub trait FmuModel: Clone + Send + 'static {
         if data.is_empty() {
             Ok(())
         } else {
-            Err(ModelError::StateLength { expected: 0, found: data.len() })
+            Err(ModelError::StateLength {
+                expected: 0,
+                found: data.len(),
+            })
         }
     }
 }

@@ -232,6 +232,7 @@ pub fn base_unit_exponents(unit: &str) -> Option<[i32; 4]> {
         "N.m/s" => [1, 2, -3, 0],
         "N.m/rad" => [1, 2, -2, -1],
         "N.m.s/rad" => [1, 2, -1, -1],
+        "N.s/m" => [1, 0, -1, 0],
         _ => return None,
     })
 }
@@ -273,11 +274,18 @@ fn dependency_list(vrs: &[u32]) -> String {
     let mut indices: Vec<u32> = vrs.iter().map(|vr| vr + 1).collect();
     indices.sort_unstable();
     indices.dedup();
-    indices.iter().map(u32::to_string).collect::<Vec<_>>().join(" ")
+    indices
+        .iter()
+        .map(u32::to_string)
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The complete modelDescription.xml text of an FMU (deterministic: no timestamp).
-pub fn model_description_xml(info: &ModelInfo, table: &VariableTable) -> Result<String, ModelDescriptionError> {
+pub fn model_description_xml(
+    info: &ModelInfo,
+    table: &VariableTable,
+) -> Result<String, ModelDescriptionError> {
     let mut unit_names: Vec<&'static str> = Vec::new();
     let mut variables = Vec::with_capacity(table.variables().len());
     for (vr, v) in table.variables().iter().enumerate() {
@@ -285,8 +293,16 @@ pub fn model_description_xml(info: &ModelInfo, table: &VariableTable) -> Result<
         let has_start = initial != Some(Initial::Calculated);
         let (mut real, mut integer, mut boolean) = (None, None, None);
         match v.kind {
-            VariableKind::Real { start, unit, min, max } => {
-                if !start.is_finite() || min.is_some_and(|m| !m.is_finite()) || max.is_some_and(|m| !m.is_finite()) {
+            VariableKind::Real {
+                start,
+                unit,
+                min,
+                max,
+            } => {
+                if !start.is_finite()
+                    || min.is_some_and(|m| !m.is_finite())
+                    || max.is_some_and(|m| !m.is_finite())
+                {
                     return Err(ModelDescriptionError::NonFinite(v.name.clone()));
                 }
                 if let Some(u) = unit {
@@ -294,10 +310,25 @@ pub fn model_description_xml(info: &ModelInfo, table: &VariableTable) -> Result<
                         unit_names.push(u);
                     }
                 }
-                real = Some(XmlReal { unit, min: min.map(format_real), max: max.map(format_real), start: has_start.then(|| format_real(start)) });
+                real = Some(XmlReal {
+                    unit,
+                    min: min.map(format_real),
+                    max: max.map(format_real),
+                    start: has_start.then(|| format_real(start)),
+                });
             }
-            VariableKind::Integer { start, min, max } => integer = Some(XmlInteger { min, max, start: has_start.then_some(start) }),
-            VariableKind::Boolean { start } => boolean = Some(XmlBoolean { start: has_start.then_some(start) }),
+            VariableKind::Integer { start, min, max } => {
+                integer = Some(XmlInteger {
+                    min,
+                    max,
+                    start: has_start.then_some(start),
+                })
+            }
+            VariableKind::Boolean { start } => {
+                boolean = Some(XmlBoolean {
+                    start: has_start.then_some(start),
+                })
+            }
         }
         variables.push(XmlScalarVariable {
             name: v.name.clone(),
@@ -324,14 +355,20 @@ pub fn model_description_xml(info: &ModelInfo, table: &VariableTable) -> Result<
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, v)| Unknown { index: i + 1, dependencies: dependency_list(&v.output_dependencies) })
+        .map(|(i, v)| Unknown {
+            index: i + 1,
+            dependencies: dependency_list(&v.output_dependencies),
+        })
         .collect();
     let initial_unknowns = table
         .variables()
         .iter()
         .enumerate()
         .filter(|(_, v)| v.is_initial_unknown())
-        .map(|(i, v)| Unknown { index: i + 1, dependencies: dependency_list(&v.initial_dependencies) })
+        .map(|(i, v)| Unknown {
+            index: i + 1,
+            dependencies: dependency_list(&v.initial_dependencies),
+        })
         .collect();
     let description = FmiModelDescription {
         fmi_version: "2.0",
@@ -355,18 +392,33 @@ pub fn model_description_xml(info: &ModelInfo, table: &VariableTable) -> Result<
             provides_directional_derivative: false,
         },
         unit_definitions: UnitDefinitions { units },
-        log_categories: LogCategories { categories: LOG_CATEGORIES.iter().map(|c| Category { name: c.name, description: c.description }).collect() },
+        log_categories: LogCategories {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|c| Category {
+                    name: c.name,
+                    description: c.description,
+                })
+                .collect(),
+        },
         default_experiment: DefaultExperiment {
             start_time: format_real(0.0),
             stop_time: format_real(info.default_stop_time),
             step_size: format_real(info.default_step_size),
         },
         model_variables: ModelVariables { variables },
-        model_structure: ModelStructure { outputs: Unknowns { unknowns: outputs }, initial_unknowns: Unknowns { unknowns: initial_unknowns } },
+        model_structure: ModelStructure {
+            outputs: Unknowns { unknowns: outputs },
+            initial_unknowns: Unknowns {
+                unknowns: initial_unknowns,
+            },
+        },
     };
     let mut body = String::new();
     let mut serializer = quick_xml::se::Serializer::new(&mut body);
     serializer.indent(' ', 2);
     description.serialize(serializer)?;
-    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+    Ok(format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"
+    ))
 }

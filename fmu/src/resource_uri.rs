@@ -43,7 +43,9 @@ pub fn parse_resource_location(uri: &str) -> Result<PathBuf, ResourceUriError> {
         .or_else(|| uri.strip_prefix("FILE:"))
         .ok_or_else(|| ResourceUriError::NotFileScheme(uri.to_owned()))?;
     let path = if let Some(authority_and_path) = rest.strip_prefix("//") {
-        let slash = authority_and_path.find('/').unwrap_or(authority_and_path.len());
+        let slash = authority_and_path
+            .find('/')
+            .unwrap_or(authority_and_path.len());
         let host = &authority_and_path[..slash];
         if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
             return Err(ResourceUriError::RemoteHost(uri.to_owned()));
@@ -52,9 +54,14 @@ pub fn parse_resource_location(uri: &str) -> Result<PathBuf, ResourceUriError> {
     } else {
         rest
     };
-    let decoded = percent_decode(path).ok_or_else(|| ResourceUriError::BadEncoding(uri.to_owned()))?;
+    let decoded =
+        percent_decode(path).ok_or_else(|| ResourceUriError::BadEncoding(uri.to_owned()))?;
     let trimmed = decoded.trim_end_matches('/');
-    Ok(PathBuf::from(if trimmed.is_empty() { "/" } else { trimmed }))
+    Ok(PathBuf::from(if trimmed.is_empty() {
+        "/"
+    } else {
+        trimmed
+    }))
 }
 
 #[cfg(test)]
@@ -77,11 +84,26 @@ mod tests {
 
     #[test]
     fn rejects_other_schemes_hosts_and_bad_escapes() {
-        assert!(matches!(parse_resource_location("http://x/y"), Err(ResourceUriError::NotFileScheme(_))));
-        assert!(matches!(parse_resource_location("file://server/share"), Err(ResourceUriError::RemoteHost(_))));
-        assert!(matches!(parse_resource_location("file:///a%2"), Err(ResourceUriError::BadEncoding(_))));
-        assert!(matches!(parse_resource_location("file:///a%zz"), Err(ResourceUriError::BadEncoding(_))));
-        assert!(matches!(parse_resource_location("file:///a%ff"), Err(ResourceUriError::BadEncoding(_))));
+        assert!(matches!(
+            parse_resource_location("http://x/y"),
+            Err(ResourceUriError::NotFileScheme(_))
+        ));
+        assert!(matches!(
+            parse_resource_location("file://server/share"),
+            Err(ResourceUriError::RemoteHost(_))
+        ));
+        assert!(matches!(
+            parse_resource_location("file:///a%2"),
+            Err(ResourceUriError::BadEncoding(_))
+        ));
+        assert!(matches!(
+            parse_resource_location("file:///a%zz"),
+            Err(ResourceUriError::BadEncoding(_))
+        ));
+        assert!(matches!(
+            parse_resource_location("file:///a%ff"),
+            Err(ResourceUriError::BadEncoding(_))
+        ));
     }
 
     #[test]

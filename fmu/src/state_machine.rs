@@ -58,7 +58,10 @@ impl MachineState {
             C::Terminate => matches!(self, S::StepComplete | S::StepFailed),
             C::Reset | C::SetDebugLogging | C::GetFmuState | C::SetFmuState => true,
             C::GetValues => !matches!(self, S::Instantiated),
-            C::SetValues => matches!(self, S::Instantiated | S::InitializationMode | S::StepComplete),
+            C::SetValues => matches!(
+                self,
+                S::Instantiated | S::InitializationMode | S::StepComplete
+            ),
             C::DoStep => self == S::StepComplete,
             C::GetStatus => matches!(self, S::StepComplete | S::StepFailed | S::Terminated),
         }
@@ -105,7 +108,14 @@ mod tests {
 
     #[test]
     fn codes_round_trip() {
-        for s in [MachineState::Instantiated, MachineState::InitializationMode, MachineState::StepComplete, MachineState::StepFailed, MachineState::Terminated, MachineState::Error] {
+        for s in [
+            MachineState::Instantiated,
+            MachineState::InitializationMode,
+            MachineState::StepComplete,
+            MachineState::StepFailed,
+            MachineState::Terminated,
+            MachineState::Error,
+        ] {
             assert_eq!(MachineState::from_code(s.code()), Some(s));
         }
         assert_eq!(MachineState::from_code(6), None);

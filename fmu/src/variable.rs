@@ -216,7 +216,14 @@ impl VariableTable {
         (self.reals, self.integers, self.booleans)
     }
 
-    fn push(&mut self, name: String, causality: Causality, variability: Variability, kind: VariableKind, attributes: &Attributes) -> usize {
+    fn push(
+        &mut self,
+        name: String,
+        causality: Causality,
+        variability: Variability,
+        kind: VariableKind,
+        attributes: &Attributes,
+    ) -> usize {
         let slot = match kind {
             VariableKind::Real { .. } => {
                 self.reals += 1;
@@ -246,30 +253,88 @@ impl VariableTable {
     }
 
     /// Adds the Real array `name[1..=starts.len()]` and returns its storage slots.
-    pub fn add_real_array(&mut self, name: &str, causality: Causality, variability: Variability, starts: &[f64], attributes: &Attributes) -> SlotRange {
+    pub fn add_real_array(
+        &mut self,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+        starts: &[f64],
+        attributes: &Attributes,
+    ) -> SlotRange {
         let start_slot = self.reals;
         for (i, &start) in starts.iter().enumerate() {
-            let kind = VariableKind::Real { start, unit: attributes.unit, min: attributes.min, max: attributes.max };
-            self.push(format!("{name}[{}]", i + 1), causality, variability, kind, attributes);
+            let kind = VariableKind::Real {
+                start,
+                unit: attributes.unit,
+                min: attributes.min,
+                max: attributes.max,
+            };
+            self.push(
+                format!("{name}[{}]", i + 1),
+                causality,
+                variability,
+                kind,
+                attributes,
+            );
         }
-        SlotRange { start: start_slot, len: starts.len() }
+        SlotRange {
+            start: start_slot,
+            len: starts.len(),
+        }
     }
 
     /// Adds the Real scalar `name` and returns its storage slot.
-    pub fn add_real(&mut self, name: &str, causality: Causality, variability: Variability, start: f64, attributes: &Attributes) -> usize {
-        let kind = VariableKind::Real { start, unit: attributes.unit, min: attributes.min, max: attributes.max };
+    pub fn add_real(
+        &mut self,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+        start: f64,
+        attributes: &Attributes,
+    ) -> usize {
+        let kind = VariableKind::Real {
+            start,
+            unit: attributes.unit,
+            min: attributes.min,
+            max: attributes.max,
+        };
         self.push(name.to_owned(), causality, variability, kind, attributes)
     }
 
     /// Adds the Integer scalar `name` (with optional min/max) and returns its storage slot.
-    pub fn add_integer(&mut self, name: &str, causality: Causality, variability: Variability, start: i32, min_max: Option<(i32, i32)>, attributes: &Attributes) -> usize {
-        let kind = VariableKind::Integer { start, min: min_max.map(|m| m.0), max: min_max.map(|m| m.1) };
+    pub fn add_integer(
+        &mut self,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+        start: i32,
+        min_max: Option<(i32, i32)>,
+        attributes: &Attributes,
+    ) -> usize {
+        let kind = VariableKind::Integer {
+            start,
+            min: min_max.map(|m| m.0),
+            max: min_max.map(|m| m.1),
+        };
         self.push(name.to_owned(), causality, variability, kind, attributes)
     }
 
     /// Adds the Boolean scalar `name` and returns its storage slot.
-    pub fn add_boolean(&mut self, name: &str, causality: Causality, variability: Variability, start: bool, attributes: &Attributes) -> usize {
-        self.push(name.to_owned(), causality, variability, VariableKind::Boolean { start }, attributes)
+    pub fn add_boolean(
+        &mut self,
+        name: &str,
+        causality: Causality,
+        variability: Variability,
+        start: bool,
+        attributes: &Attributes,
+    ) -> usize {
+        self.push(
+            name.to_owned(),
+            causality,
+            variability,
+            VariableKind::Boolean { start },
+            attributes,
+        )
     }
 
     /// Value references of the variables of `base_type` stored in `slots`.
@@ -284,7 +349,13 @@ impl VariableTable {
 
     /// Declares, for every variable of `base_type` in `outputs`, the direct-feedthrough
     /// dependencies (`ModelStructure/Outputs`) and the initialization dependencies.
-    pub fn set_dependencies(&mut self, base_type: BaseType, outputs: SlotRange, output_dependencies: &[u32], initial_dependencies: &[u32]) {
+    pub fn set_dependencies(
+        &mut self,
+        base_type: BaseType,
+        outputs: SlotRange,
+        output_dependencies: &[u32],
+        initial_dependencies: &[u32],
+    ) {
         for v in &mut self.variables {
             if v.base_type() == base_type && outputs.range().contains(&v.slot) {
                 v.output_dependencies = output_dependencies.to_vec();
@@ -293,9 +364,34 @@ impl VariableTable {
         }
     }
 
+    /// Declares the dependencies of the single variable `vr` (see [`ScalarVariable`]);
+    /// false if there is no such variable.
+    pub fn set_variable_dependencies(
+        &mut self,
+        vr: u32,
+        output_dependencies: &[u32],
+        initial_dependencies: &[u32],
+    ) -> bool {
+        match usize::try_from(vr)
+            .ok()
+            .and_then(|i| self.variables.get_mut(i))
+        {
+            Some(v) => {
+                v.output_dependencies = output_dependencies.to_vec();
+                v.initial_dependencies = initial_dependencies.to_vec();
+                true
+            }
+            None => false,
+        }
+    }
+
     /// The start values of every variable, in storage layout.
     pub fn start_values(&self) -> Values {
-        let mut values = Values { real: vec![0.0; self.reals], integer: vec![0; self.integers], boolean: vec![false; self.booleans] };
+        let mut values = Values {
+            real: vec![0.0; self.reals],
+            integer: vec![0; self.integers],
+            boolean: vec![false; self.booleans],
+        };
         for v in &self.variables {
             match v.kind {
                 VariableKind::Real { start, .. } => values.real[v.slot] = start,

@@ -1,0 +1,111 @@
+//! The plant FMU binary through its C ABI, loaded with libloading (fmu::conformance).
+
+use fmu::conformance::{self, real_vrs, FmuLibrary};
+use fmu::{Causality, FmuModel};
+use fmu_plant::PlantModel;
+use std::path::PathBuf;
+
+/// The cdylib cargo built for this test run: target/<profile>/deps/libfmu_plant.so, next
+/// to the test executable (cargo test does not copy it up to target/<profile>).
+fn library_path() -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    exe.parent()
+        .expect("target/<profile>/deps")
+        .join("libfmu_plant.so")
+}
+
+fn library() -> FmuLibrary {
+    FmuLibrary::load(&library_path()).expect("load the plant cdylib")
+}
+
+fn guid() -> &'static str {
+    &PlantModel::info().guid
+}
+
+fn torques(scale: f64) -> Vec<(u32, f64)> {
+    real_vrs(PlantModel::variables(), Causality::Input)
+        .into_iter()
+        .enumerate()
+        .map(|(i, vr)| (vr, scale * (1.0 + i as f64)))
+        .collect()
+}
+
+fn outputs() -> Vec<u32> {
+    real_vrs(PlantModel::variables(), Causality::Output)
+}
+
+#[test]
+fn exports_exactly_the_34_functions() {
+    conformance::check_exported_symbols(&library_path()).unwrap();
+}
+
+#[test]
+fn reports_version_and_platform() {
+    conformance::check_version_and_platform(&library()).unwrap();
+}
+
+#[test]
+fn wrong_guid_and_bad_arguments_give_null_and_a_log_line() {
+    conformance::check_instantiate_rejections(&library(), guid()).unwrap();
+}
+
+#[test]
+fn out_of_order_calls_are_errors() {
+    conformance::check_call_sequence(&library(), guid()).unwrap();
+}
+
+#[test]
+fn non_finite_inputs_are_rejected() {
+    conformance::check_non_finite_inputs(&library(), guid(), PlantModel::variables()).unwrap();
+}
+
+#[test]
+fn unknown_value_references_are_rejected() {
+    conformance::check_value_reference_checks(&library(), guid(), PlantModel::variables()).unwrap();
+}
+
+#[test]
+fn percent_in_logged_strings_is_verbatim() {
+    conformance::check_percent_in_log(&library(), guid()).unwrap();
+}
+
+#[test]
+fn debug_logging_honours_categories() {
+    conformance::check_log_categories(&library(), guid()).unwrap();
+}
+
+#[test]
+fn instances_are_independent_also_on_threads() {
+    conformance::check_independent_instances(
+        &library(),
+        guid(),
+        &torques(0.5),
+        &torques(-0.3),
+        &outputs(),
+    )
+    .unwrap();
+}
+
+#[test]
+fn reset_reproduces_the_first_run() {
+    let (vr, _) = PlantModel::variables()
+        .by_name("friction[1]")
+        .expect("friction[1]");
+    conformance::check_reset_rerun(&library(), guid(), &[(vr, 0.7)], &torques(0.5), &outputs())
+        .unwrap();
+}
+
+#[test]
+fn fmu_state_rollback_and_serialization_continue_identically() {
+    conformance::check_fmu_state_rollback(&library(), guid(), &torques(0.5), &outputs()).unwrap();
+}
+
+#[test]
+fn survives_1000_instantiate_free_cycles() {
+    conformance::check_instantiate_free_cycles(&library(), guid(), 1000).unwrap();
+}
+
+#[test]
+fn survives_repeated_load_unload() {
+    conformance::check_repeated_load_unload(&library_path(), guid(), 20).unwrap();
+}

@@ -1,0 +1,965 @@
+//! C-ABI conformance checks of a built FMU binary (feature `conformance`): loads the
+//! shared library with libloading and drives it exactly like an importer would. Each
+//! `check_*` returns `Err(description)` on the first violation, so an FMU crate's tests are
+//! one line per check (see fmu/plant/tests/c_api.rs).
+//!
+//! The test logger is a non-variadic function called through the variadic
+//! `fmi2CallbackLogger` type: this is ABI-compatible for pointer arguments on the x86-64 and
+//! AArch64 System V ABIs (Linux), and the FMU always passes exactly `"%s", message`.
+
+use crate::fmi2_types::*;
+use crate::variable::{BaseType, Causality, VariableTable};
+use crate::FMI2_CS_FUNCTIONS;
+use libloading::Library;
+use std::ffi::{c_char, CStr, CString};
+use std::path::Path;
+use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+
+/// One message received by the test logger.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LogRecord {
+    /// Instance name argument.
+    pub instance: String,
+    /// Status argument.
+    pub status: Fmi2Status,
+    /// Category argument.
+    pub category: String,
+    /// The format string (must be `"%s"`).
+    pub format: String,
+    /// The first variadic argument, read as a string when the format is `"%s"`.
+    pub message: String,
+}
+
+/// Where the test logger stores messages (the `componentEnvironment`).
+#[derive(Debug, Default)]
+pub struct LogSink {
+    records: Mutex<Vec<LogRecord>>,
+}
+
+impl LogSink {
+    /// Every message so far.
+    pub fn records(&self) -> Vec<LogRecord> {
+        self.records.lock().map(|r| r.clone()).unwrap_or_default()
+    }
+    /// Forgets the messages so far.
+    pub fn clear(&self) {
+        if let Ok(mut r) = self.records.lock() {
+            r.clear();
+        }
+    }
+}
+
+unsafe fn lossy(ptr: *const c_char) -> String {
+    if ptr.is_null() {
+        String::from("<NULL>")
+    } else {
+        CStr::from_ptr(ptr).to_string_lossy().into_owned()
+    }
+}
+
+unsafe extern "C" fn record_log(
+    environment: Fmi2ComponentEnvironment,
+    instance: Fmi2String,
+    status: Fmi2Status,
+    category: Fmi2String,
+    format: Fmi2String,
+    argument: Fmi2String,
+) {
+    let sink = &*environment.cast::<LogSink>();
+    let format_text = lossy(format);
+    let message = if format_text == "%s" {
+        lossy(argument)
+    } else {
+        format_text.clone()
+    };
+    let record = LogRecord {
+        instance: lossy(instance),
+        status,
+        category: lossy(category),
+        format: format_text,
+        message,
+    };
+    if let Ok(mut r) = sink.records.lock() {
+        r.push(record);
+    }
+}
+
+type RecordLogFn = unsafe extern "C" fn(
+    Fmi2ComponentEnvironment,
+    Fmi2String,
+    Fmi2Status,
+    Fmi2String,
+    Fmi2String,
+    Fmi2String,
+);
+
+fn test_logger() -> Fmi2CallbackLogger {
+    // SAFETY: see the module documentation (pointer arguments, fixed "%s" format).
+    Some(unsafe {
+        std::mem::transmute::<
+            RecordLogFn,
+            unsafe extern "C" fn(
+                Fmi2ComponentEnvironment,
+                Fmi2String,
+                Fmi2Status,
+                Fmi2String,
+                Fmi2String,
+                ...
+            ),
+        >(record_log)
+    })
+}
+
+type InstantiateFn = unsafe extern "C" fn(
+    Fmi2String,
+    Fmi2Type,
+    Fmi2String,
+    Fmi2String,
+    *const Fmi2CallbackFunctions,
+    Fmi2Boolean,
+    Fmi2Boolean,
+) -> Fmi2Component;
+type ComponentFn = unsafe extern "C" fn(Fmi2Component) -> Fmi2Status;
+type FreeFn = unsafe extern "C" fn(Fmi2Component);
+type SetupFn = unsafe extern "C" fn(
+    Fmi2Component,
+    Fmi2Boolean,
+    Fmi2Real,
+    Fmi2Real,
+    Fmi2Boolean,
+    Fmi2Real,
+) -> Fmi2Status;
+type GetRealFn = unsafe extern "C" fn(
+    Fmi2Component,
+    *const Fmi2ValueReference,
+    usize,
+    *mut Fmi2Real,
+) -> Fmi2Status;
+type SetRealFn = unsafe extern "C" fn(
+    Fmi2Component,
+    *const Fmi2ValueReference,
+    usize,
+    *const Fmi2Real,
+) -> Fmi2Status;
+type GetIntegerFn = unsafe extern "C" fn(
+    Fmi2Component,
+    *const Fmi2ValueReference,
+    usize,
+    *mut Fmi2Integer,
+) -> Fmi2Status;
+type DoStepFn = unsafe extern "C" fn(Fmi2Component, Fmi2Real, Fmi2Real, Fmi2Boolean) -> Fmi2Status;
+type DebugLoggingFn =
+    unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> Fmi2Status;
+type GetStateFn = unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status;
+type SetStateFn = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState) -> Fmi2Status;
+type StateSizeFn = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> Fmi2Status;
+type SerializeFn =
+    unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> Fmi2Status;
+type DeserializeFn =
+    unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> Fmi2Status;
+type VersionFn = unsafe extern "C" fn() -> *const c_char;
+
+/// The FMI functions the checks call, resolved from a loaded library.
+#[derive(Clone, Copy, Debug)]
+pub struct Fmi2Api {
+    /// fmi2GetVersion.
+    pub get_version: VersionFn,
+    /// fmi2GetTypesPlatform.
+    pub get_types_platform: VersionFn,
+    /// fmi2Instantiate.
+    pub instantiate: InstantiateFn,
+    /// fmi2FreeInstance.
+    pub free_instance: FreeFn,
+    /// fmi2SetupExperiment.
+    pub setup_experiment: SetupFn,
+    /// fmi2EnterInitializationMode.
+    pub enter_initialization_mode: ComponentFn,
+    /// fmi2ExitInitializationMode.
+    pub exit_initialization_mode: ComponentFn,
+    /// fmi2Terminate.
+    pub terminate: ComponentFn,
+    /// fmi2Reset.
+    pub reset: ComponentFn,
+    /// fmi2GetReal.
+    pub get_real: GetRealFn,
+    /// fmi2SetReal.
+    pub set_real: SetRealFn,
+    /// fmi2GetInteger.
+    pub get_integer: GetIntegerFn,
+    /// fmi2DoStep.
+    pub do_step: DoStepFn,
+    /// fmi2SetDebugLogging.
+    pub set_debug_logging: DebugLoggingFn,
+    /// fmi2GetFMUstate.
+    pub get_fmu_state: GetStateFn,
+    /// fmi2SetFMUstate.
+    pub set_fmu_state: SetStateFn,
+    /// fmi2FreeFMUstate.
+    pub free_fmu_state: GetStateFn,
+    /// fmi2SerializedFMUstateSize.
+    pub serialized_fmu_state_size: StateSizeFn,
+    /// fmi2SerializeFMUstate.
+    pub serialize_fmu_state: SerializeFn,
+    /// fmi2DeSerializeFMUstate.
+    pub deserialize_fmu_state: DeserializeFn,
+}
+
+/// A loaded FMU binary.
+#[derive(Debug)]
+pub struct FmuLibrary {
+    /// The resolved functions (valid while `_library` lives).
+    pub api: Fmi2Api,
+    _library: Library,
+}
+
+impl FmuLibrary {
+    /// Loads the shared library at `path` and resolves the functions.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        // SAFETY: loading an FMU runs no initialisers beyond Rust's (none with side effects).
+        let library = unsafe { Library::new(path) }
+            .map_err(|e| format!("loading {}: {e}", path.display()))?;
+        macro_rules! sym {
+            ($name:literal) => {
+                // SAFETY: the symbol has the FMI 2.0 signature of the type it is read as.
+                *unsafe { library.get(concat!($name, "\0").as_bytes()) }
+                    .map_err(|e| format!("{}: {e}", $name))?
+            };
+        }
+        let api = Fmi2Api {
+            get_version: sym!("fmi2GetVersion"),
+            get_types_platform: sym!("fmi2GetTypesPlatform"),
+            instantiate: sym!("fmi2Instantiate"),
+            free_instance: sym!("fmi2FreeInstance"),
+            setup_experiment: sym!("fmi2SetupExperiment"),
+            enter_initialization_mode: sym!("fmi2EnterInitializationMode"),
+            exit_initialization_mode: sym!("fmi2ExitInitializationMode"),
+            terminate: sym!("fmi2Terminate"),
+            reset: sym!("fmi2Reset"),
+            get_real: sym!("fmi2GetReal"),
+            set_real: sym!("fmi2SetReal"),
+            get_integer: sym!("fmi2GetInteger"),
+            do_step: sym!("fmi2DoStep"),
+            set_debug_logging: sym!("fmi2SetDebugLogging"),
+            get_fmu_state: sym!("fmi2GetFMUstate"),
+            set_fmu_state: sym!("fmi2SetFMUstate"),
+            free_fmu_state: sym!("fmi2FreeFMUstate"),
+            serialized_fmu_state_size: sym!("fmi2SerializedFMUstateSize"),
+            serialize_fmu_state: sym!("fmi2SerializeFMUstate"),
+            deserialize_fmu_state: sym!("fmi2DeSerializeFMUstate"),
+        };
+        Ok(FmuLibrary {
+            api,
+            _library: library,
+        })
+    }
+}
+
+/// An instance with its own log sink; freed on drop.
+#[derive(Debug)]
+pub struct TestInstance {
+    /// The functions.
+    pub api: Fmi2Api,
+    /// The `fmi2Component`.
+    pub component: Fmi2Component,
+    /// Messages logged by this instance.
+    pub sink: Box<LogSink>,
+    _callbacks: Box<Fmi2CallbackFunctions>,
+}
+
+// SAFETY: an instance is used by one thread at a time (moved, never shared).
+unsafe impl Send for TestInstance {}
+
+/// A fresh log sink and callbacks pointing at it.
+pub fn callbacks_with_sink() -> (Box<LogSink>, Box<Fmi2CallbackFunctions>) {
+    let sink = Box::new(LogSink::default());
+    let environment = (&*sink as *const LogSink).cast_mut().cast();
+    let callbacks = Box::new(Fmi2CallbackFunctions {
+        logger: test_logger(),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: environment,
+    });
+    (sink, callbacks)
+}
+
+impl TestInstance {
+    /// `fmi2Instantiate(name, CoSimulation, guid, NULL resources, logging off)`.
+    pub fn new(library: &FmuLibrary, name: &str, guid: &str) -> Result<Self, String> {
+        let (sink, callbacks) = callbacks_with_sink();
+        let c_name = CString::new(name).map_err(|e| e.to_string())?;
+        let c_guid = CString::new(guid).map_err(|e| e.to_string())?;
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let component = unsafe {
+            (library.api.instantiate)(
+                c_name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                c_guid.as_ptr(),
+                c"file:///tmp/resources/".as_ptr(),
+                &*callbacks,
+                FMI2_FALSE,
+                FMI2_FALSE,
+            )
+        };
+        if component.is_null() {
+            return Err(format!(
+                "fmi2Instantiate returned NULL; log: {:?}",
+                sink.records()
+            ));
+        }
+        Ok(TestInstance {
+            api: library.api,
+            component,
+            sink,
+            _callbacks: callbacks,
+        })
+    }
+
+    /// setupExperiment(0) + enter/exit initialization with the `parameters` set in between.
+    pub fn initialize(&self, parameters: &[(u32, f64)]) -> Result<(), String> {
+        expect_ok(
+            "fmi2SetupExperiment",
+            unsafe {
+                (self.api.setup_experiment)(self.component, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0)
+            },
+            self,
+        )?;
+        expect_ok(
+            "fmi2EnterInitializationMode",
+            unsafe { (self.api.enter_initialization_mode)(self.component) },
+            self,
+        )?;
+        for &(vr, value) in parameters {
+            expect_ok("fmi2SetReal", self.set_real(&[vr], &[value]), self)?;
+        }
+        expect_ok(
+            "fmi2ExitInitializationMode",
+            unsafe { (self.api.exit_initialization_mode)(self.component) },
+            self,
+        )
+    }
+
+    /// fmi2SetReal.
+    pub fn set_real(&self, vrs: &[u32], values: &[f64]) -> Fmi2Status {
+        let n = vrs.len().min(values.len());
+        // SAFETY: both arrays hold n elements.
+        unsafe { (self.api.set_real)(self.component, vrs.as_ptr(), n, values.as_ptr()) }
+    }
+
+    /// fmi2GetReal into a new vector (status, values).
+    pub fn get_real(&self, vrs: &[u32]) -> (Fmi2Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: both arrays hold vrs.len() elements.
+        let status = unsafe {
+            (self.api.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        (status, out)
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&self, time: f64, step: f64) -> Fmi2Status {
+        // SAFETY: live component.
+        unsafe { (self.api.do_step)(self.component, time, step, FMI2_TRUE) }
+    }
+
+    /// Runs `steps` steps of `step` s from `t0`, setting `inputs` before each, returning the
+    /// Reals `observed` after every step.
+    pub fn run(
+        &self,
+        t0: f64,
+        step: f64,
+        steps: usize,
+        inputs: &[(u32, f64)],
+        observed: &[u32],
+    ) -> Result<Vec<Vec<f64>>, String> {
+        let (vrs, values): (Vec<u32>, Vec<f64>) = inputs.iter().copied().unzip();
+        let mut trace = Vec::with_capacity(steps);
+        for k in 0..steps {
+            expect_ok("fmi2SetReal", self.set_real(&vrs, &values), self)?;
+            expect_ok("fmi2DoStep", self.do_step(t0 + k as f64 * step, step), self)?;
+            let (status, out) = self.get_real(observed);
+            expect_ok("fmi2GetReal", status, self)?;
+            trace.push(out);
+        }
+        Ok(trace)
+    }
+}
+
+impl Drop for TestInstance {
+    fn drop(&mut self) {
+        // SAFETY: the component came from fmi2Instantiate and is freed once.
+        unsafe { (self.api.free_instance)(self.component) }
+    }
+}
+
+fn expect_ok(function: &str, status: Fmi2Status, instance: &TestInstance) -> Result<(), String> {
+    if status == Fmi2Status::Ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "{function} returned {status:?}; log: {:?}",
+            instance.sink.records()
+        ))
+    }
+}
+
+fn ensure(condition: bool, message: impl FnOnce() -> String) -> Result<(), String> {
+    if condition {
+        Ok(())
+    } else {
+        Err(message())
+    }
+}
+
+/// Value references of every variable with `causality` and type Real.
+pub fn real_vrs(table: &VariableTable, causality: Causality) -> Vec<u32> {
+    table
+        .variables()
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == causality && v.base_type() == BaseType::Real)
+        .filter_map(|(i, _)| u32::try_from(i).ok())
+        .collect()
+}
+
+/// `nm -D --defined-only` of `path` lists exactly the 34 FMI 2.0 CS functions.
+pub fn check_exported_symbols(path: &Path) -> Result<(), String> {
+    let output = std::process::Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(path)
+        .output()
+        .map_err(|e| format!("running nm: {e}"))?;
+    let text = String::from_utf8_lossy(&output.stdout);
+    let mut exported: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(2))
+        .collect();
+    exported.sort_unstable();
+    let mut expected: Vec<&str> = FMI2_CS_FUNCTIONS.to_vec();
+    expected.sort_unstable();
+    ensure(exported == expected, || {
+        format!("exported symbols differ from the 34 FMI 2.0 CS functions: {exported:?}")
+    })
+}
+
+/// Version "2.0", platform "default".
+pub fn check_version_and_platform(library: &FmuLibrary) -> Result<(), String> {
+    // SAFETY: both return static NUL-terminated strings.
+    let (version, platform) = unsafe {
+        (
+            lossy((library.api.get_version)()),
+            lossy((library.api.get_types_platform)()),
+        )
+    };
+    ensure(version == "2.0" && platform == "default", || {
+        format!("version {version:?}, platform {platform:?}")
+    })
+}
+
+/// Wrong GUID, NULL GUID, Model Exchange, missing name, missing callbacks → NULL, logged.
+pub fn check_instantiate_rejections(library: &FmuLibrary, guid: &str) -> Result<(), String> {
+    let c_guid = CString::new(guid).map_err(|e| e.to_string())?;
+    let cases: [(&str, *const c_char, Fmi2Type, *const c_char, &str); 4] = [
+        (
+            "wrong GUID",
+            c"inst".as_ptr(),
+            FMI2_CO_SIMULATION,
+            c"{00000000-0000-0000-0000-000000000000}".as_ptr(),
+            "GUID",
+        ),
+        (
+            "NULL GUID",
+            c"inst".as_ptr(),
+            FMI2_CO_SIMULATION,
+            null(),
+            "GUID",
+        ),
+        (
+            "Model Exchange",
+            c"inst".as_ptr(),
+            FMI2_MODEL_EXCHANGE,
+            c_guid.as_ptr(),
+            "fmuType",
+        ),
+        (
+            "NULL instance name",
+            null(),
+            FMI2_CO_SIMULATION,
+            c_guid.as_ptr(),
+            "instance name",
+        ),
+    ];
+    for (case, name, kind, g, keyword) in cases {
+        let (sink, callbacks) = callbacks_with_sink();
+        // SAFETY: valid (or deliberately NULL) strings and live callbacks.
+        let c = unsafe {
+            (library.api.instantiate)(name, kind, g, null(), &*callbacks, FMI2_FALSE, FMI2_FALSE)
+        };
+        ensure(c.is_null(), || {
+            format!("{case}: fmi2Instantiate did not return NULL")
+        })?;
+        let records = sink.records();
+        ensure(
+            records
+                .iter()
+                .any(|r| r.status == Fmi2Status::Error && r.message.contains(keyword)),
+            || format!("{case}: no error mentioning {keyword:?} logged: {records:?}"),
+        )?;
+    }
+    // SAFETY: NULL callbacks must be rejected without being dereferenced.
+    let c = unsafe {
+        (library.api.instantiate)(
+            c"inst".as_ptr(),
+            FMI2_CO_SIMULATION,
+            c_guid.as_ptr(),
+            null(),
+            null(),
+            FMI2_FALSE,
+            FMI2_FALSE,
+        )
+    };
+    ensure(c.is_null(), || {
+        "NULL callbacks: fmi2Instantiate did not return NULL".to_owned()
+    })
+}
+
+/// Calls out of order return fmi2Error with a log line and leave the instance in the
+/// Error state (further steps fail) until fmi2Reset, after which a normal run works.
+pub fn check_call_sequence(library: &FmuLibrary, guid: &str) -> Result<(), String> {
+    let inst = TestInstance::new(library, "sequence", guid)?;
+    let api = inst.api;
+    let c = inst.component;
+    // SAFETY: live component throughout.
+    unsafe {
+        ensure(
+            (api.do_step)(c, 0.0, 0.001, FMI2_TRUE) == Fmi2Status::Error,
+            || "fmi2DoStep before initialization was accepted".to_owned(),
+        )?;
+        ensure(
+            inst.sink
+                .records()
+                .iter()
+                .any(|r| r.status == Fmi2Status::Error && r.message.contains("fmi2DoStep")),
+            || {
+                format!(
+                    "no log line for the illegal fmi2DoStep: {:?}",
+                    inst.sink.records()
+                )
+            },
+        )?;
+        ensure(
+            (api.exit_initialization_mode)(c) == Fmi2Status::Error,
+            || "fmi2ExitInitializationMode in the Error state was accepted".to_owned(),
+        )?;
+        ensure((api.reset)(c) == Fmi2Status::Ok, || {
+            "fmi2Reset failed".to_owned()
+        })?;
+        ensure(
+            (api.exit_initialization_mode)(c) == Fmi2Status::Error,
+            || "fmi2ExitInitializationMode before Enter was accepted".to_owned(),
+        )?;
+        ensure((api.reset)(c) == Fmi2Status::Ok, || {
+            "fmi2Reset failed".to_owned()
+        })?;
+        inst.initialize(&[])?;
+        ensure(
+            (api.enter_initialization_mode)(c) == Fmi2Status::Error,
+            || "second fmi2EnterInitializationMode was accepted".to_owned(),
+        )?;
+        ensure(
+            (api.do_step)(c, 0.0, 0.001, FMI2_TRUE) == Fmi2Status::Error,
+            || "fmi2DoStep in the Error state was accepted".to_owned(),
+        )?;
+        ensure((api.reset)(c) == Fmi2Status::Ok, || {
+            "fmi2Reset failed".to_owned()
+        })?;
+        inst.initialize(&[])?;
+        ensure(
+            (api.do_step)(c, 0.5, 0.001, FMI2_TRUE) == Fmi2Status::Error,
+            || "fmi2DoStep at the wrong communication point was accepted".to_owned(),
+        )?;
+        ensure((api.reset)(c) == Fmi2Status::Ok, || {
+            "fmi2Reset failed".to_owned()
+        })?;
+        inst.initialize(&[])?;
+        ensure(
+            (api.do_step)(c, 0.0, -0.001, FMI2_TRUE) == Fmi2Status::Error,
+            || "negative step accepted".to_owned(),
+        )?;
+        ensure((api.reset)(c) == Fmi2Status::Ok, || {
+            "fmi2Reset failed".to_owned()
+        })?;
+        inst.initialize(&[])?;
+        expect_ok("fmi2DoStep", (api.do_step)(c, 0.0, 0.001, FMI2_TRUE), &inst)?;
+        expect_ok("fmi2Terminate", (api.terminate)(c), &inst)?;
+        ensure(
+            (api.do_step)(c, 0.001, 0.001, FMI2_TRUE) == Fmi2Status::Error,
+            || "fmi2DoStep after fmi2Terminate accepted".to_owned(),
+        )?;
+    }
+    Ok(())
+}
+
+/// NaN and ±Inf inputs are rejected with fmi2Error and a log line; outputs stay finite.
+pub fn check_non_finite_inputs(
+    library: &FmuLibrary,
+    guid: &str,
+    table: &VariableTable,
+) -> Result<(), String> {
+    let inputs = real_vrs(table, Causality::Input);
+    let outputs = real_vrs(table, Causality::Output);
+    let Some(&input) = inputs.first() else {
+        return Ok(());
+    };
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let inst = TestInstance::new(library, "nan", guid)?;
+        inst.initialize(&[])?;
+        inst.sink.clear();
+        ensure(inst.set_real(&[input], &[bad]) == Fmi2Status::Error, || {
+            format!("input {bad} accepted")
+        })?;
+        ensure(
+            inst.sink
+                .records()
+                .iter()
+                .any(|r| r.status == Fmi2Status::Error && r.message.contains("not finite")),
+            || format!("no log line for input {bad}: {:?}", inst.sink.records()),
+        )?;
+        let (_, values) = inst.get_real(&outputs);
+        ensure(values.iter().all(|x| x.is_finite()), || {
+            format!("non-finite outputs after input {bad}: {values:?}")
+        })?;
+        ensure(inst.do_step(0.0, 0.001) == Fmi2Status::Error, || {
+            "fmi2DoStep after a rejected input was accepted".to_owned()
+        })?;
+    }
+    Ok(())
+}
+
+/// Unknown value references, wrong types and NULL arrays are errors; nvr = 0 is a no-op.
+pub fn check_value_reference_checks(
+    library: &FmuLibrary,
+    guid: &str,
+    table: &VariableTable,
+) -> Result<(), String> {
+    let unknown = u32::try_from(table.variables().len()).map_err(|e| e.to_string())?;
+    let fresh = || -> Result<TestInstance, String> {
+        let inst = TestInstance::new(library, "vr", guid)?;
+        inst.initialize(&[])?;
+        Ok(inst)
+    };
+    let inst = fresh()?;
+    ensure(inst.get_real(&[unknown]).0 == Fmi2Status::Error, || {
+        "fmi2GetReal of an unknown vr accepted".to_owned()
+    })?;
+    ensure(
+        inst.sink
+            .records()
+            .iter()
+            .any(|r| r.message.contains("unknown value reference")),
+        || "no log line for the unknown vr".to_owned(),
+    )?;
+    let inst = fresh()?;
+    ensure(
+        inst.set_real(&[u32::MAX], &[1.0]) == Fmi2Status::Error,
+        || "fmi2SetReal of vr u32::MAX accepted".to_owned(),
+    )?;
+    let inst = fresh()?;
+    let real_output = real_vrs(table, Causality::Output);
+    if let Some(&vr) = real_output.first() {
+        let mut value = 0;
+        // SAFETY: one-element arrays.
+        let status = unsafe { (inst.api.get_integer)(inst.component, &vr, 1, &mut value) };
+        ensure(status == Fmi2Status::Error, || {
+            "fmi2GetInteger of a Real accepted".to_owned()
+        })?;
+        let inst = fresh()?;
+        ensure(inst.set_real(&[vr], &[0.0]) == Fmi2Status::Error, || {
+            "fmi2SetReal of an output accepted".to_owned()
+        })?;
+    }
+    let inst = fresh()?;
+    // SAFETY: nvr = 0 with NULL arrays is legal; nvr = 1 with NULL must be rejected, not read.
+    unsafe {
+        ensure(
+            (inst.api.get_real)(inst.component, null(), 0, null_mut()) == Fmi2Status::Ok,
+            || "nvr = 0 with NULL arrays failed".to_owned(),
+        )?;
+        ensure(
+            (inst.api.get_real)(inst.component, null(), 1, null_mut()) == Fmi2Status::Error,
+            || "NULL arrays with nvr = 1 accepted".to_owned(),
+        )?;
+        ensure(
+            (inst.api.get_real)(null_mut(), null(), 0, null_mut()) == Fmi2Status::Error,
+            || "NULL component accepted".to_owned(),
+        )?;
+    }
+    Ok(())
+}
+
+/// A `%` in a logged string reaches the importer verbatim through the `"%s"` format.
+pub fn check_percent_in_log(library: &FmuLibrary, guid: &str) -> Result<(), String> {
+    let inst = TestInstance::new(library, "percent%s%n%d", guid)?;
+    let category = c"log%s%n%d%%";
+    let categories = [category.as_ptr()];
+    // SAFETY: one valid category string.
+    let status =
+        unsafe { (inst.api.set_debug_logging)(inst.component, FMI2_TRUE, 1, categories.as_ptr()) };
+    ensure(status == Fmi2Status::Error, || {
+        "unknown log category accepted".to_owned()
+    })?;
+    let records = inst.sink.records();
+    ensure(
+        !records.is_empty() && records.iter().all(|r| r.format == "%s"),
+        || format!("log calls not through \"%s\": {records:?}"),
+    )?;
+    ensure(
+        records
+            .iter()
+            .any(|r| r.message.contains("log%s%n%d%%") && r.instance == "percent%s%n%d"),
+        || format!("message with % not passed verbatim: {records:?}"),
+    )
+}
+
+/// fmi2SetDebugLogging honours categories: only enabled ones reach the logger.
+pub fn check_log_categories(library: &FmuLibrary, guid: &str) -> Result<(), String> {
+    let inst = TestInstance::new(library, "categories", guid)?;
+    let calls = [c"logFmiCalls".as_ptr()];
+    // SAFETY: valid category arrays.
+    unsafe {
+        expect_ok(
+            "fmi2SetDebugLogging",
+            (inst.api.set_debug_logging)(inst.component, FMI2_TRUE, 1, calls.as_ptr()),
+            &inst,
+        )?;
+        inst.initialize(&[])?;
+        let records = inst.sink.records();
+        ensure(
+            records.iter().any(|r| {
+                r.category == "logFmiCalls" && r.message.contains("fmi2ExitInitializationMode")
+            }),
+            || format!("logFmiCalls enabled but no call logged: {records:?}"),
+        )?;
+        ensure(records.iter().all(|r| r.category == "logFmiCalls"), || {
+            format!("a disabled category was logged: {records:?}")
+        })?;
+        expect_ok(
+            "fmi2SetDebugLogging",
+            (inst.api.set_debug_logging)(inst.component, FMI2_FALSE, 1, calls.as_ptr()),
+            &inst,
+        )?;
+        inst.sink.clear();
+        expect_ok("fmi2DoStep", inst.do_step(0.0, 0.001), &inst)?;
+        ensure(inst.sink.records().is_empty(), || {
+            format!("logged after disabling: {:?}", inst.sink.records())
+        })?;
+    }
+    Ok(())
+}
+
+/// Two instances in one process, interleaved and on two threads, give the results each gives alone.
+pub fn check_independent_instances(
+    library: &FmuLibrary,
+    guid: &str,
+    inputs_a: &[(u32, f64)],
+    inputs_b: &[(u32, f64)],
+    observed: &[u32],
+) -> Result<(), String> {
+    let steps = 100;
+    let alone = |inputs: &[(u32, f64)]| -> Result<Vec<Vec<f64>>, String> {
+        let inst = TestInstance::new(library, "alone", guid)?;
+        inst.initialize(&[])?;
+        inst.run(0.0, 0.001, steps, inputs, observed)
+    };
+    let reference_a = alone(inputs_a)?;
+    let reference_b = alone(inputs_b)?;
+    ensure(reference_a != reference_b, || {
+        "the two stimuli give identical outputs: choose distinguishing inputs".to_owned()
+    })?;
+    let a = TestInstance::new(library, "a", guid)?;
+    let b = TestInstance::new(library, "b", guid)?;
+    a.initialize(&[])?;
+    b.initialize(&[])?;
+    let (mut trace_a, mut trace_b) = (Vec::new(), Vec::new());
+    for k in 0..steps {
+        let t = k as f64 * 0.001;
+        trace_a.extend(a.run(t, 0.001, 1, inputs_a, observed)?);
+        trace_b.extend(b.run(t, 0.001, 1, inputs_b, observed)?);
+    }
+    ensure(trace_a == reference_a && trace_b == reference_b, || {
+        "interleaved instances influence each other".to_owned()
+    })?;
+    let threads: Vec<_> = [inputs_a.to_vec(), inputs_b.to_vec()]
+        .into_iter()
+        .map(|inputs| {
+            let inst = TestInstance::new(library, "thread", guid);
+            let observed = observed.to_vec();
+            std::thread::spawn(move || -> Result<Vec<Vec<f64>>, String> {
+                let inst = inst?;
+                inst.initialize(&[])?;
+                inst.run(0.0, 0.001, steps, &inputs, &observed)
+            })
+        })
+        .collect();
+    let results: Vec<_> = threads
+        .into_iter()
+        .map(|t| {
+            t.join()
+                .map_err(|_| "thread panicked".to_owned())
+                .and_then(|r| r)
+        })
+        .collect::<Result<_, _>>()?;
+    ensure(
+        results[0] == reference_a && results[1] == reference_b,
+        || "instances on two threads influence each other".to_owned(),
+    )
+}
+
+/// fmi2Reset then the same run reproduces the first run bit for bit.
+pub fn check_reset_rerun(
+    library: &FmuLibrary,
+    guid: &str,
+    parameters: &[(u32, f64)],
+    inputs: &[(u32, f64)],
+    observed: &[u32],
+) -> Result<(), String> {
+    let inst = TestInstance::new(library, "reset", guid)?;
+    inst.initialize(parameters)?;
+    let first = inst.run(0.0, 0.001, 100, inputs, observed)?;
+    // SAFETY: live component.
+    expect_ok(
+        "fmi2Reset",
+        unsafe { (inst.api.reset)(inst.component) },
+        &inst,
+    )?;
+    inst.initialize(parameters)?;
+    let second = inst.run(0.0, 0.001, 100, inputs, observed)?;
+    ensure(first == second, || {
+        "the run after fmi2Reset differs from the first".to_owned()
+    })?;
+    // Reset must restore start values: a run without the parameters equals a fresh instance's.
+    unsafe { (inst.api.reset)(inst.component) };
+    inst.initialize(&[])?;
+    let after_reset = inst.run(0.0, 0.001, 20, inputs, observed)?;
+    let fresh = TestInstance::new(library, "fresh", guid)?;
+    fresh.initialize(&[])?;
+    ensure(
+        after_reset == fresh.run(0.0, 0.001, 20, inputs, observed)?,
+        || "fmi2Reset did not restore the start values".to_owned(),
+    )
+}
+
+/// get/set FMU state and serialize/deserialize (also into another instance) continue identically.
+pub fn check_fmu_state_rollback(
+    library: &FmuLibrary,
+    guid: &str,
+    inputs: &[(u32, f64)],
+    observed: &[u32],
+) -> Result<(), String> {
+    let inst = TestInstance::new(library, "state", guid)?;
+    let api = inst.api;
+    inst.initialize(&[])?;
+    inst.run(0.0, 0.001, 30, inputs, observed)?;
+    let mut state: Fmi2FmuState = null_mut();
+    // SAFETY: live component, valid state pointers throughout.
+    unsafe {
+        expect_ok(
+            "fmi2GetFMUstate",
+            (api.get_fmu_state)(inst.component, &mut state),
+            &inst,
+        )?;
+        let continuation = inst.run(0.030, 0.001, 50, inputs, observed)?;
+        expect_ok(
+            "fmi2SetFMUstate",
+            (api.set_fmu_state)(inst.component, state),
+            &inst,
+        )?;
+        ensure(
+            inst.run(0.030, 0.001, 50, inputs, observed)? == continuation,
+            || "continuation after fmi2SetFMUstate differs".to_owned(),
+        )?;
+        let mut size = 0usize;
+        expect_ok(
+            "fmi2SerializedFMUstateSize",
+            (api.serialized_fmu_state_size)(inst.component, state, &mut size),
+            &inst,
+        )?;
+        let mut bytes = vec![0 as Fmi2Byte; size];
+        expect_ok(
+            "fmi2SerializeFMUstate",
+            (api.serialize_fmu_state)(inst.component, state, bytes.as_mut_ptr(), size),
+            &inst,
+        )?;
+        expect_ok(
+            "fmi2FreeFMUstate",
+            (api.free_fmu_state)(inst.component, &mut state),
+            &inst,
+        )?;
+        ensure(state.is_null(), || {
+            "fmi2FreeFMUstate did not set the state to NULL".to_owned()
+        })?;
+        let other = TestInstance::new(library, "other", guid)?;
+        let mut restored: Fmi2FmuState = null_mut();
+        expect_ok(
+            "fmi2DeSerializeFMUstate",
+            (api.deserialize_fmu_state)(other.component, bytes.as_ptr(), size, &mut restored),
+            &other,
+        )?;
+        expect_ok(
+            "fmi2SetFMUstate",
+            (api.set_fmu_state)(other.component, restored),
+            &other,
+        )?;
+        ensure(
+            other.run(0.030, 0.001, 50, inputs, observed)? == continuation,
+            || "continuation after deserialization in another instance differs".to_owned(),
+        )?;
+        expect_ok(
+            "fmi2FreeFMUstate",
+            (api.free_fmu_state)(other.component, &mut restored),
+            &other,
+        )?;
+        let mut corrupt = bytes.clone();
+        corrupt[0] ^= 0x55;
+        let mut rejected: Fmi2FmuState = null_mut();
+        ensure(
+            (api.deserialize_fmu_state)(other.component, corrupt.as_ptr(), size, &mut rejected)
+                == Fmi2Status::Error
+                && rejected.is_null(),
+            || "a corrupt serialized state was accepted".to_owned(),
+        )?;
+    }
+    Ok(())
+}
+
+/// `cycles` instantiate/initialize/free cycles succeed.
+pub fn check_instantiate_free_cycles(
+    library: &FmuLibrary,
+    guid: &str,
+    cycles: usize,
+) -> Result<(), String> {
+    for k in 0..cycles {
+        let inst =
+            TestInstance::new(library, "cycle", guid).map_err(|e| format!("cycle {k}: {e}"))?;
+        inst.initialize(&[])
+            .map_err(|e| format!("cycle {k}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// The library can be loaded, used and unloaded `times` times.
+pub fn check_repeated_load_unload(path: &Path, guid: &str, times: usize) -> Result<(), String> {
+    for k in 0..times {
+        let library = FmuLibrary::load(path)?;
+        let inst =
+            TestInstance::new(&library, "load", guid).map_err(|e| format!("load {k}: {e}"))?;
+        inst.initialize(&[])?;
+        ensure(inst.do_step(0.0, 0.001) == Fmi2Status::Ok, || {
+            format!("load {k}: step failed")
+        })?;
+        drop(inst);
+        drop(library);
+    }
+    Ok(())
+}
