@@ -181,6 +181,7 @@ impl Urdf {
         }
         snapper.transform(&mut tip_transform);
 
+        check_finite(&joints, &tip_transform)?;
         let chain = Chain {
             robot_name: self.name.clone(),
             base_link: self.links[base].name.clone(),
@@ -288,6 +289,34 @@ fn validate_options(options: &ChainOptions) -> Result<(), UrdfError> {
                 problem: "the tool transform has non-finite entries".to_owned(),
             });
         }
+    }
+    Ok(())
+}
+
+/// Every number of the chain must be finite (URDF numbers near f64::MAX can overflow).
+fn check_finite(joints: &[ChainJoint], tip: &Transform) -> Result<(), UrdfError> {
+    let transform_finite = |t: &Transform| {
+        t.rotation
+            .iter()
+            .flatten()
+            .chain(t.translation.iter())
+            .all(|v| v.is_finite())
+    };
+    for joint in joints {
+        let body = &joint.body;
+        let body_finite = body.mass.is_finite()
+            && body.com.iter().all(|v| v.is_finite())
+            && body.inertia.iter().flatten().all(|v| v.is_finite());
+        if !(body_finite && transform_finite(&joint.parent_to_joint)) {
+            return Err(UrdfError::NonFiniteChain {
+                joint: joint.name.clone(),
+            });
+        }
+    }
+    if !transform_finite(tip) {
+        return Err(UrdfError::NonFiniteChain {
+            joint: "tip".to_owned(),
+        });
     }
     Ok(())
 }

@@ -272,6 +272,14 @@ pub enum UrdfError {
         /// 1-based line of the joint.
         line: usize,
     },
+    /// Composing the chain overflowed (URDF numbers near the f64 range).
+    #[error(
+        "chain body of joint '{joint}': transform or inertia overflowed to a non-finite value"
+    )]
+    NonFiniteChain {
+        /// The chain joint (or `tip`) whose data overflowed.
+        joint: String,
+    },
     /// A chain option is invalid (negative or NaN tolerance, non-finite tool offset).
     #[error("invalid chain option {option}: {problem}")]
     InvalidOption {

@@ -39,7 +39,7 @@ pub(crate) fn validate_inertial(
     let moments = principal_moments(&inertial.inertia);
     let scale = moments.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let tolerance = (INERTIA_RELATIVE_TOLERANCE * scale).max(INERTIA_ABSOLUTE_TOLERANCE);
-    if moments[0] < -tolerance {
+    if moments[0] < -tolerance || !moments.iter().all(|m| m.is_finite()) {
         return Err(UrdfError::InertiaNotPositiveDefinite {
             link: link.to_owned(),
             moments,

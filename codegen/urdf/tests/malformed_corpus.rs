@@ -413,3 +413,22 @@ fn invalid_snap_tolerance() {
         "{error:?}"
     );
 }
+
+#[test]
+fn overflowing_numbers_are_an_error() {
+    // Each offset is a finite f64; folding the two fixed joints overflows.
+    let text = r#"<robot name="huge">
+  <link name="base_link"/><link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="revolute"><parent link="base_link"/><child link="a"/>
+    <axis xyz="0 0 1"/></joint>
+  <joint name="f1" type="fixed"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0 1.7e308"/></joint>
+  <joint name="f2" type="fixed"><parent link="b"/><child link="c"/>
+    <origin xyz="0 0 1.7e308"/></joint>
+</robot>"#;
+    let urdf = parse_urdf(text).expect("finite numbers parse");
+    match urdf.chain(&ChainOptions::default()) {
+        Err(UrdfError::NonFiniteChain { joint }) => assert_eq!(joint, "tip"),
+        other => panic!("expected an overflow error, got {other:?}"),
+    }
+}
