@@ -25,4 +25,11 @@ for robot in "${robots[@]}"; do
     esac
     echo "== building FMUs for $robot"
     cargo run --release -p fmu --bin build-fmus -- "${args[@]}" --out "build/fmus/$robot"
+    for role in controller plant; do
+        # build-fmus skips FMU crates that are not ready: that must not pass silently.
+        if [ ! -f "build/fmus/$robot/${robot}_$role.fmu" ]; then
+            echo "fmu_builds: build/fmus/$robot/${robot}_$role.fmu was not produced" >&2
+            exit 1
+        fi
+    done
 done
