@@ -228,17 +228,20 @@ class CoSimulation:
         plant.slave.exitInitializationMode()
         controller.start(0.0, self.controller_parameters)
 
-        def exchange(time: float) -> None:
+        def set_controller_inputs(time: float) -> None:
             read_plant.get(plant_values)
             controller_in[: len(from_plant)] = plant_values[feed_controller]
             if external_names:
                 inputs = self.external_inputs(time)
                 controller_in[len(from_plant) :] = [inputs[name] for name in external_names]
             write_controller.set(controller_in)
+
+        def exchange(time: float) -> None:
+            set_controller_inputs(time)
             read_controller.get(controller_values)
             write_plant.set(controller_values[feed_plant])
 
-        exchange(0.0)
+        set_controller_inputs(0.0)  # the controller initializes from the plant's initial state
         controller.slave.exitInitializationMode()
         for k in range(points):
             time = k * self.step
