@@ -226,10 +226,7 @@ fn chain_options(options: &Options) -> ChainOptions {
     ChainOptions {
         base: options.base.clone(),
         tip: options.tip.clone(),
-        tool: has_tool.then(|| Transform {
-            rotation: urdf_model::rotation_from_rpy_row_major(options.tool_rpy),
-            translation: options.tool_xyz,
-        }),
+        tool: has_tool.then(|| Transform::from_xyz_rpy(options.tool_xyz, options.tool_rpy)),
         snap_tolerance: options.snap_tolerance,
         canonicalize_axes: true,
     }
