@@ -105,22 +105,24 @@ def test_circle_tracking_with_the_other_laws(robot_name, law):
 
 @pytest.mark.parametrize("robot_name", ["arm7"])
 def test_internal_circle_generator(robot_name):
-    """reference = 2: the controller's own circle; p_ref stays on the circle, the plant tracks it."""
+    """reference = 2: the controller's own circle c + r(cos ωt, sin ωt, 0), started at the home pose
+    (c = p₀ − r e_x); p_ref stays on the circle and the plant tracks it within the OSID thresholds."""
     robot = ROBOTS[robot_name]
     position, quaternion = robot.home_pose()
-    center = position + np.array([0.1, 0.0, 0.0])
+    center = position - np.array([0.1, 0.0, 0.0])
     parameters = {"reference": 2, "ref_radius": 0.1, "ref_frequency": 0.5}
     parameters.update(zip(vector_names("ref_center", 3), center))
     result = run_tracking(robot, PoseHold(position, quaternion), stop_time=5.0, controller_parameters=parameters)
     assert_finite(result)
     radius = np.linalg.norm(result.vector("controller.p_ref", 3) - center, axis=1)
-    np.testing.assert_allclose(radius[result.time >= 2.0], 0.1, atol=1e-9)
+    np.testing.assert_allclose(radius, 0.1, atol=1e-9)
     travelled = np.ptp(result.vector("controller.p_ref", 3), axis=0)
-    assert np.max(travelled) >= 0.19  # it really moves around the circle
-    figures = tracking_figures(result, start=2.0, source="controller")
+    assert np.max(travelled) >= 0.19  # it really goes round the circle
+    figures = tracking_figures(result, start=SETTLING, source="controller")
     report("internal circle generator", robot_name, **figures_dict(figures))
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
+    assert figures.max_orientation <= MAX_ORIENTATION
 
 
 @pytest.mark.parametrize("robot_name", REDUNDANT_ARMS)
