@@ -110,7 +110,9 @@ impl<'a, S: Scalar> Configuration<'a, S> {
     }
 
     /// Joints with their transform at q, base → tip.
-    pub fn joints(&self) -> impl DoubleEndedIterator<Item = (&JointModel<S>, &Transform<S>)> {
+    pub fn joints(
+        &self,
+    ) -> impl ExactSizeIterator<Item = (&JointModel<S>, &Transform<S>)> + DoubleEndedIterator {
         self.model.joints.iter().zip(&self.transforms)
     }
 

@@ -16,9 +16,8 @@ pub fn inverse_dynamics<S: Scalar>(
     ddq: &[S],
     gravity: [f64; 3],
 ) -> Result<Vec<S>, AlgorithmError> {
-    let n = config.dof();
-    check_length("dq", dq, n)?;
-    check_length("ddq", ddq, n)?;
+    check_length("dq", dq, config.dof())?;
+    check_length("ddq", ddq, config.dof())?;
     Ok(newton_euler(config, dq, ddq, gravity))
 }
 
@@ -31,7 +30,6 @@ pub(crate) fn newton_euler<S: Scalar>(
     ddq: &[S],
     gravity: [f64; 3],
 ) -> Vec<S> {
-    let n = config.dof();
     let base = Vec3::constant(gravity.map(|g| -g));
     let forces: Vec<Force<S>> = body_accelerations(config, dq, ddq, base)
         .iter()
@@ -52,14 +50,13 @@ pub(crate) fn newton_euler<S: Scalar>(
             Force { moment, force }
         })
         .collect();
-    let mut tau = vec![S::zero(); n];
     let joints: Vec<_> = config.joints().collect();
+    let mut tau = vec![S::zero(); forces.len()];
     let mut carried: Option<Force<S>> = None;
-    for i in (0..n).rev() {
-        let (joint, transform) = joints[i];
+    for (i, (&(joint, transform), &body_force)) in joints.iter().zip(&forces).enumerate().rev() {
         let force = match carried {
-            Some(child) => forces[i] + child,
-            None => forces[i],
+            Some(child) => body_force + child,
+            None => body_force,
         };
         tau[i] = match joint.kind {
             ChainJointKind::Revolute => joint.axis.dot(force.moment),
