@@ -8,7 +8,7 @@ mod emit_fixture;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use codegen::emit::{emit_crate, emit_module, EmitError};
+use codegen::emit::{emit_crate, emit_module, emit_module_with, EmitError, EmitOptions};
 use emit_fixture::{planar_meta, planar_two_link};
 use symbolic::Expr;
 
@@ -98,11 +98,11 @@ fn run(command: &mut Command) -> std::process::Output {
     output
 }
 
-fn build_crate() -> PathBuf {
+fn build_crate(dir_name: &str, options: &EmitOptions) -> PathBuf {
     let (graph, exprs) = planar_two_link();
     let meta = planar_meta();
-    let module = emit_module(&graph, &exprs, &meta).unwrap();
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("planar2-model");
+    let module = emit_module_with(&graph, &exprs, &meta, options).unwrap();
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(dir_name);
     emit_crate(&dir, &module, &meta).unwrap();
     std::fs::create_dir_all(dir.join("src/bin")).unwrap();
     std::fs::write(dir.join("src/bin/dump.rs"), DUMP_RS).unwrap();
@@ -116,7 +116,23 @@ fn build_crate() -> PathBuf {
 
 #[test]
 fn emitted_crate_matches_the_graph_bit_for_bit_through_rust_and_c() {
-    let dir = build_crate();
+    check_crate("planar2-model", &EmitOptions::default());
+}
+
+#[test]
+fn split_functions_compute_the_same_bits() {
+    let options = EmitOptions {
+        max_lets_per_function: 2,
+    };
+    let dir = check_crate("planar2-split-model", &options);
+    let model = std::fs::read_to_string(dir.join("src/model.rs")).unwrap();
+    assert!(model.contains("fn terms_part1("), "terms is split");
+    assert!(model.contains("w[0] = x"), "values cross parts");
+}
+
+/// Builds the crate emitted with `options` and compares its outputs with the graph's.
+fn check_crate(dir_name: &str, options: &EmitOptions) -> PathBuf {
+    let dir = build_crate(dir_name, options);
     let args = [Q[0], Q[1], DQ[0], DQ[1]].map(|x| format!("{x:?}"));
     let rust = run(Command::new(dir.join("target/debug/dump")).args(&args));
     assert_eq!(parse_lines(&rust.stdout), expected_values(true));
@@ -136,6 +152,7 @@ fn emitted_crate_matches_the_graph_bit_for_bit_through_rust_and_c() {
         .arg(&exe));
     let c = run(&mut Command::new(&exe));
     assert_eq!(parse_lines(&c.stdout), expected_values(false));
+    dir
 }
 
 #[test]

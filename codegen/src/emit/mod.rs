@@ -13,6 +13,7 @@
 //! # Ok(()) }
 //! ```
 
+mod chunking;
 mod crate_files;
 mod error;
 mod float_literal;
@@ -25,7 +26,7 @@ use symbolic::OpCount;
 
 pub use crate_files::emit_crate;
 pub use error::EmitError;
-pub use module_text::emit_module;
+pub use module_text::{emit_module, emit_module_with};
 
 /// Everything about the robot the module states besides the expressions.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,4 +64,21 @@ pub struct EmittedModule {
     pub code: String,
     /// Operations per function, in emission order.
     pub op_counts: Vec<FunctionOpCount>,
+}
+
+/// Layout choices of the emitted code (never its results).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EmitOptions {
+    /// Function bodies with more `let`s are split into `#[inline(never)]` parts of at
+    /// most this many, passing shared values through a stack scratch array: LLVM's
+    /// time on one huge basic block grows faster than linearly. 0 never splits.
+    pub max_lets_per_function: usize,
+}
+
+impl Default for EmitOptions {
+    fn default() -> Self {
+        EmitOptions {
+            max_lets_per_function: 2000,
+        }
+    }
 }

@@ -6,10 +6,11 @@ use std::fmt::Write as _;
 use robot_model::{JointLimit, JointType};
 use symbolic::{Expr, Graph};
 
+use super::chunking::split_body;
 use super::float_literal::float_literal;
-use super::rustfmt_layout::array_statement;
+use super::rustfmt_layout::{array_statement, MAX_WIDTH};
 use super::straight_line::{straight_line_body, StraightLineBody};
-use super::{EmitError, EmittedModule, FunctionOpCount, ModuleMeta};
+use super::{EmitError, EmitOptions, EmittedModule, FunctionOpCount, ModuleMeta};
 use crate::ModelExprs;
 
 /// Which joint-space inputs a function takes.
@@ -191,6 +192,7 @@ fn function_text(
     graph: &Graph,
     plan: &FunctionPlan,
     dof: usize,
+    options: &EmitOptions,
 ) -> Result<(String, StraightLineBody), EmitError> {
     if let Some((_, foreign)) = plan.outputs.iter().find(|(_, e)| e.id() >= graph.len()) {
         return Err(EmitError::ForeignExpr {
@@ -215,27 +217,80 @@ fn function_text(
         }
     }
     let q = if uses_q { "q" } else { "_q" };
-    let mut params = format!("{q}: &[f64; DOF]");
+    let mut params = vec![format!("{q}: &[f64; DOF]")];
     if reads_dq {
         let dq = if uses_dq { "dq" } else { "_dq" };
-        let _ = write!(params, ", {dq}: &[f64; DOF]");
+        params.push(format!("{dq}: &[f64; DOF]"));
     }
+    params.push(plan.output_param.to_owned());
     let mut text = String::new();
     let _ = writeln!(text, "/// {}", plan.doc);
     let _ = writeln!(text, "///\n/// {}.", body.op_count);
     text.push_str("#[allow(clippy::approx_constant, clippy::excessive_precision)]\n");
-    let _ = writeln!(
-        text,
-        "pub fn {}({params}, {}) {{",
-        plan.name, plan.output_param
-    );
-    for statement in &body.statements {
-        text.push_str("    ");
-        text.push_str(statement);
-        text.push('\n');
+    let Some(split) = split_body(&body, options.max_lets_per_function) else {
+        text.push_str(&signature(&format!("pub fn {}", plan.name), &params));
+        for statement in body.lets.iter().chain(&body.writes) {
+            let _ = writeln!(text, "    {statement}");
+        }
+        text.push_str("}\n");
+        return Ok((text, body));
+    };
+    // Split: the public function runs the parts in order on one scratch array.
+    let arguments: Vec<&str> = params
+        .iter()
+        .map(|p| p.split(':').next().unwrap_or("").trim_start_matches('_'))
+        .collect();
+    let all_inputs: Vec<String> = params
+        .iter()
+        .map(|p| p.trim_start_matches('_').to_owned())
+        .collect();
+    text.push_str(&signature(&format!("pub fn {}", plan.name), &all_inputs));
+    let _ = writeln!(text, "    let mut w = [0.0; {}];", split.scratch_len);
+    for index in 0..split.parts.len() {
+        let _ = writeln!(
+            text,
+            "    {}_part{index}({}, &mut w);",
+            plan.name,
+            arguments.join(", ")
+        );
     }
     text.push_str("}\n");
+    let mut part_params = all_inputs.clone();
+    part_params.push(format!("w: &mut [f64; {}]", split.scratch_len));
+    for (index, part) in split.parts.iter().enumerate() {
+        let _ = writeln!(
+            text,
+            "\n/// Part {index} of [`{}`] (split so the compiler handles it in pieces).",
+            plan.name
+        );
+        text.push_str("#[inline(never)]\n");
+        text.push_str(
+            "#[allow(unused_variables, clippy::approx_constant, clippy::excessive_precision)]\n",
+        );
+        text.push_str(&signature(
+            &format!("fn {}_part{index}", plan.name),
+            &part_params,
+        ));
+        for statement in &part.statements {
+            let _ = writeln!(text, "    {statement}");
+        }
+        text.push_str("}\n");
+    }
     Ok((text, body))
+}
+
+/// `{head}(params) {` on one line if it fits rustfmt's width, else one parameter per line.
+fn signature(head: &str, params: &[String]) -> String {
+    let one_line = format!("{head}({}) {{", params.join(", "));
+    if one_line.chars().count() <= MAX_WIDTH {
+        return one_line + "\n";
+    }
+    let mut text = format!("{head}(\n");
+    for param in params {
+        let _ = writeln!(text, "    {param},");
+    }
+    text.push_str(") {\n");
+    text
 }
 
 fn joint_type_path(joint_type: JointType) -> &'static str {
@@ -367,12 +422,22 @@ pub fn emit_module(
     exprs: &ModelExprs<Expr>,
     meta: &ModuleMeta,
 ) -> Result<EmittedModule, EmitError> {
+    emit_module_with(graph, exprs, meta, &EmitOptions::default())
+}
+
+/// [`emit_module`] with explicit [`EmitOptions`].
+pub fn emit_module_with(
+    graph: &Graph,
+    exprs: &ModelExprs<Expr>,
+    meta: &ModuleMeta,
+    options: &EmitOptions,
+) -> Result<EmittedModule, EmitError> {
     let dof = validate(exprs, meta)?;
     let plans = plans(exprs);
     let mut functions = Vec::with_capacity(plans.len());
     let mut op_counts = Vec::with_capacity(plans.len());
     for plan in &plans {
-        let (text, body) = function_text(graph, plan, dof)?;
+        let (text, body) = function_text(graph, plan, dof, options)?;
         functions.push(text);
         op_counts.push(FunctionOpCount {
             function: plan.name,

@@ -55,8 +55,10 @@ impl Rendered {
 /// The body of one generated function.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct StraightLineBody {
-    /// Statements in order, without indentation.
-    pub statements: Vec<String>,
+    /// `let` statements in order, without indentation.
+    pub lets: Vec<String>,
+    /// Output assignments (`target = value;`), after all `lets`.
+    pub writes: Vec<String>,
     /// Operations executed by the statements.
     pub op_count: OpCount,
     /// Names of the variables read, sorted.
@@ -94,12 +96,13 @@ pub(crate) fn straight_line_body(graph: &Graph, outputs: &[(String, Expr)]) -> S
         };
         emitter.rendered.insert(expr, rendered);
     }
-    for (target, expr) in outputs {
-        let code = emitter.rendered_of(*expr).code.clone();
-        emitter.statements.push(format!("{target} = {code};"));
-    }
+    let writes = outputs
+        .iter()
+        .map(|(target, expr)| format!("{target} = {};", emitter.rendered_of(*expr).code))
+        .collect();
     StraightLineBody {
-        statements: emitter.statements,
+        lets: emitter.statements,
+        writes,
         op_count: schedule.op_count(),
         variables: emitter.variables,
     }
