@@ -56,7 +56,7 @@ def test_plant_alone_with_simulate_fmu_falls_like_pinocchio(robot_name):
     integrator_step, duration = 1e-4, 0.2
     start = dict(zip(vector_names("q0", dof), robot.home))
     start["integrator_step"] = integrator_step
-    result = simulate_fmu(str(robot.plant), stop_time=duration, step_size=1e-3, start_values=start,
+    result = simulate_fmu(str(robot.plant), stop_time=duration, output_interval=1e-3, start_values=start,
                           output=vector_names("q", dof))
     q_fmu = np.array([result[name][-1] for name in vector_names("q", dof)])
     assert result["time"][-1] == pytest.approx(duration)
