@@ -24,7 +24,8 @@ pub struct ChainVelocities<S> {
     pub linear: Vec<Vec3<S>>,
 }
 
-/// ω_i = ω_{i−1} + z_i q̇_i (revolute), ṗ_i = ṗ_{i−1} + ω_{i−1} × d_i (+ z_i q̇_i, prismatic).
+/// ω_i = ω_{i−1} + z_i q̇_i (revolute), ṗ_i = ṗ_{i−1} + ω_{i−1} × (p_i − p_{i−1}) (+ z_i q̇_i,
+/// prismatic); base fixed.
 pub fn chain_velocities<S: Scalar>(
     config: &Configuration<'_, S>,
     kinematics: &Kinematics<S>,
