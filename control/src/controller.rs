@@ -4,7 +4,7 @@
 use nalgebra::{Cholesky, SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
 use robot_model::{RobotModel, Terms};
 
-use crate::damped_least_squares::{damping_squared, smallest_singular_value};
+use crate::damped_least_squares::{damping_squared, SmallestSingularValueTracker};
 use crate::damped_pseudo_inverse::DampedPseudoInverse;
 use crate::error::ControlError;
 use crate::io::{Inputs, Outputs};
@@ -35,6 +35,7 @@ pub struct Controller<R: RobotModel<N>, const N: usize> {
     terms: Terms<N>,
     previous_tau: Option<[f64; N]>,
     start: Option<StartState<N>>,
+    sigma_tracker: SmallestSingularValueTracker,
 }
 
 fn check_finite(values: &[f64], name: &'static str) -> Result<(), ControlError> {
@@ -72,6 +73,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
             terms: Terms::default(),
             previous_tau: None,
             start: None,
+            sigma_tracker: SmallestSingularValueTracker::default(),
         })
     }
 
@@ -96,6 +98,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
     pub fn reset(&mut self) {
         self.previous_tau = None;
         self.start = None;
+        self.sigma_tracker.reset();
     }
 
     /// Posture target q₀ captured at the first step (None before it).
@@ -248,7 +251,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
 
         // Singularity robustness: σ_min of S J and the DLS damping λ²(σ_min).
         let gram = selected_jacobian * selected_jacobian.transpose();
-        let sigma_min = smallest_singular_value(&gram, &selection);
+        let sigma_min = self.sigma_tracker.update(&gram, &selection);
         let lambda_squared =
             damping_squared(sigma_min, params.dls_sigma_threshold, params.dls_lambda_max);
 

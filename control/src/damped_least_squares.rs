@@ -12,7 +12,7 @@
 //! λ_max² at σ = 0, and is exactly zero when well conditioned, so the damped law is
 //! then bit-for-bit the undamped one.
 
-use nalgebra::{Matrix6, SymmetricEigen};
+use nalgebra::{Cholesky, Matrix6, SymmetricEigen, Vector6};
 
 /// λ² = λ_max²(1 − (σ/ε)²)² below the threshold ε, 0 above (the DLS schedule above).
 pub fn damping_squared(sigma_min: f64, sigma_threshold: f64, lambda_max: f64) -> f64 {
@@ -25,12 +25,11 @@ pub fn damping_squared(sigma_min: f64, sigma_threshold: f64, lambda_max: f64) ->
     lambda_max * lambda_max * gap * gap
 }
 
-/// σ_min of the selected rows of J from the eigenvalues of G = J_s J_sᵀ + (I − S)·c.
+/// G = J_s J_sᵀ + (I − S)·c with c = tr(J_s J_sᵀ) + 1 above every selected eigenvalue.
 ///
 /// `gram` is J_s J_sᵀ (6×6, zero rows/columns at unselected axes) and `selection` the
-/// diagonal of S (1 = axis controlled). Unselected axes get the eigenvalue c, chosen
-/// above every selected eigenvalue, so the minimum is that of the selected block.
-pub fn smallest_singular_value(gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64 {
+/// diagonal of S (1 = axis controlled), so λ_min(G) = σ_min(J_s)².
+fn padded_gram(gram: &Matrix6<f64>, selection: &[f64; 6]) -> Matrix6<f64> {
     let mut padded = *gram;
     let padding = gram.trace().abs() + 1.0;
     for (axis, &selected) in selection.iter().enumerate() {
@@ -38,8 +37,74 @@ pub fn smallest_singular_value(gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64
             padded[(axis, axis)] = padding;
         }
     }
-    let eigen = SymmetricEigen::new(padded);
+    padded
+}
+
+/// Exact σ_min(J_s) = √λ_min(G) by a full symmetric eigen-decomposition (reference; ~3 µs).
+pub fn smallest_singular_value(gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64 {
+    let eigen = SymmetricEigen::new(padded_gram(gram, selection));
     eigen.eigenvalues.min().max(0.0).sqrt()
+}
+
+/// σ_min(J_s) by inverse iteration on G, warm-started from the previous step's vector.
+///
+/// x ← G⁻¹x/‖G⁻¹x‖ (Cholesky solves), σ̂² = xᵀGx. The Rayleigh quotient satisfies
+/// σ̂ ≥ σ_min, with an error that shrinks as (λ₁/λ₂)^{2k}: near a singularity
+/// (λ₁ ≪ λ₂, where the value matters for damping) one iteration is already exact to
+/// round-off, and along a trajectory the warm start tracks the smallest direction;
+/// where the two smallest eigenvalues nearly cross it lags by up to ~0.1 %.
+/// Because σ̂ ≥ σ_min, a well-conditioned J is never damped by an estimation error.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SmallestSingularValueTracker {
+    direction: Vector6<f64>,
+    warm: bool,
+}
+
+impl Default for SmallestSingularValueTracker {
+    fn default() -> Self {
+        SmallestSingularValueTracker {
+            direction: Vector6::repeat(1.0 / 6f64.sqrt()),
+            warm: false,
+        }
+    }
+}
+
+impl SmallestSingularValueTracker {
+    /// Inverse iterations per update once warm (the first update does more).
+    pub const ITERATIONS: usize = 3;
+    /// Inverse iterations of the first (cold) update.
+    pub const COLD_ITERATIONS: usize = 12;
+
+    /// Forget the tracked direction (after a reset).
+    pub fn reset(&mut self) {
+        *self = SmallestSingularValueTracker::default();
+    }
+
+    /// σ̂_min of the selected Jacobian from its Gram matrix J_s J_sᵀ (algorithm above).
+    pub fn update(&mut self, gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64 {
+        let padded = padded_gram(gram, selection);
+        let Some(cholesky) = Cholesky::new(padded) else {
+            // Not positive definite: J_s has lost rank (σ_min = 0 to working precision).
+            return 0.0;
+        };
+        let iterations = if self.warm {
+            Self::ITERATIONS
+        } else {
+            Self::COLD_ITERATIONS
+        };
+        let mut direction = self.direction;
+        for _ in 0..iterations {
+            let next = cholesky.solve(&direction);
+            let norm = next.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                break;
+            }
+            direction = next / norm;
+        }
+        self.direction = direction;
+        self.warm = true;
+        direction.dot(&(padded * direction)).max(0.0).sqrt()
+    }
 }
 
 #[cfg(test)]
@@ -76,5 +141,39 @@ mod tests {
             full[(axis, axis)] = diag[axis] * diag[axis];
         }
         assert!((smallest_singular_value(&full, &[1.0; 6]) - 0.5).abs() < 1e-12);
+        let mut tracker = SmallestSingularValueTracker::default();
+        assert!((tracker.update(&gram, &selection) - 0.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn tracker_follows_exact_value_along_a_path_and_never_underestimates() {
+        let mut tracker = SmallestSingularValueTracker::default();
+        let mut worst: f64 = 0.0;
+        for step in 0..2000 {
+            let s = step as f64 * 1e-3;
+            // A smoothly rotating, shrinking-and-recovering 6×6 Gram matrix A Aᵀ.
+            let a = Matrix6::from_fn(|r, c| {
+                let base = if r == c { 1.0 + 0.3 * r as f64 } else { 0.0 };
+                let shrink = if r == 2 {
+                    (2.0 * s - 1.0).abs() + 1e-4
+                } else {
+                    1.0
+                };
+                (base + 0.2 * ((r * 7 + c * 3) as f64 + s * (1 + r) as f64).sin()) * shrink
+            });
+            let gram = a * a.transpose();
+            let exact = smallest_singular_value(&gram, &[1.0; 6]);
+            let tracked = tracker.update(&gram, &[1.0; 6]);
+            // Both values carry an absolute eigenvalue round-off of ~ε‖G‖.
+            let round_off = 1e-14 * gram.norm();
+            assert!(
+                tracked * tracked >= exact * exact - round_off,
+                "step {step}: tracked {tracked:e} < exact {exact:e}"
+            );
+            worst = worst.max((tracked - exact) / exact);
+        }
+        // Where the two smallest eigenvalues nearly cross, inverse iteration converges
+        // slowly; on this path that costs at most ~0.1 % (measured 0.09 %).
+        assert!(worst < 2e-3, "worst relative over-estimate of σ {worst:e}");
     }
 }
