@@ -24,7 +24,7 @@ pub fn joint_transform<S: Scalar>(joint: &JointModel<S>, q: S) -> Transform<S> {
 
 /// Rotation by angle q about a unit axis from (sin q, cos q): for ±x/±y/±z the planar
 /// rotation with exact zeros and ones, otherwise Rodrigues' formula
-/// R = a aᵀ + (1 − a aᵀ) cos q + [a]× sin q with the constant coefficients folded.
+/// R = a aᵀ + (1 − a aᵀ) cos q + \[a\]× sin q with the constant coefficients folded.
 pub fn axis_rotation<S: Scalar>(axis: [f64; 3], sin: S, cos: S) -> Mat3<S> {
     if let Some((k, positive)) = coordinate_axis(axis) {
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);

@@ -355,7 +355,7 @@ pub struct SpatialInertia<S> {
     pub mass: S,
     /// First moment of mass h = m c.
     pub first_moment: Vec3<S>,
-    /// Rotational inertia about the frame origin, Ī = I_c + m [c]×ᵀ[c]×.
+    /// Rotational inertia about the frame origin, Ī = I_c + m \[c\]×ᵀ\[c\]×.
     pub rotational: SymMat3<S>,
 }
 
