@@ -137,9 +137,15 @@ fn random_inertia(rng: &mut Rng) -> RigidInertia {
     let a = rng.range(0.01, 0.2);
     let b = rng.range(0.01, 0.2);
     let c = rng.range((a - b).abs() + 0.001, a + b);
-    let q = rodrigues(rng.unit_vector(), rng.range(-3.0, 3.0));
     let d = [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]];
-    let inertia = mat_mul(&q, &mat_mul(&d, &transpose(&q)));
+    // Half the bodies have principal axes along the body frame (diagonal I_c, as many
+    // URDFs do), the others a full tensor with products of inertia.
+    let inertia = if rng.below(2) == 0 {
+        d
+    } else {
+        let q = rodrigues(rng.unit_vector(), rng.range(-3.0, 3.0));
+        mat_mul(&q, &mat_mul(&d, &transpose(&q)))
+    };
     RigidInertia {
         mass,
         com: [
