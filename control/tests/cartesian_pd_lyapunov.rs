@@ -36,8 +36,9 @@ fn regulate<R: RobotModel<N> + Copy, const N: usize>(
         let mut pose = Pose::default();
         model.forward_kinematics(&state.q, &mut pose);
         let kinetic = kinetic_energy(&model, &state.q, &state.dq);
-        let potential: f64 = (0..2)
-            .map(|i| 0.5 * params.kp[i] * (target[i] - pose.position[i]).powi(2))
+        let selection = params.selection();
+        let potential: f64 = (0..3)
+            .map(|i| 0.5 * selection[i] * params.kp[i] * (target[i] - pose.position[i]).powi(2))
             .sum();
         kinetic + potential
     };
@@ -98,5 +99,33 @@ fn redundant_4r_regulates_with_monotone_lyapunov_function() {
             regulate(four_link(), q0, target, pd_params(Law::CartesianPdGravity));
         assert!(monotone);
         assert!(final_error < 1e-3, "4R from {q0:?}: {final_error}");
+    }
+}
+
+#[test]
+fn arm7_position_regulates_from_several_start_poses() {
+    let model = robots::arm7::Model;
+    let home = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    for (k, offset) in [
+        [0.3, 0.2, -0.2, 0.3, 0.1, -0.2, 0.0],
+        [-0.4, -0.2, 0.3, -0.3, 0.2, 0.3, 0.5],
+        [0.6, 0.3, 0.0, 0.4, -0.5, -0.3, -0.5],
+    ]
+    .iter()
+    .enumerate()
+    {
+        let q0: [f64; 7] = std::array::from_fn(|i| home[i] + offset[i]);
+        let target = common::closed_loop::tip_position(&model, &home);
+        for law in [Law::CartesianPdGravity, Law::CartesianPdJointDamping] {
+            let params = Params {
+                axis_mask: [true; 6],
+                kd_joint: [5.0; 7],
+                ..pd_params::<7>(law)
+            };
+            let (monotone, final_error, v0) = regulate(model, q0, target, params);
+            println!("arm7 {law:?} start {k}: V0 {v0:.3}, final error {final_error:.2e} m");
+            assert!(monotone, "{law:?} start {k}: V increased");
+            assert!(final_error < 1e-3, "{law:?} start {k}: {final_error}");
+        }
     }
 }

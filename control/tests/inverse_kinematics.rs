@@ -123,3 +123,28 @@ fn unreachable_target_reports_not_converged() {
     assert!(outcome.position_error < 0.5 * initial_error);
     assert!(outcome.position_error >= distance - reach - 1e-12);
 }
+
+#[test]
+fn newton_dls_converges_on_random_reachable_targets_arm7() {
+    let home = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let (converged, mean_iterations) =
+        random_reachable(&robots::arm7::Model, 1000, home, 0.8, [1.0; 6]);
+    println!("arm7 Newton+DLS (pose): {converged}/1000 converged, {mean_iterations:.1} iterations on average");
+    assert!(converged >= 990);
+}
+
+#[test]
+fn unreachable_target_reports_not_converged_arm7() {
+    let home = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let target = IkTarget {
+        position: Vector3::new(1.5, 0.5, 0.8),
+        orientation: UnitQuaternion::identity(),
+        selection: [1.0; 6],
+    };
+    let outcome =
+        newton_damped_least_squares(&robots::arm7::Model, &home, &target, &IkOptions::default())
+            .expect("finite inputs");
+    assert_ne!(outcome.status, IkStatus::Converged);
+    assert!(outcome.q.iter().all(|v| v.is_finite()));
+    assert!(outcome.position_error > 0.3);
+}

@@ -136,3 +136,37 @@ fn posture_moves_while_end_effector_holds_on_4r() {
     assert!(drift <= 1e-4);
     assert!(moved > 0.05);
 }
+
+#[test]
+fn projected_posture_torque_gives_no_task_acceleration_on_arm7() {
+    let model = robots::arm7::Model;
+    for k in 0..50 {
+        let x = k as f64;
+        let q: [f64; 7] =
+            std::array::from_fn(|i| HOME[i] + 0.5 * ((i as f64 + 1.0) * 0.7 * x + i as f64).sin());
+        let tau0: [f64; 7] = std::array::from_fn(|i| 10.0 * ((i as f64) * 1.3 + x).cos());
+        let (dynamic, _) = task_acceleration_ratio(&model, &q, &[1.0; 6], &tau0);
+        assert!(dynamic <= 1e-9, "config {k}: {dynamic:e}");
+    }
+}
+
+const HOME: [f64; 7] = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+
+#[test]
+fn posture_moves_while_end_effector_holds_on_arm7() {
+    let params = Params::<7> {
+        kp_null: 20.0,
+        kd_null: 5.0,
+        ..Params::default()
+    };
+    let (drift, moved, _) = posture_while_holding(
+        robots::arm7::Model,
+        HOME,
+        [0.5, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
+        params,
+        3.0,
+    );
+    println!("arm7 posture: end-effector drift {drift:.3e} m, posture moved {moved:.3} rad");
+    assert!(drift <= 1e-4);
+    assert!(moved > 0.05);
+}

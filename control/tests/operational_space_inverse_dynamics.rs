@@ -150,3 +150,40 @@ fn redundant_planar_pose_error_follows_linear_dynamics() {
     assert!(every_stage.orientation_monotone);
     assert!(every_stage.final_orientation_error < 1e-3 * 0.5);
 }
+
+#[test]
+fn arm7_pose_error_follows_linear_dynamics() {
+    let params = Params::<7> {
+        tau_max: [f64::INFINITY; 7],
+        ..osid_params::<7>(TaskKind::Pose, [true; 6])
+    };
+    let q0 = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let dp = Vector3::new(0.05, -0.04, 0.03);
+    let dphi = Vector3::new(0.2, -0.1, 0.15);
+    let every_stage = run(
+        robots::arm7::Model,
+        q0,
+        params,
+        dp,
+        dphi,
+        Sampling::EveryStage { h: 1e-3 },
+    );
+    let held = run(
+        robots::arm7::Model,
+        q0,
+        params,
+        dp,
+        dphi,
+        Sampling::ZeroOrderHold {
+            period: 1e-3,
+            substeps: 10,
+        },
+    );
+    println!(
+        "arm7 OSID: max deviation {:.3e} (every stage), {:.3e} (1 kHz ZOH) of e0; final orientation error {:.2e} rad",
+        every_stage.position_deviation, held.position_deviation, every_stage.final_orientation_error
+    );
+    assert!(every_stage.position_deviation <= 5e-3);
+    assert!(every_stage.orientation_monotone);
+    assert!(every_stage.final_orientation_error < 1e-3 * dphi.norm());
+}

@@ -198,3 +198,68 @@ fn damped_law_equals_undamped_law_away_from_singularities() {
     assert!(checked > 100);
     assert!(worst <= 1e-12);
 }
+
+#[test]
+fn arm7_stretching_through_elbow_singularity_keeps_torque_bounded_and_recovers() {
+    let model = robots::arm7::Model;
+    let home = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let start = common::closed_loop::tip_position(&model, &home);
+    // Out along +x by 0.9 m (beyond the ≈ 1.0 m reach from the shoulder) and back.
+    let reference = move |t: f64| {
+        let (d, dd, ddd) = if t < PERIOD {
+            let w = 2.0 * std::f64::consts::PI / PERIOD;
+            (
+                0.45 * (1.0 - (w * t).cos()),
+                0.45 * w * (w * t).sin(),
+                0.45 * w * w * (w * t).cos(),
+            )
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        Inputs {
+            p_d: [start[0] + d, start[1], start[2]],
+            v_d: [dd, 0.0, 0.0, 0.0, 0.0, 0.0],
+            a_d: [ddd, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ..Inputs::default()
+        }
+    };
+    let params = Params::<7> {
+        law: Law::OperationalSpaceInverseDynamics,
+        task: TaskKind::Position,
+        kp: [100.0; 6],
+        dls_sigma_threshold: 0.1,
+        // With λ_max = 1e-4 the same path ends in a singular Λ⁻¹ (controller error);
+        // λ_max = 0.2 peaks at 174 N·m, 0.4 at 110 N·m on the shoulder joint.
+        dls_lambda_max: 0.4,
+        ..Params::default()
+    };
+    let mut controller = Controller::new(model, params).expect("valid params");
+    let samples = simulate(
+        &model,
+        &mut controller,
+        State {
+            q: home,
+            dq: [0.0; 7],
+        },
+        PERIOD + 3.0,
+        Sampling::EveryStage { h: 1e-3 },
+        reference,
+    );
+    let mut max_torque: f64 = 0.0;
+    let mut min_sigma = f64::INFINITY;
+    for sample in &samples {
+        assert!(sample.outputs.tau.iter().all(|t| t.is_finite()));
+        max_torque = max_torque.max(sample.outputs.tau.iter().fold(0.0, |m, t| m.max(t.abs())));
+        min_sigma = min_sigma.min(sample.outputs.sigma_min);
+    }
+    let settled = samples
+        .iter()
+        .filter(|s| s.t >= PERIOD + 2.5)
+        .fold(0.0_f64, |m, s| m.max(s.outputs.err_pos));
+    println!(
+        "arm7 through elbow singularity: min sigma {min_sigma:.2e}, max |tau| {max_torque:.1} N·m, error after recovery {settled:.2e} m"
+    );
+    assert!(min_sigma < 0.05, "the path must approach the singularity");
+    assert!(max_torque < 150.0);
+    assert!(settled < 1e-3);
+}
