@@ -397,19 +397,21 @@ impl<S: Scalar> SpatialInertia<S> {
         let m = self.mass;
         let pp = p.dot(p);
         let prh = p.dot(rh);
-        let diagonal = m * pp + (prh + prh);
-        let shift = SymMat3::from_upper(|i, j| {
-            let off = m * p.0[i] * p.0[j] + rh.0[i] * p.0[j] + p.0[i] * rh.0[j];
-            if i == j {
-                diagonal - off
-            } else {
-                -off
-            }
+        // The mass-only part m((pᵀp)1 − p pᵀ) is kept apart so that, for a constant
+        // offset, it folds into one constant per entry (and with the body's own inertia
+        // when composites are summed).
+        let point_mass = SymMat3::from_upper(|i, j| {
+            let diagonal = if i == j { m * pp } else { S::zero() };
+            diagonal - m * p.0[i] * p.0[j]
+        });
+        let moment_shift = SymMat3::from_upper(|i, j| {
+            let diagonal = if i == j { prh + prh } else { S::zero() };
+            diagonal - (rh.0[i] * p.0[j] + p.0[i] * rh.0[j])
         });
         SpatialInertia {
             mass: m,
             first_moment: rh + p.scale(m),
-            rotational: rotated + shift,
+            rotational: point_mass + (rotated + moment_shift),
         }
     }
 }
