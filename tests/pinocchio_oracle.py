@@ -98,6 +98,14 @@ class PinocchioChain:
         self.rotation_base_world = self.world_to_base.rotation
         self.model.gravity.linear = base_placement.rotation @ GRAVITY_IN_BASE
 
+    def add_tip_payload(self, mass: float, center_in_tip: np.ndarray) -> None:
+        """Add a point mass at center_in_tip (tip frame) to the body carrying the tip frame."""
+        frame = self.model.frames[self.tip_id]
+        center = frame.placement.act(np.asarray(center_in_tip, float))
+        joint = frame.parentJoint
+        self.model.inertias[joint] = self.model.inertias[joint] + pin.Inertia(mass, center, np.zeros((3, 3)))
+        self.data = self.model.createData()
+
     @property
     def dof(self) -> int:
         return self.model.nv

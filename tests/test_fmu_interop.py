@@ -30,14 +30,15 @@ def test_validate_fmu_finds_no_problem(robot_name, role):
     assert problems == []
 
 
-def rk4_free_fall(oracle: PinocchioChain, q0: np.ndarray, duration: float, step: float) -> np.ndarray:
-    """q(duration) for τ = 0 by classical RK4 on (q, q̇)' = (q̇, aba(q, q̇, 0))."""
+def rk4_free_fall(oracle: PinocchioChain, q0: np.ndarray, duration: float, step: float,
+                  friction: np.ndarray | None = None) -> np.ndarray:
+    """q(duration) for τ = 0 by classical RK4 on (q, q̇)' = (q̇, aba(q, q̇, −f q̇)) (viscous friction f)."""
     state = np.concatenate([q0, np.zeros_like(q0)])
     n = len(q0)
-    zero = np.zeros(n)
+    friction = np.zeros(n) if friction is None else friction
 
     def derivative(x):
-        return np.concatenate([x[n:], oracle.forward_dynamics(x[:n], x[n:], zero)])
+        return np.concatenate([x[n:], oracle.forward_dynamics(x[:n], x[n:], -friction * x[n:])])
 
     for _ in range(int(round(duration / step))):
         k1 = derivative(state)
@@ -48,22 +49,33 @@ def rk4_free_fall(oracle: PinocchioChain, q0: np.ndarray, duration: float, step:
     return state[:n]
 
 
+@pytest.mark.parametrize("variant", ["bare", "payload", "friction"])
 @pytest.mark.parametrize("robot_name", list(PLANT_MODELS))
-def test_plant_alone_with_simulate_fmu_falls_like_pinocchio(robot_name):
-    """fmpy.simulate_fmu of the plant with τ = 0 from home: q(0.2 s) = Pinocchio RK4 (same 1e-4 s step)."""
+def test_plant_alone_with_simulate_fmu_falls_like_pinocchio(robot_name, variant):
+    """fmpy.simulate_fmu of the plant with τ = 0 from home: q(0.2 s) = Pinocchio RK4 (same 1e-4 s step);
+    also with a 1 kg payload at (0.02, 0, 0.05) in the tip frame, and with viscous friction."""
     robot = ROBOTS[robot_name]
     dof = len(robot.home)
     integrator_step, duration = 1e-4, 0.2
     start = dict(zip(vector_names("q0", dof), robot.home))
     start["integrator_step"] = integrator_step
+    payload_center = np.array([0.02, 0.0, 0.05])
+    friction = np.linspace(0.5, 2.0, dof)
+    if variant == "payload":
+        start.update({"payload_mass": 1.0, **dict(zip(vector_names("payload_com", 3), payload_center))})
+    if variant == "friction":
+        start.update(dict(zip(vector_names("friction", dof), friction)))
     result = simulate_fmu(str(robot.plant), stop_time=duration, output_interval=1e-3, start_values=start,
                           output=vector_names("q", dof))
     q_fmu = np.array([result[name][-1] for name in vector_names("q", dof)])
     assert result["time"][-1] == pytest.approx(duration)
     locate, base, tip = PLANT_MODELS[robot_name]
     oracle = PinocchioChain(locate(), base, tip)
-    q_reference = rk4_free_fall(oracle, np.asarray(robot.home), duration, integrator_step)
-    print(f"free fall {robot_name}: |Δq| = {np.linalg.norm(q_reference - np.asarray(robot.home)):.3f} rad, "
+    if variant == "payload":
+        oracle.add_tip_payload(1.0, payload_center)
+    q_reference = rk4_free_fall(oracle, np.asarray(robot.home), duration, integrator_step,
+                                friction if variant == "friction" else None)
+    print(f"free fall {robot_name} ({variant}): |Δq| = {np.linalg.norm(q_reference - np.asarray(robot.home)):.3f} rad, "
           f"FMU vs Pinocchio max {np.max(np.abs(q_fmu - q_reference)):.2e} rad")
     assert np.linalg.norm(q_reference - np.asarray(robot.home)) > 1e-2  # it really fell
     np.testing.assert_allclose(q_fmu, q_reference, atol=1e-8)
