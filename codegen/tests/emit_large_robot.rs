@@ -6,7 +6,9 @@ use std::process::Command;
 use std::time::Instant;
 
 use codegen::derive::derive_symbolic;
-use codegen::emit::{emit_crate, emit_module, EmittedModule, ModuleMeta};
+use codegen::emit::{
+    emit_crate, emit_module, emit_module_with, EmitOptions, EmittedModule, ModuleMeta,
+};
 use robot_model::{JointLimit, JointType};
 use urdf_model::{parse_urdf, Chain, ChainJointKind, ChainOptions};
 
@@ -91,7 +93,8 @@ fn twenty_dof_module_is_rustfmt_clean() {
 }
 
 /// Measurement, run with `cargo test --release -p codegen --test emit_large_robot --
-/// --ignored --nocapture` (EMIT_DOF selects the DOF, default 30).
+/// --ignored --nocapture` (EMIT_DOF selects the DOF, default 30; EMIT_MAX_LETS the
+/// split threshold, default [`EmitOptions::default`]).
 #[test]
 #[ignore = "measurement: builds a large crate in release mode"]
 fn measure_large_robot() {
@@ -104,7 +107,14 @@ fn measure_large_robot() {
     let (graph, exprs) = derive_symbolic(&chain, [0.0, 0.0, -9.81]);
     let derived = start.elapsed();
     let meta = meta_for(&chain, &format!("spatial{dof}"));
-    let module = emit_module(&graph, &exprs, &meta).unwrap();
+    let mut options = EmitOptions::default();
+    if let Some(max) = std::env::var("EMIT_MAX_LETS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        options.max_lets_per_function = max;
+    }
+    let module = emit_module_with(&graph, &exprs, &meta, &options).unwrap();
     let emitted = start.elapsed() - derived;
     println!(
         "{dof} DOF: {} graph nodes, derive {:.2} s, emit {:.2} s, {} lines, {} bytes",
@@ -130,7 +140,8 @@ fn measure_large_robot() {
         .unwrap();
     assert!(status.success());
     println!(
-        "release build of the emitted crate: {:.1} s",
+        "release build of the emitted crate (max {} lets per function): {:.1} s",
+        options.max_lets_per_function,
         build.elapsed().as_secs_f64()
     );
 }

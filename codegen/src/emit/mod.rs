@@ -72,13 +72,16 @@ pub struct EmitOptions {
     /// Function bodies with more `let`s are split into `#[inline(never)]` parts of at
     /// most this many, passing shared values through a stack scratch array: LLVM's
     /// time on one huge basic block grows faster than linearly. 0 never splits.
+    /// Default 500: for the 30-DOF test arm the release build of the emitted crate
+    /// drops from 28–42 s (unsplit) to 8–11 s, and `terms` runs as fast (5.2 µs vs
+    /// 5.6 µs; 250 costs 7.5 µs).
     pub max_lets_per_function: usize,
 }
 
 impl Default for EmitOptions {
     fn default() -> Self {
         EmitOptions {
-            max_lets_per_function: 2000,
+            max_lets_per_function: 500,
         }
     }
 }
