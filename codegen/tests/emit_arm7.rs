@@ -106,6 +106,9 @@ fn arm7_crate_matches_its_graph_exactly_and_the_numeric_derivation_closely() {
     let (mut graph, exprs) = derive_symbolic(&chain, GRAVITY);
     let meta = meta_for(&chain);
     let module = emit_module(&graph, &exprs, &meta).unwrap();
+    for pattern in ["+ -", "- -", "0.0 *", "* 1.0 "] {
+        assert!(!module.code.contains(pattern), "`{pattern}` emitted");
+    }
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("arm7-model");
     emit_crate(&dir, &module, &meta).unwrap();
     std::fs::create_dir_all(dir.join("src/bin")).unwrap();

@@ -162,8 +162,19 @@ impl Emitter<'_> {
                 Precedence::Multiplicative => Precedence::Unary,
                 other => other,
             };
-            let right = self.rendered_of(b).operand(right_min);
-            let code = format!("{left} {op} {right}");
+            let rendered_right = self.rendered_of(b);
+            let right = rendered_right.operand(right_min);
+            // a + (−c)·x is written a − c·x (and a − (−c)·x as a + c·x): negating a
+            // product or quotient is exact, so the value is bit-identical.
+            let negated_product = precedence == Precedence::Additive
+                && rendered_right.precedence == Precedence::Multiplicative
+                && right.starts_with('-');
+            let code = if negated_product {
+                let flipped = if op == "+" { "-" } else { "+" };
+                format!("{left} {flipped} {}", &right[1..])
+            } else {
+                format!("{left} {op} {right}")
+            };
             if code.len() <= INLINE_LIMIT {
                 return Rendered {
                     code,
