@@ -1,2 +1,25 @@
-//! Controller FMU: placeholder until the control library is wrapped on the `fmu` layer
-//! (a variable table + `impl fmu::FmuModel` + `fmu::export_fmi2!`, like `fmu/plant`).
+//! Controller FMU: the task-space controller of crate `control` on the robot model
+//! generated from the URDF (build.rs), exported as an FMI 2.0 Co-Simulation FMU through
+//! the `fmu` layer. This crate is only the variable table ([`controller_variables`]),
+//! the mapping between FMU values and `control` types ([`signal_mapping`]), and the
+//! model that evaluates the controller at communication points ([`controller_model`]).
+
+pub mod controller_model;
+pub mod controller_state_replay;
+pub mod controller_variables;
+pub mod signal_mapping;
+
+/// The generated robot module (`DOF`, `Model: RobotModel<DOF>`, …).
+#[allow(clippy::all, missing_docs)]
+pub mod robot {
+    include!(concat!(env!("OUT_DIR"), "/robot.rs"));
+}
+
+/// Model name, identifier, GUID and model source written by build.rs.
+pub mod config {
+    include!(concat!(env!("OUT_DIR"), "/controller_config.rs"));
+}
+
+pub use controller_model::ControllerModel;
+
+fmu::export_fmi2!(crate::controller_model::ControllerModel);

@@ -1,0 +1,81 @@
+//! One communication point of the controller FMU through its C ABI, for the default
+//! robot: fmi2SetReal of every input + fmi2DoStep + fmi2GetReal of every Real output.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use fmu::conformance::{real_vrs, FmuLibrary, TestInstance};
+use fmu::fmi2_types::Fmi2Status;
+use fmu::{Causality, FmuModel};
+use fmu_controller::ControllerModel;
+use std::hint::black_box;
+
+fn communication_point(c: &mut Criterion) {
+    let exe = std::env::current_exe().expect("bench executable path");
+    let library_path = exe
+        .parent()
+        .expect("target/<profile>/deps")
+        .join("libfmu_controller.so");
+    let library = FmuLibrary::load(&library_path).expect("load the controller cdylib");
+    let table = ControllerModel::variables();
+    let instance =
+        TestInstance::new(&library, "bench", &ControllerModel::info().guid).expect("instantiate");
+    let inputs = real_vrs(table, Causality::Input);
+    let outputs = real_vrs(table, Causality::Output);
+    let by_name = |name: &str| table.by_name(name).map(|(vr, _)| vr).expect(name);
+    let home = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let mut values: Vec<f64> = vec![0.0; inputs.len()];
+    for (i, vr) in inputs.iter().enumerate() {
+        let name = &table.variables()[*vr as usize].name;
+        values[i] = match name.as_str() {
+            "quat_d[2]" => 1.0,
+            "p_d[1]" => 0.35,
+            "p_d[2]" => 0.05,
+            "p_d[3]" => 0.45,
+            _ => 0.0,
+        };
+        if let Some(index) = name
+            .strip_prefix("q[")
+            .or_else(|| name.strip_prefix("q_null["))
+            .and_then(|rest| rest.strip_suffix(']'))
+            .and_then(|n| n.parse::<usize>().ok())
+        {
+            values[i] = home.get(index - 1).copied().unwrap_or(0.0);
+        }
+    }
+    let dq_first = inputs
+        .iter()
+        .position(|&vr| vr == by_name("dq[1]"))
+        .expect("dq[1]");
+    instance.initialize(&[]).expect("initialize");
+    assert_eq!(instance.set_real(&inputs, &values), Fmi2Status::Ok);
+    let mut out = vec![0.0; outputs.len()];
+    let mut time = 0.0;
+    let step = 1e-3;
+    c.bench_function("fmi2_set_inputs_do_step_get_outputs_default_robot", |b| {
+        b.iter(|| {
+            values[dq_first] = 0.1 * (time * 7.0f64).sin();
+            let api = &instance.api;
+            // SAFETY: live component, arrays of the stated lengths.
+            unsafe {
+                let s1 = (api.set_real)(
+                    instance.component,
+                    inputs.as_ptr(),
+                    inputs.len(),
+                    values.as_ptr(),
+                );
+                let s2 = (api.do_step)(instance.component, time, step, 1);
+                let s3 = (api.get_real)(
+                    instance.component,
+                    outputs.as_ptr(),
+                    outputs.len(),
+                    out.as_mut_ptr(),
+                );
+                black_box((s1, s2, s3));
+            }
+            time += step;
+            black_box(&out);
+        })
+    });
+}
+
+criterion_group!(benches, communication_point);
+criterion_main!(benches);

@@ -1,0 +1,172 @@
+//! Serialized controller state and its reconstruction by replay.
+//!
+//! `control::Controller` keeps three pieces of state between steps, none of which it
+//! exposes for restoring: the start (time, posture q₀, minimum-jerk segment from the start
+//! pose), the previous torque (for the rate limit) and the warm start of the σ_min tracker.
+//! A serialized FMU state therefore stores the start time and posture and the previous
+//! torque, and a fresh controller is driven into that state by two replay steps:
+//! 1. a step at the start time with q = q₀ and a zero `quat_d` (reference forced to
+//!    external): the start is captured from q₀ exactly as the first real step did, then
+//!    the zero quaternion fails the step, so no previous torque is recorded;
+//! 2. a joint-PD step τ = 0 + 1·(q_null − 0) − 0·0 with q_null = τ_prev and every limit off,
+//!    whose result, exactly τ_prev, becomes the previous torque.
+//!
+//! The σ_min tracker is then warm from step 2 instead of from the saved run: σ_min after a
+//! restore agrees to the inverse iteration's convergence, not bit for bit (τ is unaffected
+//! while σ_min is above `dls_sigma_threshold`, where the damping is exactly zero).
+
+use crate::robot::{Model, DOF};
+use control::{ControlError, Controller, Inputs, Law, Outputs, Params, ReferenceKind};
+use fmu::ModelError;
+
+/// Number of values [`ReplayState::write`] appends besides the model time fields.
+pub const REPLAY_STATE_LEN: usize = 3 + 2 * DOF;
+
+/// What a serialized state keeps of the controller: enough to rebuild it by replay.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReplayState {
+    /// Time and posture q₀ captured at the first step, if it happened.
+    pub start: Option<(f64, [f64; DOF])>,
+    /// The torque of the last successful step (the rate limit's previous torque).
+    pub previous_tau: Option<[f64; DOF]>,
+}
+
+fn flag(value: bool) -> f64 {
+    if value {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+fn corrupt(reason: &str) -> ModelError {
+    ModelError::InvalidParameter {
+        name: "serialized controller state".to_owned(),
+        reason: reason.to_owned(),
+    }
+}
+
+fn read_flag(value: f64) -> Result<bool, ModelError> {
+    match value {
+        v if v == 1.0 => Ok(true),
+        v if v == 0.0 => Ok(false),
+        _ => Err(corrupt("flag is neither 0 nor 1")),
+    }
+}
+
+fn read_finite(values: &[f64]) -> Result<[f64; DOF], ModelError> {
+    let mut out = [0.0; DOF];
+    if values.len() != DOF || !values.iter().all(|v| v.is_finite()) {
+        return Err(corrupt("joint vector is not finite"));
+    }
+    out.copy_from_slice(values);
+    Ok(out)
+}
+
+/// The message of a control error that happened during replay.
+fn replay_error(error: ControlError) -> ModelError {
+    ModelError::InvalidParameter {
+        name: "restored controller state".to_owned(),
+        reason: error.to_string(),
+    }
+}
+
+impl ReplayState {
+    /// Appends `[has_start, start_time, q₀ (DOF), has_tau, τ_prev (DOF)]`.
+    pub fn write(&self, out: &mut Vec<f64>) {
+        let (start_time, posture) = self.start.unwrap_or((0.0, [0.0; DOF]));
+        out.push(flag(self.start.is_some()));
+        out.push(start_time);
+        out.extend_from_slice(&posture);
+        out.push(flag(self.previous_tau.is_some()));
+        out.extend_from_slice(&self.previous_tau.unwrap_or([0.0; DOF]));
+    }
+
+    /// Parses what [`ReplayState::write`] wrote (exactly [`REPLAY_STATE_LEN`] values).
+    pub fn read(data: &[f64]) -> Result<Self, ModelError> {
+        if data.len() != REPLAY_STATE_LEN {
+            return Err(ModelError::StateLength {
+                expected: REPLAY_STATE_LEN,
+                found: data.len(),
+            });
+        }
+        let has_start = read_flag(data[0])?;
+        let start_time = data[1];
+        let posture = read_finite(&data[2..2 + DOF])?;
+        let has_tau = read_flag(data[2 + DOF])?;
+        let tau = read_finite(&data[3 + DOF..])?;
+        if !start_time.is_finite() {
+            return Err(corrupt("start time is not finite"));
+        }
+        if has_tau && !has_start {
+            return Err(corrupt("a previous torque without a start"));
+        }
+        Ok(ReplayState {
+            start: has_start.then_some((start_time, posture)),
+            previous_tau: has_tau.then_some(tau),
+        })
+    }
+
+    /// A controller with `params` whose start and previous torque are this state's
+    /// (replay steps 1 and 2 of the module documentation); `dt` is the last step size.
+    pub fn replay(
+        &self,
+        params: Params<DOF>,
+        dt: f64,
+    ) -> Result<Controller<Model, DOF>, ModelError> {
+        let mut controller = Controller::new(Model, params).map_err(replay_error)?;
+        let mut out = Outputs::default();
+        if let Some((start_time, posture)) = self.start {
+            controller
+                .set_params(Params {
+                    reference: ReferenceKind::External,
+                    use_q_null_input: false,
+                    ..params
+                })
+                .map_err(replay_error)?;
+            let capture = Inputs {
+                q: posture,
+                quat_d: [0.0; 4],
+                ..Inputs::default()
+            };
+            match controller.step(start_time, dt, &capture, &mut out) {
+                Err(ControlError::ZeroQuaternion(_)) => {}
+                Err(e) => return Err(replay_error(e)),
+                Ok(()) => return Err(corrupt("the start replay step did not stop at quat_d")),
+            }
+            if controller.start_posture() != Some(posture) {
+                return Err(corrupt("the start replay did not capture the posture"));
+            }
+            if let Some(previous_tau) = self.previous_tau {
+                controller
+                    .set_params(Params {
+                        law: Law::JointPdGravity,
+                        reference: ReferenceKind::External,
+                        kp_joint: [1.0; DOF],
+                        kd_joint: [0.0; DOF],
+                        gravity_comp: false,
+                        joint_limit_gain: 0.0,
+                        tau_max: [f64::INFINITY; DOF],
+                        tau_rate_max: [f64::INFINITY; DOF],
+                        use_q_null_input: true,
+                        ..params
+                    })
+                    .map_err(replay_error)?;
+                let torque = Inputs {
+                    q_null: previous_tau,
+                    ..Inputs::default()
+                };
+                controller
+                    .step(start_time, dt, &torque, &mut out)
+                    .map_err(replay_error)?;
+                if out.tau.iter().zip(&previous_tau).any(|(a, b)| a != b) {
+                    return Err(corrupt(
+                        "the torque replay step did not reproduce the torque",
+                    ));
+                }
+            }
+            controller.set_params(params).map_err(replay_error)?;
+        }
+        Ok(controller)
+    }
+}
