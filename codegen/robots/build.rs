@@ -1,35 +1,78 @@
-//! Generates the models of `models/*.urdf` with `codegen` at build time.
+//! Generates the models of `models/*.urdf` with `codegen` at build time, and — when
+//! `EXAMPLE_ROBOT_DATA_DIR` names the robots folder of PyPI `example-robot-data` (the
+//! test set-up exports it) — models of real third-party robots too, behind
+//! `cfg(example_robot_data)`.
 
 use std::path::{Path, PathBuf};
 
-/// (module name, URDF file in models/): the robots every Rust test can use.
-const ROBOTS: [(&str, &str); 3] = [
-    ("two_link", "two_link.urdf"),
-    ("planar_4dof", "planar_4dof.urdf"),
-    ("arm7", "arm7.urdf"),
-];
+/// One model to generate: module name, URDF path, base and tip links.
+struct Robot {
+    module: &'static str,
+    urdf: PathBuf,
+    base: Option<&'static str>,
+    tip: Option<&'static str>,
+}
 
 fn main() {
-    let manifest =
-        PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
+    println!("cargo::rustc-check-cfg=cfg(example_robot_data)");
+    println!("cargo:rerun-if-env-changed=EXAMPLE_ROBOT_DATA_DIR");
+    let manifest = PathBuf::from(env("CARGO_MANIFEST_DIR"));
     let models = manifest.join("../../models");
-    let out = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
-    for (module, file) in ROBOTS {
-        generate(&models.join(file), module, &out);
+    let out = PathBuf::from(env("OUT_DIR"));
+    let own = [
+        ("two_link", "two_link.urdf"),
+        ("planar_4dof", "planar_4dof.urdf"),
+        ("arm7", "arm7.urdf"),
+    ];
+    for (module, file) in own {
+        let robot = Robot {
+            module,
+            urdf: models.join(file),
+            base: None,
+            tip: None,
+        };
+        generate(&robot, &out);
+    }
+    if let Ok(dir) = std::env::var("EXAMPLE_ROBOT_DATA_DIR") {
+        let dir = PathBuf::from(dir);
+        let external = [
+            Robot {
+                module: "panda",
+                urdf: dir.join("panda_description/urdf/panda.urdf"),
+                base: Some("panda_link0"),
+                tip: Some("panda_link8"),
+            },
+            Robot {
+                module: "ur5",
+                urdf: dir.join("ur_description/urdf/ur5_robot.urdf"),
+                base: None,
+                tip: Some("tool0"),
+            },
+        ];
+        for robot in &external {
+            generate(robot, &out);
+        }
+        println!("cargo:rustc-cfg=example_robot_data");
     }
 }
 
-fn generate(urdf: &Path, module: &str, out: &Path) {
-    println!("cargo:rerun-if-changed={}", urdf.display());
-    let text = std::fs::read_to_string(urdf)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", urdf.display()));
+fn env(name: &str) -> String {
+    std::env::var(name).unwrap_or_else(|_| panic!("cargo sets {name}"))
+}
+
+fn generate(robot: &Robot, out: &Path) {
+    println!("cargo:rerun-if-changed={}", robot.urdf.display());
+    let text = std::fs::read_to_string(&robot.urdf)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", robot.urdf.display()));
     let options = codegen::Options {
-        name: Some(module.to_owned()),
+        name: Some(robot.module.to_owned()),
+        base: robot.base.map(str::to_owned),
+        tip: robot.tip.map(str::to_owned),
         ..codegen::Options::default()
     };
     let generated = codegen::generate_module(&text, &options)
-        .unwrap_or_else(|e| panic!("{}: {e}", urdf.display()));
-    let path = out.join(format!("{module}.rs"));
+        .unwrap_or_else(|e| panic!("{}: {e}", robot.urdf.display()));
+    let path = out.join(format!("{}.rs", robot.module));
     std::fs::write(&path, generated.code)
         .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
 }

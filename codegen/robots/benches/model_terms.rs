@@ -94,6 +94,11 @@ fn bench_robot<R: RobotModel<N>, const N: usize>(c: &mut Criterion, model: R) {
 fn model_terms(c: &mut Criterion) {
     bench_robot(c, robots::arm7::Model);
     bench_robot(c, robots::two_link::Model);
+    #[cfg(example_robot_data)]
+    {
+        bench_robot(c, robots::panda::Model);
+        bench_robot(c, robots::ur5::Model);
+    }
 }
 
 criterion_group!(benches, model_terms);

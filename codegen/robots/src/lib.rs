@@ -17,3 +17,17 @@ pub mod planar_4dof {
 pub mod arm7 {
     include!(concat!(env!("OUT_DIR"), "/arm7.rs"));
 }
+
+/// Franka Emika Panda from `example-robot-data` (`panda_link0` → `panda_link8`, hand and
+/// fingers lumped), when `EXAMPLE_ROBOT_DATA_DIR` was set at build time.
+#[cfg(example_robot_data)]
+pub mod panda {
+    include!(concat!(env!("OUT_DIR"), "/panda.rs"));
+}
+
+/// Universal Robots UR5 from `example-robot-data` (root → `tool0`), when
+/// `EXAMPLE_ROBOT_DATA_DIR` was set at build time.
+#[cfg(example_robot_data)]
+pub mod ur5 {
+    include!(concat!(env!("OUT_DIR"), "/ur5.rs"));
+}

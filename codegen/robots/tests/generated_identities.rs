@@ -288,3 +288,27 @@ fn constants_describe_the_urdf() {
         .iter()
         .all(|l| l.effort > 0.0 && l.lower < l.upper));
 }
+
+#[cfg(example_robot_data)]
+#[test]
+fn panda_identities() {
+    check_identities(robots::panda::Model, 7);
+}
+
+#[cfg(example_robot_data)]
+#[test]
+fn ur5_identities() {
+    check_identities(robots::ur5::Model, 8);
+}
+
+/// The third-party models are only built when the test set-up provides them; the test
+/// command always does, so their absence there is a failure, not a silent skip.
+#[test]
+fn third_party_models_are_built_when_the_test_setup_asks() {
+    if std::env::var_os("REQUIRE_EXAMPLE_ROBOT_DATA").is_some() {
+        assert!(
+            cfg!(example_robot_data),
+            "EXAMPLE_ROBOT_DATA_DIR was not set when the robots crate was built"
+        );
+    }
+}
