@@ -1,9 +1,10 @@
 //! The task-space controller: model terms → reference → task error → law → nullspace →
 //! limits, in one allocation-free, panic-free step.
 
-use nalgebra::{Cholesky, SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
 use robot_model::{RobotModel, Terms};
 
+use crate::cholesky::CholeskyFactor;
 use crate::damped_least_squares::{damping_squared, SmallestSingularValueTracker};
 use crate::damped_pseudo_inverse::DampedPseudoInverse;
 use crate::error::ControlError;
@@ -283,7 +284,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
                 && !matches!(params.law, Law::JointPdGravity | Law::JointComputedTorque));
         let inertia = if needs_inertia {
             let mass_cholesky =
-                Cholesky::new(mass).ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
+                CholeskyFactor::new(&mass).ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
             Some(OperationalSpaceInertia::compute(
                 &mass_cholesky,
                 &selected_jacobian,

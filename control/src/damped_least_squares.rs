@@ -12,7 +12,9 @@
 //! λ_max² at σ = 0, and is exactly zero when well conditioned, so the damped law is
 //! then bit-for-bit the undamped one.
 
-use nalgebra::{Cholesky, Matrix6, SymmetricEigen, Vector6};
+use nalgebra::{Matrix6, SymmetricEigen, Vector6};
+
+use crate::cholesky::CholeskyFactor;
 
 /// λ² = λ_max²(1 − (σ/ε)²)² below the threshold ε, 0 above (the DLS schedule above).
 pub fn damping_squared(sigma_min: f64, sigma_threshold: f64, lambda_max: f64) -> f64 {
@@ -83,7 +85,7 @@ impl SmallestSingularValueTracker {
     /// σ̂_min of the selected Jacobian from its Gram matrix J_s J_sᵀ (algorithm above).
     pub fn update(&mut self, gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64 {
         let padded = padded_gram(gram, selection);
-        let Some(cholesky) = Cholesky::new(padded) else {
+        let Some(cholesky) = CholeskyFactor::new(&padded) else {
             // Not positive definite: J_s has lost rank (σ_min = 0 to working precision).
             return 0.0;
         };

@@ -5,14 +5,16 @@
 //! J is the selected Jacobian S J; the I − S term keeps the Gram matrix invertible
 //! without affecting the selected axes.
 
-use nalgebra::{Cholesky, Const, Matrix6, SMatrix};
+use nalgebra::{Matrix6, SMatrix};
+
+use crate::cholesky::CholeskyFactor;
 
 use crate::error::ControlError;
 
 /// Cholesky factor of the damped Gram matrix JJᵀ + (I − S) + λ²I, from which J# is applied.
 #[derive(Clone, Copy, Debug)]
 pub struct DampedPseudoInverse {
-    gram_cholesky: Cholesky<f64, Const<6>>,
+    gram_cholesky: CholeskyFactor<6>,
 }
 
 impl DampedPseudoInverse {
@@ -26,7 +28,7 @@ impl DampedPseudoInverse {
         for (axis, &selected) in selection.iter().enumerate() {
             damped[(axis, axis)] += (1.0 - selected) + damping_squared;
         }
-        Cholesky::new(damped)
+        CholeskyFactor::new(&damped)
             .map(|gram_cholesky| DampedPseudoInverse { gram_cholesky })
             .ok_or(ControlError::TaskInertiaSingular)
     }

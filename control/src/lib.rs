@@ -10,6 +10,7 @@
 //! The entry point is [`Controller`]: parameters [`Params`], signals [`Inputs`] /
 //! [`Outputs`], one allocation-free [`Controller::step`] per sample.
 
+pub mod cholesky;
 pub mod damped_least_squares;
 pub mod damped_pseudo_inverse;
 pub mod error;

@@ -27,13 +27,15 @@ fn task_acceleration_ratio<R: RobotModel<N>, const N: usize>(
     let jacobian = SMatrix::<f64, 6, N>::from_fn(|r, c| terms.jacobian[c][r] * selection[r]);
     let mass = SMatrix::<f64, N, N>::from_fn(|r, c| terms.mass_matrix[c][r]);
     let cholesky = mass.cholesky().expect("SPD mass matrix");
-    let inertia = OperationalSpaceInertia::compute(&cholesky, &jacobian, selection, 0.0)
+    let factor = control::cholesky::CholeskyFactor::new(&mass).expect("SPD mass matrix");
+    let inertia = OperationalSpaceInertia::compute(&factor, &jacobian, selection, 0.0)
         .expect("regular configuration");
     let tau0 = SVector::<f64, N>::from(*tau0);
     let dynamic = project_dynamically_consistent(&jacobian, &inertia, &tau0);
     let gram = jacobian * jacobian.transpose();
     let pinv = DampedPseudoInverse::new(&gram, selection, 0.0).expect("regular");
     let kinematic = project_kinematic(&jacobian, &pinv, &tau0);
+    // M⁻¹ by nalgebra's own Cholesky: independent of the library's factorisation.
     let acceleration = |tau: &SVector<f64, N>| (jacobian * cholesky.solve(tau)).norm();
     (
         acceleration(&dynamic) / tau0.norm(),

@@ -23,6 +23,7 @@ pub fn operational_space_inverse_dynamics<const N: usize>(
 ) -> SVector<f64, N> {
     // J M⁻¹ c = (M⁻¹Jᵀ)ᵀ c since M is symmetric.
     let coriolis_acceleration = inertia.inverse_mass_jacobian_t.transpose() * coriolis;
-    let force = inertia.lambda * (acceleration_command - jacobian_dot_qdot + coriolis_acceleration);
+    let force =
+        inertia.apply_lambda(&(acceleration_command - jacobian_dot_qdot + coriolis_acceleration));
     selected_jacobian.transpose() * force + gravity
 }

@@ -1,0 +1,123 @@
+//! Cholesky factorisation A = L Lᵀ of a small symmetric positive definite matrix with
+//! forward/back substitution, for fixed sizes known at compile time.
+//!
+//! nalgebra's `Cholesky` does the same job but, being written for views of any size, it
+//! costs ~4× more at 6×6 and 7×7 — which was most of the 1 µs control-step budget. This
+//! is the textbook column algorithm L_jj = √(A_jj − Σ_k L_jk²),
+//! L_ij = (A_ij − Σ_k L_ik L_jk)/L_jj (k < j), with loops the compiler fully unrolls.
+
+#![allow(clippy::needless_range_loop)] // the index loops are the textbook formulas
+
+use nalgebra::{SMatrix, SVector};
+
+/// Lower-triangular factor L of A = L Lᵀ (stored row-major, `l[row][col]`, row ≥ col).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CholeskyFactor<const D: usize> {
+    l: [[f64; D]; D],
+    /// 1/L_jj, so the substitutions multiply instead of divide.
+    inverse_diagonal: [f64; D],
+}
+
+impl<const D: usize> CholeskyFactor<D> {
+    /// Factor A = L Lᵀ (only the lower triangle of A is read); None unless A is positive definite.
+    pub fn new(a: &SMatrix<f64, D, D>) -> Option<Self> {
+        let mut l = [[0.0; D]; D];
+        let mut inverse_diagonal = [0.0; D];
+        for j in 0..D {
+            let mut diagonal = a[(j, j)];
+            for k in 0..j {
+                diagonal -= l[j][k] * l[j][k];
+            }
+            // Rejects zero, negative and NaN pivots.
+            if diagonal.is_nan() || diagonal <= 0.0 || diagonal.is_infinite() {
+                return None;
+            }
+            let pivot = diagonal.sqrt();
+            l[j][j] = pivot;
+            let inverse = 1.0 / pivot;
+            inverse_diagonal[j] = inverse;
+            for i in (j + 1)..D {
+                let mut value = a[(i, j)];
+                for k in 0..j {
+                    value -= l[i][k] * l[j][k];
+                }
+                l[i][j] = value * inverse;
+            }
+        }
+        Some(CholeskyFactor {
+            l,
+            inverse_diagonal,
+        })
+    }
+
+    /// x = A⁻¹ b by L y = b (forward) then Lᵀ x = y (backward substitution).
+    pub fn solve(&self, b: &SVector<f64, D>) -> SVector<f64, D> {
+        let mut x = [0.0; D];
+        for i in 0..D {
+            let mut value = b[i];
+            for k in 0..i {
+                value -= self.l[i][k] * x[k];
+            }
+            x[i] = value * self.inverse_diagonal[i];
+        }
+        for i in (0..D).rev() {
+            let mut value = x[i];
+            for k in (i + 1)..D {
+                value -= self.l[k][i] * x[k];
+            }
+            x[i] = value * self.inverse_diagonal[i];
+        }
+        SVector::from(x)
+    }
+
+    /// X = A⁻¹ B, column by column.
+    pub fn solve_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
+        let mut x = SMatrix::<f64, D, C>::zeros();
+        for col in 0..C {
+            let solved = self.solve(&b.fixed_columns::<1>(col).into_owned());
+            x.set_column(col, &solved);
+        }
+        x
+    }
+
+    /// A⁻¹ (for telemetry and tests; prefer `solve`).
+    pub fn inverse(&self) -> SMatrix<f64, D, D> {
+        self.solve_columns(&SMatrix::<f64, D, D>::identity())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix6, Vector6};
+
+    fn spd() -> Matrix6<f64> {
+        let a = Matrix6::from_fn(|r, c| {
+            ((r * 5 + c * 3) as f64).sin() + if r == c { 2.0 } else { 0.0 }
+        });
+        a * a.transpose()
+    }
+
+    #[test]
+    fn solves_like_nalgebra_cholesky() {
+        let a = spd();
+        let b = Vector6::new(1.0, -2.0, 0.5, 3.0, -1.0, 0.25);
+        let ours = CholeskyFactor::new(&a).expect("SPD").solve(&b);
+        let reference = a.cholesky().expect("SPD").solve(&b);
+        assert!((ours - reference).norm() <= 1e-12 * reference.norm());
+        assert!((a * ours - b).norm() <= 1e-12 * b.norm());
+        let inverse = CholeskyFactor::new(&a).expect("SPD").inverse();
+        assert!((a * inverse - Matrix6::identity()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn rejects_indefinite_and_nan_matrices() {
+        let mut a = spd();
+        a[(3, 3)] = -1.0;
+        assert!(CholeskyFactor::new(&a).is_none());
+        let mut a = spd();
+        a[(2, 0)] = f64::NAN;
+        assert!(CholeskyFactor::new(&a).is_none());
+        assert!(CholeskyFactor::new(&Matrix6::zeros()).is_none());
+    }
+}
