@@ -4,16 +4,22 @@
 //! the default options; `Model` implements [`robot_model::RobotModel`].
 
 /// Planar 2R arm (`models/two_link.urdf`).
+// URDF constants are written as given (a limit of 3.14159 is not meant to be π).
+#[allow(clippy::approx_constant)]
 pub mod two_link {
     include!(concat!(env!("OUT_DIR"), "/two_link.rs"));
 }
 
 /// Planar 4R arm, redundant for a position task (`models/planar_4dof.urdf`).
+// URDF constants are written as given (a limit of 3.14159 is not meant to be π).
+#[allow(clippy::approx_constant)]
 pub mod planar_4dof {
     include!(concat!(env!("OUT_DIR"), "/planar_4dof.rs"));
 }
 
 /// 7-DOF Panda-like arm, the project's default robot (`models/arm7.urdf`).
+// URDF constants are written as given (a limit of 3.14159 is not meant to be π).
+#[allow(clippy::approx_constant)]
 pub mod arm7 {
     include!(concat!(env!("OUT_DIR"), "/arm7.rs"));
 }
@@ -21,6 +27,8 @@ pub mod arm7 {
 /// Franka Emika Panda from `example-robot-data` (`panda_link0` → `panda_link8`, hand and
 /// fingers lumped), when `EXAMPLE_ROBOT_DATA_DIR` was set at build time.
 #[cfg(example_robot_data)]
+// URDF constants are written as given (a limit of 3.14159 is not meant to be π).
+#[allow(clippy::approx_constant)]
 pub mod panda {
     include!(concat!(env!("OUT_DIR"), "/panda.rs"));
 }
@@ -28,6 +36,8 @@ pub mod panda {
 /// Universal Robots UR5 from `example-robot-data` (root → `tool0`), when
 /// `EXAMPLE_ROBOT_DATA_DIR` was set at build time.
 #[cfg(example_robot_data)]
+// URDF constants are written as given (a limit of 3.14159 is not meant to be π).
+#[allow(clippy::approx_constant)]
 pub mod ur5 {
     include!(concat!(env!("OUT_DIR"), "/ur5.rs"));
 }

@@ -5,6 +5,9 @@
 //! q̇, J̇q̇ = J̇·q̇, c from the Lagrangian (c = Ṁq̇ − ½ ∂(q̇ᵀMq̇)/∂q), q̇ᵀ(Ṁ − 2C)q̇ = 0,
 //! and the fused `terms` equal to the separate functions bit for bit.
 
+// Index loops mirror the matrix notation of the identities being checked.
+#![allow(clippy::needless_range_loop)]
+
 use robot_model::{Pose, RobotModel, Terms};
 
 const STATES: usize = 100;
@@ -302,13 +305,13 @@ fn ur5_identities() {
 }
 
 /// The third-party models are only built when the test set-up provides them; the test
-/// command always does, so their absence there is a failure, not a silent skip.
+/// command always does (and sets REQUIRE_EXAMPLE_ROBOT_DATA), so their absence there is
+/// a failure, not a silent skip.
+#[cfg(not(example_robot_data))]
 #[test]
 fn third_party_models_are_built_when_the_test_setup_asks() {
-    if std::env::var_os("REQUIRE_EXAMPLE_ROBOT_DATA").is_some() {
-        assert!(
-            cfg!(example_robot_data),
-            "EXAMPLE_ROBOT_DATA_DIR was not set when the robots crate was built"
-        );
-    }
+    assert!(
+        std::env::var_os("REQUIRE_EXAMPLE_ROBOT_DATA").is_none(),
+        "EXAMPLE_ROBOT_DATA_DIR was not set when the robots crate was built"
+    );
 }
