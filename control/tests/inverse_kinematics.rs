@@ -48,6 +48,26 @@ fn two_link_closed_form_reproduces_forward_kinematics_for_both_elbows() {
     assert!(two_link_inverse_kinematics(l1 + l2 + 1e-3, 0.0, l1, l2, Elbow::Up).is_err());
 }
 
+#[test]
+fn two_link_closed_form_matches_the_generated_two_link_model() {
+    // models/two_link.urdf: l1 = 1.0 m (joint2 origin), l2 = 0.8 m (tip origin).
+    let model = robots::two_link::Model;
+    let mut random = Lcg(11);
+    for _ in 0..500 {
+        let r = 0.2 + 1e-6 + random.next() * (1.6 - 2e-6);
+        let phi = (random.next() - 0.5) * 2.0 * std::f64::consts::PI;
+        let (x, y) = (r * phi.cos(), r * phi.sin());
+        for elbow in [Elbow::Up, Elbow::Down] {
+            let q = two_link_inverse_kinematics(x, y, 1.0, 0.8, elbow).expect("reachable");
+            let p = tip_position(&model, &q);
+            assert!(
+                (p[0] - x).abs() < 1e-12 && (p[1] - y).abs() < 1e-12,
+                "{elbow:?} at ({x}, {y})"
+            );
+        }
+    }
+}
+
 /// Newton + DLS on `count` targets FK(q_random); returns (converged, mean iterations).
 fn random_reachable<R: RobotModel<N>, const N: usize>(
     model: &R,

@@ -187,3 +187,30 @@ fn arm7_pose_error_follows_linear_dynamics() {
     assert!(every_stage.orientation_monotone);
     assert!(every_stage.final_orientation_error < 1e-3 * dphi.norm());
 }
+
+#[test]
+fn generated_planar_models_follow_linear_dynamics() {
+    let two = run(
+        robots::two_link::Model,
+        [0.4, 1.2],
+        osid_params::<2>(TaskKind::Position, [true, true, false, true, true, true]),
+        Vector3::new(0.1, -0.05, 0.0),
+        Vector3::zeros(),
+        Sampling::EveryStage { h: 1e-3 },
+    );
+    let four = run(
+        robots::planar_4dof::Model,
+        [0.5, 0.9, 0.7, 0.6],
+        osid_params::<4>(TaskKind::Pose, [true, true, false, false, false, true]),
+        Vector3::new(-0.05, 0.04, 0.0),
+        Vector3::new(0.0, 0.0, 0.3),
+        Sampling::EveryStage { h: 1e-3 },
+    );
+    println!(
+        "generated two_link / planar_4dof OSID: max deviation {:.3e} / {:.3e} of e0",
+        two.position_deviation, four.position_deviation
+    );
+    assert!(two.position_deviation <= 5e-3);
+    assert!(four.position_deviation <= 5e-3);
+    assert!(four.orientation_monotone);
+}
