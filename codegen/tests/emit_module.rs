@@ -152,6 +152,11 @@ fn invalid_input_is_a_typed_error() {
         emit_module(&graph, &exprs, &meta),
         Err(EmitError::InvalidModuleName(_))
     ));
+    meta.module_name = "type".into();
+    assert!(matches!(
+        emit_module(&graph, &exprs, &meta),
+        Err(EmitError::InvalidModuleName(_))
+    ));
     let mut short = exprs.clone();
     short.coriolis.pop();
     assert!(matches!(

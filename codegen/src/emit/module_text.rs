@@ -72,8 +72,21 @@ fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), Em
     }
 }
 
-/// Whether `name` is a plain Rust identifier ([A-Za-z_][A-Za-z0-9_]*, not `_`).
+/// Rust keywords (strict and reserved, edition 2021), unusable as module names.
+const KEYWORDS: [&str; 51] = [
+    "abstract", "as", "async", "await", "become", "box", "break", "const", "continue", "crate",
+    "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "if", "impl", "in",
+    "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub", "ref",
+    "return", "self", "Self", "static", "struct", "super", "trait", "true", "try", "type",
+    "typeof", "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
+];
+
+/// Whether `name` is a plain Rust identifier ([A-Za-z_][A-Za-z0-9_]*, not `_`, not a
+/// keyword).
 pub(crate) fn is_identifier(name: &str) -> bool {
+    if KEYWORDS.contains(&name) {
+        return false;
+    }
     let mut chars = name.chars();
     chars
         .next()
