@@ -23,8 +23,15 @@ use crate::reference::{Circle, FigureEight, MinimumJerk, ReferenceSample};
 /// State captured at the first step after construction or [`Controller::reset`].
 #[derive(Clone, Copy, Debug)]
 struct StartState<const N: usize> {
-    time: f64,
     posture: [f64; N],
+}
+
+/// Start of the internal reference motion: captured at the first step, and again after
+/// `set_params` changes the reference kind or its target (the new motion then starts
+/// from the current pose at the current time).
+#[derive(Clone, Copy, Debug)]
+struct MotionStart {
+    time: f64,
     minimum_jerk: MinimumJerk,
 }
 
@@ -36,6 +43,7 @@ pub struct Controller<R: RobotModel<N>, const N: usize> {
     terms: Terms<N>,
     previous_tau: Option<[f64; N]>,
     start: Option<StartState<N>>,
+    motion: Option<MotionStart>,
     sigma_tracker: SmallestSingularValueTracker,
 }
 
@@ -74,6 +82,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
             terms: Terms::default(),
             previous_tau: None,
             start: None,
+            motion: None,
             sigma_tracker: SmallestSingularValueTracker::default(),
         })
     }
@@ -84,8 +93,19 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
     }
 
     /// Replace the parameters (tunable at run time); rejected sets leave the old ones.
+    ///
+    /// Changing `reference`, `ref_p`, `ref_quat` or `ref_duration` restarts the internal
+    /// reference motion from the pose and time of the next step.
     pub fn set_params(&mut self, params: Params<N>) -> Result<(), ControlError> {
         params.validate()?;
+        let old = &self.params;
+        if params.reference != old.reference
+            || params.ref_p != old.ref_p
+            || params.ref_quat != old.ref_quat
+            || params.ref_duration != old.ref_duration
+        {
+            self.motion = None;
+        }
         self.params = params;
         Ok(())
     }
@@ -99,6 +119,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
     pub fn reset(&mut self) {
         self.previous_tau = None;
         self.start = None;
+        self.motion = None;
         self.sigma_tracker.reset();
     }
 
@@ -141,10 +162,10 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         &self,
         t: f64,
         input: &Inputs<N>,
-        start: &StartState<N>,
+        motion: &MotionStart,
     ) -> Result<ReferenceSample, ControlError> {
         let params = &self.params;
-        let elapsed = t - start.time;
+        let elapsed = t - motion.time;
         let orientation = || normalized_from_wxyz(&params.ref_quat, "ref_quat");
         Ok(match params.reference {
             ReferenceKind::External => {
@@ -158,7 +179,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
                     acceleration: Vector6::from(input.a_d),
                 }
             }
-            ReferenceKind::MinimumJerk => start.minimum_jerk.sample(elapsed),
+            ReferenceKind::MinimumJerk => motion.minimum_jerk.sample(elapsed),
             ReferenceKind::Circle => Circle {
                 center: Vector3::from(params.ref_center),
                 radius: params.ref_radius,
@@ -203,9 +224,16 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         let start = match self.start {
             Some(start) => start,
             None => {
-                let start = StartState {
+                let start = StartState { posture: input.q };
+                self.start = Some(start);
+                start
+            }
+        };
+        let motion = match self.motion {
+            Some(motion) => motion,
+            None => {
+                let motion = MotionStart {
                     time: t,
-                    posture: input.q,
                     minimum_jerk: MinimumJerk::new(
                         position,
                         orientation,
@@ -214,11 +242,11 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
                         params.ref_duration,
                     ),
                 };
-                self.start = Some(start);
-                start
+                self.motion = Some(motion);
+                motion
             }
         };
-        let reference = self.reference(t, input, &start)?;
+        let reference = self.reference(t, input, &motion)?;
 
         // Task error e = (p_d − p, log(q_d q⁻¹)) and its rate ė = ẋ_d − Jq̇, clipped, selected.
         let q = SVector::<f64, N>::from(input.q);

@@ -84,3 +84,36 @@ fn circle_and_figure_eight_are_tracked_after_the_start_transient() {
         assert!(final_orientation < 1e-5);
     }
 }
+
+#[test]
+fn changing_the_target_restarts_the_minimum_jerk_from_the_current_pose() {
+    let (p0, q0) = home_pose();
+    let first = Params::<7> {
+        reference: ReferenceKind::MinimumJerk,
+        ref_p: (p0 + Vector3::new(0.1, 0.0, 0.0)).into(),
+        ref_quat: to_wxyz_positive_w(&q0),
+        ref_duration: 1.0,
+        ..Params::default()
+    };
+    let model = robots::arm7::Model;
+    let mut controller = Controller::new(model, first).expect("valid params");
+    let mut out = control::Outputs::default();
+    let input = Inputs {
+        q: HOME,
+        ..Inputs::default()
+    };
+    controller.step(0.0, 1e-3, &input, &mut out).expect("step");
+    controller.step(0.5, 1e-3, &input, &mut out).expect("step");
+    // Half-way: s(½) = ½ of the 10 cm displacement.
+    assert!((out.p_ref[0] - (p0.x + 0.05)).abs() < 1e-12);
+    let second = Params {
+        ref_p: (p0 + Vector3::new(0.0, 0.2, 0.0)).into(),
+        ..first
+    };
+    controller.set_params(second).expect("valid params");
+    // The robot is still at HOME (q given), so the new motion starts there, at t = 0.5.
+    controller.step(0.5, 1e-3, &input, &mut out).expect("step");
+    assert!((Vector3::from(out.p_ref) - p0).norm() < 1e-12);
+    controller.step(1.5, 1e-3, &input, &mut out).expect("step");
+    assert!((Vector3::from(out.p_ref) - (p0 + Vector3::new(0.0, 0.2, 0.0))).norm() < 1e-12);
+}
