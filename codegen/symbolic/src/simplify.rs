@@ -153,11 +153,13 @@ impl Graph {
             Node::Constant(bits) => self.constant(-f64::from_bits(bits)),
             Node::Neg(x) => x,
             Node::Sub(x, y) => self.sub(y, x),
-            Node::Mul(lo, hi) if self.constant_value(lo).is_some() => {
-                let c = self.constant_value(lo).unwrap_or(1.0);
-                let negated = self.constant(-c);
-                self.mul(negated, hi)
-            }
+            Node::Mul(lo, hi) => match self.constant_value(lo) {
+                Some(c) => {
+                    let negated = self.constant(-c);
+                    self.mul(negated, hi)
+                }
+                None => self.intern(Node::Neg(a)),
+            },
             _ => self.intern(Node::Neg(a)),
         }
     }
