@@ -148,6 +148,12 @@ type GetIntegerFn = unsafe extern "C" fn(
     usize,
     *mut Fmi2Integer,
 ) -> Fmi2Status;
+type SetBooleanFn = unsafe extern "C" fn(
+    Fmi2Component,
+    *const Fmi2ValueReference,
+    usize,
+    *const Fmi2Boolean,
+) -> Fmi2Status;
 type DoStepFn = unsafe extern "C" fn(Fmi2Component, Fmi2Real, Fmi2Real, Fmi2Boolean) -> Fmi2Status;
 type DebugLoggingFn =
     unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> Fmi2Status;
@@ -187,6 +193,8 @@ pub struct Fmi2Api {
     pub set_real: SetRealFn,
     /// fmi2GetInteger.
     pub get_integer: GetIntegerFn,
+    /// fmi2SetBoolean.
+    pub set_boolean: SetBooleanFn,
     /// fmi2DoStep.
     pub do_step: DoStepFn,
     /// fmi2SetDebugLogging.
@@ -239,6 +247,7 @@ impl FmuLibrary {
             get_real: sym!("fmi2GetReal"),
             set_real: sym!("fmi2SetReal"),
             get_integer: sym!("fmi2GetInteger"),
+            set_boolean: sym!("fmi2SetBoolean"),
             do_step: sym!("fmi2DoStep"),
             set_debug_logging: sym!("fmi2SetDebugLogging"),
             get_fmu_state: sym!("fmi2GetFMUstate"),
@@ -255,9 +264,10 @@ impl FmuLibrary {
     }
 }
 
-/// An instance with its own log sink; freed on drop.
+/// An instance with its own log sink; freed on drop. It borrows the library so that the
+/// library cannot be unloaded while the instance lives.
 #[derive(Debug)]
-pub struct TestInstance {
+pub struct TestInstance<'lib> {
     /// The functions.
     pub api: Fmi2Api,
     /// The `fmi2Component`.
@@ -265,10 +275,11 @@ pub struct TestInstance {
     /// Messages logged by this instance.
     pub sink: Box<LogSink>,
     _callbacks: Box<Fmi2CallbackFunctions>,
+    _library: std::marker::PhantomData<&'lib FmuLibrary>,
 }
 
 // SAFETY: an instance is used by one thread at a time (moved, never shared).
-unsafe impl Send for TestInstance {}
+unsafe impl Send for TestInstance<'_> {}
 
 /// A fresh log sink and callbacks pointing at it.
 pub fn callbacks_with_sink() -> (Box<LogSink>, Box<Fmi2CallbackFunctions>) {
@@ -284,9 +295,9 @@ pub fn callbacks_with_sink() -> (Box<LogSink>, Box<Fmi2CallbackFunctions>) {
     (sink, callbacks)
 }
 
-impl TestInstance {
+impl<'lib> TestInstance<'lib> {
     /// `fmi2Instantiate(name, CoSimulation, guid, NULL resources, logging off)`.
-    pub fn new(library: &FmuLibrary, name: &str, guid: &str) -> Result<Self, String> {
+    pub fn new(library: &'lib FmuLibrary, name: &str, guid: &str) -> Result<Self, String> {
         let (sink, callbacks) = callbacks_with_sink();
         let c_name = CString::new(name).map_err(|e| e.to_string())?;
         let c_guid = CString::new(guid).map_err(|e| e.to_string())?;
@@ -313,6 +324,7 @@ impl TestInstance {
             component,
             sink,
             _callbacks: callbacks,
+            _library: std::marker::PhantomData,
         })
     }
 
@@ -386,7 +398,7 @@ impl TestInstance {
     }
 }
 
-impl Drop for TestInstance {
+impl Drop for TestInstance<'_> {
     fn drop(&mut self) {
         // SAFETY: the component came from fmi2Instantiate and is freed once.
         unsafe { (self.api.free_instance)(self.component) }
@@ -790,26 +802,26 @@ pub fn check_independent_instances(
     ensure(trace_a == reference_a && trace_b == reference_b, || {
         "interleaved instances influence each other".to_owned()
     })?;
-    let threads: Vec<_> = [inputs_a.to_vec(), inputs_b.to_vec()]
-        .into_iter()
-        .map(|inputs| {
-            let inst = TestInstance::new(library, "thread", guid);
-            let observed = observed.to_vec();
-            std::thread::spawn(move || -> Result<Vec<Vec<f64>>, String> {
-                let inst = inst?;
-                inst.initialize(&[])?;
-                inst.run(0.0, 0.001, steps, &inputs, &observed)
+    let results: Vec<Vec<Vec<f64>>> = std::thread::scope(|scope| {
+        let threads: Vec<_> = [inputs_a, inputs_b]
+            .into_iter()
+            .map(|inputs| {
+                scope.spawn(move || -> Result<Vec<Vec<f64>>, String> {
+                    let inst = TestInstance::new(library, "thread", guid)?;
+                    inst.initialize(&[])?;
+                    inst.run(0.0, 0.001, steps, inputs, observed)
+                })
             })
-        })
-        .collect();
-    let results: Vec<_> = threads
-        .into_iter()
-        .map(|t| {
-            t.join()
-                .map_err(|_| "thread panicked".to_owned())
-                .and_then(|r| r)
-        })
-        .collect::<Result<_, _>>()?;
+            .collect();
+        threads
+            .into_iter()
+            .map(|t| {
+                t.join()
+                    .map_err(|_| "thread panicked".to_owned())
+                    .and_then(|r| r)
+            })
+            .collect::<Result<_, _>>()
+    })?;
     ensure(
         results[0] == reference_a && results[1] == reference_b,
         || "instances on two threads influence each other".to_owned(),
