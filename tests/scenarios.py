@@ -23,6 +23,22 @@ LAW_NAMES = {2: "Cartesian PD + g", 3: "Cartesian PD + g + joint damping",
              4: "operational-space inverse dynamics", 5: "resolved acceleration"}
 
 
+def gains_for(law: int, dof: int) -> dict[str, float]:
+    """Controller gains per law: the defaults (K_P = 400 1/s², ζ = 1) suit the acceleration-level
+    laws 4 and 5; the PD laws 2 and 3 take physical stiffness and damping, set here to
+    1000 N/m, 100 N·s/m, 50 N·m/rad, 3 N·m·s/rad (about critically damped for the tip's
+    operational-space inertia) and, for law 3, 2 N·m·s/rad of joint damping. The defaults used
+    as N/m and N·m/rad make the wrist's sampled PD loop unstable at 1 kHz (K_D h / I > 2)."""
+    if law not in (LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING):
+        return {}
+    gains: dict[str, float] = {"use_damping_ratio": False}
+    for axis in range(1, 4):
+        gains.update({f"kp[{axis}]": 1000.0, f"kd[{axis}]": 100.0, f"kp[{axis + 3}]": 50.0, f"kd[{axis + 3}]": 3.0})
+    if law == LAW_CARTESIAN_PD_JOINT_DAMPING:
+        gains.update({f"kd_joint[{i}]": 2.0 for i in range(1, dof + 1)})
+    return gains
+
+
 @dataclass(frozen=True)
 class ScenarioRobot:
     """A robot with FMUs in build/fmus/<name>/ and the configurations the scenarios start from."""

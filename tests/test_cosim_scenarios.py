@@ -15,7 +15,7 @@ from references import MinimumJerkPose, PoseHold
 from rotations import quaternion_from_axis_angle, quaternion_multiply
 from scenarios import (LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_NAMES,
                        LAW_OPERATIONAL_SPACE_INVERSE_DYNAMICS, LAW_RESOLVED_ACCELERATION, ROBOTS,
-                       assert_finite, fmu_has_variable, periodic_path, run_tracking)
+                       assert_finite, fmu_has_variable, gains_for, periodic_path, run_tracking)
 from tracking_metrics import figures_dict, pose_errors, report, tracking_figures
 
 ARMS = ["arm7", "panda", "ur5"]
@@ -53,7 +53,7 @@ def test_regulation_to_a_distant_pose(robot_name, law):
     position, quaternion = robot.home_pose()
     goal = PoseHold(position + np.array([0.1, 0.1, -0.1]),
                     quaternion_multiply(quaternion_from_axis_angle([1.0, 0.0, 0.0], 0.3), quaternion))
-    result = run_tracking(robot, goal, stop_time=4.0, law=law)
+    result = run_tracking(robot, goal, stop_time=4.0, law=law, controller_parameters=gains_for(law, len(robot.home)))
     assert_finite(result)
     final = tracking_figures(result, start=3.5)
     report("regulation", robot_name, law=LAW_NAMES[law], **figures_dict(final))
@@ -94,7 +94,7 @@ def test_figure_eight_with_orientation_change(robot_name):
 def test_circle_tracking_with_the_other_laws(robot_name, law):
     """The same circle with the other task-space laws: finite, within the radius (0.1 m), figures reported."""
     robot = ROBOTS[robot_name]
-    result = osid_circle(robot, law=law)
+    result = osid_circle(robot, law=law, controller_parameters=gains_for(law, len(robot.home)))
     assert_finite(result)
     figures = tracking_figures(result, start=SETTLING)
     report("circle other law", robot_name, law=LAW_NAMES[law], **figures_dict(figures))
@@ -112,6 +112,7 @@ def test_internal_circle_generator(robot_name):
     center = position - np.array([0.1, 0.0, 0.0])
     parameters = {"reference": 2, "ref_radius": 0.1, "ref_frequency": 0.5}
     parameters.update(zip(vector_names("ref_center", 3), center))
+    parameters.update(zip(vector_names("ref_quat", 4), quaternion))  # the circle's constant orientation
     result = run_tracking(robot, PoseHold(position, quaternion), stop_time=5.0, controller_parameters=parameters)
     assert_finite(result)
     radius = np.linalg.norm(result.vector("controller.p_ref", 3) - center, axis=1)
