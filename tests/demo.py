@@ -31,6 +31,9 @@ def plot_path(result, out: Path, title: str) -> None:
     for axis, (i, j, label) in zip(axes, [(0, 1, "top view (x, y)"), (0, 2, "side view (x, z)")]):
         axis.plot(desired[:, i], desired[:, j], "k--", linewidth=2, label="desired")
         axis.plot(actual[:, i], actual[:, j], "C1", linewidth=1, label="actual (plant)")
+        magnified = desired + 1000.0 * (actual - desired)
+        axis.plot(magnified[:, i], magnified[:, j], "C0", linewidth=0.8, alpha=0.7,
+                  label="actual, error ×1000")
         axis.set_xlabel("xyz"[i] + " [m]")
         axis.set_ylabel("xyz"[j] + " [m]")
         axis.set_title(label)
