@@ -148,6 +148,12 @@ type GetIntegerFn = unsafe extern "C" fn(
     usize,
     *mut Fmi2Integer,
 ) -> Fmi2Status;
+type GetBooleanFn = unsafe extern "C" fn(
+    Fmi2Component,
+    *const Fmi2ValueReference,
+    usize,
+    *mut Fmi2Boolean,
+) -> Fmi2Status;
 type SetBooleanFn = unsafe extern "C" fn(
     Fmi2Component,
     *const Fmi2ValueReference,
@@ -193,6 +199,8 @@ pub struct Fmi2Api {
     pub set_real: SetRealFn,
     /// fmi2GetInteger.
     pub get_integer: GetIntegerFn,
+    /// fmi2GetBoolean.
+    pub get_boolean: GetBooleanFn,
     /// fmi2SetBoolean.
     pub set_boolean: SetBooleanFn,
     /// fmi2DoStep.
@@ -247,6 +255,7 @@ impl FmuLibrary {
             get_real: sym!("fmi2GetReal"),
             set_real: sym!("fmi2SetReal"),
             get_integer: sym!("fmi2GetInteger"),
+            get_boolean: sym!("fmi2GetBoolean"),
             set_boolean: sym!("fmi2SetBoolean"),
             do_step: sym!("fmi2DoStep"),
             set_debug_logging: sym!("fmi2SetDebugLogging"),
@@ -972,6 +981,126 @@ pub fn check_repeated_load_unload(path: &Path, guid: &str, times: usize) -> Resu
         })?;
         drop(inst);
         drop(library);
+    }
+    Ok(())
+}
+
+/// What the checks need from a modelDescription.xml.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DescribedVariable {
+    /// Value reference.
+    pub value_reference: u32,
+    /// Name.
+    pub name: String,
+    /// Causality attribute.
+    pub causality: String,
+    /// Type element: Real, Integer, Boolean, String or Enumeration.
+    pub type_name: String,
+    /// The `start` attribute text, if any.
+    pub start: Option<String>,
+}
+
+/// The GUID and the variables of a modelDescription.xml (read with quick-xml).
+pub fn parse_model_description(xml: &str) -> Result<(String, Vec<DescribedVariable>), String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut guid = String::new();
+    let mut variables = Vec::new();
+    let mut current: Option<DescribedVariable> = None;
+    loop {
+        match reader
+            .read_event()
+            .map_err(|e| format!("modelDescription.xml: {e}"))?
+        {
+            Event::Start(e) | Event::Empty(e) => {
+                let attribute = |name: &[u8]| {
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == name)
+                        .map(|a| String::from_utf8_lossy(&a.value).into_owned())
+                };
+                match e.name().as_ref() {
+                    b"fmiModelDescription" => guid = attribute(b"guid").unwrap_or_default(),
+                    b"ScalarVariable" => {
+                        let value_reference = attribute(b"valueReference")
+                            .and_then(|v| v.parse().ok())
+                            .ok_or("ScalarVariable without valueReference")?;
+                        current = Some(DescribedVariable {
+                            value_reference,
+                            name: attribute(b"name").unwrap_or_default(),
+                            causality: attribute(b"causality")
+                                .unwrap_or_else(|| "local".to_owned()),
+                            ..DescribedVariable::default()
+                        });
+                    }
+                    kind @ (b"Real" | b"Integer" | b"Boolean" | b"String" | b"Enumeration") => {
+                        if let Some(mut v) = current.take() {
+                            v.type_name = String::from_utf8_lossy(kind).into_owned();
+                            v.start = attribute(b"start");
+                            variables.push(v);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    Ok((guid, variables))
+}
+
+/// Every start value in modelDescription.xml equals the binary's value right after
+/// fmi2EnterInitializationMode (Real bit for bit), and the GUIDs agree.
+pub fn check_start_values_match_model_description(
+    library: &FmuLibrary,
+    xml: &str,
+) -> Result<(), String> {
+    let (guid, variables) = parse_model_description(xml)?;
+    let inst = TestInstance::new(library, "starts", &guid)?;
+    // SAFETY: live component; one-element arrays.
+    unsafe {
+        expect_ok(
+            "fmi2SetupExperiment",
+            (inst.api.setup_experiment)(inst.component, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0),
+            &inst,
+        )?;
+        expect_ok(
+            "fmi2EnterInitializationMode",
+            (inst.api.enter_initialization_mode)(inst.component),
+            &inst,
+        )?;
+        for v in &variables {
+            let Some(start) = &v.start else { continue };
+            let vr = v.value_reference;
+            let matches = match v.type_name.as_str() {
+                "Real" => {
+                    let (status, got) = inst.get_real(&[vr]);
+                    let expected: f64 = start
+                        .parse()
+                        .map_err(|e| format!("{}: start {start:?}: {e}", v.name))?;
+                    status == Fmi2Status::Ok && got[0].to_bits() == expected.to_bits()
+                }
+                "Integer" => {
+                    let mut got = 0;
+                    let status = (inst.api.get_integer)(inst.component, &vr, 1, &mut got);
+                    status == Fmi2Status::Ok && start.parse::<i32>().is_ok_and(|e| e == got)
+                }
+                "Boolean" => {
+                    let mut got = 0;
+                    let status = (inst.api.get_boolean)(inst.component, &vr, 1, &mut got);
+                    status == Fmi2Status::Ok
+                        && (start == "true" || start == "1") == (got != FMI2_FALSE)
+                }
+                _ => true,
+            };
+            ensure(matches, || {
+                format!(
+                    "{} (vr {vr}): binary start differs from XML start {start:?}",
+                    v.name
+                )
+            })?;
+        }
     }
     Ok(())
 }

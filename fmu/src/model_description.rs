@@ -422,3 +422,120 @@ pub fn model_description_xml(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::variable::{Attributes, BaseType};
+
+    fn example() -> (ModelInfo, VariableTable) {
+        let mut t = VariableTable::new();
+        let u = t.add_real_array(
+            "u",
+            Causality::Input,
+            Variability::Continuous,
+            &[0.5, -1.0],
+            &Attributes {
+                unit: Some("N.m"),
+                ..Attributes::default()
+            },
+        );
+        let y = t.add_real_array(
+            "y",
+            Causality::Output,
+            Variability::Continuous,
+            &[0.0, 0.0],
+            &Attributes {
+                initial: Some(Initial::Calculated),
+                ..Attributes::default()
+            },
+        );
+        t.add_real(
+            "k",
+            Causality::Parameter,
+            Variability::Tunable,
+            0.1,
+            &Attributes {
+                min: Some(0.0),
+                max: Some(1e3),
+                initial: Some(Initial::Exact),
+                ..Attributes::default()
+            },
+        );
+        t.add_integer(
+            "law",
+            Causality::Parameter,
+            Variability::Fixed,
+            4,
+            Some((0, 5)),
+            &Attributes::default(),
+        );
+        t.add_boolean(
+            "on",
+            Causality::Parameter,
+            Variability::Tunable,
+            true,
+            &Attributes::default(),
+        );
+        let u_vrs = t.value_references(BaseType::Real, u);
+        t.set_dependencies(BaseType::Real, y, &u_vrs, &u_vrs);
+        let info = ModelInfo {
+            model_name: "m".into(),
+            model_identifier: "m_id".into(),
+            guid: "{g}".into(),
+            description: "d & <e>".into(),
+            generation_tool: "t".into(),
+            default_step_size: 0.001,
+            default_stop_time: 2.0,
+        };
+        (info, t)
+    }
+
+    #[test]
+    fn writes_attributes_units_and_structure() {
+        let (info, table) = example();
+        let xml = model_description_xml(&info, &table).unwrap();
+        for expected in [
+            r#"fmiVersion="2.0""#,
+            r#"guid="{g}""#,
+            r#"description="d &amp; &lt;e&gt;""#,
+            r#"variableNamingConvention="structured""#,
+            r#"modelIdentifier="m_id""#,
+            r#"canHandleVariableCommunicationStepSize="true""#,
+            r#"<DefaultExperiment startTime="0" stopTime="2" stepSize="0.001"/>"#,
+            r#"<Unit name="N.m">"#,
+            r#"<BaseUnit kg="1" m="2" s="-2"/>"#,
+            r#"<ScalarVariable name="u[2]" valueReference="1" causality="input" variability="continuous">"#,
+            r#"<Real unit="N.m" start="-1"/>"#,
+            r#"<Real min="0" max="1000" start="0.1"/>"#,
+            r#"<Integer min="0" max="5" start="4"/>"#,
+            r#"<Boolean start="true"/>"#,
+            r#"<Unknown index="3" dependencies="1 2"/>"#,
+        ] {
+            assert!(xml.contains(expected), "missing {expected} in\n{xml}");
+        }
+        assert!(!xml.contains(r#"name="y[1]" valueReference="2" causality="output" variability="continuous" initial="calculated">
+      <Real start"#));
+        let outputs = xml
+            .split("<Outputs>")
+            .nth(1)
+            .and_then(|s| s.split("</Outputs>").next())
+            .unwrap();
+        assert_eq!(outputs.matches("<Unknown").count(), 2);
+    }
+
+    #[test]
+    fn rejects_non_finite_attributes() {
+        let (info, mut table) = example();
+        table.add_real(
+            "bad",
+            Causality::Parameter,
+            Variability::Fixed,
+            f64::NAN,
+            &Attributes::default(),
+        );
+        assert!(
+            matches!(model_description_xml(&info, &table), Err(ModelDescriptionError::NonFinite(name)) if name == "bad")
+        );
+    }
+}

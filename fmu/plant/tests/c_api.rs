@@ -109,3 +109,11 @@ fn survives_1000_instantiate_free_cycles() {
 fn survives_repeated_load_unload() {
     conformance::check_repeated_load_unload(&library_path(), guid(), 20).unwrap();
 }
+
+#[test]
+fn start_values_in_the_binary_equal_the_xml() {
+    let xml =
+        fmu::model_description::model_description_xml(PlantModel::info(), PlantModel::variables())
+            .unwrap();
+    conformance::check_start_values_match_model_description(&library(), &xml).unwrap();
+}

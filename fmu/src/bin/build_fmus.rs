@@ -37,6 +37,9 @@ struct Args {
     /// Output directory (default build/fmus/NAME).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Build only these FMU kinds (repeatable; default: controller and plant).
+    #[arg(long = "only", value_parser = ["controller", "plant"])]
+    only: Vec<String>,
 }
 
 /// Why packaging failed.
@@ -182,7 +185,10 @@ fn main_result(args: &Args) -> Result<(), PackagerError> {
         .unwrap_or_else(|| root.join("build/fmus").join(&name));
     std::fs::create_dir_all(&out).map_err(|e| PackagerError::Io(out.clone(), e))?;
     let target_dir = root.join("target").join(format!("fmu-{name}"));
-    for kind in FMU_KINDS {
+    for kind in FMU_KINDS
+        .into_iter()
+        .filter(|k| args.only.is_empty() || args.only.iter().any(|o| o == k))
+    {
         if let Some(path) = package(kind, args, &urdf, &name, &target_dir, &out)? {
             println!("{}", path.display());
         }
