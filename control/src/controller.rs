@@ -35,6 +35,79 @@ struct MotionStart {
     minimum_jerk: MinimumJerk,
 }
 
+/// Everything a [`Controller`] carries between steps besides its model and parameters:
+/// the previous torque (rate limit), the posture q₀, the reference-motion start and the
+/// σ_min tracker's warm start. Snapshot with [`Controller::state`], put back with
+/// [`Controller::restore`] (FMI get/set FMU state), flatten with `write_values`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControllerState<const N: usize> {
+    previous_tau: Option<[f64; N]>,
+    posture: Option<[f64; N]>,
+    motion: Option<(f64, MinimumJerk)>,
+    sigma_tracker: SmallestSingularValueTracker,
+}
+
+impl<const N: usize> ControllerState<N> {
+    /// Number of f64 values of the flat form: 2N + 25.
+    pub const fn values_len() -> usize {
+        3 + 2 * N + 1 + MinimumJerk::VALUES + SmallestSingularValueTracker::VALUES
+    }
+
+    /// Write the flat form [has τ, τ(N), has q₀, q₀(N), has motion, t₀, segment(14), tracker(7)].
+    pub fn write_values(&self, out: &mut [f64]) -> Result<(), ControlError> {
+        if out.len() != Self::values_len() {
+            return Err(ControlError::InvalidState("wrong length"));
+        }
+        let flag = |present: bool| if present { 1.0 } else { 0.0 };
+        out[0] = flag(self.previous_tau.is_some());
+        out[1..1 + N].copy_from_slice(&self.previous_tau.unwrap_or([0.0; N]));
+        out[1 + N] = flag(self.posture.is_some());
+        out[2 + N..2 + 2 * N].copy_from_slice(&self.posture.unwrap_or([0.0; N]));
+        let base = 2 + 2 * N;
+        out[base] = flag(self.motion.is_some());
+        let (time, segment) = match &self.motion {
+            Some((time, segment)) => (*time, segment.to_values()),
+            None => (0.0, [0.0; MinimumJerk::VALUES]),
+        };
+        out[base + 1] = time;
+        out[base + 2..base + 2 + MinimumJerk::VALUES].copy_from_slice(&segment);
+        out[base + 2 + MinimumJerk::VALUES..].copy_from_slice(&self.sigma_tracker.to_values());
+        Ok(())
+    }
+
+    /// Read the flat form written by [`ControllerState::write_values`].
+    pub fn read_values(values: &[f64]) -> Result<Self, ControlError> {
+        if values.len() != Self::values_len() {
+            return Err(ControlError::InvalidState("wrong length"));
+        }
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::InvalidState("non-finite value"));
+        }
+        let array = |slice: &[f64]| -> [f64; N] { std::array::from_fn(|i| slice[i]) };
+        let previous_tau = (values[0] != 0.0).then(|| array(&values[1..1 + N]));
+        let posture = (values[1 + N] != 0.0).then(|| array(&values[2 + N..2 + 2 * N]));
+        let base = 2 + 2 * N;
+        let motion = if values[base] != 0.0 {
+            let segment: [f64; MinimumJerk::VALUES] = std::array::from_fn(|i| values[base + 2 + i]);
+            let segment = MinimumJerk::from_values(&segment)
+                .ok_or(ControlError::InvalidState("minimum-jerk segment"))?;
+            Some((values[base + 1], segment))
+        } else {
+            None
+        };
+        let tracker: [f64; SmallestSingularValueTracker::VALUES] =
+            std::array::from_fn(|i| values[base + 2 + MinimumJerk::VALUES + i]);
+        let sigma_tracker = SmallestSingularValueTracker::from_values(&tracker)
+            .ok_or(ControlError::InvalidState("sigma tracker direction"))?;
+        Ok(ControllerState {
+            previous_tau,
+            posture,
+            motion,
+            sigma_tracker,
+        })
+    }
+}
+
 /// Task-space controller for a robot model `R` with `N` joints.
 #[derive(Clone, Debug)]
 pub struct Controller<R: RobotModel<N>, const N: usize> {
@@ -126,6 +199,27 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
     /// Posture target q₀ captured at the first step (None before it).
     pub fn start_posture(&self) -> Option<[f64; N]> {
         self.start.map(|start| start.posture)
+    }
+
+    /// Snapshot of the state carried between steps.
+    pub fn state(&self) -> ControllerState<N> {
+        ControllerState {
+            previous_tau: self.previous_tau,
+            posture: self.start.map(|start| start.posture),
+            motion: self.motion.map(|motion| (motion.time, motion.minimum_jerk)),
+            sigma_tracker: self.sigma_tracker,
+        }
+    }
+
+    /// Put back a snapshot taken by [`Controller::state`]: the next step continues exactly
+    /// as it would have after the snapshot (parameters are not part of the state).
+    pub fn restore(&mut self, state: &ControllerState<N>) {
+        self.previous_tau = state.previous_tau;
+        self.start = state.posture.map(|posture| StartState { posture });
+        self.motion = state
+            .motion
+            .map(|(time, minimum_jerk)| MotionStart { time, minimum_jerk });
+        self.sigma_tracker = state.sigma_tracker;
     }
 
     /// Model terms of the last step (for telemetry and tests).

@@ -77,6 +77,37 @@ impl SmallestSingularValueTracker {
     /// Inverse iterations of the first (cold) update.
     pub const COLD_ITERATIONS: usize = 12;
 
+    /// Number of values in [`SmallestSingularValueTracker::to_values`].
+    pub const VALUES: usize = 7;
+
+    /// Flat copy (direction, warm flag 0/1), for serialising a controller state.
+    pub fn to_values(&self) -> [f64; Self::VALUES] {
+        let d = &self.direction;
+        [
+            d[0],
+            d[1],
+            d[2],
+            d[3],
+            d[4],
+            d[5],
+            if self.warm { 1.0 } else { 0.0 },
+        ]
+    }
+
+    /// Inverse of [`SmallestSingularValueTracker::to_values`]; None unless the direction is a unit vector.
+    pub fn from_values(values: &[f64; Self::VALUES]) -> Option<Self> {
+        let direction = Vector6::from_fn(|i, _| values[i]);
+        // Stored unit vector: taken as is (bit-exact), rejected unless unit to 1e-9.
+        let deviation = (direction.norm() - 1.0).abs();
+        if deviation.is_nan() || deviation > 1e-9 {
+            return None;
+        }
+        Some(SmallestSingularValueTracker {
+            direction,
+            warm: values[6] != 0.0,
+        })
+    }
+
     /// Forget the tracked direction (after a reset).
     pub fn reset(&mut self) {
         *self = SmallestSingularValueTracker::default();

@@ -34,6 +34,9 @@ pub enum ControlError {
     /// The model produced a non-finite value (bad robot model or extreme state).
     #[error("model term `{0}` is not finite")]
     NonFiniteModel(&'static str),
+    /// A serialized controller state has the wrong length or invalid values.
+    #[error("serialized controller state is invalid: {0}")]
+    InvalidState(&'static str),
 }
 
 impl ControlError {
@@ -47,6 +50,7 @@ impl ControlError {
             ControlError::TaskInertiaSingular => 5,
             ControlError::InvalidTimeStep(_) => 6,
             ControlError::NonFiniteModel(_) => 7,
+            ControlError::InvalidState(_) => 8,
         }
     }
 }

@@ -27,7 +27,7 @@ pub mod reference;
 
 mod controller;
 
-pub use controller::Controller;
+pub use controller::{Controller, ControllerState};
 pub use error::ControlError;
 pub use io::{Inputs, Outputs};
 pub use params::{Law, NullProjector, Params, ReferenceKind, TaskKind};

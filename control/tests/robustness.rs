@@ -190,3 +190,47 @@ fn control_step_does_not_allocate_for_any_law_or_reference() {
     assert_eq!(failures, 0);
     assert_eq!(after - before, 0, "the control step allocated");
 }
+
+#[test]
+fn restored_state_continues_bit_for_bit() {
+    let params = Params {
+        reference: ReferenceKind::MinimumJerk,
+        ref_p: [0.4, 0.5, 0.0],
+        tau_rate_max: [200.0; 4],
+        ..pose_params(Law::OperationalSpaceInverseDynamics)
+    };
+    let mut original = Controller::new(four_link(), params).expect("valid");
+    let mut out = Outputs::default();
+    let mut input = good_input();
+    for k in 0..20 {
+        input.q[0] += 1e-3 * k as f64;
+        original
+            .step(k as f64 * 1e-3, 1e-3, &input, &mut out)
+            .expect("step");
+    }
+    // Snapshot, flatten, read back and restore into a fresh controller.
+    let mut values = vec![0.0; control::ControllerState::<4>::values_len()];
+    original.state().write_values(&mut values).expect("length");
+    let state = control::ControllerState::<4>::read_values(&values).expect("valid state");
+    assert_eq!(state, original.state());
+    let mut restored = Controller::new(four_link(), params).expect("valid");
+    restored.restore(&state);
+    let (mut a, mut b) = (Outputs::default(), Outputs::default());
+    for k in 20..40 {
+        input.q[1] -= 2e-3;
+        original
+            .step(k as f64 * 1e-3, 1e-3, &input, &mut a)
+            .expect("step");
+        restored
+            .step(k as f64 * 1e-3, 1e-3, &input, &mut b)
+            .expect("step");
+        assert_eq!(a, b, "step {k}");
+    }
+    // A fresh controller without the state does differ (the test can fail).
+    let mut fresh = Controller::new(four_link(), params).expect("valid");
+    fresh.step(0.04, 1e-3, &input, &mut b).expect("step");
+    assert_ne!(a.p_ref, b.p_ref);
+    values[0] = f64::NAN;
+    assert!(control::ControllerState::<4>::read_values(&values).is_err());
+    assert!(control::ControllerState::<4>::read_values(&values[1..]).is_err());
+}

@@ -39,6 +39,51 @@ impl MinimumJerk {
         }
     }
 
+    /// Number of values in [`MinimumJerk::to_values`].
+    pub const VALUES: usize = 14;
+
+    /// Flat copy (p₀, p₁, q₀ as w, x, y, z, φ, T), for serialising a controller state.
+    pub fn to_values(&self) -> [f64; Self::VALUES] {
+        let q = &self.start_orientation;
+        [
+            self.start_position.x,
+            self.start_position.y,
+            self.start_position.z,
+            self.target_position.x,
+            self.target_position.y,
+            self.target_position.z,
+            q.w,
+            q.i,
+            q.j,
+            q.k,
+            self.body_rotation.x,
+            self.body_rotation.y,
+            self.body_rotation.z,
+            self.duration,
+        ]
+    }
+
+    /// Inverse of [`MinimumJerk::to_values`]; None for non-finite values, a non-unit
+    /// quaternion or a non-positive duration.
+    pub fn from_values(values: &[f64; Self::VALUES]) -> Option<Self> {
+        if values.iter().any(|v| !v.is_finite()) || values[13] <= 0.0 {
+            return None;
+        }
+        // Stored unit quaternion: taken as is (bit-exact), rejected unless unit to 1e-9.
+        let quaternion = nalgebra::Quaternion::new(values[6], values[7], values[8], values[9]);
+        if (quaternion.norm() - 1.0).abs() > 1e-9 {
+            return None;
+        }
+        let orientation = UnitQuaternion::new_unchecked(quaternion);
+        Some(MinimumJerk {
+            start_position: Vector3::new(values[0], values[1], values[2]),
+            target_position: Vector3::new(values[3], values[4], values[5]),
+            start_orientation: orientation,
+            body_rotation: Vector3::new(values[10], values[11], values[12]),
+            duration: values[13],
+        })
+    }
+
     /// Time scaling (s, ṡ, s̈) of the quintic s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ at time t.
     pub fn time_scaling(&self, t: f64) -> (f64, f64, f64) {
         if t <= 0.0 {
