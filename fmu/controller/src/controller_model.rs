@@ -210,7 +210,8 @@ impl FmuModel for ControllerModel {
             });
         }
         let (time, known, last_step) = (data[0], data[1], data[2]);
-        if !time.is_finite() || !(last_step.is_finite() && last_step > 0.0) {
+        let step_valid = last_step.is_finite() && last_step > 0.0;
+        if !time.is_finite() || !step_valid || !(known == 0.0 || known == 1.0) {
             return Err(ModelError::InvalidParameter {
                 name: "serialized controller state".to_owned(),
                 reason: format!("time {time} or step {last_step} out of range"),

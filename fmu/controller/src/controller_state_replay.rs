@@ -1,19 +1,21 @@
 //! Serialized controller state and its reconstruction by replay.
 //!
 //! `control::Controller` keeps three pieces of state between steps, none of which it
-//! exposes for restoring: the start (time, posture q₀, minimum-jerk segment from the start
-//! pose), the previous torque (for the rate limit) and the warm start of the σ_min tracker.
-//! A serialized FMU state therefore stores the start time and posture and the previous
-//! torque, and a fresh controller is driven into that state by two replay steps:
-//! 1. a step at the start time with q = q₀ and a zero `quat_d` (reference forced to
-//!    external): the start is captured from q₀ exactly as the first real step did, then
-//!    the zero quaternion fails the step, so no previous torque is recorded;
+//! exposes for restoring: the start (posture q₀ and the reference motion's start time and
+//! minimum-jerk segment), the previous torque (for the rate limit) and the warm start of
+//! the σ_min tracker. A serialized FMU state therefore stores the start time, q₀ and the
+//! previous torque, and a fresh controller is driven into that state by two replay steps
+//! that leave `reference` and `ref_*` unchanged (changing them restarts the motion):
+//! 1. a step at the start time with q = q₀: the start is captured from q₀ exactly as the
+//!    first real step did; with an external reference a zero `quat_d` then fails the step,
+//!    so no previous torque is recorded;
 //! 2. a joint-PD step τ = 0 + 1·(q_null − 0) − 0·0 with q_null = τ_prev and every limit off,
 //!    whose result, exactly τ_prev, becomes the previous torque.
 //!
 //! The σ_min tracker is then warm from step 2 instead of from the saved run: σ_min after a
 //! restore agrees to the inverse iteration's convergence, not bit for bit (τ is unaffected
-//! while σ_min is above `dls_sigma_threshold`, where the damping is exactly zero).
+//! while σ_min is above `dls_sigma_threshold`, where the damping is exactly zero). A state
+//! whose first step failed after capturing the start is restorable only with reference = 0.
 
 use crate::robot::{Model, DOF};
 use control::{ControlError, Controller, Inputs, Law, Outputs, Params, ReferenceKind};
@@ -47,10 +49,12 @@ fn corrupt(reason: &str) -> ModelError {
 }
 
 fn read_flag(value: f64) -> Result<bool, ModelError> {
-    match value {
-        v if v == 1.0 => Ok(true),
-        v if v == 0.0 => Ok(false),
-        _ => Err(corrupt("flag is neither 0 nor 1")),
+    if value == 1.0 {
+        Ok(true)
+    } else if value == 0.0 {
+        Ok(false)
+    } else {
+        Err(corrupt("flag is neither 0 nor 1"))
     }
 }
 
@@ -109,6 +113,7 @@ impl ReplayState {
 
     /// A controller with `params` whose start and previous torque are this state's
     /// (replay steps 1 and 2 of the module documentation); `dt` is the last step size.
+    /// The replay never changes `reference` or `ref_*`, which would restart the motion.
     pub fn replay(
         &self,
         params: Params<DOF>,
@@ -116,57 +121,57 @@ impl ReplayState {
     ) -> Result<Controller<Model, DOF>, ModelError> {
         let mut controller = Controller::new(Model, params).map_err(replay_error)?;
         let mut out = Outputs::default();
-        if let Some((start_time, posture)) = self.start {
+        let Some((start_time, posture)) = self.start else {
+            return Ok(controller);
+        };
+        let external = params.reference == ReferenceKind::External;
+        let capture = Inputs {
+            q: posture,
+            // A zero desired quaternion stops an external-reference step after the capture.
+            quat_d: if external {
+                [0.0; 4]
+            } else {
+                [1.0, 0.0, 0.0, 0.0]
+            },
+            ..Inputs::default()
+        };
+        let recorded_torque = controller.step(start_time, dt, &capture, &mut out).is_ok();
+        if recorded_torque && self.previous_tau.is_none() {
+            return Err(corrupt(
+                "a start without a previous torque is only restorable with reference = 0",
+            ));
+        }
+        if controller.start_posture() != Some(posture) {
+            return Err(corrupt("the start replay did not capture the posture"));
+        }
+        if let Some(previous_tau) = self.previous_tau {
             controller
                 .set_params(Params {
-                    reference: ReferenceKind::External,
-                    use_q_null_input: false,
+                    law: Law::JointPdGravity,
+                    kp_joint: [1.0; DOF],
+                    kd_joint: [0.0; DOF],
+                    gravity_comp: false,
+                    joint_limit_gain: 0.0,
+                    tau_max: [f64::INFINITY; DOF],
+                    tau_rate_max: [f64::INFINITY; DOF],
+                    use_q_null_input: true,
                     ..params
                 })
                 .map_err(replay_error)?;
-            let capture = Inputs {
-                q: posture,
-                quat_d: [0.0; 4],
+            let torque = Inputs {
+                q_null: previous_tau,
                 ..Inputs::default()
             };
-            match controller.step(start_time, dt, &capture, &mut out) {
-                Err(ControlError::ZeroQuaternion(_)) => {}
-                Err(e) => return Err(replay_error(e)),
-                Ok(()) => return Err(corrupt("the start replay step did not stop at quat_d")),
+            controller
+                .step(start_time, dt, &torque, &mut out)
+                .map_err(replay_error)?;
+            if out.tau.iter().zip(&previous_tau).any(|(a, b)| a != b) {
+                return Err(corrupt(
+                    "the torque replay step did not reproduce the torque",
+                ));
             }
-            if controller.start_posture() != Some(posture) {
-                return Err(corrupt("the start replay did not capture the posture"));
-            }
-            if let Some(previous_tau) = self.previous_tau {
-                controller
-                    .set_params(Params {
-                        law: Law::JointPdGravity,
-                        reference: ReferenceKind::External,
-                        kp_joint: [1.0; DOF],
-                        kd_joint: [0.0; DOF],
-                        gravity_comp: false,
-                        joint_limit_gain: 0.0,
-                        tau_max: [f64::INFINITY; DOF],
-                        tau_rate_max: [f64::INFINITY; DOF],
-                        use_q_null_input: true,
-                        ..params
-                    })
-                    .map_err(replay_error)?;
-                let torque = Inputs {
-                    q_null: previous_tau,
-                    ..Inputs::default()
-                };
-                controller
-                    .step(start_time, dt, &torque, &mut out)
-                    .map_err(replay_error)?;
-                if out.tau.iter().zip(&previous_tau).any(|(a, b)| a != b) {
-                    return Err(corrupt(
-                        "the torque replay step did not reproduce the torque",
-                    ));
-                }
-            }
-            controller.set_params(params).map_err(replay_error)?;
         }
+        controller.set_params(params).map_err(replay_error)?;
         Ok(controller)
     }
 }

@@ -1,0 +1,486 @@
+//! The controller FMU binary through its C ABI (libloading): the layer's conformance
+//! checks, then the controller-specific semantics (start values, feedthrough, commit on
+//! fmi2DoStep, tunable gains, structural parameters, status).
+
+mod common;
+
+use common::*;
+use fmu::conformance::{self, real_vrs, TestInstance};
+use fmu::fmi2_types::Fmi2Status;
+use fmu::Causality;
+use fmu_controller::controller_variables::{
+    law_index, limit_to_fmu, null_projector_index, reference_index, start_params, task_index,
+};
+use fmu_controller::robot::{DOF, JOINT_LIMITS};
+
+/// Inputs at the home posture with a desired pose `offset` metres away along x.
+fn home_inputs(offset: f64, dq_scale: f64) -> Vec<(u32, f64)> {
+    let mut inputs = pairs("q", &HOME);
+    inputs.extend(pairs(
+        "dq",
+        &std::array::from_fn::<f64, DOF, _>(|i| dq_scale * (i as f64 + 1.0)),
+    ));
+    inputs.extend(pairs("p_d", &[0.3 + offset, 0.0, 0.5]));
+    inputs.extend(pairs("quat_d", &[0.0, 1.0, 0.0, 0.0]));
+    inputs
+}
+
+fn outputs() -> Vec<u32> {
+    real_vrs(table(), Causality::Output)
+}
+
+#[test]
+fn exports_exactly_the_34_functions() {
+    conformance::check_exported_symbols(&library_path()).unwrap();
+}
+
+#[test]
+fn reports_version_and_platform() {
+    conformance::check_version_and_platform(&library()).unwrap();
+}
+
+#[test]
+fn wrong_guid_and_bad_arguments_give_null_and_a_log_line() {
+    conformance::check_instantiate_rejections(&library(), guid()).unwrap();
+}
+
+#[test]
+fn out_of_order_calls_are_errors() {
+    conformance::check_call_sequence(&library(), guid()).unwrap();
+}
+
+#[test]
+fn non_finite_inputs_are_rejected_with_a_log_line_and_finite_torques() {
+    conformance::check_non_finite_inputs(&library(), guid(), table()).unwrap();
+    for (name, bad) in [("dq[3]", f64::NAN), ("p_d[2]", f64::INFINITY)] {
+        let library = library();
+        let inst = TestInstance::new(&library, "nan", guid()).unwrap();
+        inst.initialize(&[]).unwrap();
+        set_reals(&inst, &home_inputs(0.05, 0.1));
+        let before = get_reals(&inst, &vrs("tau", DOF));
+        assert_eq!(inst.set_real(&[vr(name)], &[bad]), Fmi2Status::Error);
+        assert!(inst
+            .sink
+            .records()
+            .iter()
+            .any(|r| r.status == Fmi2Status::Error && r.message.contains(name)));
+        let (_, after) = inst.get_real(&vrs("tau", DOF));
+        assert!(after.iter().all(|t| t.is_finite()), "{after:?}");
+        assert_eq!(after, before, "a rejected input changed the torque");
+    }
+}
+
+#[test]
+fn unknown_value_references_are_rejected() {
+    conformance::check_value_reference_checks(&library(), guid(), table()).unwrap();
+}
+
+#[test]
+fn percent_in_logged_strings_is_verbatim() {
+    conformance::check_percent_in_log(&library(), guid()).unwrap();
+}
+
+#[test]
+fn debug_logging_honours_categories() {
+    conformance::check_log_categories(&library(), guid()).unwrap();
+}
+
+#[test]
+fn instances_are_independent_also_on_threads() {
+    conformance::check_independent_instances(
+        &library(),
+        guid(),
+        &home_inputs(0.05, 0.1),
+        &home_inputs(-0.08, -0.2),
+        &outputs(),
+    )
+    .unwrap();
+}
+
+#[test]
+fn reset_reproduces_the_first_run_and_restores_start_values() {
+    let rate_limited: Vec<(u32, f64)> = vrs("tau_rate_max", DOF)
+        .into_iter()
+        .map(|vr| (vr, 500.0))
+        .chain([(vr("kp[1]"), 900.0)])
+        .collect();
+    conformance::check_reset_rerun(
+        &library(),
+        guid(),
+        &rate_limited,
+        &home_inputs(0.05, 0.1),
+        &outputs(),
+    )
+    .unwrap();
+}
+
+#[test]
+fn fmu_state_rollback_in_memory_continues_identically() {
+    let library = library();
+    let inst = TestInstance::new(&library, "state", guid()).unwrap();
+    inst.initialize(&pairs("tau_rate_max", &[300.0; DOF]))
+        .unwrap();
+    let inputs = home_inputs(0.05, 0.1);
+    inst.run(0.0, 0.001, 30, &inputs, &outputs()).unwrap();
+    let mut state = std::ptr::null_mut();
+    // SAFETY: live component and state pointer.
+    unsafe {
+        assert_eq!(
+            (inst.api.get_fmu_state)(inst.component, &mut state),
+            Fmi2Status::Ok
+        );
+    }
+    let continuation = inst.run(0.030, 0.001, 50, &inputs, &outputs()).unwrap();
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            (inst.api.set_fmu_state)(inst.component, state),
+            Fmi2Status::Ok
+        );
+    }
+    assert_eq!(
+        inst.run(0.030, 0.001, 50, &inputs, &outputs()).unwrap(),
+        continuation
+    );
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            (inst.api.free_fmu_state)(inst.component, &mut state),
+            Fmi2Status::Ok
+        );
+    }
+}
+
+/// The serialized FMU state of `inst`.
+fn serialized_state(inst: &TestInstance) -> Vec<u8> {
+    let api = inst.api;
+    let mut state = std::ptr::null_mut();
+    let mut size = 0usize;
+    // SAFETY: live component, valid state pointer and buffer size.
+    unsafe {
+        assert_eq!(
+            (api.get_fmu_state)(inst.component, &mut state),
+            Fmi2Status::Ok
+        );
+        assert_eq!(
+            (api.serialized_fmu_state_size)(inst.component, state, &mut size),
+            Fmi2Status::Ok
+        );
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            (api.serialize_fmu_state)(inst.component, state, bytes.as_mut_ptr().cast(), size),
+            Fmi2Status::Ok
+        );
+        assert_eq!(
+            (api.free_fmu_state)(inst.component, &mut state),
+            Fmi2Status::Ok
+        );
+        bytes
+    }
+}
+
+/// Deserializes `bytes` into `inst` and continues from that state.
+fn restore_serialized(inst: &TestInstance, bytes: &[u8]) {
+    let api = inst.api;
+    let mut restored = std::ptr::null_mut();
+    // SAFETY: live component, valid state pointer and buffer size.
+    unsafe {
+        assert_eq!(
+            (api.deserialize_fmu_state)(
+                inst.component,
+                bytes.as_ptr().cast(),
+                bytes.len(),
+                &mut restored
+            ),
+            Fmi2Status::Ok,
+            "log: {:?}",
+            inst.sink.records()
+        );
+        assert_eq!(
+            (api.set_fmu_state)(inst.component, restored),
+            Fmi2Status::Ok
+        );
+        assert_eq!(
+            (api.free_fmu_state)(inst.component, &mut restored),
+            Fmi2Status::Ok
+        );
+    }
+}
+
+#[test]
+fn serialized_state_continues_identically_in_another_instance() {
+    // Rate limit active (previous torque matters), minimum-jerk reference (start matters).
+    let library = library();
+    let inst = TestInstance::new(&library, "state", guid()).unwrap();
+    let discrete = DiscreteApi::load();
+    enter_initialization(&inst);
+    assert_eq!(
+        discrete.set_integer(&inst, vr("reference"), 1),
+        Fmi2Status::Ok
+    );
+    set_reals(&inst, &pairs("tau_rate_max", &[200.0; DOF]));
+    set_reals(&inst, &pairs("ref_p", &[0.35, 0.1, 0.45]));
+    exit_initialization(&inst);
+    let inputs = home_inputs(0.0, 0.1);
+    inst.run(0.0, 0.001, 30, &inputs, &outputs()).unwrap();
+    let other = TestInstance::new(&library, "other", guid()).unwrap();
+    restore_serialized(&other, &serialized_state(&inst));
+    let continuation = inst.run(0.030, 0.001, 50, &inputs, &outputs()).unwrap();
+    let restored = other.run(0.030, 0.001, 50, &inputs, &outputs()).unwrap();
+    // σ_min is re-estimated after a restore (module docs of controller_state_replay): every
+    // other output, τ included, continues bit for bit; σ_min to the tracker's convergence.
+    let sigma = outputs()
+        .iter()
+        .position(|&o| o == vr("sigma_min"))
+        .unwrap();
+    for (a, b) in continuation.iter().zip(&restored) {
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            if i == sigma {
+                assert!((x - y).abs() <= 1e-9 * x.abs(), "sigma_min {x} vs {y}");
+            } else {
+                assert_eq!(
+                    x, y,
+                    "output {i} differs after deserialization: {a:?} vs {b:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn survives_1000_instantiate_free_cycles() {
+    conformance::check_instantiate_free_cycles(&library(), guid(), 1000).unwrap();
+}
+
+#[test]
+fn survives_repeated_load_unload() {
+    conformance::check_repeated_load_unload(&library_path(), guid(), 20).unwrap();
+}
+
+#[test]
+fn start_values_in_the_binary_are_the_control_defaults_with_effort_limits() {
+    let library = library();
+    let inst = TestInstance::new(&library, "start", guid()).unwrap();
+    let discrete = DiscreteApi::load();
+    enter_initialization(&inst);
+    let params = start_params();
+    let scalar = |name: &str| get_reals(&inst, &[vr(name)])[0];
+    assert_eq!(get_reals(&inst, &vrs("kp", 6)), params.kp);
+    assert_eq!(get_reals(&inst, &vrs("kd", 6)), params.kd);
+    assert_eq!(get_reals(&inst, &vrs("zeta", 6)), params.zeta);
+    assert_eq!(get_reals(&inst, &vrs("kp_joint", DOF)), params.kp_joint);
+    assert_eq!(get_reals(&inst, &vrs("kd_joint", DOF)), params.kd_joint);
+    let effort: Vec<f64> = JOINT_LIMITS.iter().map(|l| l.effort).collect();
+    assert_eq!(get_reals(&inst, &vrs("tau_max", DOF)), effort);
+    assert_eq!(
+        get_reals(&inst, &vrs("tau_rate_max", DOF)),
+        params.tau_rate_max.map(limit_to_fmu)
+    );
+    assert_eq!(scalar("kp_null"), params.kp_null);
+    assert_eq!(scalar("kd_null"), params.kd_null);
+    assert_eq!(scalar("tau_null_max"), limit_to_fmu(params.tau_null_max));
+    assert_eq!(scalar("dls_sigma_threshold"), params.dls_sigma_threshold);
+    assert_eq!(scalar("dls_lambda_max"), params.dls_lambda_max);
+    assert_eq!(scalar("err_clip_pos"), params.err_clip_pos);
+    assert_eq!(scalar("err_clip_ori"), params.err_clip_ori);
+    assert_eq!(scalar("joint_limit_gain"), params.joint_limit_gain);
+    assert_eq!(scalar("joint_limit_margin"), params.joint_limit_margin);
+    assert_eq!(scalar("ref_duration"), params.ref_duration);
+    assert_eq!(get_reals(&inst, &vrs("ref_quat", 4)), params.ref_quat);
+    for (name, expected) in [
+        ("law", law_index(params.law)),
+        ("task", task_index(params.task)),
+        ("reference", reference_index(params.reference)),
+        (
+            "null_projector",
+            null_projector_index(params.null_projector),
+        ),
+    ] {
+        assert_eq!(
+            get_integer(&inst, vr(name)),
+            (Fmi2Status::Ok, expected),
+            "{name}"
+        );
+    }
+    for (name, expected) in [
+        ("use_damping_ratio", params.use_damping_ratio),
+        ("gravity_comp", params.gravity_comp),
+        ("coriolis_comp", params.coriolis_comp),
+        ("use_q_null_input", params.use_q_null_input),
+        ("axis_mask[4]", params.axis_mask[3]),
+    ] {
+        assert_eq!(
+            discrete.get_boolean(&inst, vr(name)),
+            (Fmi2Status::Ok, expected),
+            "{name}"
+        );
+    }
+    assert_eq!(law_index(params.law), 4, "the default law is OSID");
+}
+
+#[test]
+fn full_calling_sequence_gives_finite_consistent_outputs() {
+    let library = library();
+    let inst = TestInstance::new(&library, "sequence", guid()).unwrap();
+    let discrete = DiscreteApi::load();
+    enter_initialization(&inst);
+    assert_eq!(discrete.set_integer(&inst, vr("law"), 2), Fmi2Status::Ok);
+    set_reals(&inst, &home_inputs(0.02, 0.0));
+    exit_initialization(&inst);
+    let mut time = 0.0;
+    for _ in 0..100 {
+        set_reals(&inst, &home_inputs(0.02, 0.05));
+        let values = get_reals(&inst, &outputs());
+        assert!(values.iter().all(|v| v.is_finite()));
+        assert_eq!(get_integer(&inst, vr("status")), (Fmi2Status::Ok, 0));
+        assert_eq!(inst.do_step(time, 0.001), Fmi2Status::Ok);
+        time += 0.001;
+    }
+    let quat = get_reals(&inst, &vrs("quat", 4));
+    let norm: f64 = quat.iter().map(|c| c * c).sum::<f64>().sqrt();
+    assert!((norm - 1.0).abs() < 1e-12 && quat[0] >= 0.0, "{quat:?}");
+    let p = get_reals(&inst, &vrs("p", 3));
+    let p_ref = get_reals(&inst, &vrs("p_ref", 3));
+    let err_pos = get_reals(&inst, &[vr("err_pos")])[0];
+    let distance = p
+        .iter()
+        .zip(&p_ref)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(
+        (err_pos - distance).abs() < 1e-15,
+        "{err_pos} vs {distance}"
+    );
+    assert_eq!(p_ref, vec![0.3 + 0.02, 0.0, 0.5], "p_ref is the p_d input");
+    // SAFETY: live component.
+    unsafe {
+        assert_eq!((inst.api.terminate)(inst.component), Fmi2Status::Ok);
+    }
+}
+
+#[test]
+fn torque_follows_the_inputs_without_a_step() {
+    let library = library();
+    let inst = TestInstance::new(&library, "feedthrough", guid()).unwrap();
+    inst.initialize(&[]).unwrap();
+    set_reals(&inst, &home_inputs(0.05, 0.0));
+    let tau = vrs("tau", DOF);
+    let first = get_reals(&inst, &tau);
+    let p_first = get_reals(&inst, &vrs("p", 3));
+    let mut moved = HOME;
+    moved[1] += 0.05;
+    set_reals(&inst, &pairs("q", &moved));
+    let second = get_reals(&inst, &tau);
+    assert_ne!(first, second, "tau did not follow q without fmi2DoStep");
+    assert_ne!(p_first, get_reals(&inst, &vrs("p", 3)));
+    // Back to the first inputs: evaluation without a step changed no controller state.
+    set_reals(&inst, &pairs("q", &HOME));
+    assert_eq!(get_reals(&inst, &tau), first);
+    // Repeated gets are the same evaluation.
+    assert_eq!(get_reals(&inst, &tau), first);
+}
+
+#[test]
+fn do_step_commits_the_evaluation_for_the_rate_limit() {
+    // With |dτ/dt| ≤ 100 N·m/s and h = 1 ms, τ moves by at most 0.1 N·m per committed step,
+    // measured from the committed torque however many evaluations happen in between.
+    let library = library();
+    let inst = TestInstance::new(&library, "rate", guid()).unwrap();
+    inst.initialize(&pairs("tau_rate_max", &[100.0; DOF]))
+        .unwrap();
+    set_reals(&inst, &home_inputs(0.0, 0.0));
+    let tau = vrs("tau", DOF);
+    let committed = get_reals(&inst, &tau);
+    assert_eq!(inst.do_step(0.0, 0.001), Fmi2Status::Ok);
+    for offset in [0.1, 0.15, 0.12] {
+        set_reals(&inst, &home_inputs(offset, 0.0));
+        let limited = get_reals(&inst, &tau);
+        let largest = limited
+            .iter()
+            .zip(&committed)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!((largest - 0.1).abs() < 1e-12, "largest change {largest}");
+        assert_eq!(
+            DiscreteApi::load().get_boolean(&inst, vr("saturated")),
+            (Fmi2Status::Ok, true)
+        );
+    }
+    let before_step = get_reals(&inst, &tau);
+    assert_eq!(inst.do_step(0.001, 0.001), Fmi2Status::Ok);
+    // After the step the held inputs are re-evaluated at t + h from the new committed torque.
+    let after_step = get_reals(&inst, &tau);
+    let largest = after_step
+        .iter()
+        .zip(&before_step)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!((largest - 0.1).abs() < 1e-12, "largest change {largest}");
+}
+
+#[test]
+fn tunable_gain_changes_take_effect_at_the_next_get() {
+    let library = library();
+    let inst = TestInstance::new(&library, "tunable", guid()).unwrap();
+    let discrete = DiscreteApi::load();
+    inst.initialize(&[]).unwrap();
+    let inputs = home_inputs(0.01, 0.0);
+    inst.run(0.0, 0.001, 5, &inputs, &outputs()).unwrap();
+    let tau = vrs("tau", DOF);
+    let before = get_reals(&inst, &tau);
+    set_reals(&inst, &pairs("kp", &[1600.0; 6]));
+    let stiffer = get_reals(&inst, &tau);
+    assert_ne!(before, stiffer);
+    assert_eq!(
+        discrete.set_boolean(&inst, vr("gravity_comp"), false),
+        Fmi2Status::Ok
+    );
+    assert_ne!(get_reals(&inst, &tau), stiffer);
+    // Out-of-range gains are refused by the table's min/max.
+    assert_eq!(inst.set_real(&[vr("kp[1]")], &[-1.0]), Fmi2Status::Error);
+    // The structural law cannot change after initialization (this call is also refused).
+    let fresh = TestInstance::new(&library, "structural", guid()).unwrap();
+    fresh.initialize(&[]).unwrap();
+    assert_eq!(
+        discrete.set_integer(&fresh, vr("law"), 0),
+        Fmi2Status::Error
+    );
+    assert!(fresh
+        .sink
+        .records()
+        .iter()
+        .any(|r| r.message.contains("law")));
+}
+
+#[test]
+fn invalid_parameter_values_are_an_error_with_a_log_line() {
+    let library = library();
+    let inst = TestInstance::new(&library, "invalid", guid()).unwrap();
+    enter_initialization(&inst);
+    set_reals(&inst, &[(vr("tau_max[2]"), 0.0)]);
+    // SAFETY: live component.
+    let status = unsafe { (inst.api.exit_initialization_mode)(inst.component) };
+    assert_eq!(status, Fmi2Status::Error);
+    assert!(inst
+        .sink
+        .records()
+        .iter()
+        .any(|r| r.message.contains("tau_max")));
+}
+
+#[test]
+fn a_zero_desired_quaternion_is_reported_in_status_with_the_torque_held() {
+    let library = library();
+    let inst = TestInstance::new(&library, "status", guid()).unwrap();
+    inst.initialize(&[]).unwrap();
+    let inputs = home_inputs(0.02, 0.0);
+    inst.run(0.0, 0.001, 3, &inputs, &outputs()).unwrap();
+    let tau = vrs("tau", DOF);
+    set_reals(&inst, &inputs);
+    let good = get_reals(&inst, &tau);
+    assert_eq!(inst.do_step(0.003, 0.001), Fmi2Status::Ok);
+    set_reals(&inst, &pairs("quat_d", &[0.0; 4]));
+    assert_eq!(get_integer(&inst, vr("status")), (Fmi2Status::Ok, 2));
+    assert_eq!(get_reals(&inst, &tau), good, "tau is the last good torque");
+}
