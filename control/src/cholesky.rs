@@ -70,14 +70,38 @@ impl<const D: usize> CholeskyFactor<D> {
         SVector::from(x)
     }
 
-    /// X = A⁻¹ B, column by column.
+    /// X = A⁻¹ B for C right-hand sides at once (the columns are independent, so the
+    /// inner loop over them keeps the substitutions from being latency-bound).
     pub fn solve_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
-        let mut x = SMatrix::<f64, D, C>::zeros();
-        for col in 0..C {
-            let solved = self.solve(&b.fixed_columns::<1>(col).into_owned());
-            x.set_column(col, &solved);
+        let mut x = [[0.0; C]; D];
+        for i in 0..D {
+            let mut row = [0.0; C];
+            for c in 0..C {
+                row[c] = b[(i, c)];
+            }
+            for k in 0..i {
+                let factor = self.l[i][k];
+                for c in 0..C {
+                    row[c] -= factor * x[k][c];
+                }
+            }
+            for c in 0..C {
+                x[i][c] = row[c] * self.inverse_diagonal[i];
+            }
         }
-        x
+        for i in (0..D).rev() {
+            let mut row = x[i];
+            for k in (i + 1)..D {
+                let factor = self.l[k][i];
+                for c in 0..C {
+                    row[c] -= factor * x[k][c];
+                }
+            }
+            for c in 0..C {
+                x[i][c] = row[c] * self.inverse_diagonal[i];
+            }
+        }
+        SMatrix::<f64, D, C>::from_fn(|r, c| x[r][c])
     }
 
     /// A⁻¹ (for telemetry and tests; prefer `solve`).
@@ -106,6 +130,9 @@ mod tests {
         let reference = a.cholesky().expect("SPD").solve(&b);
         assert!((ours - reference).norm() <= 1e-12 * reference.norm());
         assert!((a * ours - b).norm() <= 1e-12 * b.norm());
+        let rhs = nalgebra::SMatrix::<f64, 6, 3>::from_fn(|r, c| (r as f64 - 2.0 * c as f64).cos());
+        let many = CholeskyFactor::new(&a).expect("SPD").solve_columns(&rhs);
+        assert!((a * many - rhs).norm() <= 1e-12 * rhs.norm());
         let inverse = CholeskyFactor::new(&a).expect("SPD").inverse();
         assert!((a * inverse - Matrix6::identity()).norm() < 1e-12);
     }

@@ -310,7 +310,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         }
         self.model.terms(&input.q, &input.dq, &mut self.terms);
         check_model(&self.terms)?;
-        let params = self.params;
+        let params = &self.params;
         let terms = &self.terms;
 
         let position = Vector3::from(terms.position);
