@@ -214,3 +214,75 @@ fn generated_planar_models_follow_linear_dynamics() {
     assert!(four.position_deviation <= 5e-3);
     assert!(four.orientation_monotone);
 }
+
+#[test]
+fn arm7_resolved_acceleration_gives_the_same_linear_error_dynamics() {
+    // Seed 001 "Inverse kinematics + joint computed torque": J q̈ + J̇q̇ = v as well.
+    let params = Params::<7> {
+        law: Law::ResolvedAcceleration,
+        ..osid_params::<7>(TaskKind::Pose, [true; 6])
+    };
+    let outcome = run(
+        robots::arm7::Model,
+        [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785],
+        params,
+        Vector3::new(-0.04, 0.05, -0.03),
+        Vector3::new(-0.1, 0.2, 0.1),
+        Sampling::EveryStage { h: 1e-3 },
+    );
+    println!(
+        "arm7 resolved acceleration: max deviation {:.3e} of e0",
+        outcome.position_deviation
+    );
+    assert!(outcome.position_deviation <= 5e-3);
+    assert!(outcome.orientation_monotone);
+}
+
+#[test]
+fn arm7_joint_laws_regulate_to_the_posture_target() {
+    use common::rk4_plant::State as PlantState;
+    let home = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let start: [f64; 7] = std::array::from_fn(|i| home[i] + 0.2 * (i as f64 - 3.0) / 3.0);
+    // PD + g gains act on the raw joint inertias: the wrist's are small, so its damping
+    // is scaled down to keep h = 1 ms RK4 stable (kd/I·h < 2.8). Computed-torque gains
+    // are accelerations (ω = 10 rad/s, critically damped) whatever the inertia.
+    let pd_gains = (
+        [100.0, 100.0, 100.0, 100.0, 20.0, 20.0, 10.0],
+        [20.0, 20.0, 20.0, 20.0, 2.0, 2.0, 1.0],
+    );
+    let computed_torque_gains = ([100.0; 7], [20.0; 7]);
+    for (law, (kp_joint, kd_joint)) in [
+        (Law::JointPdGravity, pd_gains),
+        (Law::JointComputedTorque, computed_torque_gains),
+    ] {
+        let params = Params::<7> {
+            law,
+            use_q_null_input: true,
+            kp_joint,
+            kd_joint,
+            ..Params::default()
+        };
+        let mut controller = Controller::new(robots::arm7::Model, params).expect("valid params");
+        let samples = simulate(
+            &robots::arm7::Model,
+            &mut controller,
+            PlantState {
+                q: start,
+                dq: [0.0; 7],
+            },
+            3.0,
+            Sampling::EveryStage { h: 1e-3 },
+            |_| Inputs {
+                q_null: home,
+                ..Inputs::default()
+            },
+        );
+        let last = samples.last().expect("samples").state.q;
+        let error: f64 = (0..7)
+            .map(|i| (last[i] - home[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        println!("arm7 {law:?}: joint error after 3 s {error:.2e} rad");
+        assert!(error < 1e-4, "{law:?}: {error}");
+    }
+}
