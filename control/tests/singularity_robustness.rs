@@ -263,3 +263,95 @@ fn arm7_stretching_through_elbow_singularity_keeps_torque_bounded_and_recovers()
     assert!(max_torque < 150.0);
     assert!(settled < 1e-3);
 }
+
+/// The undamped full-pose OSID law for the 7-DOF arm, written out independently.
+fn undamped_osid_torque_arm7(
+    params: &Params<7>,
+    input: &Inputs<7>,
+    posture: &[f64; 7],
+) -> SVector<f64, 7> {
+    let mut terms = Terms::<7>::default();
+    robots::arm7::Model.terms(&input.q, &input.dq, &mut terms);
+    let jacobian = SMatrix::<f64, 6, 7>::from_fn(|r, c| terms.jacobian[c][r]);
+    let mass = SMatrix::<f64, 7, 7>::from_fn(|r, c| terms.mass_matrix[c][r]);
+    let mass_inverse = mass.try_inverse().expect("regular M");
+    let lambda = (jacobian * mass_inverse * jacobian.transpose())
+        .try_inverse()
+        .expect("regular task");
+    let q = SVector::<f64, 7>::from(input.q);
+    let dq = SVector::<f64, 7>::from(input.dq);
+    let actual = from_column_major_rotation(&terms.rotation);
+    let desired = control::quaternion::normalized_from_wxyz(&input.quat_d, "quat_d").unwrap();
+    let e_o = orientation_error(&desired, &actual);
+    let error = nalgebra::Vector6::new(
+        input.p_d[0] - terms.position[0],
+        input.p_d[1] - terms.position[1],
+        input.p_d[2] - terms.position[2],
+        e_o.x,
+        e_o.y,
+        e_o.z,
+    );
+    let kp = params.kp[0];
+    let kd = 2.0 * kp.sqrt();
+    let v = nalgebra::Vector6::from(input.a_d)
+        + (nalgebra::Vector6::from(input.v_d) - jacobian * dq) * kd
+        + error * kp;
+    let c = SVector::<f64, 7>::from(terms.coriolis);
+    let g = SVector::<f64, 7>::from(terms.gravity);
+    let force = lambda
+        * (v - nalgebra::Vector6::from(terms.jacobian_dot_qdot) + jacobian * mass_inverse * c);
+    let tau0 = (SVector::<f64, 7>::from(*posture) - q) * params.kp_null - dq * params.kd_null;
+    let dyn_inverse = mass_inverse * jacobian.transpose() * lambda;
+    let nullspace =
+        (SMatrix::<f64, 7, 7>::identity() - jacobian.transpose() * dyn_inverse.transpose()) * tau0;
+    jacobian.transpose() * force + g + nullspace
+}
+
+#[test]
+fn arm7_damped_law_equals_undamped_law_away_from_singularities() {
+    let home = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let params = Params::<7> {
+        law: Law::OperationalSpaceInverseDynamics,
+        kp: [150.0; 6],
+        tau_null_max: f64::INFINITY,
+        err_clip_pos: f64::INFINITY,
+        err_clip_ori: f64::INFINITY,
+        ..Params::default()
+    };
+    let mut worst: f64 = 0.0;
+    let mut checked = 0;
+    for k in 0..200 {
+        let x = k as f64;
+        let q: [f64; 7] =
+            std::array::from_fn(|i| home[i] + 0.4 * ((i as f64 + 1.3) * 0.9 * x).sin());
+        let mut controller = Controller::new(robots::arm7::Model, params).expect("valid params");
+        let mut out = Outputs::default();
+        let warmup = Inputs {
+            q: home,
+            ..Inputs::default()
+        };
+        controller
+            .step(0.0, 1e-3, &warmup, &mut out)
+            .expect("warm-up step");
+        let input = Inputs {
+            q,
+            dq: std::array::from_fn(|i| 0.3 * ((i as f64) + x).cos()),
+            p_d: [0.4 + 0.05 * x.cos(), 0.1 * x.sin(), 0.5],
+            quat_d: [0.1 * x.sin(), 1.0, 0.1, -0.05],
+            v_d: [0.1, -0.2, 0.05, 0.1, 0.0, 0.3],
+            a_d: [0.5, 0.2, -0.1, 0.0, 0.2, -0.4],
+            ..Inputs::default()
+        };
+        controller.step(1e-3, 1e-3, &input, &mut out).expect("step");
+        if out.sigma_min < params.dls_sigma_threshold * 1.5 {
+            continue;
+        }
+        checked += 1;
+        let expected = undamped_osid_torque_arm7(&params, &input, &home);
+        let tau = SVector::<f64, 7>::from(out.tau);
+        worst = worst.max((tau - expected).norm() / expected.norm().max(1.0));
+    }
+    println!("arm7 damped vs undamped OSID on {checked} regular configurations: max relative difference {worst:.2e}");
+    assert!(checked > 100);
+    assert!(worst <= 1e-12);
+}
