@@ -50,7 +50,7 @@ pub fn smallest_singular_value(gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64
 
 /// σ_min(J_s) by inverse iteration on G, warm-started from the previous step's vector.
 ///
-/// x ← G⁻¹x/‖G⁻¹x‖ (Cholesky solves), σ̂² = xᵀGx. The Rayleigh quotient satisfies
+/// x ← G⁻¹x/‖G⁻¹x‖ (G⁻¹ from its Cholesky factor), σ̂² = xᵀGx. The Rayleigh quotient satisfies
 /// σ̂ ≥ σ_min, with an error that shrinks as (λ₁/λ₂)^{2k}: near a singularity
 /// (λ₁ ≪ λ₂, where the value matters for damping) one iteration is already exact to
 /// round-off, and along a trajectory the warm start tracks the smallest direction;
@@ -125,9 +125,12 @@ impl SmallestSingularValueTracker {
         } else {
             Self::COLD_ITERATIONS
         };
+        // G⁻¹ once (independent columns: throughput- rather than latency-bound), then
+        // the iterations are plain matrix–vector products.
+        let gram_inverse = cholesky.inverse();
         let mut direction = self.direction;
         for _ in 0..iterations {
-            let next = cholesky.solve(&direction);
+            let next = gram_inverse * direction;
             let norm = next.norm();
             if !(norm.is_finite() && norm > 0.0) {
                 break;
