@@ -1,5 +1,8 @@
 //! One communication point of the controller FMU through its C ABI, for the default
 //! robot: fmi2SetReal of every input + fmi2DoStep + fmi2GetReal of every Real output.
+//! That is two control steps (the evaluation at t that fmi2DoStep commits, and the one at
+//! t + h with the held inputs that the outputs after the step report); the second
+//! benchmark is one evaluation alone.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmu::conformance::{real_vrs, FmuLibrary, TestInstance};
@@ -72,6 +75,31 @@ fn communication_point(c: &mut Criterion) {
                 black_box((s1, s2, s3));
             }
             time += step;
+            black_box(&out);
+        })
+    });
+    // One evaluation alone (set inputs + get outputs, no step): the feedthrough path.
+    c.bench_function("fmi2_set_inputs_get_outputs_default_robot", |b| {
+        b.iter(|| {
+            values[dq_first] = 0.1 * (time * 7.0f64).sin();
+            time += step;
+            let api = &instance.api;
+            // SAFETY: live component, arrays of the stated lengths.
+            unsafe {
+                let s1 = (api.set_real)(
+                    instance.component,
+                    inputs.as_ptr(),
+                    inputs.len(),
+                    values.as_ptr(),
+                );
+                let s2 = (api.get_real)(
+                    instance.component,
+                    outputs.as_ptr(),
+                    outputs.len(),
+                    out.as_mut_ptr(),
+                );
+                black_box((s1, s2));
+            }
             black_box(&out);
         })
     });

@@ -484,3 +484,45 @@ fn a_zero_desired_quaternion_is_reported_in_status_with_the_torque_held() {
     assert_eq!(get_integer(&inst, vr("status")), (Fmi2Status::Ok, 2));
     assert_eq!(get_reals(&inst, &tau), good, "tau is the last good torque");
 }
+
+#[test]
+fn internal_reference_starts_at_the_experiment_start_time() {
+    // The model learns the start time at the first fmi2DoStep: a minimum-jerk run from
+    // t = 5 s gives the same reference trace as one from t = 0, ending on ref_p.
+    let library = library();
+    let discrete = DiscreteApi::load();
+    let target = [0.35, 0.1, 0.45];
+    let trace = |start_time: f64| -> Vec<Vec<f64>> {
+        let inst = TestInstance::new(&library, "start-time", guid()).unwrap();
+        enter_initialization_at(&inst, start_time);
+        assert_eq!(
+            discrete.set_integer(&inst, vr("reference"), 1),
+            Fmi2Status::Ok
+        );
+        set_reals(&inst, &pairs("ref_p", &target));
+        set_reals(&inst, &[(vr("ref_duration"), 0.1)]);
+        set_reals(&inst, &home_inputs(0.0, 0.0));
+        exit_initialization(&inst);
+        let observed = vrs("p_ref", 3);
+        let mut trace = vec![get_reals(&inst, &observed)];
+        trace.extend(
+            inst.run(start_time, 0.001, 150, &home_inputs(0.0, 0.0), &observed)
+                .unwrap(),
+        );
+        trace
+    };
+    let from_zero = trace(0.0);
+    // Elapsed times (5 + k·h) − 5 and k·h differ by rounding (≤ 1e-15 s), nothing more;
+    // a motion timed from t = 0 would instead be at ref_p from the first sample.
+    for (late, early) in trace(5.0).iter().zip(&from_zero) {
+        for (a, b) in late.iter().zip(early) {
+            assert!((a - b).abs() < 1e-12, "{late:?} vs {early:?}");
+        }
+    }
+    assert_eq!(from_zero.last().unwrap(), &target.to_vec());
+    assert_ne!(
+        from_zero[0],
+        target.to_vec(),
+        "the motion starts at the start pose"
+    );
+}

@@ -140,10 +140,15 @@ pub fn get_integer(inst: &TestInstance, vr: u32) -> (Fmi2Status, i32) {
 
 /// fmi2SetupExperiment(0) + fmi2EnterInitializationMode.
 pub fn enter_initialization(inst: &TestInstance) {
+    enter_initialization_at(inst, 0.0);
+}
+
+/// fmi2SetupExperiment(start_time) + fmi2EnterInitializationMode.
+pub fn enter_initialization_at(inst: &TestInstance, start_time: f64) {
     // SAFETY: live component.
     unsafe {
         assert_eq!(
-            (inst.api.setup_experiment)(inst.component, 0, 0.0, 0.0, 0, 0.0),
+            (inst.api.setup_experiment)(inst.component, 0, 0.0, start_time, 0, 0.0),
             Fmi2Status::Ok
         );
         assert_eq!(
