@@ -64,11 +64,13 @@ impl Evaluation {
 /// The controller model of one FMU instance.
 #[derive(Clone, Debug)]
 pub struct ControllerModel {
-    /// The controller state at the current communication point.
-    committed: Evaluation,
-    /// `committed` plus one evaluation at `time` with the current values.
-    scratch: Evaluation,
-    /// Whether `scratch` is the evaluation of the current values at `time`.
+    /// Two evaluations, used in turn: the committed one (the controller state at the
+    /// current communication point) and the scratch one (the committed one plus one
+    /// evaluation at `time` with the current values). Committing flips the index.
+    evaluations: [Evaluation; 2],
+    /// Which of `evaluations` is committed.
+    committed: usize,
+    /// Whether the scratch evaluation is that of the current values at `time`.
     scratch_current: bool,
     /// Current communication time as far as the model knows it [s].
     time: f64,
@@ -101,15 +103,21 @@ impl ControllerModel {
         let v = controller_variables();
         let params = read_params(v, values)?;
         if let Some(restore) = self.pending_restore {
-            self.committed.controller = restore.replay(params, self.last_step)?;
-            self.committed.start_time = restore.start.map(|(time, _)| time);
-            self.committed.previous_tau = restore.previous_tau;
+            let committed = &mut self.evaluations[self.committed];
+            committed.controller = restore.replay(params, self.last_step)?;
+            committed.start_time = restore.start.map(|(time, _)| time);
+            committed.previous_tau = restore.previous_tau;
             self.pending_restore = None;
         }
         let inputs = read_inputs(v, values);
-        self.scratch.clone_from(&self.committed);
         self.scratch_current = false;
-        let scratch = &mut self.scratch;
+        let [first, second] = &mut self.evaluations;
+        let (committed, scratch) = if self.committed == 0 {
+            (&*first, second)
+        } else {
+            (&*second, first)
+        };
+        scratch.clone_from(committed);
         scratch.controller.set_params(params).map_err(model_error)?;
         match scratch
             .controller
@@ -131,7 +139,7 @@ impl ControllerModel {
         if let Some(pending) = self.pending_restore {
             return pending;
         }
-        let committed = &self.committed;
+        let committed = &self.evaluations[self.committed];
         ReplayState {
             start: committed
                 .start_time
@@ -155,8 +163,8 @@ impl FmuModel for ControllerModel {
             .expect("the start parameters are valid (checked by a unit test)");
         let evaluation = Evaluation::new(controller);
         ControllerModel {
-            committed: evaluation.clone(),
-            scratch: evaluation,
+            evaluations: [evaluation.clone(), evaluation],
+            committed: 0,
             scratch_current: false,
             time: 0.0,
             time_known: false,
@@ -188,7 +196,7 @@ impl FmuModel for ControllerModel {
         if !self.scratch_current {
             self.evaluate(values)?;
         }
-        std::mem::swap(&mut self.committed, &mut self.scratch);
+        self.committed = 1 - self.committed;
         self.time = time + step;
         self.last_step = step;
         self.evaluate(values)

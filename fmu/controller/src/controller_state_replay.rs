@@ -175,3 +175,91 @@ impl ReplayState {
         Ok(controller)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller_variables::start_params;
+
+    fn state() -> ReplayState {
+        ReplayState {
+            start: Some((0.25, std::array::from_fn(|i| 0.1 * i as f64 - 0.3))),
+            previous_tau: Some(std::array::from_fn(|i| 2.5 - i as f64)),
+        }
+    }
+
+    #[test]
+    fn write_then_read_is_the_identity() {
+        for original in [
+            state(),
+            ReplayState {
+                previous_tau: None,
+                ..state()
+            },
+            ReplayState {
+                start: None,
+                previous_tau: None,
+            },
+        ] {
+            let mut data = Vec::new();
+            original.write(&mut data);
+            assert_eq!(data.len(), REPLAY_STATE_LEN);
+            assert_eq!(ReplayState::read(&data), Ok(original));
+        }
+    }
+
+    #[test]
+    fn corrupt_data_is_rejected() {
+        let mut data = Vec::new();
+        state().write(&mut data);
+        let mut bad_flag = data.clone();
+        bad_flag[0] = 0.5;
+        assert!(ReplayState::read(&bad_flag).is_err());
+        let mut nan_posture = data.clone();
+        nan_posture[3] = f64::NAN;
+        assert!(ReplayState::read(&nan_posture).is_err());
+        let mut torque_without_start = data.clone();
+        torque_without_start[0] = 0.0;
+        assert!(ReplayState::read(&torque_without_start).is_err());
+        assert!(matches!(
+            ReplayState::read(&data[1..]),
+            Err(ModelError::StateLength { .. })
+        ));
+    }
+
+    #[test]
+    fn replay_reproduces_start_posture_and_previous_torque() {
+        let original = state();
+        let controller = original
+            .replay(start_params(), 1e-3)
+            .expect("replay with valid parameters");
+        assert_eq!(
+            controller.start_posture(),
+            original.start.map(|(_, posture)| posture)
+        );
+        assert_eq!(controller.params(), &start_params());
+        // The previous torque shows through the rate limit: with |dτ/dt| ≤ 1 N·m/s and
+        // dt = 1 ms, the next torque is within 1e-3 of τ_prev on every joint.
+        let mut controller = controller;
+        let params = Params {
+            tau_rate_max: [1.0; DOF],
+            ..start_params()
+        };
+        controller.set_params(params).expect("valid parameters");
+        let mut out = Outputs::default();
+        let inputs = Inputs {
+            q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785],
+            p_d: [0.3, 0.0, 0.5],
+            quat_d: [0.0, 1.0, 0.0, 0.0],
+            ..Inputs::default()
+        };
+        controller
+            .step(0.3, 1e-3, &inputs, &mut out)
+            .expect("a regular step");
+        let previous = original.previous_tau.expect("has a torque");
+        for (tau, last) in out.tau.iter().zip(&previous) {
+            assert!((tau - last).abs() <= 1e-3 + 1e-15, "{tau} vs {last}");
+        }
+        assert!(out.saturated, "the rate limit was active");
+    }
+}
