@@ -117,3 +117,43 @@ fn start_values_in_the_binary_equal_the_xml() {
             .unwrap();
     conformance::check_start_values_match_model_description(&library(), &xml).unwrap();
 }
+
+/// The independent C importer (fmu/tests/c_importer) runs the plant: all 34 symbols resolve,
+/// the wrong GUID is rejected, and a deserialized state replays the second half exactly.
+#[test]
+fn independent_c_importer_runs_the_plant() {
+    let source =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/c_importer/fmi2_c_importer.c");
+    let importer = library_path().with_file_name("fmi2_c_importer_plant");
+    let compiled = std::process::Command::new("cc")
+        .args(["-std=c99", "-Wall", "-Werror", "-O1", "-o"])
+        .arg(&importer)
+        .arg(&source)
+        .arg("-ldl")
+        .status()
+        .expect("run cc");
+    assert!(compiled.success(), "cc failed");
+    let mut command = std::process::Command::new(&importer);
+    command.arg(library_path()).arg(guid()).arg("200");
+    command.args(torques(0.5).iter().map(|(vr, v)| format!("set:{vr}={v}")));
+    command.args(outputs().iter().map(|vr| format!("get:{vr}")));
+    let output = command.output().expect("run the C importer");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success() && stdout.contains("done"),
+        "C importer failed:\n{stdout}"
+    );
+    let values = |prefix: &str| -> Vec<String> {
+        stdout
+            .lines()
+            .filter_map(|l| l.strip_prefix(prefix))
+            .map(str::to_owned)
+            .collect()
+    };
+    assert_eq!(values("final ").len(), outputs().len());
+    assert_eq!(
+        values("final "),
+        values("replay "),
+        "replay from the deserialized state differs"
+    );
+}
