@@ -105,5 +105,28 @@ fn communication_point(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, communication_point);
+/// The same control step without the FMU (reference figure for the FMU overhead).
+fn control_step_alone(c: &mut Criterion) {
+    let params = fmu_controller::controller_variables::start_params();
+    let mut controller =
+        control::Controller::new(fmu_controller::robot::Model, params).expect("valid parameters");
+    let mut inputs = control::Inputs {
+        q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785],
+        p_d: [0.35, 0.05, 0.45],
+        quat_d: [0.0, 1.0, 0.0, 0.0],
+        ..control::Inputs::default()
+    };
+    let mut out = control::Outputs::default();
+    let mut time = 0.0;
+    c.bench_function("control_step_alone_default_robot", |b| {
+        b.iter(|| {
+            inputs.dq[0] = 0.1 * (time * 7.0f64).sin();
+            time += 1e-3;
+            let result = controller.step(time, 1e-3, black_box(&inputs), &mut out);
+            black_box((result, &out));
+        })
+    });
+}
+
+criterion_group!(benches, communication_point, control_step_alone);
 criterion_main!(benches);
