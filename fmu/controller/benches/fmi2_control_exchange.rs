@@ -123,7 +123,7 @@ fn control_step_alone(c: &mut Criterion) {
             inputs.dq[0] = 0.1 * (time * 7.0f64).sin();
             time += 1e-3;
             let result = controller.step(time, 1e-3, black_box(&inputs), &mut out);
-            black_box((result, &out));
+            black_box((result.is_ok(), &out));
         })
     });
 }
