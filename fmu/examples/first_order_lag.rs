@@ -118,6 +118,9 @@ static INFO: LazyLock<ModelInfo> = LazyLock::new(|| ModelInfo {
     default_stop_time: 1.0,
 });
 
+/// Input value on which `do_step` panics (exercises the layer's panic catching).
+const PANIC_INPUT: f64 = 1234.5;
+
 /// The lag; `elapsed` is internal state that is not a variable.
 #[derive(Clone, Debug, Default)]
 pub struct FirstOrderLag {
@@ -147,8 +150,12 @@ impl FmuModel for FirstOrderLag {
         Ok(())
     }
     /// y(t + h) = k u + (y − k u) e^(−h/T), the exact solution for u held.
+    /// Test hook: u = 1234.5 panics, to show that the layer catches panics.
     fn do_step(&mut self, values: &mut Values, _time: f64, step: f64) -> Result<(), ModelError> {
         let s = &TABLE.1;
+        if values.real[s.u] == PANIC_INPUT {
+            panic!("deliberate panic for input {PANIC_INPUT}");
+        }
         self.calculate_outputs(values)?;
         if values.boolean[s.enabled] {
             let target = values.real[s.feedthrough];

@@ -1,6 +1,9 @@
 //! The layer through the C ABI of the example FMU `examples/first_order_lag.rs`
 //! (built by cargo as target/<profile>/examples/libfirst_order_lag.so).
 
+mod common;
+use common::assert_example_is_fresh;
+
 use fmu::conformance::{self, FmuLibrary, TestInstance};
 use fmu::fmi2_types::{Fmi2Boolean, Fmi2Status, FMI2_FALSE};
 use std::path::PathBuf;
@@ -21,6 +24,7 @@ fn library_path() -> PathBuf {
 }
 
 fn library() -> FmuLibrary {
+    assert_example_is_fresh(&library_path());
     FmuLibrary::load(&library_path())
         .unwrap_or_else(|e| panic!("{e} (cargo test builds the example first)"))
 }
@@ -138,4 +142,27 @@ fn disabled_boolean_parameter_freezes_the_output() {
     );
     let trace = inst.run(0.0, 0.01, 5, &[(U, 1.0)], &[Y]).unwrap();
     assert_eq!(trace[4][0], 0.0);
+}
+
+#[test]
+fn a_panic_in_the_model_becomes_a_logged_error() {
+    let library = library();
+    let inst = TestInstance::new(&library, "panic", &guid()).unwrap();
+    inst.initialize(&[]).unwrap();
+    assert_eq!(inst.set_real(&[U], &[1234.5]), Fmi2Status::Ok);
+    assert_eq!(inst.do_step(0.0, 0.001), Fmi2Status::Error);
+    let records = inst.sink.records();
+    assert!(records.iter().any(|r| r.message.contains("internal error") && r.message.contains("deliberate panic")), "{records:?}");
+    assert_eq!(
+        inst.do_step(0.0, 0.001),
+        Fmi2Status::Error,
+        "instance must be in the Error state"
+    );
+    // SAFETY: reset on a live instance.
+    assert_eq!(unsafe { (inst.api.reset)(inst.component) }, Fmi2Status::Ok);
+    inst.initialize(&[]).unwrap();
+    assert_eq!(
+        inst.run(0.0, 0.001, 3, &[(U, 1.0)], &[Y]).map(|t| t.len()),
+        Ok(3)
+    );
 }

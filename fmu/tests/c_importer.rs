@@ -2,6 +2,8 @@
 //! the system `cc`) runs the example FMU: real variadic logger, wrong-GUID rejection,
 //! serialized-state replay, and the same numbers as the Rust harness.
 
+mod common;
+
 use fmu::conformance::{FmuLibrary, TestInstance};
 use std::path::PathBuf;
 use std::process::Command;
@@ -32,6 +34,7 @@ fn c_importer_runs_the_example_fmu() {
         .expect("run cc");
     assert!(compiled.success(), "cc failed");
     let library = profile_dir().join("examples/libfirst_order_lag.so");
+    common::assert_example_is_fresh(&library);
     let output = Command::new(&importer)
         .arg(&library)
         .arg(guid())
