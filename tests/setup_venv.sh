@@ -17,7 +17,11 @@ fi
 
 if [ ! -x "$venv_dir/bin/python" ]; then
     echo "setup_venv: creating $venv_dir"
-    "$python" -m venv "$venv_dir"
+    if ! "$python" -m venv "$venv_dir"; then
+        echo "setup_venv: '$python -m venv' failed (on Debian/Ubuntu: apt-get install python3-venv)" >&2
+        rm -rf "$venv_dir"
+        exit 1
+    fi
 fi
 
 wanted="$(sha256sum "$requirements" | cut -d' ' -f1)"
