@@ -1,11 +1,19 @@
 #!/usr/bin/env bash
 # Build the controller and plant FMUs of the robots the Python tests co-simulate:
 # arm7 (the default robot), Panda (panda_link0 → panda_hand_tcp) and UR5 (→ tool0).
-# Usage: tests/fmu_builds.sh [robot...]   (default: all three; EXAMPLE_ROBOT_DATA_DIR must be set
-# for panda and ur5)
+# Usage: tests/fmu_builds.sh [robot...]   (default: all three; panda and ur5 need the venv of
+# tests/setup_venv.sh or EXAMPLE_ROBOT_DATA_DIR)
 set -euo pipefail
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo_root"
+
+robot_data() {
+    # example-robot-data's robots/ dir: $EXAMPLE_ROBOT_DATA_DIR, else asked from the venv.
+    if [ -z "${EXAMPLE_ROBOT_DATA_DIR:-}" ]; then
+        EXAMPLE_ROBOT_DATA_DIR="$("$repo_root/.venv/bin/python" "$repo_root/tests/repo_paths.py")"
+    fi
+    echo "$EXAMPLE_ROBOT_DATA_DIR"
+}
 
 robots=("$@")
 [ ${#robots[@]} -eq 0 ] && robots=(arm7 panda ur5)
@@ -15,10 +23,10 @@ for robot in "${robots[@]}"; do
         arm7)
             args=(--urdf models/arm7.urdf --name arm7) ;;
         panda)
-            args=(--urdf "$EXAMPLE_ROBOT_DATA_DIR/panda_description/urdf/panda.urdf"
+            args=(--urdf "$(robot_data)/panda_description/urdf/panda.urdf"
                   --base panda_link0 --tip panda_hand_tcp --name panda) ;;
         ur5)
-            args=(--urdf "$EXAMPLE_ROBOT_DATA_DIR/ur_description/urdf/ur5_robot.urdf"
+            args=(--urdf "$(robot_data)/ur_description/urdf/ur5_robot.urdf"
                   --tip tool0 --name ur5) ;;
         *)
             echo "fmu_builds: unknown robot '$robot'" >&2; exit 2 ;;
