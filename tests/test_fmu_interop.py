@@ -99,7 +99,7 @@ def test_ssp_coupling_with_fmpy_master_reaches_the_goal(robot_name, tmp_path):
     p = np.column_stack([result[f"plant.p[{i}]"] for i in range(1, 4)])
     quat = np.column_stack([result[f"plant.quat[{i}]"] for i in range(1, 5)])
     final_error = np.linalg.norm(p[-1] - goal)
-    print(f"SSP {robot_name}: final position error {final_error * 1e6:.1f} µm")
+    print(f"SSP {robot_name}: final position error {final_error * 1e6:.3g} µm after moving {np.linalg.norm(goal - position) * 1e3:.1f} mm")
     assert np.all(np.isfinite(p))
     assert np.linalg.norm(p[-1] - position) > 0.05  # it really moved
     assert final_error <= 1e-3
