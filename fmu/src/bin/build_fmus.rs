@@ -115,8 +115,7 @@ fn package(
     build
         .env("CARGO_TARGET_DIR", target_dir)
         .env("FMU_URDF", urdf)
-        .env("FMU_NAME", name)
-        .env("FMU_REQUIRE_GENERATED", "1");
+        .env("FMU_NAME", name);
     for (var, value) in [
         ("FMU_BASE", &args.base),
         ("FMU_TIP", &args.tip),
