@@ -56,7 +56,11 @@ pub fn run(build: &FmuBuild<'_>) {
     let urdf = std::fs::read_to_string(&urdf_path)
         .unwrap_or_else(|e| panic!("fmu-{}: reading {}: {e}", build.kind, urdf_path.display()));
     let generated = codegen::generate_module(&urdf, &options).unwrap_or_else(|e| {
-        panic!("fmu-{}: generating {}: {e}", build.kind, urdf_path.display())
+        panic!(
+            "fmu-{}: generating {}: {e}",
+            build.kind,
+            urdf_path.display()
+        )
     });
     let name = options
         .name
@@ -133,8 +137,8 @@ fn collect_files(dir: &Path, out: &mut Vec<Vec<u8>>) {
         if path.is_dir() {
             collect_files(&path, out);
         } else {
-            let bytes = std::fs::read(&path)
-                .unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
+            let bytes =
+                std::fs::read(&path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
             // Contents only: the hash must not depend on where the checkout lives.
             out.push(bytes);
         }
