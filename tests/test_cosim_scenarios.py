@@ -12,7 +12,7 @@ import pytest
 
 from cosim import ParameterChange, read_plant_pose, vector_names
 from references import MinimumJerkPose, PoseHold
-from rotations import quaternion_from_axis_angle, quaternion_multiply
+from rotations import quaternion_from_axis_angle, quaternion_multiply, rotation_angle_between
 from scenarios import (LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_NAMES,
                        LAW_OPERATIONAL_SPACE_INVERSE_DYNAMICS, LAW_RESOLVED_ACCELERATION, ROBOTS,
                        assert_finite, fmu_has_variable, gains_for, periodic_path, run_tracking)
@@ -121,6 +121,31 @@ def test_internal_circle_generator(robot_name):
     assert np.max(travelled) >= 0.19  # it really goes round the circle
     figures = tracking_figures(result, start=SETTLING, source="controller")
     report("internal circle generator", robot_name, **figures_dict(figures))
+    assert figures.rms_position <= MAX_RMS_POSITION
+    assert figures.max_position <= MAX_POSITION
+    assert figures.max_orientation <= MAX_ORIENTATION
+
+
+@pytest.mark.parametrize("robot_name", ["arm7"])
+def test_internal_figure_eight_generator(robot_name):
+    """reference = 3: p_ref = c + (r sin ωt, (r/2) sin 2ωt, 0) and quat_ref swinging A sin ωt about
+    the tool z axis, recomputed here from the parameters; the plant tracks it within the thresholds."""
+    robot = ROBOTS[robot_name]
+    position, quaternion = robot.home_pose()
+    radius, frequency, amplitude = 0.1, 0.5, 0.3
+    parameters = {"reference": 3, "ref_radius": radius, "ref_frequency": frequency, "ref_ori_amplitude": amplitude}
+    parameters.update(zip(vector_names("ref_center", 3), position))
+    parameters.update(zip(vector_names("ref_quat", 4), quaternion))
+    result = run_tracking(robot, PoseHold(position, quaternion), stop_time=5.0, controller_parameters=parameters)
+    assert_finite(result)
+    phase = 2 * np.pi * frequency * result.time
+    expected = position + np.column_stack([radius * np.sin(phase), 0.5 * radius * np.sin(2 * phase),
+                                           np.zeros_like(phase)])
+    np.testing.assert_allclose(result.vector("controller.p_ref", 3), expected, atol=1e-9)
+    swing = rotation_angle_between(np.tile(quaternion, (len(phase), 1)), result.vector("controller.quat_ref", 4))
+    np.testing.assert_allclose(swing, np.abs(amplitude * np.sin(phase)), atol=1e-9)
+    figures = tracking_figures(result, start=SETTLING, source="controller")
+    report("internal figure-eight generator", robot_name, **figures_dict(figures))
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
