@@ -237,9 +237,15 @@ pub fn base_unit_exponents(unit: &str) -> Option<[i32; 4]> {
     })
 }
 
-/// Shortest decimal text that parses back to exactly `x` (Rust's `Display` for f64).
+/// Shortest decimal text that parses back to exactly `x`: plain for ordinary
+/// magnitudes, with an exponent for very large or small ones (f64::MAX is written
+/// 1.7976931348623157e308, not as 309 digits).
 pub fn format_real(x: f64) -> String {
-    format!("{x}")
+    if x != 0.0 && (x.abs() >= 1e16 || x.abs() < 1e-5) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 fn causality_name(c: Causality) -> &'static str {
@@ -537,5 +543,27 @@ mod tests {
         assert!(
             matches!(model_description_xml(&info, &table), Err(ModelDescriptionError::NonFinite(name)) if name == "bad")
         );
+    }
+
+    #[test]
+    fn reals_round_trip_and_stay_short() {
+        for x in [
+            0.0,
+            -1.0,
+            0.1,
+            400.0,
+            1e-9,
+            2.5e-7,
+            f64::MAX,
+            -f64::MAX,
+            1e20,
+            123456.789,
+        ] {
+            let text = format_real(x);
+            assert_eq!(text.parse::<f64>(), Ok(x), "{text}");
+            assert!(text.len() <= 24, "{text} is too long");
+        }
+        assert_eq!(format_real(f64::MAX), "1.7976931348623157e308");
+        assert_eq!(format_real(-1.0), "-1");
     }
 }
