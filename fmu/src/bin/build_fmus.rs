@@ -4,7 +4,7 @@
 //! `<kind>-model-description`): `cargo build --release` with FMU_URDF/FMU_BASE/FMU_TIP/
 //! FMU_TOOL_XYZ/FMU_TOOL_RPY/FMU_NAME set and a per-robot target dir (target/fmu-<name>),
 //! then the XML and documentation from that binary, then a reproducible zip
-//! `<out>/<modelIdentifier>.fmu`. Crates not yet providing the binary are skipped.
+//! `<out>/<modelIdentifier>.fmu`.
 
 use clap::Parser;
 use fmu::fmu_archive::{write_fmu_archive, ArchiveError};
@@ -83,7 +83,7 @@ fn read(path: &Path) -> Result<Vec<u8>, PackagerError> {
     std::fs::read(path).map_err(|e| PackagerError::Io(path.to_path_buf(), e))
 }
 
-/// Builds and zips the FMU of `kind`; None if the crate does not provide one yet.
+/// Builds and zips the FMU of `kind`.
 fn package(
     kind: &str,
     args: &Args,
@@ -91,16 +91,9 @@ fn package(
     name: &str,
     target_dir: &Path,
     out: &Path,
-) -> Result<Option<PathBuf>, PackagerError> {
+) -> Result<PathBuf, PackagerError> {
     let root = workspace_root();
-    let manifest = root.join("fmu").join(kind).join("Cargo.toml");
     let description_bin = format!("{kind}-model-description");
-    let manifest_text =
-        std::fs::read_to_string(&manifest).map_err(|e| PackagerError::Io(manifest.clone(), e))?;
-    if !manifest_text.contains(&format!("name = \"{description_bin}\"")) {
-        eprintln!("build-fmus: skipping {kind}: fmu/{kind} does not provide the {description_bin} binary yet");
-        return Ok(None);
-    }
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
     let mut build = Command::new(&cargo);
     build.current_dir(&root).args([
@@ -150,7 +143,7 @@ fn package(
     let archive = write_fmu_archive(&entries)?;
     let path = out.join(format!("{identifier}.fmu"));
     std::fs::write(&path, archive).map_err(|e| PackagerError::Io(path.clone(), e))?;
-    Ok(Some(path))
+    Ok(path)
 }
 
 fn main_result(args: &Args) -> Result<(), PackagerError> {
@@ -188,9 +181,8 @@ fn main_result(args: &Args) -> Result<(), PackagerError> {
         .into_iter()
         .filter(|k| args.only.is_empty() || args.only.iter().any(|o| o == k))
     {
-        if let Some(path) = package(kind, args, &urdf, &name, &target_dir, &out)? {
-            println!("{}", path.display());
-        }
+        let path = package(kind, args, &urdf, &name, &target_dir, &out)?;
+        println!("{}", path.display());
     }
     Ok(())
 }
