@@ -271,7 +271,10 @@ impl<M: FmuModel> Instance<M> {
         }
         let result = match self.state {
             MachineState::InitializationMode => self.model.initialize(&mut self.values),
-            MachineState::StepComplete => self.model.calculate_outputs(&mut self.values),
+            // Terminated: a model that defers its outputs after a step computes them here.
+            MachineState::StepComplete | MachineState::Terminated => {
+                self.model.calculate_outputs(&mut self.values)
+            }
             _ => return Ok(()),
         };
         match result {
@@ -387,7 +390,7 @@ impl<M: FmuModel> Instance<M> {
         match self.model.do_step(&mut self.values, current, step) {
             Ok(()) => {
                 self.time = current + step;
-                self.outputs_stale = false;
+                self.outputs_stale = self.model.outputs_deferred_after_step();
                 Fmi2Status::Ok
             }
             Err(e) => {

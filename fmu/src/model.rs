@@ -73,8 +73,16 @@ pub trait FmuModel: Clone + Send + 'static {
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError>;
     /// Recomputes the direct-feedthrough outputs after inputs changed at a communication point.
     fn calculate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError>;
-    /// Advances from `time` by `step` seconds, updating every output to `time + step`.
+    /// Advances from `time` by `step` seconds, updating every output to `time + step`
+    /// (or leaving that to the next [`FmuModel::calculate_outputs`], see
+    /// [`FmuModel::outputs_deferred_after_step`]).
     fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError>;
+    /// True if `do_step` only advances and the outputs at `time + step` are computed by
+    /// the next `calculate_outputs`, which the layer then calls before the next get or
+    /// step (default false: `do_step` updates every output itself).
+    fn outputs_deferred_after_step(&self) -> bool {
+        false
+    }
     /// Appends the internal state that is not held in [`Values`] (default: none).
     fn write_state(&self, out: &mut Vec<f64>) {
         let _ = out;

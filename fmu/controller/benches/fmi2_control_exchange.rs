@@ -1,9 +1,9 @@
 //! One communication point of the controller FMU through its C ABI, for the default
-//! robot: fmi2SetReal of every input + fmi2DoStep + fmi2GetReal of every Real output.
-//! That is two control steps (the evaluation at t that fmi2DoStep commits, and the one at
-//! t + h with the held inputs that the outputs after the step report); the second
-//! benchmark is one evaluation alone.
-
+//! robot, in the master's order fmi2SetReal(every input) → fmi2GetReal(every Real
+//! output) → fmi2DoStep: one control step (the get evaluates, the step only commits).
+//! Also the order set → step → get, which needs two (the step evaluates the inputs just
+//! set before committing, the get evaluates the held inputs at t + h), and one
+//! evaluation alone (set + get, no step).
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmu::conformance::{real_vrs, FmuLibrary, TestInstance};
 use fmu::fmi2_types::Fmi2Status;
@@ -53,27 +53,30 @@ fn communication_point(c: &mut Criterion) {
     let mut out = vec![0.0; outputs.len()];
     let mut time = 0.0;
     let step = 1e-3;
+    let api = instance.api;
+    let component = instance.component;
+    // SAFETY (all three): live component, arrays of the stated lengths.
+    let set = |values: &[f64]| unsafe {
+        (api.set_real)(component, inputs.as_ptr(), inputs.len(), values.as_ptr())
+    };
+    let get = |out: &mut [f64]| unsafe {
+        (api.get_real)(component, outputs.as_ptr(), outputs.len(), out.as_mut_ptr())
+    };
+    let do_step = |time: f64| unsafe { (api.do_step)(component, time, step, 1) };
+    c.bench_function("fmi2_set_inputs_get_outputs_do_step_default_robot", |b| {
+        b.iter(|| {
+            values[dq_first] = 0.1 * (time * 7.0f64).sin();
+            let statuses = (set(&values), get(&mut out), do_step(time));
+            black_box(statuses);
+            time += step;
+            black_box(&out);
+        })
+    });
     c.bench_function("fmi2_set_inputs_do_step_get_outputs_default_robot", |b| {
         b.iter(|| {
             values[dq_first] = 0.1 * (time * 7.0f64).sin();
-            let api = &instance.api;
-            // SAFETY: live component, arrays of the stated lengths.
-            unsafe {
-                let s1 = (api.set_real)(
-                    instance.component,
-                    inputs.as_ptr(),
-                    inputs.len(),
-                    values.as_ptr(),
-                );
-                let s2 = (api.do_step)(instance.component, time, step, 1);
-                let s3 = (api.get_real)(
-                    instance.component,
-                    outputs.as_ptr(),
-                    outputs.len(),
-                    out.as_mut_ptr(),
-                );
-                black_box((s1, s2, s3));
-            }
+            let statuses = (set(&values), do_step(time), get(&mut out));
+            black_box(statuses);
             time += step;
             black_box(&out);
         })
@@ -82,24 +85,7 @@ fn communication_point(c: &mut Criterion) {
     c.bench_function("fmi2_set_inputs_get_outputs_default_robot", |b| {
         b.iter(|| {
             values[dq_first] = 0.1 * (time * 7.0f64).sin();
-            time += step;
-            let api = &instance.api;
-            // SAFETY: live component, arrays of the stated lengths.
-            unsafe {
-                let s1 = (api.set_real)(
-                    instance.component,
-                    inputs.as_ptr(),
-                    inputs.len(),
-                    values.as_ptr(),
-                );
-                let s2 = (api.get_real)(
-                    instance.component,
-                    outputs.as_ptr(),
-                    outputs.len(),
-                    out.as_mut_ptr(),
-                );
-                black_box((s1, s2));
-            }
+            black_box((set(&values), get(&mut out)));
             black_box(&out);
         })
     });

@@ -4,8 +4,10 @@
 //! layer asks for the outputs and the model evaluates one control step at the current
 //! time on a scratch copy of the committed controller state, so τ(t) reflects q(t)
 //! without a step. `fmi2DoStep(t, h)` commits that evaluation (previous torque for the
-//! rate limit, start posture and reference start), advances to t + h and evaluates again
-//! with the held inputs, so the outputs after the step are those at t + h.
+//! rate limit, start posture and reference start) and advances to t + h; it evaluates
+//! nothing more. The outputs at t + h are evaluated lazily, by the layer's next
+//! `calculate_outputs` (at the next get, or at the next step if nobody asked), so a
+//! set → get → step cycle costs one control step.
 
 use crate::config;
 use crate::controller_state_replay::{ReplayState, REPLAY_STATE_LEN};
@@ -14,7 +16,17 @@ use crate::robot::{Model, DOF};
 use crate::signal_mapping::{read_inputs, read_params, write_outputs};
 use control::{ControlError, Controller, Outputs};
 use fmu::{FmuModel, ModelError, ModelInfo, Values, VariableTable};
+use std::cell::Cell;
 use std::sync::LazyLock;
+
+thread_local! {
+    static LAW_EVALUATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+/// Control-law evaluations done on the calling thread so far (instrumentation for tests).
+pub fn law_evaluations_on_this_thread() -> u64 {
+    LAW_EVALUATIONS.with(Cell::get)
+}
 
 static VARIABLES: LazyLock<ControllerVariables> = LazyLock::new(ControllerVariables::new);
 
@@ -119,6 +131,7 @@ impl ControllerModel {
         };
         scratch.clone_from(committed);
         scratch.controller.set_params(params).map_err(model_error)?;
+        LAW_EVALUATIONS.with(|count| count.set(count.get() + 1));
         match scratch
             .controller
             .step(self.time, self.last_step, &inputs, &mut scratch.outputs)
@@ -183,7 +196,8 @@ impl FmuModel for ControllerModel {
         self.evaluate(values)
     }
 
-    /// Commits the evaluation at `time`, then evaluates at `time + step` with the held inputs.
+    /// Commits the evaluation at `time` (evaluating first if the values changed since the
+    /// last one) and advances to `time + step`; the outputs there are evaluated lazily.
     fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
         if !self.time_known {
             // The first step tells the start time (fmi2SetupExperiment is not passed on).
@@ -199,7 +213,13 @@ impl FmuModel for ControllerModel {
         self.committed = 1 - self.committed;
         self.time = time + step;
         self.last_step = step;
-        self.evaluate(values)
+        self.scratch_current = false;
+        Ok(())
+    }
+
+    /// The outputs at `time + step` wait for the layer's next `calculate_outputs`.
+    fn outputs_deferred_after_step(&self) -> bool {
+        true
     }
 
     /// `[time, time_known, last_step]` then the [`ReplayState`] of the committed controller.

@@ -409,7 +409,8 @@ fn do_step_commits_the_evaluation_for_the_rate_limit() {
     }
     let before_step = get_reals(&inst, &tau);
     assert_eq!(inst.do_step(0.001, 0.001), Fmi2Status::Ok);
-    // After the step the held inputs are re-evaluated at t + h from the new committed torque.
+    // Read after the step, the held inputs are evaluated (lazily) at t + h from the new
+    // committed torque.
     let after_step = get_reals(&inst, &tau);
     let largest = after_step
         .iter()
