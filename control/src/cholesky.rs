@@ -20,6 +20,7 @@ pub struct CholeskyFactor<const D: usize> {
 
 impl<const D: usize> CholeskyFactor<D> {
     /// Factor A = L Lᵀ (only the lower triangle of A is read); None unless A is positive definite.
+    #[inline]
     pub fn new(a: &SMatrix<f64, D, D>) -> Option<Self> {
         let mut l = [[0.0; D]; D];
         let mut inverse_diagonal = [0.0; D];
@@ -51,6 +52,7 @@ impl<const D: usize> CholeskyFactor<D> {
     }
 
     /// x = A⁻¹ b by L y = b (forward) then Lᵀ x = y (backward substitution).
+    #[inline]
     pub fn solve(&self, b: &SVector<f64, D>) -> SVector<f64, D> {
         let mut x = [0.0; D];
         for i in 0..D {
@@ -70,10 +72,11 @@ impl<const D: usize> CholeskyFactor<D> {
         SVector::from(x)
     }
 
-    /// X = A⁻¹ B for C right-hand sides at once (the columns are independent, so the
-    /// inner loop over them keeps the substitutions from being latency-bound).
-    pub fn solve_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
-        let mut x = [[0.0; C]; D];
+    /// Y = L⁻¹ B by forward substitution for C right-hand sides at once (the columns are
+    /// independent, so the inner loop over them keeps it from being latency-bound).
+    #[inline]
+    pub fn forward_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
+        let mut y = [[0.0; C]; D];
         for i in 0..D {
             let mut row = [0.0; C];
             for c in 0..C {
@@ -82,15 +85,25 @@ impl<const D: usize> CholeskyFactor<D> {
             for k in 0..i {
                 let factor = self.l[i][k];
                 for c in 0..C {
-                    row[c] -= factor * x[k][c];
+                    row[c] -= factor * y[k][c];
                 }
             }
             for c in 0..C {
-                x[i][c] = row[c] * self.inverse_diagonal[i];
+                y[i][c] = row[c] * self.inverse_diagonal[i];
             }
         }
+        SMatrix::<f64, D, C>::from_fn(|r, c| y[r][c])
+    }
+
+    /// X = L⁻ᵀ Y by backward substitution for C right-hand sides at once.
+    #[inline]
+    pub fn backward_columns<const C: usize>(&self, y: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
+        let mut x = [[0.0; C]; D];
         for i in (0..D).rev() {
-            let mut row = x[i];
+            let mut row = [0.0; C];
+            for c in 0..C {
+                row[c] = y[(i, c)];
+            }
             for k in (i + 1)..D {
                 let factor = self.l[k][i];
                 for c in 0..C {
@@ -102,6 +115,29 @@ impl<const D: usize> CholeskyFactor<D> {
             }
         }
         SMatrix::<f64, D, C>::from_fn(|r, c| x[r][c])
+    }
+
+    /// X = A⁻¹ B = L⁻ᵀ(L⁻¹B) for C right-hand sides at once.
+    #[inline]
+    pub fn solve_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
+        self.backward_columns(&self.forward_columns(b))
+    }
+
+    /// W = L⁻¹ (lower triangular): W_ii = 1/L_ii, W_ij = −(Σ_{j≤k<i} L_ik W_kj)/L_ii.
+    #[inline]
+    pub fn inverse_factor(&self) -> [[f64; D]; D] {
+        let mut w = [[0.0; D]; D];
+        for i in 0..D {
+            w[i][i] = self.inverse_diagonal[i];
+            for j in 0..i {
+                let mut value = 0.0;
+                for k in j..i {
+                    value -= self.l[i][k] * w[k][j];
+                }
+                w[i][j] = value * self.inverse_diagonal[i];
+            }
+        }
+        w
     }
 
     /// A⁻¹ (for telemetry and tests; prefer `solve`).
@@ -133,6 +169,13 @@ mod tests {
         let rhs = nalgebra::SMatrix::<f64, 6, 3>::from_fn(|r, c| (r as f64 - 2.0 * c as f64).cos());
         let many = CholeskyFactor::new(&a).expect("SPD").solve_columns(&rhs);
         assert!((a * many - rhs).norm() <= 1e-12 * rhs.norm());
+        let factor = CholeskyFactor::new(&a).expect("SPD");
+        let whitened = factor.forward_columns(&rhs);
+        let reference_l = a.cholesky().expect("SPD").l();
+        assert!((reference_l * whitened - rhs).norm() <= 1e-12 * rhs.norm());
+        let w = Matrix6::from_fn(|r, c| factor.inverse_factor()[r][c]);
+        assert!((w * reference_l - Matrix6::identity()).norm() < 1e-12);
+        assert!((w.transpose() * w - a.try_inverse().expect("regular")).norm() < 1e-10);
         let inverse = CholeskyFactor::new(&a).expect("SPD").inverse();
         assert!((a * inverse - Matrix6::identity()).norm() < 1e-12);
     }

@@ -8,6 +8,7 @@ use crate::cholesky::CholeskyFactor;
 use crate::damped_least_squares::{damping_squared, SmallestSingularValueTracker};
 use crate::damped_pseudo_inverse::DampedPseudoInverse;
 use crate::error::ControlError;
+use crate::gram_matrix::row_gram;
 use crate::io::{Inputs, Outputs};
 use crate::laws;
 use crate::limits::{clip_norm, joint_limit_repulsion, limit_torque_rate, saturate_torque};
@@ -350,8 +351,15 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         } else {
             start.posture
         });
-        let jacobian = SMatrix::<f64, 6, N>::from_fn(|row, col| terms.jacobian[col][row]);
         let selection = params.selection();
+        // S J: the unselected rows zeroed (one pass over the model's column-major Jacobian).
+        let selected_jacobian = SMatrix::<f64, 6, N>::from_fn(|row, col| {
+            if selection[row] == 0.0 {
+                0.0
+            } else {
+                terms.jacobian[col][row]
+            }
+        });
         let selection_vector = Vector6::from(selection);
         let mut position_error = reference.position - position;
         let mut orientation_err = orientation_error(&reference.orientation, &orientation);
@@ -361,19 +369,14 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         clip_norm(&mut orientation_err, params.err_clip_ori);
         let error = crate::reference::stack(position_error, orientation_err)
             .component_mul(&selection_vector);
-        let error_rate = (reference.twist - jacobian * dq).component_mul(&selection_vector);
+        let error_rate =
+            (reference.twist - selected_jacobian * dq).component_mul(&selection_vector);
         let desired_acceleration = reference.acceleration.component_mul(&selection_vector);
         let jacobian_dot_qdot =
             Vector6::from(terms.jacobian_dot_qdot).component_mul(&selection_vector);
-        let mut selected_jacobian = jacobian;
-        for (axis, &selected) in selection.iter().enumerate() {
-            if selected == 0.0 {
-                selected_jacobian.row_mut(axis).fill(0.0);
-            }
-        }
 
         // Singularity robustness: σ_min of S J and the DLS damping λ²(σ_min).
-        let gram = selected_jacobian * selected_jacobian.transpose();
+        let gram = row_gram(&selected_jacobian);
         let sigma_min = self.sigma_tracker.update(&gram, &selection);
         let lambda_squared =
             damping_squared(sigma_min, params.dls_sigma_threshold, params.dls_lambda_max);

@@ -12,6 +12,8 @@
 //! λ_max² at σ = 0, and is exactly zero when well conditioned, so the damped law is
 //! then bit-for-bit the undamped one.
 
+#![allow(clippy::needless_range_loop)] // the index loops are the textbook formulas
+
 use nalgebra::{Matrix6, SymmetricEigen, Vector6};
 
 use crate::cholesky::CholeskyFactor;
@@ -114,6 +116,7 @@ impl SmallestSingularValueTracker {
     }
 
     /// σ̂_min of the selected Jacobian from its Gram matrix J_s J_sᵀ (algorithm above).
+    #[inline]
     pub fn update(&mut self, gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64 {
         let padded = padded_gram(gram, selection);
         let Some(cholesky) = CholeskyFactor::new(&padded) else {
@@ -125,12 +128,23 @@ impl SmallestSingularValueTracker {
         } else {
             Self::COLD_ITERATIONS
         };
-        // G⁻¹ once (independent columns: throughput- rather than latency-bound), then
-        // the iterations are plain matrix–vector products.
-        let gram_inverse = cholesky.inverse();
+        // W = L⁻¹ once (G⁻¹ = WᵀW), then each iteration is two triangular matrix–vector
+        // products x ← Wᵀ(W x), whose rows are independent (not latency-bound substitutions).
+        let w = cholesky.inverse_factor();
         let mut direction = self.direction;
         for _ in 0..iterations {
-            let next = gram_inverse * direction;
+            let mut whitened = [0.0; 6];
+            for i in 0..6 {
+                for k in 0..=i {
+                    whitened[i] += w[i][k] * direction[k];
+                }
+            }
+            let mut next = Vector6::<f64>::zeros();
+            for i in 0..6 {
+                for k in i..6 {
+                    next[i] += w[k][i] * whitened[k];
+                }
+            }
             let norm = next.norm();
             if !(norm.is_finite() && norm > 0.0) {
                 break;

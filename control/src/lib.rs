@@ -14,6 +14,7 @@ pub mod cholesky;
 pub mod damped_least_squares;
 pub mod damped_pseudo_inverse;
 pub mod error;
+pub mod gram_matrix;
 pub mod ik;
 pub mod io;
 pub mod laws;

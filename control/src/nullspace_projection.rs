@@ -28,7 +28,7 @@ pub fn project_dynamically_consistent<const N: usize>(
     inertia: &OperationalSpaceInertia<N>,
     tau0: &SVector<f64, N>,
 ) -> SVector<f64, N> {
-    let task_force = inertia.apply_lambda(&(inertia.inverse_mass_jacobian_t.transpose() * tau0));
+    let task_force = inertia.apply_lambda(&inertia.task_mobility(tau0));
     tau0 - selected_jacobian.transpose() * task_force
 }
 

@@ -7,45 +7,64 @@
 //! unselected block the identity, so Λ stays invertible and decoupled from it. λ² is
 //! the damping of [`crate::damped_least_squares`]; λ = 0 gives the exact Λ.
 
-use nalgebra::{Matrix6, SMatrix, Vector6};
+use nalgebra::{Matrix6, SMatrix, SVector, Vector6};
 
 use crate::cholesky::CholeskyFactor;
+use crate::gram_matrix::column_gram;
 
 use crate::error::ControlError;
 
-/// M⁻¹Jᵀ (N×6) and the damped Λ (6×6, kept factored) for a selected Jacobian.
+/// Y = L⁻¹J_sᵀ (N×6, with M = LLᵀ), the factor of M and the damped Λ (6×6, kept factored).
 #[derive(Clone, Copy, Debug)]
 pub struct OperationalSpaceInertia<const N: usize> {
-    /// M⁻¹ J_sᵀ (the dynamically consistent inverse is J̄ = M⁻¹ J_sᵀ Λ).
-    pub inverse_mass_jacobian_t: SMatrix<f64, N, 6>,
+    /// Cholesky factor L of the mass matrix M = LLᵀ.
+    mass_cholesky: CholeskyFactor<N>,
+    /// Y = L⁻¹ J_sᵀ, so J_s M⁻¹ x = Yᵀ(L⁻¹x) and J_s M⁻¹ J_sᵀ = YᵀY.
+    whitened_jacobian_t: SMatrix<f64, N, 6>,
     /// Cholesky factor of Λ⁻¹ = J_s M⁻¹ J_sᵀ + (I − S) + λ² I.
     mobility_cholesky: CholeskyFactor<6>,
 }
 
 impl<const N: usize> OperationalSpaceInertia<N> {
-    /// Λ and M⁻¹Jᵀ from the Cholesky factor of M, the selected J, S and λ² (equation above).
+    /// Λ and L⁻¹Jᵀ from the Cholesky factor of M, the selected J, S and λ² (equation above).
+    #[inline]
     pub fn compute(
         mass_cholesky: &CholeskyFactor<N>,
         selected_jacobian: &SMatrix<f64, 6, N>,
         selection: &[f64; 6],
         damping_squared: f64,
     ) -> Result<Self, ControlError> {
-        let inverse_mass_jacobian_t = mass_cholesky.solve_columns(&selected_jacobian.transpose());
-        let mut mobility: Matrix6<f64> = selected_jacobian * inverse_mass_jacobian_t;
+        // With M = L Lᵀ and Y = L⁻¹J_sᵀ: J_s M⁻¹ J_sᵀ = YᵀY (exactly symmetric, half the
+        // products, one forward substitution and no backward one).
+        let whitened_jacobian_t = mass_cholesky.forward_columns(&selected_jacobian.transpose());
+        let mut mobility: Matrix6<f64> = column_gram(&whitened_jacobian_t);
         for (axis, &selected) in selection.iter().enumerate() {
             mobility[(axis, axis)] += (1.0 - selected) + damping_squared;
         }
-        // Symmetrise against round-off before the Cholesky factorisation.
-        let mobility = (mobility + mobility.transpose()) * 0.5;
         let mobility_cholesky =
             CholeskyFactor::new(&mobility).ok_or(ControlError::TaskInertiaSingular)?;
         Ok(OperationalSpaceInertia {
-            inverse_mass_jacobian_t,
+            mass_cholesky: *mass_cholesky,
+            whitened_jacobian_t,
             mobility_cholesky,
         })
     }
 
+    /// J_s M⁻¹ x = Yᵀ(L⁻¹x): the task acceleration caused by the joint torque x.
+    #[inline]
+    pub fn task_mobility(&self, x: &SVector<f64, N>) -> Vector6<f64> {
+        let whitened = self.mass_cholesky.forward_columns(x);
+        self.whitened_jacobian_t.transpose() * whitened
+    }
+
+    /// M⁻¹J_sᵀ = L⁻ᵀY (for telemetry and tests; the control step uses `task_mobility`).
+    pub fn inverse_mass_jacobian_t(&self) -> SMatrix<f64, N, 6> {
+        self.mass_cholesky
+            .backward_columns(&self.whitened_jacobian_t)
+    }
+
     /// Λ y, by solving Λ⁻¹ x = y with the Cholesky factor (no explicit inverse).
+    #[inline]
     pub fn apply_lambda(&self, y: &Vector6<f64>) -> Vector6<f64> {
         self.mobility_cholesky.solve(y)
     }

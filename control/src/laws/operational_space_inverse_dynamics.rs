@@ -21,8 +21,7 @@ pub fn operational_space_inverse_dynamics<const N: usize>(
     coriolis: &SVector<f64, N>,
     gravity: &SVector<f64, N>,
 ) -> SVector<f64, N> {
-    // J M⁻¹ c = (M⁻¹Jᵀ)ᵀ c since M is symmetric.
-    let coriolis_acceleration = inertia.inverse_mass_jacobian_t.transpose() * coriolis;
+    let coriolis_acceleration = inertia.task_mobility(coriolis);
     let force =
         inertia.apply_lambda(&(acceleration_command - jacobian_dot_qdot + coriolis_acceleration));
     selected_jacobian.transpose() * force + gravity
