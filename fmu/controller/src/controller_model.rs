@@ -2,19 +2,22 @@
 //!
 //! Semantics (direct feedthrough): after the importer sets inputs or parameters, the
 //! layer asks for the outputs and the model evaluates one control step at the current
-//! time on a scratch copy of the committed controller state, so τ(t) reflects q(t)
-//! without a step. `fmi2DoStep(t, h)` commits that evaluation (previous torque for the
+//! time from the committed controller state (restored before every evaluation), so
+//! τ(t) reflects q(t) without a step. `fmi2DoStep(t, h)` commits that evaluation (previous torque for the
 //! rate limit, start posture and reference start) and advances to t + h; it evaluates
 //! nothing more. The outputs at t + h are evaluated lazily, by the layer's next
 //! `calculate_outputs` (at the next get, or at the next step if nobody asked), so a
 //! set → get → step cycle costs one control step.
+//!
+//! FMU state (get/set and serialize/deserialize) is the model time fields plus the
+//! committed `control::ControllerState` (previous torque, q₀, reference-motion start,
+//! σ_min tracker), so a restored FMU continues bit for bit in every output.
 
 use crate::config;
-use crate::controller_state_replay::{ReplayState, REPLAY_STATE_LEN};
 use crate::controller_variables::{start_params, ControllerVariables};
 use crate::robot::{Model, DOF};
 use crate::signal_mapping::{read_inputs, read_params, write_outputs};
-use control::{ControlError, Controller, Outputs};
+use control::{ControlError, Controller, ControllerState, Outputs};
 use fmu::{FmuModel, ModelError, ModelInfo, Values, VariableTable};
 use std::cell::Cell;
 use std::sync::LazyLock;
@@ -53,45 +56,27 @@ pub fn controller_variables() -> &'static ControllerVariables {
     &VARIABLES
 }
 
-/// A controller with what this crate tracks of it (the controller hides its start time).
-#[derive(Clone, Debug)]
-struct Evaluation {
-    controller: Controller<Model, DOF>,
-    start_time: Option<f64>,
-    previous_tau: Option<[f64; DOF]>,
-    outputs: Outputs<DOF>,
-}
-
-impl Evaluation {
-    fn new(controller: Controller<Model, DOF>) -> Self {
-        Evaluation {
-            controller,
-            start_time: None,
-            previous_tau: None,
-            outputs: Outputs::default(),
-        }
-    }
-}
+/// Number of f64 values [`ControllerModel`] writes as its serialized state.
+pub const SERIALIZED_STATE_LEN: usize = 3 + ControllerState::<DOF>::values_len();
 
 /// The controller model of one FMU instance.
 #[derive(Clone, Debug)]
 pub struct ControllerModel {
-    /// Two evaluations, used in turn: the committed one (the controller state at the
-    /// current communication point) and the scratch one (the committed one plus one
-    /// evaluation at `time` with the current values). Committing flips the index.
-    evaluations: [Evaluation; 2],
-    /// Which of `evaluations` is committed.
-    committed: usize,
-    /// Whether the scratch evaluation is that of the current values at `time`.
-    scratch_current: bool,
+    /// The controller of the last evaluation (its parameters, terms and state after it).
+    controller: Controller<Model, DOF>,
+    /// The controller state at the current communication point: what the last
+    /// `fmi2DoStep` committed. Every evaluation starts from it.
+    committed: ControllerState<DOF>,
+    /// Outputs of the last evaluation.
+    outputs: Outputs<DOF>,
+    /// Whether `controller` holds the evaluation of the current values at `time`.
+    evaluated: bool,
     /// Current communication time as far as the model knows it [s].
     time: f64,
     /// False until the first `fmi2DoStep` tells the model the real start time.
     time_known: bool,
     /// Size of the last communication step (the rate limit's dt) [s].
     last_step: f64,
-    /// A deserialized state not yet replayed (replay needs the parameter values).
-    pending_restore: Option<ReplayState>,
 }
 
 /// A control error as the layer's error type (allocates only on this error path).
@@ -108,57 +93,38 @@ fn model_error(error: ControlError) -> ModelError {
     }
 }
 
+/// A serialized state the model cannot use (allocates only on this error path).
+fn corrupt_state(reason: String) -> ModelError {
+    ModelError::InvalidParameter {
+        name: "serialized controller state".to_owned(),
+        reason,
+    }
+}
+
 impl ControllerModel {
-    /// One control step at `self.time` on a copy of the committed state; control errors
-    /// other than invalid parameters are published through `status` (τ held), not raised.
+    /// One control step at `self.time` from the committed state; control errors other
+    /// than invalid parameters are published through `status` (τ held), not raised.
+    ///
+    /// The parameters are set before the committed state is restored: `reference` and
+    /// `ref_*` are fixed variables, so a committed reference motion always belongs to the
+    /// current parameters (also after deserialization into a fresh controller).
     fn evaluate(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let v = controller_variables();
         let params = read_params(v, values)?;
-        if let Some(restore) = self.pending_restore {
-            let committed = &mut self.evaluations[self.committed];
-            committed.controller = restore.replay(params, self.last_step)?;
-            committed.start_time = restore.start.map(|(time, _)| time);
-            committed.previous_tau = restore.previous_tau;
-            self.pending_restore = None;
-        }
         let inputs = read_inputs(v, values);
-        self.scratch_current = false;
-        let [first, second] = &mut self.evaluations;
-        let (committed, scratch) = if self.committed == 0 {
-            (&*first, second)
-        } else {
-            (&*second, first)
-        };
-        scratch.clone_from(committed);
-        scratch.controller.set_params(params).map_err(model_error)?;
+        self.evaluated = false;
+        self.controller.set_params(params).map_err(model_error)?;
+        self.controller.restore(&self.committed);
         LAW_EVALUATIONS.with(|count| count.set(count.get() + 1));
-        match scratch
+        let result = self
             .controller
-            .step(self.time, self.last_step, &inputs, &mut scratch.outputs)
-        {
-            Ok(()) => scratch.previous_tau = Some(scratch.outputs.tau),
-            Err(error @ ControlError::InvalidParameter { .. }) => return Err(model_error(error)),
-            Err(_) => {}
+            .step(self.time, self.last_step, &inputs, &mut self.outputs);
+        if let Err(error @ ControlError::InvalidParameter { .. }) = result {
+            return Err(model_error(error));
         }
-        if scratch.start_time.is_none() && scratch.controller.start_posture().is_some() {
-            scratch.start_time = Some(self.time);
-        }
-        write_outputs(v, values, &scratch.outputs);
-        self.scratch_current = true;
+        write_outputs(v, values, &self.outputs);
+        self.evaluated = true;
         Ok(())
-    }
-
-    fn replay_state(&self) -> ReplayState {
-        if let Some(pending) = self.pending_restore {
-            return pending;
-        }
-        let committed = &self.evaluations[self.committed];
-        ReplayState {
-            start: committed
-                .start_time
-                .zip(committed.controller.start_posture()),
-            previous_tau: committed.previous_tau,
-        }
     }
 }
 
@@ -174,15 +140,14 @@ impl FmuModel for ControllerModel {
     fn new() -> Self {
         let controller = Controller::new(Model, start_params())
             .expect("the start parameters are valid (checked by a unit test)");
-        let evaluation = Evaluation::new(controller);
         ControllerModel {
-            evaluations: [evaluation.clone(), evaluation],
-            committed: 0,
-            scratch_current: false,
+            committed: controller.state(),
+            controller,
+            outputs: Outputs::default(),
+            evaluated: false,
             time: 0.0,
             time_known: false,
             last_step: DEFAULT_STEP_SIZE,
-            pending_restore: None,
         }
     }
 
@@ -204,16 +169,16 @@ impl FmuModel for ControllerModel {
             self.time_known = true;
             if time != self.time {
                 self.time = time;
-                self.scratch_current = false;
+                self.evaluated = false;
             }
         }
-        if !self.scratch_current {
+        if !self.evaluated {
             self.evaluate(values)?;
         }
-        self.committed = 1 - self.committed;
+        self.committed = self.controller.state();
         self.time = time + step;
         self.last_step = step;
-        self.scratch_current = false;
+        self.evaluated = false;
         Ok(())
     }
 
@@ -222,35 +187,41 @@ impl FmuModel for ControllerModel {
         true
     }
 
-    /// `[time, time_known, last_step]` then the [`ReplayState`] of the committed controller.
+    /// `[time, time_known, last_step]` then the committed `ControllerState` (flat form).
     fn write_state(&self, out: &mut Vec<f64>) {
+        let start = out.len();
         out.push(self.time);
         out.push(if self.time_known { 1.0 } else { 0.0 });
         out.push(self.last_step);
-        self.replay_state().write(out);
+        out.resize(start + SERIALIZED_STATE_LEN, 0.0);
+        if self.committed.write_values(&mut out[start + 3..]).is_err() {
+            // Unreachable (the slice has values_len()); a short state is then refused on read.
+            out.truncate(start);
+        }
     }
 
+    /// Restores what `write_state` wrote; the next evaluation starts from that state.
     fn read_state(&mut self, data: &[f64]) -> Result<(), ModelError> {
-        if data.len() != 3 + REPLAY_STATE_LEN {
+        if data.len() != SERIALIZED_STATE_LEN {
             return Err(ModelError::StateLength {
-                expected: 3 + REPLAY_STATE_LEN,
+                expected: SERIALIZED_STATE_LEN,
                 found: data.len(),
             });
         }
         let (time, known, last_step) = (data[0], data[1], data[2]);
         let step_valid = last_step.is_finite() && last_step > 0.0;
         if !time.is_finite() || !step_valid || !(known == 0.0 || known == 1.0) {
-            return Err(ModelError::InvalidParameter {
-                name: "serialized controller state".to_owned(),
-                reason: format!("time {time} or step {last_step} out of range"),
-            });
+            return Err(corrupt_state(format!(
+                "time {time}, step {last_step} or start-time flag {known} out of range"
+            )));
         }
-        let restore = ReplayState::read(&data[3..])?;
+        let committed = ControllerState::<DOF>::read_values(&data[3..])
+            .map_err(|error| corrupt_state(error.to_string()))?;
         *self = ControllerModel::new();
+        self.committed = committed;
         self.time = time;
         self.time_known = known == 1.0;
         self.last_step = last_step;
-        self.pending_restore = Some(restore);
         Ok(())
     }
 }
@@ -271,5 +242,65 @@ mod tests {
         let params = read_params(v, &values).expect("start values are enumerated");
         assert_eq!(params, start_params());
         assert_eq!(read_inputs(v, &values), control::Inputs::default());
+    }
+
+    /// A model that has evaluated and committed one step (q₀, τ_prev, tracker set).
+    fn stepped_model() -> ControllerModel {
+        let v = controller_variables();
+        let mut values = v.table.start_values();
+        values
+            .reals_mut(v.q)
+            .copy_from_slice(&[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        values.reals_mut(v.p_d).copy_from_slice(&[0.35, 0.05, 0.45]);
+        values
+            .reals_mut(v.quat_d)
+            .copy_from_slice(&[0.0, 1.0, 0.0, 0.0]);
+        let mut model = ControllerModel::new();
+        model
+            .do_step(&mut values, 0.25, 2e-3)
+            .expect("a regular step");
+        model
+    }
+
+    #[test]
+    fn written_state_reads_back_to_the_same_state() {
+        let model = stepped_model();
+        let mut data = vec![7.0];
+        model.write_state(&mut data);
+        assert_eq!(data.len(), 1 + SERIALIZED_STATE_LEN);
+        assert_eq!(&data[1..4], &[0.252, 1.0, 2e-3]);
+        let mut restored = ControllerModel::new();
+        restored.read_state(&data[1..]).expect("a valid state");
+        assert_eq!(restored.committed, model.committed);
+        assert_ne!(restored.committed, ControllerModel::new().committed);
+        assert_eq!(
+            (restored.time, restored.time_known, restored.last_step),
+            (model.time, model.time_known, model.last_step)
+        );
+    }
+
+    #[test]
+    fn malformed_states_are_rejected() {
+        let mut data = Vec::new();
+        stepped_model().write_state(&mut data);
+        let mut model = ControllerModel::new();
+        assert!(matches!(
+            model.read_state(&data[1..]),
+            Err(ModelError::StateLength { .. })
+        ));
+        for (index, bad) in [
+            (0, f64::NAN),
+            (1, 0.5),
+            (2, 0.0),
+            (2, -1e-3),
+            (4, f64::INFINITY),
+        ] {
+            let mut corrupt = data.clone();
+            corrupt[index] = bad;
+            assert!(
+                model.read_state(&corrupt).is_err(),
+                "value {bad} at {index} accepted"
+            );
+        }
     }
 }

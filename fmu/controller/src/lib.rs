@@ -2,10 +2,10 @@
 //! generated from the URDF (build.rs), exported as an FMI 2.0 Co-Simulation FMU through
 //! the `fmu` layer. This crate is only the variable table ([`controller_variables`]),
 //! the mapping between FMU values and `control` types ([`signal_mapping`]), and the
-//! model that evaluates the controller at communication points ([`controller_model`]).
+//! model that evaluates the controller at communication points ([`controller_model`]),
+//! whose FMU state is the controller's own `control::ControllerState`.
 
 pub mod controller_model;
-pub mod controller_state_replay;
 pub mod controller_variables;
 pub mod signal_mapping;
 

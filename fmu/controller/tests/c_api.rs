@@ -207,11 +207,14 @@ fn restore_serialized(inst: &TestInstance, bytes: &[u8]) {
     }
 }
 
-#[test]
-fn serialized_state_continues_identically_in_another_instance() {
-    // Rate limit active (previous torque matters), minimum-jerk reference (start matters).
-    let library = library();
-    let inst = TestInstance::new(&library, "state", guid()).unwrap();
+/// An instance after `inst.run` of 30 steps with a minimum-jerk reference (the start
+/// matters), an active rate limit (the previous torque matters) and, if `damped`, a DLS
+/// threshold above σ_min at the home posture (the σ_min tracker's state shows in τ).
+fn stateful_instance<'lib>(
+    library: &'lib fmu::conformance::FmuLibrary,
+    damped: bool,
+) -> TestInstance<'lib> {
+    let inst = TestInstance::new(library, "state", guid()).unwrap();
     let discrete = DiscreteApi::load();
     enter_initialization(&inst);
     assert_eq!(
@@ -220,31 +223,95 @@ fn serialized_state_continues_identically_in_another_instance() {
     );
     set_reals(&inst, &pairs("tau_rate_max", &[200.0; DOF]));
     set_reals(&inst, &pairs("ref_p", &[0.35, 0.1, 0.45]));
+    if damped {
+        set_reals(&inst, &[(vr("dls_sigma_threshold"), DAMPED_THRESHOLD)]);
+    }
     exit_initialization(&inst);
-    let inputs = home_inputs(0.0, 0.1);
-    inst.run(0.0, 0.001, 30, &inputs, &outputs()).unwrap();
-    let other = TestInstance::new(&library, "other", guid()).unwrap();
-    restore_serialized(&other, &serialized_state(&inst));
-    let continuation = inst.run(0.030, 0.001, 50, &inputs, &outputs()).unwrap();
-    let restored = other.run(0.030, 0.001, 50, &inputs, &outputs()).unwrap();
-    // σ_min is re-estimated after a restore (module docs of controller_state_replay): every
-    // other output, τ included, continues bit for bit; σ_min to the tracker's convergence.
+    inst.run(0.0, 0.001, 30, &home_inputs(0.0, 0.1), &outputs())
+        .unwrap();
+    inst
+}
+
+/// A DLS threshold above σ_min at the home posture of the default arm.
+const DAMPED_THRESHOLD: f64 = 2.0;
+
+#[test]
+fn serialized_state_continues_bit_for_bit_in_another_instance() {
+    let library = library();
     let sigma = outputs()
         .iter()
         .position(|&o| o == vr("sigma_min"))
         .unwrap();
-    for (a, b) in continuation.iter().zip(&restored) {
-        for (i, (x, y)) in a.iter().zip(b).enumerate() {
-            if i == sigma {
-                assert!((x - y).abs() <= 1e-9 * x.abs(), "sigma_min {x} vs {y}");
-            } else {
-                assert_eq!(
-                    x, y,
-                    "output {i} differs after deserialization: {a:?} vs {b:?}"
-                );
-            }
+    for damped in [false, true] {
+        let inst = stateful_instance(&library, damped);
+        let other = TestInstance::new(&library, "other", guid()).unwrap();
+        restore_serialized(&other, &serialized_state(&inst));
+        let inputs = home_inputs(0.0, 0.1);
+        let continuation = inst.run(0.030, 0.001, 50, &inputs, &outputs()).unwrap();
+        let restored = other.run(0.030, 0.001, 50, &inputs, &outputs()).unwrap();
+        let bits = |trace: &[Vec<f64>]| -> Vec<Vec<u64>> {
+            trace
+                .iter()
+                .map(|row| row.iter().map(|v| v.to_bits()).collect())
+                .collect()
+        };
+        let (restored, continuation) = (bits(&restored), bits(&continuation));
+        if let Some(k) = (0..continuation.len()).find(|&k| restored[k] != continuation[k]) {
+            panic!(
+                "damped: {damped}: step {k} differs after deserialization (bits): {:?} vs {:?}",
+                restored[k], continuation[k]
+            );
+        }
+        // The damping is active (σ_min below the threshold) exactly in the damped run.
+        let threshold = if damped {
+            DAMPED_THRESHOLD
+        } else {
+            start_params().dls_sigma_threshold
+        };
+        for row in &continuation {
+            let row: Vec<f64> = row.iter().map(|&b| f64::from_bits(b)).collect();
+            assert_eq!(row[sigma] < threshold, damped, "σ_min {}", row[sigma]);
         }
     }
+}
+
+#[test]
+fn fmu_state_rollback_passes_the_layer_conformance_check() {
+    conformance::check_fmu_state_rollback(&library(), guid(), &home_inputs(0.05, 0.1), &outputs())
+        .unwrap();
+}
+
+#[test]
+fn corrupt_serialized_controller_states_are_rejected() {
+    // The model's part of the serialized state is its trailing f64 values: a NaN in the
+    // σ_min tracker's direction (the last value) must be refused at deserialization.
+    let library = library();
+    let inst = stateful_instance(&library, false);
+    let mut bytes = serialized_state(&inst);
+    let good = bytes.clone();
+    let last = bytes.len() - 8;
+    bytes[last..].copy_from_slice(&f64::NAN.to_le_bytes());
+    let other = TestInstance::new(&library, "other", guid()).unwrap();
+    let mut restored = std::ptr::null_mut();
+    // SAFETY: live component, valid buffer and state pointer.
+    let status = unsafe {
+        (other.api.deserialize_fmu_state)(
+            other.component,
+            bytes.as_ptr().cast(),
+            bytes.len(),
+            &mut restored,
+        )
+    };
+    assert_eq!(status, Fmi2Status::Error);
+    assert!(restored.is_null());
+    assert!(other
+        .sink
+        .records()
+        .iter()
+        .any(|r| r.message.contains("serialized controller state")));
+    // The unmodified bytes are accepted by the same instance.
+    let fresh = TestInstance::new(&library, "fresh", guid()).unwrap();
+    restore_serialized(&fresh, &good);
 }
 
 #[test]
