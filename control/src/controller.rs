@@ -197,6 +197,15 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         self.sigma_tracker.reset();
     }
 
+    /// Seed the torque the rate limit starts from (bumpless transfer from another
+    /// controller holding `tau`); without it the first step after new/reset starts from zero.
+    /// Non-finite values are rejected and leave the state unchanged.
+    pub fn set_previous_torque(&mut self, tau: &[f64; N]) -> Result<(), ControlError> {
+        check_finite(tau, "previous torque")?;
+        self.previous_tau = Some(*tau);
+        Ok(())
+    }
+
     /// Posture target q₀ captured at the first step (None before it).
     pub fn start_posture(&self) -> Option<[f64; N]> {
         self.start.map(|start| start.posture)
@@ -508,10 +517,11 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
             params.joint_limit_margin,
             &mut tau,
         );
-        let rate_limited = match &self.previous_tau {
-            Some(previous) => limit_torque_rate(&mut tau, previous, &params.tau_rate_max, dt),
-            None => false,
-        };
+        // Before the first good step after new/reset the torque was zero (the value the
+        // error path holds, and the plant's input before the controller's first output),
+        // so the first step is rate-limited from zero unless `set_previous_torque` seeded it.
+        let previous = self.previous_tau.unwrap_or([0.0; N]);
+        let rate_limited = limit_torque_rate(&mut tau, &previous, &params.tau_rate_max, dt);
         let saturated = saturate_torque(&mut tau, &params.tau_max);
         if !tau.iter().all(|v| v.is_finite()) {
             return Err(ControlError::NonFiniteModel("tau"));
