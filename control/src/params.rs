@@ -128,17 +128,22 @@ pub struct Params<const N: usize> {
     pub ref_frequency: f64,
     /// Figure-eight orientation oscillation amplitude about the tool z axis [rad].
     pub ref_ori_amplitude: f64,
-    /// Task stiffness K_P per axis [1/s² for the acceleration-level laws, N/m or N·m/rad for PD].
+    /// Task stiffness K_P per axis [1/s² for the acceleration-level laws 4, 5; N/m or N·m/rad
+    /// for the Cartesian PD laws 2, 3]. The default 400 suits laws 4, 5; for laws 2, 3 on
+    /// arm7 at 1 kHz it is too stiff for the wrist (use ≈ 400 N/m, 10 N·m/rad; docs/control.md).
     pub kp: [f64; 6],
-    /// Task damping K_D per axis (used when `use_damping_ratio` is false).
+    /// Task damping K_D per axis (used when `use_damping_ratio` is false) [1/s for laws 4, 5;
+    /// N·s/m, N·m·s/rad for law 2, where the sampled loop needs (JᵀK_D J)_ii Δt / M_ii < 2].
     pub kd: [f64; 6],
     /// Damping ratio ζ per axis (used when `use_damping_ratio` is true).
     pub zeta: [f64; 6],
-    /// K_D = 2ζ√K_P when true (critical damping with the default ζ = 1).
+    /// K_D = 2ζ√K_P when true (critical damping with the default ζ = 1 for laws 4, 5; in
+    /// laws 2, 3 K_P is a stiffness, so this is critical only for a unit task inertia).
     pub use_damping_ratio: bool,
     /// Joint stiffness of the joint-space laws.
     pub kp_joint: [f64; N],
-    /// Joint damping of the joint-space laws and of law 3.
+    /// Joint damping of the joint-space laws and of law 3 [N·m·s/rad in laws 0, 3; 1/s in
+    /// law 1]. The default 20 suits law 1; laws 0, 3 on arm7 at 1 kHz need ≈ 2 on the wrist.
     pub kd_joint: [f64; N],
     /// Posture stiffness K_q of the nullspace task.
     pub kp_null: f64,
