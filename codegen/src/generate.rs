@@ -293,6 +293,16 @@ fn module_meta(
             }
         ),
     ];
+    chain_module_meta(chain, module_name, options.gravity, header_lines)
+}
+
+/// The emitter's metadata for `chain`: joint names, types and limits from the chain.
+pub fn chain_module_meta(
+    chain: &Chain,
+    module_name: &str,
+    gravity: [f64; 3],
+    header_lines: Vec<String>,
+) -> ModuleMeta {
     ModuleMeta {
         module_name: module_name.to_owned(),
         robot_name: chain.robot_name.clone(),
@@ -315,7 +325,7 @@ fn module_meta(
                 velocity: j.limit.velocity,
             })
             .collect(),
-        gravity: options.gravity,
+        gravity,
         header_lines,
     }
 }

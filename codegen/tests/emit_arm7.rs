@@ -7,9 +7,8 @@ use std::process::Command;
 
 use codegen::derive::{derive, derive_symbolic};
 use codegen::emit::{emit_crate, emit_module, ModuleMeta};
-use robot_model::{JointLimit, JointType};
 use symbolic::Expr;
-use urdf_model::{parse_urdf, Chain, ChainJointKind, ChainOptions};
+use urdf_model::{parse_urdf, Chain, ChainOptions};
 
 const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
@@ -48,31 +47,7 @@ fn arm7_chain() -> Chain {
 }
 
 fn meta_for(chain: &Chain) -> ModuleMeta {
-    ModuleMeta {
-        module_name: "arm7".into(),
-        robot_name: chain.robot_name.clone(),
-        joint_names: chain.joints.iter().map(|j| j.name.clone()).collect(),
-        joint_types: chain
-            .joints
-            .iter()
-            .map(|j| match j.kind {
-                ChainJointKind::Revolute => JointType::Revolute,
-                ChainJointKind::Prismatic => JointType::Prismatic,
-            })
-            .collect(),
-        joint_limits: chain
-            .joints
-            .iter()
-            .map(|j| JointLimit {
-                lower: j.limit.lower,
-                upper: j.limit.upper,
-                effort: j.limit.effort,
-                velocity: j.limit.velocity,
-            })
-            .collect(),
-        gravity: GRAVITY,
-        header_lines: Vec::new(),
-    }
+    codegen::generate::chain_module_meta(chain, "arm7", GRAVITY, Vec::new())
 }
 
 /// Every term in the dump order, flattened.

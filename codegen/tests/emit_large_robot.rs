@@ -9,8 +9,7 @@ use codegen::derive::derive_symbolic;
 use codegen::emit::{
     emit_crate, emit_module, emit_module_with, EmitOptions, EmittedModule, ModuleMeta,
 };
-use robot_model::{JointLimit, JointType};
-use urdf_model::{parse_urdf, Chain, ChainJointKind, ChainOptions};
+use urdf_model::{parse_urdf, Chain, ChainOptions};
 
 fn spatial_chain(dof: usize) -> Chain {
     let urdf = parse_urdf(&urdf_model::spatial_chain_urdf(dof)).expect("valid test arm");
@@ -20,31 +19,12 @@ fn spatial_chain(dof: usize) -> Chain {
 }
 
 fn meta_for(chain: &Chain, module_name: &str) -> ModuleMeta {
-    ModuleMeta {
-        module_name: module_name.into(),
-        robot_name: chain.robot_name.clone(),
-        joint_names: chain.joints.iter().map(|j| j.name.clone()).collect(),
-        joint_types: chain
-            .joints
-            .iter()
-            .map(|j| match j.kind {
-                ChainJointKind::Revolute => JointType::Revolute,
-                ChainJointKind::Prismatic => JointType::Prismatic,
-            })
-            .collect(),
-        joint_limits: chain
-            .joints
-            .iter()
-            .map(|j| JointLimit {
-                lower: j.limit.lower,
-                upper: j.limit.upper,
-                effort: j.limit.effort,
-                velocity: j.limit.velocity,
-            })
-            .collect(),
-        gravity: [0.0, 0.0, -9.81],
-        header_lines: vec![format!("test arm, {} DOF", chain.dof())],
-    }
+    codegen::generate::chain_module_meta(
+        chain,
+        module_name,
+        [0.0, 0.0, -9.81],
+        vec![format!("test arm, {} DOF", chain.dof())],
+    )
 }
 
 fn emit_spatial(dof: usize) -> (EmittedModule, ModuleMeta, usize) {

@@ -7,6 +7,7 @@
 //! table — modelDescription.xml and documentation/index.html. [`fmu_archive`] zips an
 //! `.fmu`; the `build-fmus` binary builds and packages the FMUs of a URDF.
 
+pub mod description_tool;
 pub mod documentation;
 pub mod entry_points;
 pub mod export_macro;
