@@ -2,78 +2,90 @@
 //! forward/back substitution, for fixed sizes known at compile time.
 //!
 //! nalgebra's `Cholesky` does the same job but, being written for views of any size, it
-//! costs ~4× more at 6×6 and 7×7 — which was most of the 1 µs control-step budget. This
-//! is the textbook column algorithm L_jj = √(A_jj − Σ_k L_jk²),
-//! L_ij = (A_ij − Σ_k L_ik L_jk)/L_jj (k < j), with loops the compiler fully unrolls.
+//! costs ~4× more at 6×6 and 7×7 — which was most of the 1 µs control-step budget. The
+//! factor is computed square-root free, A = U E Uᵀ with U unit lower triangular and E
+//! diagonal (LDLᵀ): e_j = A_jj − Σ_k U_jk² e_k, U_ij = (A_ij − Σ_k U_ik U_jk e_k)/e_j
+//! (k < j), so the chain from one column to the next holds a division but no square root;
+//! L = U E^{1/2} is applied through U and the independently computed e_j^{-1/2}.
 
 #![allow(clippy::needless_range_loop)] // the index loops are the textbook formulas
 
 use nalgebra::{SMatrix, SVector};
 
-/// Lower-triangular factor L of A = L Lᵀ (stored row-major, `l[row][col]`, row ≥ col).
+/// Factor A = L Lᵀ kept as A = U E Uᵀ (U unit lower triangular, row-major `u[row][col]`,
+/// row > col; E diagonal), so L = U E^{1/2}.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CholeskyFactor<const D: usize> {
-    l: [[f64; D]; D],
-    /// 1/L_jj, so the substitutions multiply instead of divide.
+    u: [[f64; D]; D],
+    /// 1/e_j (A⁻¹ = U⁻ᵀ E⁻¹ U⁻¹: the substitutions multiply instead of divide).
+    inverse_pivot: [f64; D],
+    /// e_j^{-1/2} = 1/L_jj.
     inverse_diagonal: [f64; D],
 }
 
 impl<const D: usize> CholeskyFactor<D> {
-    /// Factor A = L Lᵀ (only the lower triangle of A is read); None unless A is positive definite.
+    /// Factor A = U E Uᵀ (only the lower triangle of A is read); None unless A is positive definite.
     #[inline]
     pub fn new(a: &SMatrix<f64, D, D>) -> Option<Self> {
-        let mut l = [[0.0; D]; D];
-        let mut inverse_diagonal = [0.0; D];
+        let mut u = [[0.0; D]; D];
+        // scaled[i][k] = U_ik e_k, the products every later column reuses.
+        let mut scaled = [[0.0; D]; D];
+        let mut inverse_pivot = [0.0; D];
         for j in 0..D {
-            let mut diagonal = a[(j, j)];
+            let mut pivot = a[(j, j)];
             for k in 0..j {
-                diagonal -= l[j][k] * l[j][k];
+                pivot -= u[j][k] * scaled[j][k];
             }
             // Rejects zero, negative and NaN pivots.
-            if diagonal.is_nan() || diagonal <= 0.0 || diagonal.is_infinite() {
+            if pivot.is_nan() || pivot <= 0.0 || pivot.is_infinite() {
                 return None;
             }
-            let pivot = diagonal.sqrt();
-            l[j][j] = pivot;
             let inverse = 1.0 / pivot;
-            inverse_diagonal[j] = inverse;
+            inverse_pivot[j] = inverse;
             for i in (j + 1)..D {
                 let mut value = a[(i, j)];
                 for k in 0..j {
-                    value -= l[i][k] * l[j][k];
+                    value -= u[i][k] * scaled[j][k];
                 }
-                l[i][j] = value * inverse;
+                scaled[i][j] = value;
+                u[i][j] = value * inverse;
             }
         }
+        let inverse_diagonal = inverse_pivot.map(f64::sqrt);
         Some(CholeskyFactor {
-            l,
+            u,
+            inverse_pivot,
             inverse_diagonal,
         })
     }
 
-    /// x = A⁻¹ b by L y = b (forward) then Lᵀ x = y (backward substitution).
+    /// x = A⁻¹ b by U z = b (forward), then Uᵀ x = E⁻¹ z (backward substitution).
     #[inline]
     pub fn solve(&self, b: &SVector<f64, D>) -> SVector<f64, D> {
         let mut x = [0.0; D];
         for i in 0..D {
             let mut value = b[i];
             for k in 0..i {
-                value -= self.l[i][k] * x[k];
+                value -= self.u[i][k] * x[k];
             }
-            x[i] = value * self.inverse_diagonal[i];
+            x[i] = value;
+        }
+        for i in 0..D {
+            x[i] *= self.inverse_pivot[i];
         }
         for i in (0..D).rev() {
             let mut value = x[i];
             for k in (i + 1)..D {
-                value -= self.l[k][i] * x[k];
+                value -= self.u[k][i] * x[k];
             }
-            x[i] = value * self.inverse_diagonal[i];
+            x[i] = value;
         }
         SVector::from(x)
     }
 
-    /// Y = L⁻¹ B by forward substitution for C right-hand sides at once (the columns are
-    /// independent, so the inner loop over them keeps it from being latency-bound).
+    /// Y = L⁻¹ B = E^{-1/2} U⁻¹ B by forward substitution for C right-hand sides at once
+    /// (the columns are independent, so the inner loop over them keeps it from being
+    /// latency-bound).
     #[inline]
     pub fn forward_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
         let mut y = [[0.0; C]; D];
@@ -83,58 +95,59 @@ impl<const D: usize> CholeskyFactor<D> {
                 row[c] = b[(i, c)];
             }
             for k in 0..i {
-                let factor = self.l[i][k];
+                let factor = self.u[i][k];
                 for c in 0..C {
                     row[c] -= factor * y[k][c];
                 }
             }
-            for c in 0..C {
-                y[i][c] = row[c] * self.inverse_diagonal[i];
-            }
+            y[i] = row;
         }
-        SMatrix::<f64, D, C>::from_fn(|r, c| y[r][c])
+        SMatrix::<f64, D, C>::from_fn(|r, c| y[r][c] * self.inverse_diagonal[r])
     }
 
-    /// X = L⁻ᵀ Y by backward substitution for C right-hand sides at once.
+    /// X = L⁻ᵀ Y = U⁻ᵀ E^{-1/2} Y by backward substitution for C right-hand sides at once.
     #[inline]
     pub fn backward_columns<const C: usize>(&self, y: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
         let mut x = [[0.0; C]; D];
         for i in (0..D).rev() {
             let mut row = [0.0; C];
             for c in 0..C {
-                row[c] = y[(i, c)];
+                row[c] = y[(i, c)] * self.inverse_diagonal[i];
             }
             for k in (i + 1)..D {
-                let factor = self.l[k][i];
+                let factor = self.u[k][i];
                 for c in 0..C {
                     row[c] -= factor * x[k][c];
                 }
             }
-            for c in 0..C {
-                x[i][c] = row[c] * self.inverse_diagonal[i];
-            }
+            x[i] = row;
         }
         SMatrix::<f64, D, C>::from_fn(|r, c| x[r][c])
     }
 
-    /// X = A⁻¹ B = L⁻ᵀ(L⁻¹B) for C right-hand sides at once.
+    /// X = A⁻¹ B = U⁻ᵀ E⁻¹ U⁻¹ B for C right-hand sides at once.
     #[inline]
     pub fn solve_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
         self.backward_columns(&self.forward_columns(b))
     }
 
-    /// W = L⁻¹ (lower triangular): W_ii = 1/L_ii, W_ij = −(Σ_{j≤k<i} L_ik W_kj)/L_ii.
+    /// W = L⁻¹ = E^{-1/2} U⁻¹ (lower triangular): (U⁻¹)_ij = −Σ_{j≤k<i} U_ik (U⁻¹)_kj, (U⁻¹)_ii = 1.
     #[inline]
     pub fn inverse_factor(&self) -> [[f64; D]; D] {
         let mut w = [[0.0; D]; D];
         for i in 0..D {
-            w[i][i] = self.inverse_diagonal[i];
+            w[i][i] = 1.0;
             for j in 0..i {
                 let mut value = 0.0;
                 for k in j..i {
-                    value -= self.l[i][k] * w[k][j];
+                    value -= self.u[i][k] * w[k][j];
                 }
-                w[i][j] = value * self.inverse_diagonal[i];
+                w[i][j] = value;
+            }
+        }
+        for i in 0..D {
+            for j in 0..=i {
+                w[i][j] *= self.inverse_diagonal[i];
             }
         }
         w
