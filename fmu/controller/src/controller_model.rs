@@ -113,7 +113,10 @@ impl ControllerModel {
         let params = read_params(v, values)?;
         let inputs = read_inputs(v, values);
         self.evaluated = false;
-        self.controller.set_params(params).map_err(model_error)?;
+        // The controller holds validated parameters only: unchanged ones need no check.
+        if params != *self.controller.params() {
+            self.controller.set_params(params).map_err(model_error)?;
+        }
         self.controller.restore(&self.committed);
         LAW_EVALUATIONS.with(|count| count.set(count.get() + 1));
         let result = self
