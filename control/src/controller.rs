@@ -416,17 +416,19 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         let needs_pseudo_inverse = params.law == Law::ResolvedAcceleration
             || (params.null_projector == NullProjector::Kinematic
                 && !matches!(params.law, Law::JointPdGravity | Law::JointComputedTorque));
-        let inertia = if needs_inertia {
-            let mass_cholesky =
-                CholeskyFactor::new(&mass).ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
-            Some(OperationalSpaceInertia::compute(
-                &mass_cholesky,
+        let mass_cholesky = if needs_inertia {
+            Some(CholeskyFactor::new(&mass).ok_or(ControlError::MassMatrixNotPositiveDefinite)?)
+        } else {
+            None
+        };
+        let inertia = match &mass_cholesky {
+            Some(mass_cholesky) => Some(OperationalSpaceInertia::compute(
+                mass_cholesky,
                 &selected_jacobian,
                 &selection,
                 lambda_squared,
-            )?)
-        } else {
-            None
+            )?),
+            None => None,
         };
         let pseudo_inverse = if needs_pseudo_inverse {
             Some(DampedPseudoInverse::new(&gram, &selection, lambda_squared)?)

@@ -131,12 +131,11 @@ impl SmallestSingularValueTracker {
         // W = L⁻¹ once (G⁻¹ = WᵀW), then each iteration is two triangular matrix–vector
         // products x ← Wᵀ(W x), whose rows are independent (not latency-bound substitutions).
         let w = cholesky.inverse_factor();
-        let mut direction = self.direction;
-        for _ in 0..iterations {
+        let apply_inverse = |x: &Vector6<f64>| -> Vector6<f64> {
             let mut whitened = [0.0; 6];
             for i in 0..6 {
                 for k in 0..=i {
-                    whitened[i] += w[i][k] * direction[k];
+                    whitened[i] += w[i][k] * x[k];
                 }
             }
             let mut next = Vector6::<f64>::zeros();
@@ -145,12 +144,30 @@ impl SmallestSingularValueTracker {
                     next[i] += w[k][i] * whitened[k];
                 }
             }
-            let norm = next.norm();
-            if !(norm.is_finite() && norm > 0.0) {
-                break;
-            }
-            direction = next / norm;
+            next
+        };
+        // Scaling does not change the direction, so normalise once after all iterations
+        // (G⁻ᵏx grows at most like σ_min^{-2k}); only if that over- or underflows, repeat
+        // with a normalisation after every iteration.
+        let mut unscaled = self.direction;
+        for _ in 0..iterations {
+            unscaled = apply_inverse(&unscaled);
         }
+        let norm = unscaled.norm();
+        let direction = if norm.is_finite() && norm > f64::MIN_POSITIVE {
+            unscaled / norm
+        } else {
+            let mut direction = self.direction;
+            for _ in 0..iterations {
+                let next = apply_inverse(&direction);
+                let norm = next.norm();
+                if !(norm.is_finite() && norm > 0.0) {
+                    break;
+                }
+                direction = next / norm;
+            }
+            direction
+        };
         self.direction = direction;
         self.warm = true;
         direction.dot(&(padded * direction)).max(0.0).sqrt()

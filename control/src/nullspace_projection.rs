@@ -25,7 +25,7 @@ pub fn posture_torque<const N: usize>(
 /// (I − Jᵀ J̄ᵀ) τ₀ with J̄ = M⁻¹JᵀΛ (dynamically consistent projector).
 pub fn project_dynamically_consistent<const N: usize>(
     selected_jacobian: &SMatrix<f64, 6, N>,
-    inertia: &OperationalSpaceInertia<N>,
+    inertia: &OperationalSpaceInertia<'_, N>,
     tau0: &SVector<f64, N>,
 ) -> SVector<f64, N> {
     let task_force = inertia.apply_lambda(&inertia.task_mobility(tau0));

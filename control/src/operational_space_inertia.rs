@@ -16,20 +16,20 @@ use crate::error::ControlError;
 
 /// Y = L⁻¹J_sᵀ (N×6, with M = LLᵀ), the factor of M and the damped Λ (6×6, kept factored).
 #[derive(Clone, Copy, Debug)]
-pub struct OperationalSpaceInertia<const N: usize> {
-    /// Cholesky factor L of the mass matrix M = LLᵀ.
-    mass_cholesky: CholeskyFactor<N>,
+pub struct OperationalSpaceInertia<'m, const N: usize> {
+    /// Cholesky factor L of the mass matrix M = LLᵀ (borrowed: no copy per step).
+    mass_cholesky: &'m CholeskyFactor<N>,
     /// Y = L⁻¹ J_sᵀ, so J_s M⁻¹ x = Yᵀ(L⁻¹x) and J_s M⁻¹ J_sᵀ = YᵀY.
     whitened_jacobian_t: SMatrix<f64, N, 6>,
     /// Cholesky factor of Λ⁻¹ = J_s M⁻¹ J_sᵀ + (I − S) + λ² I.
     mobility_cholesky: CholeskyFactor<6>,
 }
 
-impl<const N: usize> OperationalSpaceInertia<N> {
+impl<'m, const N: usize> OperationalSpaceInertia<'m, N> {
     /// Λ and L⁻¹Jᵀ from the Cholesky factor of M, the selected J, S and λ² (equation above).
     #[inline]
     pub fn compute(
-        mass_cholesky: &CholeskyFactor<N>,
+        mass_cholesky: &'m CholeskyFactor<N>,
         selected_jacobian: &SMatrix<f64, 6, N>,
         selection: &[f64; 6],
         damping_squared: f64,
@@ -44,7 +44,7 @@ impl<const N: usize> OperationalSpaceInertia<N> {
         let mobility_cholesky =
             CholeskyFactor::new(&mobility).ok_or(ControlError::TaskInertiaSingular)?;
         Ok(OperationalSpaceInertia {
-            mass_cholesky: *mass_cholesky,
+            mass_cholesky,
             whitened_jacobian_t,
             mobility_cholesky,
         })

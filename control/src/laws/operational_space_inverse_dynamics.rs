@@ -15,7 +15,7 @@ use crate::operational_space_inertia::OperationalSpaceInertia;
 /// `coriolis` is zero when Coriolis compensation is off; `jacobian_dot_qdot` is S J̇q̇.
 pub fn operational_space_inverse_dynamics<const N: usize>(
     selected_jacobian: &nalgebra::SMatrix<f64, 6, N>,
-    inertia: &OperationalSpaceInertia<N>,
+    inertia: &OperationalSpaceInertia<'_, N>,
     acceleration_command: &Vector6<f64>,
     jacobian_dot_qdot: &Vector6<f64>,
     coriolis: &SVector<f64, N>,
