@@ -22,11 +22,13 @@ cargo fmt --all -- --check
 stage "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 
-stage "cargo test"
-cargo test --workspace --release
-
 stage "build FMUs"
 bash tests/fmu_builds.sh arm7 panda ur5
+# fmu-interop-tests (cargo test) imports these fresh FMUs with the crates.io `fmi` crate.
+export FMU_DIR="$repo_root/build/fmus/arm7"
+
+stage "cargo test"
+cargo test --workspace --release
 
 stage "pytest"
 "$python" -m pytest -q tests/
