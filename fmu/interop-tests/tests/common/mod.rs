@@ -2,6 +2,8 @@
 //! and value references looked up by name in the model description the crate parsed.
 #![allow(dead_code)] // each test binary uses a different part
 
+pub mod co_simulation_master;
+
 use std::error::Error;
 use std::path::PathBuf;
 
