@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # THE test command: every Rust and Python test. Fails on the first failing stage.
-# Needs only the Rust toolchain and python3; creates .venv from tests/requirements.txt.
+# Needs only the Rust toolchain and python3: creates .venv from tests/requirements.txt
+# and installs the few system packages the tests need (tests/setup_system.sh).
 set -euo pipefail
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo_root"
 
 stage() { echo; echo "=== $* ($(date -u +%H:%M:%S))"; }
+
+stage "system packages"
+bash tests/setup_system.sh
 
 stage "python virtualenv"
 bash tests/setup_venv.sh
