@@ -104,3 +104,29 @@ def test_ssp_coupling_with_fmpy_master_reaches_the_goal(robot_name, tmp_path):
     assert np.linalg.norm(p[-1] - position) > 0.05  # it really moved
     assert final_error <= 1e-3
     assert rotation_angle_between(quaternion, quat[-1])[0] <= 1e-2
+
+
+@pytest.mark.parametrize("robot_name", list(PLANT_MODELS))
+def test_controller_alone_with_simulate_fmu_holds_gravity(robot_name):
+    """fmpy.simulate_fmu of the controller alone, inputs held at home at rest with the
+    desired pose equal to the home pose: every law term but gravity compensation vanishes
+    (zero task error, zero velocity, posture at q₀), so τ must be Pinocchio's g(q_home)."""
+    robot = ROBOTS[robot_name]
+    dof = len(robot.home)
+    home = np.asarray(robot.home)
+    position, quaternion = robot.home_pose()
+    start = dict(zip(vector_names("q", dof), map(float, home)))
+    start.update(zip(vector_names("p_d", 3), map(float, position)))
+    start.update(zip(vector_names("quat_d", 4), map(float, quaternion)))
+    outputs = vector_names("tau", dof) + ["status", "err_pos", "err_ori"]
+    result = simulate_fmu(str(robot.controller), stop_time=0.05, output_interval=1e-3,
+                          start_values=start, output=outputs)
+    assert result["time"][-1] == pytest.approx(0.05)
+    locate, base, tip = PLANT_MODELS[robot_name]
+    gravity = PinocchioChain(locate(), base, tip).terms(home, np.zeros(dof)).gravity
+    tau = np.array([result[name] for name in vector_names("tau", dof)]).T
+    print(f"controller alone {robot_name}: {len(tau)} samples, max |τ − g| = {np.max(np.abs(tau - gravity)):.2e} N·m, "
+          f"err_pos max {np.max(result['err_pos']):.1e} m")
+    assert np.all(result["status"] == 0)
+    assert np.max(result["err_pos"]) < 1e-9 and np.max(result["err_ori"]) < 1e-9
+    np.testing.assert_allclose(tau, np.broadcast_to(gravity, tau.shape), rtol=1e-9, atol=1e-9)
