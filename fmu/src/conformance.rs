@@ -85,7 +85,7 @@ unsafe extern "C" fn record_log(
     }
 }
 
-type RecordLogFn = unsafe extern "C" fn(
+pub type RecordLogFn = unsafe extern "C" fn(
     Fmi2ComponentEnvironment,
     Fmi2String,
     Fmi2Status,
@@ -111,7 +111,7 @@ fn test_logger() -> Fmi2CallbackLogger {
     })
 }
 
-type InstantiateFn = unsafe extern "C" fn(
+pub type InstantiateFn = unsafe extern "C" fn(
     Fmi2String,
     Fmi2Type,
     Fmi2String,
@@ -120,9 +120,9 @@ type InstantiateFn = unsafe extern "C" fn(
     Fmi2Boolean,
     Fmi2Boolean,
 ) -> Fmi2Component;
-type ComponentFn = unsafe extern "C" fn(Fmi2Component) -> Fmi2Status;
-type FreeFn = unsafe extern "C" fn(Fmi2Component);
-type SetupFn = unsafe extern "C" fn(
+pub type ComponentFn = unsafe extern "C" fn(Fmi2Component) -> Fmi2Status;
+pub type FreeFn = unsafe extern "C" fn(Fmi2Component);
+pub type SetupFn = unsafe extern "C" fn(
     Fmi2Component,
     Fmi2Boolean,
     Fmi2Real,
@@ -130,47 +130,54 @@ type SetupFn = unsafe extern "C" fn(
     Fmi2Boolean,
     Fmi2Real,
 ) -> Fmi2Status;
-type GetRealFn = unsafe extern "C" fn(
+pub type GetRealFn = unsafe extern "C" fn(
     Fmi2Component,
     *const Fmi2ValueReference,
     usize,
     *mut Fmi2Real,
 ) -> Fmi2Status;
-type SetRealFn = unsafe extern "C" fn(
+pub type SetRealFn = unsafe extern "C" fn(
     Fmi2Component,
     *const Fmi2ValueReference,
     usize,
     *const Fmi2Real,
 ) -> Fmi2Status;
-type GetIntegerFn = unsafe extern "C" fn(
+pub type GetIntegerFn = unsafe extern "C" fn(
     Fmi2Component,
     *const Fmi2ValueReference,
     usize,
     *mut Fmi2Integer,
 ) -> Fmi2Status;
-type GetBooleanFn = unsafe extern "C" fn(
+pub type SetIntegerFn = unsafe extern "C" fn(
+    Fmi2Component,
+    *const Fmi2ValueReference,
+    usize,
+    *const Fmi2Integer,
+) -> Fmi2Status;
+pub type GetBooleanFn = unsafe extern "C" fn(
     Fmi2Component,
     *const Fmi2ValueReference,
     usize,
     *mut Fmi2Boolean,
 ) -> Fmi2Status;
-type SetBooleanFn = unsafe extern "C" fn(
+pub type SetBooleanFn = unsafe extern "C" fn(
     Fmi2Component,
     *const Fmi2ValueReference,
     usize,
     *const Fmi2Boolean,
 ) -> Fmi2Status;
-type DoStepFn = unsafe extern "C" fn(Fmi2Component, Fmi2Real, Fmi2Real, Fmi2Boolean) -> Fmi2Status;
-type DebugLoggingFn =
+pub type DoStepFn =
+    unsafe extern "C" fn(Fmi2Component, Fmi2Real, Fmi2Real, Fmi2Boolean) -> Fmi2Status;
+pub type DebugLoggingFn =
     unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> Fmi2Status;
-type GetStateFn = unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status;
-type SetStateFn = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState) -> Fmi2Status;
-type StateSizeFn = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> Fmi2Status;
-type SerializeFn =
+pub type GetStateFn = unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status;
+pub type SetStateFn = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState) -> Fmi2Status;
+pub type StateSizeFn = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> Fmi2Status;
+pub type SerializeFn =
     unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> Fmi2Status;
-type DeserializeFn =
+pub type DeserializeFn =
     unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> Fmi2Status;
-type VersionFn = unsafe extern "C" fn() -> *const c_char;
+pub type VersionFn = unsafe extern "C" fn() -> *const c_char;
 
 /// The FMI functions the checks call, resolved from a loaded library.
 #[derive(Clone, Copy, Debug)]

@@ -3,8 +3,8 @@
 
 #![allow(dead_code)]
 
-use fmu::conformance::{FmuLibrary, TestInstance};
-use fmu::fmi2_types::{Fmi2Boolean, Fmi2Component, Fmi2Integer, Fmi2Status, Fmi2ValueReference};
+use fmu::conformance::{FmuLibrary, GetBooleanFn, SetBooleanFn, SetIntegerFn, TestInstance};
+use fmu::fmi2_types::{Fmi2Boolean, Fmi2Status};
 use fmu::{FmuModel, VariableTable};
 use fmu_controller::ControllerModel;
 use std::path::PathBuf;
@@ -55,25 +55,6 @@ pub fn pairs(name: &str, values: &[f64]) -> Vec<(u32, f64)> {
         .zip(values.iter().copied())
         .collect()
 }
-
-type SetIntegerFn = unsafe extern "C" fn(
-    Fmi2Component,
-    *const Fmi2ValueReference,
-    usize,
-    *const Fmi2Integer,
-) -> Fmi2Status;
-type SetBooleanFn = unsafe extern "C" fn(
-    Fmi2Component,
-    *const Fmi2ValueReference,
-    usize,
-    *const Fmi2Boolean,
-) -> Fmi2Status;
-type GetBooleanFn = unsafe extern "C" fn(
-    Fmi2Component,
-    *const Fmi2ValueReference,
-    usize,
-    *mut Fmi2Boolean,
-) -> Fmi2Status;
 
 /// fmi2SetInteger, fmi2SetBoolean and fmi2GetBoolean of the controller binary.
 pub struct DiscreteApi {
