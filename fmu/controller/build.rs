@@ -4,6 +4,7 @@
 fn main() {
     fmu_build_support::run(&fmu_build_support::FmuBuild {
         kind: "controller",
+        chain_bodies: false,
         hashed_sources: &["src", "../src", "../../control/src"],
     });
 }

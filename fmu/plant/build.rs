@@ -3,6 +3,7 @@
 fn main() {
     fmu_build_support::run(&fmu_build_support::FmuBuild {
         kind: "plant",
+        chain_bodies: true,
         hashed_sources: &["src", "../src"],
     });
 }

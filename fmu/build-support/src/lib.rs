@@ -30,6 +30,10 @@ pub struct FmuBuild<'a> {
     pub kind: &'a str,
     /// Source directories (relative to the crate's manifest) whose contents enter the GUID.
     pub hashed_sources: &'a [&'a str],
+    /// Also write `OUT_DIR/chain_bodies.rs`: the chain's joint frames, axes and (lumped)
+    /// body inertias as `BODIES: [crate::body_parameters::ChainBody; DOF]`, `TIP` and
+    /// `CHAIN_GRAVITY` — the numeric description a model-mismatch plant scales at run time.
+    pub chain_bodies: bool,
 }
 
 /// Runs the whole build script for `build` (see the crate documentation).
@@ -92,6 +96,12 @@ pub fn run(build: &FmuBuild<'_>) {
     let guid = fmu::guid::content_guid(&parts);
 
     write(&out_dir.join("robot.rs"), &generated.code);
+    if build.chain_bodies {
+        write(
+            &out_dir.join("chain_bodies.rs"),
+            &chain_bodies_source(&generated.chain, options.gravity),
+        );
+    }
     let config = format!(
         "/// Model name (robot name).\npub const MODEL_NAME: &str = {name:?};\n\
          /// FMI model identifier.\npub const MODEL_IDENTIFIER: &str = {identifier:?};\n\
@@ -101,6 +111,45 @@ pub fn run(build: &FmuBuild<'_>) {
         identifier = format!("{name}_{}", build.kind),
     );
     write(&out_dir.join(format!("{}_config.rs", build.kind)), &config);
+}
+
+/// The Rust source of `chain_bodies.rs` (see [`FmuBuild::chain_bodies`]); every number is
+/// printed with `{:?}`, which round-trips f64 exactly.
+pub fn chain_bodies_source(chain: &urdf_model::Chain, gravity: [f64; 3]) -> String {
+    use std::fmt::Write;
+    let mut out = String::from(
+        "/// Joint frames, axes and lumped body inertias of the chain, base → tip (from the URDF,\n\
+         /// after lumping, snapping and axis canonicalisation: the data the generated code was derived from).\n\
+         pub const BODIES: [crate::body_parameters::ChainBody; DOF] = [\n",
+    );
+    for joint in &chain.joints {
+        let body = &joint.body;
+        let _ = writeln!(
+            out,
+            "    // {name} moves {link}\n    crate::body_parameters::ChainBody {{\n        \
+             rotation: {rotation:?},\n        translation: {translation:?},\n        \
+             axis: {axis:?},\n        prismatic: {prismatic},\n        mass: {mass:?},\n        \
+             com: {com:?},\n        inertia: {inertia:?},\n    }},",
+            name = joint.name,
+            link = joint.child_link,
+            rotation = joint.parent_to_joint.rotation,
+            translation = joint.parent_to_joint.translation,
+            axis = joint.axis,
+            prismatic = joint.kind == urdf_model::ChainJointKind::Prismatic,
+            mass = body.mass,
+            com = body.com,
+            inertia = body.inertia,
+        );
+    }
+    let _ = writeln!(
+        out,
+        "];\n/// Last joint frame → tip frame: (rotation row-major, translation).\n\
+         pub const TIP: ([[f64; 3]; 3], [f64; 3]) = ({:?}, {:?});\n\
+         /// Gravity the model was generated with, base frame [m/s²].\n\
+         pub const CHAIN_GRAVITY: [f64; 3] = {gravity:?};",
+        chain.tip.rotation, chain.tip.translation
+    );
+    out
 }
 
 fn env(name: &str) -> String {

@@ -1,6 +1,8 @@
-//! Forward dynamics of the robot with viscous joint friction and a point payload at the tip:
-//! q̈ = (M + m JₚᵀJₚ)⁻¹ (τ − c − g − F q̇ − m Jₚᵀ(J̇ₚq̇ − g₀)), solved by Cholesky.
+//! Forward dynamics of the plant: q̈ = (M + diag(armature) + m JₚᵀJₚ)⁻¹ (τ − c − g − F q̇ −
+//! m Jₚᵀ(J̇ₚq̇ − g₀)), solved by Cholesky, with M, c, g from the generated model of the URDF
+//! or, under model mismatch, from numeric CRBA/RNEA on the scaled bodies (payload lumped in).
 
+use crate::body_parameters::{ChainBody, OriginInertia};
 use fmu::ModelError;
 use nalgebra::{Cholesky, SMatrix, SVector};
 use robot_model::{RobotModel, Terms};
@@ -76,31 +78,109 @@ pub fn mass_matrix_and_forces<const N: usize>(
     (mass, force)
 }
 
-/// q̈ of the robot `model` at (q, q̇) under τ, friction and payload (equation in the module doc).
+/// What the plant's equation of motion depends on besides (q, q̇, τ).
+#[derive(Clone, Copy, Debug)]
+pub struct DynamicsParameters<'a, const N: usize> {
+    /// Reflected rotor inertia added to M's diagonal (`armature[i]`) [kg·m²].
+    pub armature: [f64; N],
+    /// Viscous friction coefficients F (`friction[i]`).
+    pub viscous: [f64; N],
+    /// Tip payload (used by the generated path; already lumped into `bodies` otherwise).
+    pub payload: Payload,
+    /// `Some`: scaled bodies (model mismatch) → numeric CRBA and RNEA on them with the
+    /// payload lumped in; `None`: the generated model of the URDF.
+    pub bodies: Option<(&'a [ChainBody; N], &'a [OriginInertia; N])>,
+}
+
+/// M_tot = M(q) + diag(armature) (+ m JₚᵀJₚ) and f = −c − g − F q̇ (− m Jₚᵀ(J̇ₚq̇ − g₀)) at (q, q̇):
+/// the single place the rigid-body model is evaluated (the swap point for another
+/// dynamics implementation). Evaluates only M, c, g — no Jacobian or kinematics unless a
+/// payload needs the tip terms.
+pub fn joint_space_dynamics<const N: usize, R: RobotModel<N>>(
+    model: &R,
+    parameters: &DynamicsParameters<'_, N>,
+    q: &[f64; N],
+    dq: &[f64; N],
+) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+    let zero = [0.0; N];
+    let (mut mass, mut force) = match parameters.bodies {
+        Some((bodies, inertias)) => {
+            let mass = crate::crba::mass_matrix(bodies, inertias, q);
+            let bias = crate::rnea::bias_forces(bodies, inertias, R::GRAVITY, q, dq);
+            (mass, SVector::<f64, N>::from_fn(|i, _| -bias[i]))
+        }
+        None if parameters.payload.mass != 0.0 => {
+            let mut terms = Terms::<N>::default();
+            model.terms(q, dq, &mut terms);
+            mass_matrix_and_forces(&terms, R::GRAVITY, dq, &zero, &zero, &parameters.payload)
+        }
+        None => {
+            let mut m = [[0.0; N]; N];
+            let (mut c, mut g) = ([0.0; N], [0.0; N]);
+            model.mass_matrix(q, &mut m);
+            model.coriolis(q, dq, &mut c);
+            model.gravity(q, &mut g);
+            (
+                SMatrix::<f64, N, N>::from_fn(|row, col| m[col][row]),
+                SVector::<f64, N>::from_fn(|i, _| -c[i] - g[i]),
+            )
+        }
+    };
+    for i in 0..N {
+        mass[(i, i)] += parameters.armature[i];
+        force[i] -= parameters.viscous[i] * dq[i];
+    }
+    (mass, force)
+}
+
+/// q̈ = M_tot⁻¹ (τ + f) at (q, q̇) (equation of [`joint_space_dynamics`]), by Cholesky;
+/// joints with `held[i]` are locked (q̈_i = 0, the rest solved with M_FF): the stick phase
+/// of Coulomb friction. Returns the holding torques (M_tot q̈ − τ − f)_i of the held joints
+/// (0 for the others): what friction must supply to keep them still.
 pub fn forward_dynamics<const N: usize, R: RobotModel<N>>(
     model: &R,
+    parameters: &DynamicsParameters<'_, N>,
     q: &[f64; N],
     dq: &[f64; N],
     tau: &[f64; N],
-    friction: &[f64; N],
-    payload: &Payload,
+    held: &[bool; N],
     qdd: &mut [f64; N],
-) -> Result<(), ModelError> {
-    let mut terms = Terms::<N>::default();
-    model.terms(q, dq, &mut terms);
-    let (mass, force) = mass_matrix_and_forces(&terms, R::GRAVITY, dq, tau, friction, payload);
-    let cholesky = Cholesky::new(mass).ok_or(ModelError::Numerical {
+) -> Result<[f64; N], ModelError> {
+    let (mass, mut force) = joint_space_dynamics(model, parameters, q, dq);
+    for i in 0..N {
+        force[i] += tau[i];
+    }
+    let any_held = held.iter().any(|h| *h);
+    let mut reduced = mass;
+    let mut rhs = force;
+    if any_held {
+        for i in (0..N).filter(|i| held[*i]) {
+            for k in 0..N {
+                reduced[(i, k)] = 0.0;
+                reduced[(k, i)] = 0.0;
+            }
+            reduced[(i, i)] = 1.0;
+            rhs[i] = 0.0;
+        }
+    }
+    let cholesky = Cholesky::new(reduced).ok_or(ModelError::Numerical {
         reason: "mass matrix is not positive definite",
     })?;
-    let solution = cholesky.solve(&force);
+    let solution = cholesky.solve(&rhs);
     for (o, s) in qdd.iter_mut().zip(solution.iter()) {
         *o = *s;
     }
-    if qdd.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(ModelError::NonFinite {
+    if !qdd.iter().all(|x| x.is_finite()) {
+        return Err(ModelError::NonFinite {
             quantity: "joint acceleration",
-        })
+        });
     }
+    let mut holding = [0.0; N];
+    if any_held {
+        let m_qdd = mass * solution;
+        for i in (0..N).filter(|i| held[*i]) {
+            holding[i] = m_qdd[i] - force[i];
+        }
+    }
+    Ok(holding)
 }

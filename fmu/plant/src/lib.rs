@@ -1,12 +1,21 @@
-//! Plant FMU: the rigid-body dynamics of the robot generated from the URDF (build.rs),
-//! q̈ = M⁻¹(τ − c − g − F q̇) with a point payload at the tip, integrated by RK4 sub-steps
-//! inside `fmi2DoStep`, exported through the `fmu` layer.
+//! Plant FMU: the robot generated from the URDF (build.rs) as a real robot for
+//! model-in-the-loop validation — (M + armature) q̈ = sat(τ) − c − g − friction (viscous,
+//! Coulomb/stiction) with optional hard stops, body mass/inertia mismatch and a tip payload,
+//! integrated by RK4 sub-steps inside `fmi2DoStep`; q, q̇ measured with Gaussian noise,
+//! encoder quantisation and delays; exported through the `fmu` layer.
 
+pub mod body_parameters;
+pub mod coulomb_friction;
+pub mod crba;
+pub mod delay_line;
 pub mod forward_dynamics;
+pub mod joint_transform;
 pub mod plant_model;
 pub mod plant_variables;
 pub mod rk4;
+pub mod rnea;
 pub mod rotation_to_quaternion;
+pub mod sensor_noise;
 
 /// The generated robot module (`DOF`, `Model: RobotModel<DOF>`, …).
 #[allow(clippy::all, missing_docs)]

@@ -1,16 +1,30 @@
-//! The plant FMU model: robot forward dynamics integrated by RK4 sub-steps in `fmi2DoStep`.
+//! The plant FMU model: the robot's forward dynamics with armature, friction (viscous,
+//! Coulomb with stiction), actuator saturation, optional hard stops and model mismatch,
+//! integrated by RK4 sub-steps in `fmi2DoStep`, measured through noisy, quantised and
+//! delayed sensors (docs/fmu.md, "Plant").
 
+use crate::body_parameters::{scaled_bodies, OriginInertia};
 use crate::config;
-use crate::forward_dynamics::{forward_dynamics, Payload};
+use crate::coulomb_friction::{release_stuck_joints, stop_at_velocity_reversal, SlipModes};
+use crate::delay_line::DelayLine;
+use crate::forward_dynamics::{forward_dynamics, DynamicsParameters, Payload};
 use crate::plant_variables::PlantVariables;
 use crate::rk4::rk4_step;
-use crate::robot::{Model, DOF};
+use crate::robot::{Model, DOF, JOINT_LIMITS};
 use crate::rotation_to_quaternion::rotation_to_quaternion;
+use crate::sensor_noise::NoiseGenerator;
 use fmu::{
     read_real_array, write_real_array, FmuModel, ModelError, ModelInfo, Values, VariableTable,
 };
 use robot_model::{Pose, RobotModel};
 use std::sync::LazyLock;
+
+/// The chain's bodies (build.rs, from the chain the generated code was derived from).
+#[allow(clippy::all, missing_docs)]
+pub mod chain {
+    use crate::robot::DOF;
+    include!(concat!(env!("OUT_DIR"), "/chain_bodies.rs"));
+}
 
 static VARIABLES: LazyLock<PlantVariables> = LazyLock::new(PlantVariables::new);
 
@@ -19,7 +33,7 @@ static INFO: LazyLock<ModelInfo> = LazyLock::new(|| {
     model_name: config::MODEL_IDENTIFIER.to_owned(),
     model_identifier: config::MODEL_IDENTIFIER.to_owned(),
     guid: config::GUID.to_owned(),
-    description: format!("Rigid-body plant of {} ({DOF} DOF, {}): q'' = M^-1 (tau - c - g - friction dq) with a tip payload, RK4", config::MODEL_NAME, config::MODEL_SOURCE),
+    description: format!("Rigid-body plant of {} ({DOF} DOF, {}): (M + armature) q'' = sat(tau) - c - g - friction (viscous, Coulomb with stiction) [+ hard stops], optional body mass/inertia mismatch and tip payload, RK4; q and dq measured with Gaussian noise, encoder quantisation and output/input delays", config::MODEL_NAME, config::MODEL_SOURCE),
     generation_tool: format!("fmu-plant {}", env!("CARGO_PKG_VERSION")),
     default_step_size: 0.001,
     default_stop_time: 1.0,
@@ -31,9 +45,163 @@ pub fn plant_variables() -> &'static PlantVariables {
     &VARIABLES
 }
 
-/// The plant model; all of its state (q, q̇) lives in the FMU variables.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct PlantModel;
+/// Width of one measurement sample (q, q̇).
+const MEASUREMENT: usize = 2 * DOF;
+
+/// Relative tolerance of the sub-step count: a step within this fraction above an
+/// integer multiple of `integrator_step` uses that multiple (fmusim's 0.001000000000000001 s).
+pub const SUB_STEP_TOLERANCE: f64 = 1e-9;
+
+/// ⌈step / max_step⌉ sub-steps, where a ratio within [`SUB_STEP_TOLERANCE`] above an
+/// integer counts as that integer; `None` outside 1 … 10⁹.
+pub fn sub_step_count(step: f64, max_step: f64) -> Option<u64> {
+    let ratio = step / max_step;
+    let count = (ratio * (1.0 - SUB_STEP_TOLERANCE)).ceil().max(1.0);
+    (ratio.is_finite() && count <= 1e9).then_some(count as u64)
+}
+
+/// The plant: the true joint state, the sensor-noise generator and the two delay lines
+/// (all of it is saved in the FMU state; the q, dq outputs are measurements).
+#[derive(Clone, Debug)]
+pub struct PlantModel {
+    q: [f64; DOF],
+    dq: [f64; DOF],
+    noise: NoiseGenerator,
+    measurements: DelayLine<MEASUREMENT>,
+    torques: DelayLine<DOF>,
+}
+
+/// Number of f64 values of [`PlantModel`]'s internal state.
+const STATE_LEN: usize =
+    2 * DOF + 4 + DelayLine::<MEASUREMENT>::STATE_LEN + DelayLine::<DOF>::STATE_LEN;
+
+/// The plant's parameters read from the variables for one step.
+struct StepParameters {
+    tau_limit: [f64; DOF],
+    coulomb: [f64; DOF],
+    stiffness: f64,
+    damping: f64,
+    armature: [f64; DOF],
+    viscous: [f64; DOF],
+    payload: Payload,
+    bodies: Option<[OriginInertia; DOF]>,
+}
+
+impl StepParameters {
+    fn read(values: &Values) -> Self {
+        let v = plant_variables();
+        let payload = Payload {
+            mass: values.real[v.payload_mass],
+            com: read_real_array(values, v.payload_com),
+        };
+        let mass_scale: [f64; DOF] = read_real_array(values, v.mass_scale);
+        let inertia_scale: [f64; DOF] = read_real_array(values, v.inertia_scale);
+        let nominal = mass_scale.iter().chain(&inertia_scale).all(|s| *s == 1.0);
+        StepParameters {
+            tau_limit: read_real_array(values, v.tau_limit),
+            coulomb: read_real_array(values, v.coulomb),
+            stiffness: values.real[v.hard_stop_stiffness],
+            damping: values.real[v.hard_stop_damping],
+            armature: read_real_array(values, v.armature),
+            viscous: read_real_array(values, v.friction),
+            payload,
+            bodies: (!nominal).then(|| {
+                scaled_bodies(
+                    &chain::BODIES,
+                    &chain::TIP,
+                    &mass_scale,
+                    &inertia_scale,
+                    &payload,
+                )
+            }),
+        }
+    }
+
+    fn dynamics(&self) -> DynamicsParameters<'_, DOF> {
+        DynamicsParameters {
+            armature: self.armature,
+            viscous: self.viscous,
+            payload: self.payload,
+            bodies: self.bodies.as_ref().map(|b| (&chain::BODIES, b)),
+        }
+    }
+}
+
+/// Hard-stop torques: −max(0, k (q − upper) + d q̇) beyond the upper limit,
+/// max(0, k (lower − q) − d q̇) below the lower one, 0 inside or with k = 0.
+pub fn hard_stop_torques(
+    q: &[f64; DOF],
+    dq: &[f64; DOF],
+    stiffness: f64,
+    damping: f64,
+) -> [f64; DOF] {
+    std::array::from_fn(|i| {
+        let limit = JOINT_LIMITS[i];
+        if stiffness == 0.0 {
+            0.0
+        } else if q[i] > limit.upper {
+            -(stiffness * (q[i] - limit.upper) + damping * dq[i]).max(0.0)
+        } else if q[i] < limit.lower {
+            (stiffness * (limit.lower - q[i]) - damping * dq[i]).max(0.0)
+        } else {
+            0.0
+        }
+    })
+}
+
+impl PlantModel {
+    /// The measurement of the current true state: q + σ_q n, q̇ + σ_q̇ n with n ~ N(0, 1)
+    /// (drawn for every joint whenever any σ > 0), q then rounded to the encoder quantum.
+    fn measure(&mut self, values: &Values) -> [f64; MEASUREMENT] {
+        let v = plant_variables();
+        let q_std: [f64; DOF] = read_real_array(values, v.noise_q_std);
+        let dq_std: [f64; DOF] = read_real_array(values, v.noise_dq_std);
+        let resolution: [f64; DOF] = read_real_array(values, v.encoder_resolution);
+        let mut out = [0.0; MEASUREMENT];
+        out[..DOF].copy_from_slice(&self.q);
+        out[DOF..].copy_from_slice(&self.dq);
+        if q_std.iter().chain(&dq_std).any(|s| *s > 0.0) {
+            let mut normal = [0.0; MEASUREMENT];
+            self.noise.fill_normal(&mut normal);
+            for i in 0..DOF {
+                out[i] += q_std[i] * normal[i];
+                out[DOF + i] += dq_std[i] * normal[DOF + i];
+            }
+        }
+        for i in 0..DOF {
+            if resolution[i] > 0.0 {
+                out[i] = (out[i] / resolution[i]).round() * resolution[i];
+            }
+        }
+        out
+    }
+
+    /// Writes the measurement `output_delay_steps` steps old into q, dq, p, quat.
+    fn write_outputs(&self, values: &mut Values) -> Result<(), ModelError> {
+        let v = plant_variables();
+        let delay = delay_steps(values, v.output_delay_steps, "output_delay_steps")?;
+        let sample = *self.measurements.delayed(delay);
+        let q: [f64; DOF] = std::array::from_fn(|i| sample[i]);
+        write_real_array(values, v.q, &q);
+        write_real_array(values, v.dq, &sample[DOF..]);
+        write_tip_pose(values, &q)
+    }
+}
+
+/// The Integer delay parameter in `slot` as a step count (checked against the maximum).
+fn delay_steps(values: &Values, slot: usize, name: &str) -> Result<usize, ModelError> {
+    let steps = values.integer[slot];
+    usize::try_from(steps)
+        .ok()
+        .filter(|s| *s <= crate::delay_line::MAX_DELAY_STEPS)
+        .ok_or_else(|| ModelError::InvalidParameter {
+            name: name.to_owned(),
+            reason: format!(
+                "{steps} is outside 0 … {}",
+                crate::delay_line::MAX_DELAY_STEPS
+            ),
+        })
+}
 
 /// Writes p and the quaternion of the tip at `q` into the outputs.
 fn write_tip_pose(values: &mut Values, q: &[f64; DOF]) -> Result<(), ModelError> {
@@ -61,57 +229,116 @@ impl FmuModel for PlantModel {
     }
 
     fn new() -> Self {
-        PlantModel
+        PlantModel {
+            q: [0.0; DOF],
+            dq: [0.0; DOF],
+            noise: NoiseGenerator::from_seed(1),
+            measurements: DelayLine::filled([0.0; MEASUREMENT]),
+            torques: DelayLine::filled([0.0; DOF]),
+        }
     }
 
-    /// q = q0, q̇ = q̇0, tip pose = FK(q0).
+    /// q = q0, q̇ = q̇0, the noise generator seeded, both delay lines filled with the first
+    /// measurement and the τ at initialization; outputs = that measurement.
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let v = plant_variables();
-        let q0: [f64; DOF] = read_real_array(values, v.q0);
-        let dq0: [f64; DOF] = read_real_array(values, v.dq0);
-        write_real_array(values, v.q, &q0);
-        write_real_array(values, v.dq, &dq0);
-        write_tip_pose(values, &q0)
+        self.q = read_real_array(values, v.q0);
+        self.dq = read_real_array(values, v.dq0);
+        self.noise = NoiseGenerator::from_seed(i64::from(values.integer[v.noise_seed]));
+        delay_steps(values, v.input_delay_steps, "input_delay_steps")?;
+        let first = self.measure(values);
+        self.measurements = DelayLine::filled(first);
+        self.torques = DelayLine::filled(read_real_array(values, v.tau));
+        self.write_outputs(values)
     }
 
-    /// The outputs are states: no direct feedthrough from τ.
+    /// The outputs are measurements of states: no direct feedthrough from τ.
     fn calculate_outputs(&mut self, _values: &mut Values) -> Result<(), ModelError> {
         Ok(())
     }
 
-    /// ⌈step / integrator_step⌉ RK4 sub-steps of q̈ = forward_dynamics(q, q̇, τ) with τ held.
+    /// Applies sat(τ of `input_delay_steps` steps ago), integrates [`sub_step_count`] RK4
+    /// sub-steps (Coulomb stick/slip modes frozen per sub-step, docs/fmu.md), then measures.
     fn do_step(&mut self, values: &mut Values, _time: f64, step: f64) -> Result<(), ModelError> {
         let v = plant_variables();
-        let tau: [f64; DOF] = read_real_array(values, v.tau);
-        let friction: [f64; DOF] = read_real_array(values, v.friction);
-        let payload = Payload {
-            mass: values.real[v.payload_mass],
-            com: read_real_array(values, v.payload_com),
-        };
+        let p = StepParameters::read(values);
+        let input_delay = delay_steps(values, v.input_delay_steps, "input_delay_steps")?;
+        self.torques.push(read_real_array(values, v.tau));
+        let delayed = self.torques.delayed(input_delay);
+        let tau: [f64; DOF] =
+            std::array::from_fn(|i| delayed[i].clamp(-p.tau_limit[i], p.tau_limit[i]));
         let max_step = values.real[v.integrator_step];
-        let mut q: [f64; DOF] = read_real_array(values, v.q);
-        let mut dq: [f64; DOF] = read_real_array(values, v.dq);
-        let ratio = (step / max_step).ceil();
-        if !(1.0..=1e9).contains(&ratio) {
-            return Err(ModelError::InvalidParameter {
+        let sub_steps =
+            sub_step_count(step, max_step).ok_or_else(|| ModelError::InvalidParameter {
                 name: "integrator_step".to_owned(),
-                reason: format!("{max_step} s gives {ratio} sub-steps for a step of {step} s"),
-            });
-        }
-        let sub_steps = ratio as u64;
-        let h = step / ratio;
-        for _ in 0..sub_steps {
-            rk4_step(&mut q, &mut dq, h, |q, dq, qdd| {
-                forward_dynamics(&Model, q, dq, &tau, &friction, &payload, qdd)
+                reason: format!("{max_step} s gives too many sub-steps for a step of {step} s"),
             })?;
+        let h = step / sub_steps as f64;
+        let dynamics = p.dynamics();
+        let with_coulomb = p.coulomb.iter().any(|c| *c > 0.0);
+        let with_stops = p.stiffness > 0.0;
+        let (mut q, mut dq) = (self.q, self.dq);
+        for _ in 0..sub_steps {
+            let modes = if with_coulomb {
+                release_stuck_joints(&p.coulomb, &dq, |modes, qdd| {
+                    let stops = hard_stop_torques(&q, &dq, p.stiffness, p.damping);
+                    let total = std::array::from_fn(|i| tau[i] + stops[i] + modes.friction[i]);
+                    forward_dynamics(&Model, &dynamics, &q, &dq, &total, &modes.held, qdd)
+                })?
+            } else {
+                SlipModes::free()
+            };
+            rk4_step(&mut q, &mut dq, h, |q, dq, qdd| {
+                let mut total: [f64; DOF] = std::array::from_fn(|i| tau[i] + modes.friction[i]);
+                if with_stops {
+                    let stops = hard_stop_torques(q, dq, p.stiffness, p.damping);
+                    total.iter_mut().zip(stops).for_each(|(t, s)| *t += s);
+                }
+                forward_dynamics(&Model, &dynamics, q, dq, &total, &modes.held, qdd).map(|_| ())
+            })?;
+            if with_coulomb {
+                stop_at_velocity_reversal(&modes, &mut dq);
+            }
         }
         if !(q.iter().chain(&dq).all(|x| x.is_finite())) {
             return Err(ModelError::NonFinite {
                 quantity: "joint state",
             });
         }
-        write_real_array(values, v.q, &q);
-        write_real_array(values, v.dq, &dq);
-        write_tip_pose(values, &q)
+        self.q = q;
+        self.dq = dq;
+        let measurement = self.measure(values);
+        self.measurements.push(measurement);
+        self.write_outputs(values)
+    }
+
+    /// True q, q̇, the generator words (as f64 bit patterns) and both delay lines.
+    fn write_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(&self.q);
+        out.extend_from_slice(&self.dq);
+        out.extend(self.noise.words().map(f64::from_bits));
+        self.measurements.write(out);
+        self.torques.write(out);
+    }
+
+    fn read_state(&mut self, data: &[f64]) -> Result<(), ModelError> {
+        if data.len() != STATE_LEN {
+            return Err(ModelError::StateLength {
+                expected: STATE_LEN,
+                found: data.len(),
+            });
+        }
+        let invalid = ModelError::Numerical {
+            reason: "saved plant state is corrupt",
+        };
+        let (state, rest) = data.split_at(2 * DOF + 4);
+        let (measurements, torques) = rest.split_at(DelayLine::<MEASUREMENT>::STATE_LEN);
+        let words = std::array::from_fn(|i| state[2 * DOF + i].to_bits());
+        self.noise = NoiseGenerator::from_words(words).ok_or(invalid.clone())?;
+        self.measurements = DelayLine::read(measurements).ok_or(invalid.clone())?;
+        self.torques = DelayLine::read(torques).ok_or(invalid)?;
+        self.q.copy_from_slice(&state[..DOF]);
+        self.dq.copy_from_slice(&state[DOF..2 * DOF]);
+        Ok(())
     }
 }

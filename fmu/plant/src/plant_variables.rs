@@ -31,12 +31,56 @@ pub struct PlantVariables {
     pub friction: SlotRange,
     /// RK4 sub-step.
     pub integrator_step: usize,
+    /// Reflected rotor inertia added to M's diagonal.
+    pub armature: SlotRange,
+    /// Coulomb friction and stiction level.
+    pub coulomb: SlotRange,
+    /// Actuator saturation |τ_i| ≤ tau_limit_i.
+    pub tau_limit: SlotRange,
+    /// Hard-stop spring stiffness at the URDF position limits (0: off).
+    pub hard_stop_stiffness: usize,
+    /// Hard-stop damping while in contact.
+    pub hard_stop_damping: usize,
+    /// Standard deviation of the noise on the q outputs.
+    pub noise_q_std: SlotRange,
+    /// Standard deviation of the noise on the dq outputs.
+    pub noise_dq_std: SlotRange,
+    /// Seed of the noise generator (Integer slot).
+    pub noise_seed: usize,
+    /// Encoder quantum of the q outputs (0: none).
+    pub encoder_resolution: SlotRange,
+    /// Output delay in communication steps (Integer slot).
+    pub output_delay_steps: usize,
+    /// Input (torque) delay in communication steps (Integer slot).
+    pub input_delay_steps: usize,
+    /// Per-body mass factors.
+    pub mass_scale: SlotRange,
+    /// Per-body rotational-inertia factors.
+    pub inertia_scale: SlotRange,
 }
 
 fn joint_units(i: usize) -> (&'static str, &'static str, &'static str, &'static str) {
     match JOINT_TYPES[i] {
         JointType::Revolute => ("rad", "rad/s", "N.m", "N.m.s/rad"),
         JointType::Prismatic => ("m", "m/s", "N", "N.s/m"),
+    }
+}
+
+/// Unit of the armature (reflected inertia) of joint i.
+fn armature_unit(i: usize) -> &'static str {
+    match JOINT_TYPES[i] {
+        JointType::Revolute => "kg.m2",
+        JointType::Prismatic => "kg",
+    }
+}
+
+/// Default actuator limit: the URDF effort, or the largest finite Real when it has none.
+fn default_tau_limit(i: usize) -> f64 {
+    let effort = JOINT_LIMITS[i].effort;
+    if effort.is_finite() && effort > 0.0 {
+        effort
+    } else {
+        f64::MAX
     }
 }
 
@@ -221,15 +265,161 @@ impl PlantVariables {
             "integrator_step",
             Causality::Parameter,
             Variability::Fixed,
-            1e-4,
+            2.5e-4,
             &Attributes {
                 max: Some(1.0),
                 ..param(
-                    "Maximum RK4 sub-step inside a communication step",
+                    "Maximum RK4 sub-step inside a communication step (a step within 1e-9 relative above a multiple uses that multiple)",
                     Some("s"),
                     Some(1e-9),
                 )
             },
+        );
+        let tunable = |d: &str| Attributes {
+            description: d.to_owned(),
+            initial: Some(Initial::Exact),
+            min: Some(0.0),
+            ..Attributes::default()
+        };
+        let armature = joint_array(
+            &mut t,
+            "armature",
+            Causality::Parameter,
+            Variability::Tunable,
+            [0.0; DOF],
+            &tunable("Reflected rotor inertia added to the mass matrix diagonal (Pinocchio model.armature)"),
+            armature_unit,
+        );
+        let coulomb = joint_array(
+            &mut t,
+            "coulomb",
+            Causality::Parameter,
+            Variability::Tunable,
+            [0.0; DOF],
+            &tunable("Coulomb friction and stiction level: a joint at rest stays put while the torque holding it is below it; a moving joint feels -coulomb*sign(dq)"),
+            |i| joint_units(i).2,
+        );
+        let tau_limit = joint_array(
+            &mut t,
+            "tau_limit",
+            Causality::Parameter,
+            Variability::Tunable,
+            std::array::from_fn(default_tau_limit),
+            &tunable("Actuator saturation: the applied torque is clamped to +-tau_limit (default: URDF effort)"),
+            |i| joint_units(i).2,
+        );
+        let hard_stop_stiffness = t.add_real(
+            "hard_stop_stiffness",
+            Causality::Parameter,
+            Variability::Tunable,
+            0.0,
+            &Attributes {
+                unit: Some("N.m/rad"),
+                ..tunable("Hard stops at the URDF position limits: stiffness of the one-sided spring beyond a limit (0: no hard stops)")
+            },
+        );
+        let hard_stop_damping = t.add_real(
+            "hard_stop_damping",
+            Causality::Parameter,
+            Variability::Tunable,
+            0.0,
+            &Attributes {
+                unit: Some("N.m.s/rad"),
+                ..tunable(
+                    "Hard stops: damping while beyond a limit (the stop only pushes, never pulls)",
+                )
+            },
+        );
+        let noise_q_std = joint_array(
+            &mut t,
+            "noise_q_std",
+            Causality::Parameter,
+            Variability::Tunable,
+            [0.0; DOF],
+            &tunable("Standard deviation of the Gaussian noise added to the q output"),
+            |i| joint_units(i).0,
+        );
+        let noise_dq_std = joint_array(
+            &mut t,
+            "noise_dq_std",
+            Causality::Parameter,
+            Variability::Tunable,
+            [0.0; DOF],
+            &tunable("Standard deviation of the Gaussian noise added to the dq output"),
+            |i| joint_units(i).1,
+        );
+        let noise_seed = t.add_integer(
+            "noise_seed",
+            Causality::Parameter,
+            Variability::Fixed,
+            1,
+            None,
+            &Attributes {
+                description: "Seed of the sensor-noise generator (xoshiro256**; the same seed gives the same noise sequence)".to_owned(),
+                initial: Some(Initial::Exact),
+                ..Attributes::default()
+            },
+        );
+        let encoder_resolution = joint_array(
+            &mut t,
+            "encoder_resolution",
+            Causality::Parameter,
+            Variability::Tunable,
+            [0.0; DOF],
+            &tunable("Encoder quantum: the q output is rounded to a multiple of it after the noise (0: no quantisation)"),
+            |i| joint_units(i).0,
+        );
+        let max_delay = crate::delay_line::MAX_DELAY_STEPS as i32;
+        let output_delay_steps = t.add_integer(
+            "output_delay_steps",
+            Causality::Parameter,
+            Variability::Fixed,
+            0,
+            Some((0, max_delay)),
+            &Attributes {
+                description: format!("Outputs (q, dq, p, quat) are the measurements of this many communication steps earlier (0 ... {max_delay})"),
+                initial: Some(Initial::Exact),
+                ..Attributes::default()
+            },
+        );
+        let input_delay_steps = t.add_integer(
+            "input_delay_steps",
+            Causality::Parameter,
+            Variability::Fixed,
+            0,
+            Some((0, max_delay)),
+            &Attributes {
+                description: format!("The torque applied in a step is the tau input of this many communication steps earlier (0 ... {max_delay}; before that, the first step's tau)"),
+                initial: Some(Initial::Exact),
+                ..Attributes::default()
+            },
+        );
+        let mut scale = |d: &str, name: &str| -> SlotRange {
+            let first = t.slot_counts().0;
+            for (i, joint) in JOINT_NAMES.iter().enumerate() {
+                t.add_real(
+                    &format!("{name}[{}]", i + 1),
+                    Causality::Parameter,
+                    Variability::Tunable,
+                    1.0,
+                    &Attributes {
+                        description: format!("{d}, body moved by joint {joint}"),
+                        ..tunable("")
+                    },
+                );
+            }
+            SlotRange {
+                start: first,
+                len: DOF,
+            }
+        };
+        let mass_scale = scale(
+            "Model mismatch: factor on the body mass (centre of mass kept)",
+            "mass_scale",
+        );
+        let inertia_scale = scale(
+            "Model mismatch: factor on the body's rotational inertia about its centre of mass",
+            "inertia_scale",
         );
 
         let q0_vrs = t.value_references(BaseType::Real, q0);
@@ -258,6 +448,19 @@ impl PlantVariables {
             payload_com,
             friction,
             integrator_step,
+            armature,
+            coulomb,
+            tau_limit,
+            hard_stop_stiffness,
+            hard_stop_damping,
+            noise_q_std,
+            noise_dq_std,
+            noise_seed,
+            encoder_resolution,
+            output_delay_steps,
+            input_delay_steps,
+            mass_scale,
+            inertia_scale,
         }
     }
 }

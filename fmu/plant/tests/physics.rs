@@ -3,7 +3,9 @@
 
 use fmu::conformance::{FmuLibrary, TestInstance};
 use fmu::FmuModel;
-use fmu_plant::forward_dynamics::{forward_dynamics, mass_matrix_and_forces, Payload};
+use fmu_plant::forward_dynamics::{
+    forward_dynamics, mass_matrix_and_forces, DynamicsParameters, Payload,
+};
 use fmu_plant::rk4::rk4_step;
 use fmu_plant::robot::{Model, DOF};
 use fmu_plant::PlantModel;
@@ -69,9 +71,15 @@ fn energies(
     let mut out = vec![energy(&q, &dq, &payload)];
     let steps = (seconds / h).round() as usize;
     let every = (0.01 / h).round() as usize;
+    let parameters = DynamicsParameters {
+        armature: ZERO,
+        viscous: friction,
+        payload,
+        bodies: None,
+    };
     for k in 1..=steps {
         rk4_step(&mut q, &mut dq, h, |q, dq, qdd| {
-            forward_dynamics(&Model, q, dq, &ZERO, &friction, &payload, qdd)
+            forward_dynamics(&Model, &parameters, q, dq, &ZERO, &[false; DOF], qdd).map(|_| ())
         })
         .unwrap();
         if k % every == 0 {
@@ -95,6 +103,29 @@ fn energy_is_conserved_without_friction() {
     let drift = max_drift(&e);
     println!("energy drift without payload over 0.5 s at h = 1e-4: {drift:.3e} J ({} samples, E0 = {:.6} J)", e.len(), e[0]);
     assert!(drift < 1e-8, "energy drift {drift:e} J");
+}
+
+/// The default integrator step (`integrator_step` start value) must keep the same bound.
+#[test]
+fn energy_is_conserved_at_the_default_integrator_step() {
+    let table = PlantModel::variables();
+    let (_, variable) = table.by_name("integrator_step").expect("integrator_step");
+    let fmu::variable::VariableKind::Real { start: h, .. } = variable.kind else {
+        panic!("integrator_step is not Real")
+    };
+    for h_try in [h, 1e-3, 5e-4, 2.5e-4] {
+        let e = energies(start_configuration(), ZERO, Payload::default(), h_try, 0.5);
+        println!(
+            "energy drift over 0.5 s at h = {h_try:e}: {:.3e} J",
+            max_drift(&e)
+        );
+    }
+    let e = energies(start_configuration(), ZERO, Payload::default(), h, 0.5);
+    let drift = max_drift(&e);
+    assert!(
+        drift < 1e-8,
+        "energy drift {drift:e} J at the default h = {h:e}"
+    );
 }
 
 #[test]

@@ -1,0 +1,72 @@
+//! Numeric composite-rigid-body algorithm (Featherstone, RBDA §6.2) in body frames on
+//! run-time body inertias: the mass matrix M(q) of a plant whose bodies are scaled.
+
+use crate::body_parameters::{ChainBody, OriginInertia};
+use crate::joint_transform::{joint_transform, skew, JointTransform};
+use crate::rnea::rotational;
+use nalgebra::{Matrix3, SMatrix, Vector3};
+
+/// Composite inertia of body i and its descendants about origin i (m, h, Ī), from the
+/// child's expressed in frame i+1: h' = R h + m p, Ī' = RĪRᵀ − m[p]×² − [p]×[Rh]× − [Rh]×[p]×.
+/// Then per joint i the unit-acceleration force (revolute f = a × h, n = Ī a; prismatic
+/// f = m a, n = h × a) is carried down to each ancestor j (f ← R f, n ← R n + p × f),
+/// M_ij = a_jᵀ n (a_jᵀ f for a prismatic joint j).
+pub fn mass_matrix<const N: usize>(
+    bodies: &[ChainBody; N],
+    inertias: &[OriginInertia; N],
+    q: &[f64; N],
+) -> SMatrix<f64, N, N> {
+    let transforms: [JointTransform; N] =
+        std::array::from_fn(|i| joint_transform(&bodies[i], q[i]));
+    let mut mass = [0.0; N];
+    let mut first = [Vector3::zeros(); N];
+    let mut bar = [Matrix3::zeros(); N];
+    for i in (0..N).rev() {
+        mass[i] = inertias[i].mass;
+        first[i] = Vector3::from(inertias[i].first_moment);
+        bar[i] = rotational(&inertias[i]);
+        if i + 1 < N {
+            let JointTransform {
+                rotation,
+                translation: p,
+            } = transforms[i + 1];
+            let m = mass[i + 1];
+            let rh = rotation * first[i + 1];
+            let (sp, srh) = (skew(&p), skew(&rh));
+            mass[i] += m;
+            first[i] += rh + p * m;
+            bar[i] +=
+                rotation * bar[i + 1] * rotation.transpose() - sp * sp * m - sp * srh - srh * sp;
+        }
+    }
+    let mut out = SMatrix::<f64, N, N>::zeros();
+    for i in 0..N {
+        let axis = Vector3::from(bodies[i].axis);
+        let (mut f, mut n) = if bodies[i].prismatic {
+            (axis * mass[i], first[i].cross(&axis))
+        } else {
+            (axis.cross(&first[i]), bar[i] * axis)
+        };
+        let project = |j: usize, f: &Vector3<f64>, n: &Vector3<f64>| {
+            let a = Vector3::from(bodies[j].axis);
+            if bodies[j].prismatic {
+                a.dot(f)
+            } else {
+                a.dot(n)
+            }
+        };
+        out[(i, i)] = project(i, &f, &n);
+        for j in (0..i).rev() {
+            let JointTransform {
+                rotation,
+                translation: p,
+            } = transforms[j + 1];
+            f = rotation * f;
+            n = rotation * n + p.cross(&f);
+            let value = project(j, &f, &n);
+            out[(i, j)] = value;
+            out[(j, i)] = value;
+        }
+    }
+    out
+}
