@@ -4,6 +4,6 @@ fn main() {
     fmu_build_support::run(&fmu_build_support::FmuBuild {
         kind: "plant",
         chain_bodies: true,
-        hashed_sources: &["src", "../src"],
+        hashed_sources: &["src", "../src", "../../control/src"],
     });
 }

@@ -31,12 +31,18 @@ fn bench(c: &mut Criterion) {
     Model.gravity(&q0, &mut g);
     for (label, all_on) in [("all effects off", false), ("all effects on", true)] {
         let (_sink, callbacks) = callbacks_with_sink();
-        let logger = Logger::new(callbacks.logger, callbacks.component_environment, "b", false);
+        let logger = Logger::new(
+            callbacks.logger,
+            callbacks.component_environment,
+            "b",
+            false,
+        );
         let mut instance = Instance::<PlantModel>::new(logger, None);
         instance.setup_experiment(0.0, None);
         instance.enter_initialization_mode();
-        let mut reals: Vec<(String, f64)> =
-            (0..DOF).map(|i| (format!("q0[{}]", i + 1), q0[i])).collect();
+        let mut reals: Vec<(String, f64)> = (0..DOF)
+            .map(|i| (format!("q0[{}]", i + 1), q0[i]))
+            .collect();
         if all_on {
             for i in 1..=DOF {
                 reals.extend([

@@ -2,7 +2,7 @@
 //! run-time body inertias: the mass matrix M(q) of a plant whose bodies are scaled.
 
 use crate::body_parameters::{ChainBody, OriginInertia};
-use crate::joint_transform::{joint_transform, skew, JointTransform};
+use crate::joint_transform::JointTransform;
 use crate::rnea::rotational;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
@@ -14,10 +14,8 @@ use nalgebra::{Matrix3, SMatrix, Vector3};
 pub fn mass_matrix<const N: usize>(
     bodies: &[ChainBody; N],
     inertias: &[OriginInertia; N],
-    q: &[f64; N],
+    transforms: &[JointTransform; N],
 ) -> SMatrix<f64, N, N> {
-    let transforms: [JointTransform; N] =
-        std::array::from_fn(|i| joint_transform(&bodies[i], q[i]));
     let mut mass = [0.0; N];
     let mut first = [Vector3::zeros(); N];
     let mut bar = [Matrix3::zeros(); N];
@@ -32,11 +30,15 @@ pub fn mass_matrix<const N: usize>(
             } = transforms[i + 1];
             let m = mass[i + 1];
             let rh = rotation * first[i + 1];
-            let (sp, srh) = (skew(&p), skew(&rh));
             mass[i] += m;
             first[i] += rh + p * m;
-            bar[i] +=
-                rotation * bar[i + 1] * rotation.transpose() - sp * sp * m - sp * srh - srh * sp;
+            // −m[p]×² − [p]×[Rh]× − [Rh]×[p]× = m(|p|² 1 − p pᵀ) + 2(p·Rh) 1 − Rh pᵀ − p Rhᵀ
+            // (from [a]×[b]× = b aᵀ − (a·b) 1).
+            let shift = Matrix3::identity() * (m * p.dot(&p) + 2.0 * p.dot(&rh))
+                - p * p.transpose() * m
+                - rh * p.transpose()
+                - p * rh.transpose();
+            bar[i] += rotation * bar[i + 1] * rotation.transpose() + shift;
         }
     }
     let mut out = SMatrix::<f64, N, N>::zeros();

@@ -3,8 +3,9 @@
 //! or, under model mismatch, from numeric CRBA/RNEA on the scaled bodies (payload lumped in).
 
 use crate::body_parameters::{ChainBody, OriginInertia};
+use control::cholesky::CholeskyFactor;
 use fmu::ModelError;
-use nalgebra::{Cholesky, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 use robot_model::{RobotModel, Terms};
 
 /// A point mass rigidly attached to the tip frame.
@@ -94,8 +95,9 @@ pub struct DynamicsParameters<'a, const N: usize> {
 
 /// M_tot = M(q) + diag(armature) (+ m JₚᵀJₚ) and f = −c − g − F q̇ (− m Jₚᵀ(J̇ₚq̇ − g₀)) at (q, q̇):
 /// the single place the rigid-body model is evaluated (the swap point for another
-/// dynamics implementation). Evaluates only M, c, g — no Jacobian or kinematics unless a
-/// payload needs the tip terms.
+/// dynamics implementation, e.g. generated forward dynamics). The generated path calls the
+/// fused `terms` (J, J̇q̇, FK come along but share the trigonometry: 190 ns against 253 ns
+/// for separate M, c, g calls, docs/benchmarks.md).
 pub fn joint_space_dynamics<const N: usize, R: RobotModel<N>>(
     model: &R,
     parameters: &DynamicsParameters<'_, N>,
@@ -105,25 +107,18 @@ pub fn joint_space_dynamics<const N: usize, R: RobotModel<N>>(
     let zero = [0.0; N];
     let (mut mass, mut force) = match parameters.bodies {
         Some((bodies, inertias)) => {
-            let mass = crate::crba::mass_matrix(bodies, inertias, q);
-            let bias = crate::rnea::bias_forces(bodies, inertias, R::GRAVITY, q, dq);
+            let transforms = crate::joint_transform::joint_transforms(bodies, q);
+            let mass = crate::crba::mass_matrix(bodies, inertias, &transforms);
+            let bias = crate::rnea::bias_forces(bodies, inertias, &transforms, R::GRAVITY, dq);
             (mass, SVector::<f64, N>::from_fn(|i, _| -bias[i]))
         }
-        None if parameters.payload.mass != 0.0 => {
+        None => {
+            // The fused terms (one sin/cos per joint, shared subexpressions) beat separate
+            // mass_matrix + coriolis + gravity calls even with J, J̇q̇, FK thrown away
+            // (docs/benchmarks.md, plant step breakdown).
             let mut terms = Terms::<N>::default();
             model.terms(q, dq, &mut terms);
             mass_matrix_and_forces(&terms, R::GRAVITY, dq, &zero, &zero, &parameters.payload)
-        }
-        None => {
-            let mut m = [[0.0; N]; N];
-            let (mut c, mut g) = ([0.0; N], [0.0; N]);
-            model.mass_matrix(q, &mut m);
-            model.coriolis(q, dq, &mut c);
-            model.gravity(q, &mut g);
-            (
-                SMatrix::<f64, N, N>::from_fn(|row, col| m[col][row]),
-                SVector::<f64, N>::from_fn(|i, _| -c[i] - g[i]),
-            )
         }
     };
     for i in 0..N {
@@ -133,7 +128,8 @@ pub fn joint_space_dynamics<const N: usize, R: RobotModel<N>>(
     (mass, force)
 }
 
-/// q̈ = M_tot⁻¹ (τ + f) at (q, q̇) (equation of [`joint_space_dynamics`]), by Cholesky;
+/// q̈ = M_tot⁻¹ (τ + f) at (q, q̇) (equation of [`joint_space_dynamics`]), by the fixed-size
+/// Cholesky of `control::cholesky` (about 4× faster than nalgebra's at 7×7);
 /// joints with `held[i]` are locked (q̈_i = 0, the rest solved with M_FF): the stick phase
 /// of Coulomb friction. Returns the holding torques (M_tot q̈ − τ − f)_i of the held joints
 /// (0 for the others): what friction must supply to keep them still.
@@ -163,7 +159,7 @@ pub fn forward_dynamics<const N: usize, R: RobotModel<N>>(
             rhs[i] = 0.0;
         }
     }
-    let cholesky = Cholesky::new(reduced).ok_or(ModelError::Numerical {
+    let cholesky = CholeskyFactor::new(&reduced).ok_or(ModelError::Numerical {
         reason: "mass matrix is not positive definite",
     })?;
     let solution = cholesky.solve(&rhs);

@@ -18,7 +18,7 @@ pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
-/// The transform of `body`'s joint at `q` (Rodrigues: Rot(a, q) = 1 + sin q [a]× + (1 − cos q)[a]×²).
+/// The transform of `body`'s joint at `q` (Rodrigues: Rot(a, q) = cos q 1 + sin q [a]× + (1 − cos q) a aᵀ).
 pub fn joint_transform(body: &ChainBody, q: f64) -> JointTransform {
     let r0 = Matrix3::from_fn(|row, col| body.rotation[row][col]);
     let t = Vector3::from(body.translation);
@@ -30,10 +30,20 @@ pub fn joint_transform(body: &ChainBody, q: f64) -> JointTransform {
         }
     } else {
         let (s, c) = q.sin_cos();
-        let k = skew(&axis);
+        // Rot(a, q) = c 1 + s [a]× + (1 − c) a aᵀ (Rodrigues, with [a]×² = a aᵀ − 1).
+        let rotation =
+            Matrix3::identity() * c + skew(&axis) * s + axis * axis.transpose() * (1.0 - c);
         JointTransform {
-            rotation: r0 * (Matrix3::identity() + k * s + k * k * (1.0 - c)),
+            rotation: r0 * rotation,
             translation: t,
         }
     }
+}
+
+/// The transforms of every joint of the chain at q (shared by CRBA and RNEA).
+pub fn joint_transforms<const N: usize>(
+    bodies: &[ChainBody; N],
+    q: &[f64; N],
+) -> [JointTransform; N] {
+    std::array::from_fn(|i| joint_transform(&bodies[i], q[i]))
 }

@@ -3,7 +3,7 @@
 //! b(q, q̇) = c(q, q̇) + g(q) = RNEA(q, q̇, q̈ = 0) of a plant whose bodies are scaled.
 
 use crate::body_parameters::{ChainBody, OriginInertia};
-use crate::joint_transform::{joint_transform, JointTransform};
+use crate::joint_transform::JointTransform;
 use nalgebra::{Matrix3, Vector3};
 
 /// Ī as a matrix.
@@ -18,12 +18,10 @@ pub(crate) fn rotational(inertia: &OriginInertia) -> Matrix3<f64> {
 pub fn bias_forces<const N: usize>(
     bodies: &[ChainBody; N],
     inertias: &[OriginInertia; N],
+    transforms: &[JointTransform; N],
     gravity: [f64; 3],
-    q: &[f64; N],
     dq: &[f64; N],
 ) -> [f64; N] {
-    let transforms: [JointTransform; N] =
-        std::array::from_fn(|i| joint_transform(&bodies[i], q[i]));
     let mut omega = Vector3::zeros();
     let mut omega_dot = Vector3::zeros();
     let mut accel = -Vector3::from(gravity);

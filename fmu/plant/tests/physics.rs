@@ -113,7 +113,7 @@ fn energy_is_conserved_at_the_default_integrator_step() {
     let fmu::variable::VariableKind::Real { start: h, .. } = variable.kind else {
         panic!("integrator_step is not Real")
     };
-    for h_try in [h, 1e-3, 5e-4, 2.5e-4] {
+    for h_try in [h, 1e-3, 5e-4, 1e-3 / 3.0, 2.5e-4] {
         let e = energies(start_configuration(), ZERO, Payload::default(), h_try, 0.5);
         println!(
             "energy drift over 0.5 s at h = {h_try:e}: {:.3e} J",

@@ -10,6 +10,7 @@ use fmu::logger::Logger;
 use fmu::FmuModel;
 use fmu_plant::body_parameters::scaled_bodies;
 use fmu_plant::forward_dynamics::{mass_matrix_and_forces, Payload};
+use fmu_plant::joint_transform::joint_transforms;
 use fmu_plant::plant_model::{chain, sub_step_count};
 use fmu_plant::robot::{Model, DOF, JOINT_LIMITS};
 use fmu_plant::{crba, rnea, PlantModel};
@@ -170,8 +171,18 @@ fn numeric_crba_and_rnea_on_the_exported_bodies_equal_the_generated_model() {
             let zero = [0.0; DOF];
             let (m_ref, f_ref) =
                 mass_matrix_and_forces(&terms, Model::GRAVITY, &dq, &zero, &zero, &payload);
-            let m = crba::mass_matrix(&chain::BODIES, &bodies, &q);
-            let b = rnea::bias_forces(&chain::BODIES, &bodies, chain::CHAIN_GRAVITY, &q, &dq);
+            let m = crba::mass_matrix(
+                &chain::BODIES,
+                &bodies,
+                &joint_transforms(&chain::BODIES, &q),
+            );
+            let b = rnea::bias_forces(
+                &chain::BODIES,
+                &bodies,
+                &joint_transforms(&chain::BODIES, &q),
+                chain::CHAIN_GRAVITY,
+                &dq,
+            );
             let scale = m_ref.abs().max() + f_ref.abs().max();
             worst = worst.max((m - m_ref).abs().max() / scale);
             for i in 0..DOF {
