@@ -52,7 +52,8 @@ def rk4_free_fall(oracle: PinocchioChain, q0: np.ndarray, duration: float, step:
 @pytest.mark.parametrize("variant", ["bare", "payload", "friction"])
 @pytest.mark.parametrize("robot_name", list(PLANT_MODELS))
 def test_plant_alone_with_simulate_fmu_falls_like_pinocchio(robot_name, variant):
-    """fmpy.simulate_fmu of the plant with τ = 0 from home: q(0.2 s) = Pinocchio RK4 (same 1e-4 s step);
+    """fmpy.simulate_fmu of the plant with τ = 0 from home: q(0.2 s) (plant integrator at 1e-4 s) =
+    Pinocchio RK4 at the same 1e-4 s step, to 1e-8 rad;
     also with a 1 kg payload at (0.02, 0, 0.05) in the tip frame, and with viscous friction."""
     robot = ROBOTS[robot_name]
     dof = len(robot.home)

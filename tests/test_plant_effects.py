@@ -63,7 +63,7 @@ def plant_final_q(start: dict, duration: float) -> np.ndarray:
 
 
 def test_armature_free_motion_equals_pinocchio_aba_with_model_armature():
-    """τ = 0 from a non-zero velocity for 0.5 s at the default integrator step vs Pinocchio's ABA
+    """τ = 0 from a non-zero velocity for 0.5 s at the default integrator step (1 ms) vs Pinocchio's ABA
     with model.armature integrated at 2e-5 s: within 1e-7 rad."""
     armature = np.linspace(0.05, 0.3, DOF)
     dq0 = np.linspace(0.8, -0.6, DOF)
@@ -85,7 +85,7 @@ def test_armature_free_motion_equals_pinocchio_aba_with_model_armature():
 
 def test_mass_and_inertia_scaling_equal_pinocchio_with_the_same_scaled_inertias():
     """Bodies with m_k → s_k m_k (centre of mass kept) and I_c,k → r_k I_c,k: free fall 0.2 s
-    equals Pinocchio with the same inertias (same 1e-4 s RK4)."""
+    equals Pinocchio with the same inertias (plant at integrator_step 1e-4 s, Pinocchio RK4 at 1e-4 s)."""
     mass_scale = np.linspace(0.7, 1.5, DOF)
     inertia_scale = np.linspace(1.4, 0.6, DOF)
     start = dict(zip(vector_names("q0", DOF), HOME))

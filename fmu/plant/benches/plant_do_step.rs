@@ -1,7 +1,7 @@
 //! One communication point of the plant in-process (the code fmi2SetReal/fmi2DoStep/
 //! fmi2GetReal call): set τ, step 1 ms, get q, q̇, p, quat — with every effect off
 //! (defaults), and with all on (armature, Coulomb friction on every joint, hard stops,
-//! noise, quantisation, both delays, a payload and body mismatch). Run:
+//! noise, quantisation, both delays, a payload and body mismatch), from mid-range. Run:
 //! `cargo bench -p fmu-plant --bench plant_do_step`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -10,10 +10,22 @@ use fmu::fmi2_types::Fmi2Status;
 use fmu::instance::Instance;
 use fmu::logger::Logger;
 use fmu::{Causality, FmuModel};
-use fmu_plant::robot::{Model, DOF};
+use fmu_plant::robot::{Model, DOF, JOINT_LIMITS};
 use fmu_plant::PlantModel;
 use robot_model::RobotModel;
 use std::hint::black_box;
+
+/// The middle of every joint's range (inside the hard stops).
+fn mid_range() -> [f64; DOF] {
+    std::array::from_fn(|i| {
+        let limit = JOINT_LIMITS[i];
+        if limit.lower.is_finite() && limit.upper.is_finite() {
+            0.5 * (limit.lower + limit.upper)
+        } else {
+            0.0
+        }
+    })
+}
 
 fn vr(name: &str) -> u32 {
     PlantModel::variables()
@@ -26,7 +38,7 @@ fn bench(c: &mut Criterion) {
     let table = PlantModel::variables();
     let inputs = fmu::conformance::real_vrs(table, Causality::Input);
     let outputs = fmu::conformance::real_vrs(table, Causality::Output);
-    let q0: [f64; DOF] = std::array::from_fn(|i| 0.3 + 0.1 * i as f64);
+    let q0 = mid_range();
     let mut g = [0.0; DOF];
     Model.gravity(&q0, &mut g);
     for (label, all_on) in [("all effects off", false), ("all effects on", true)] {
@@ -72,14 +84,21 @@ fn bench(c: &mut Criterion) {
             );
         }
         assert_eq!(instance.exit_initialization_mode(), Fmi2Status::Ok);
+        let start = instance.save_state();
         let mut time = 0.0;
         let mut out = vec![0.0; outputs.len()];
         let mut n = 0u64;
         c.bench_function(&format!("plant doStep 1 ms, {label}"), |b| {
             b.iter(|| {
                 n += 1;
-                // A small oscillation about gravity compensation keeps the state bounded.
-                let wiggle = 0.3 * ((n % 1000) as f64 * 0.00628).sin();
+                // Back to the start state every 500 steps (one FMU-state restore per 500
+                // steps), so that the open-loop robot never wanders into a hard stop.
+                if n % 500 == 0 {
+                    instance.restore_state(&start);
+                    time = 0.0;
+                }
+                // A small oscillation about gravity compensation.
+                let wiggle = 0.3 * ((n % 500) as f64 * 0.01257).sin();
                 instance.set_values::<f64>("fmi2SetReal", &inputs, |i| g[i] + wiggle);
                 let status = instance.do_step(time, 1e-3);
                 assert_eq!(status, Fmi2Status::Ok);

@@ -13,7 +13,7 @@ use fmu_plant::body_parameters::scaled_bodies;
 use fmu_plant::forward_dynamics::Payload;
 use fmu_plant::joint_transform::joint_transforms;
 use fmu_plant::plant_model::chain;
-use fmu_plant::robot::{Model, DOF};
+use fmu_plant::robot::{Model, DOF, JOINT_LIMITS};
 use fmu_plant::{crba, rnea, PlantModel};
 use robot_model::{RobotModel, Terms};
 use std::hint::black_box;
@@ -30,6 +30,18 @@ fn min_time(mut f: impl FnMut()) -> f64 {
         best = best.min(start.elapsed().as_secs_f64() / 200.0 * 1e9);
     }
     best
+}
+
+/// The middle of every joint's range (inside the hard stops).
+fn mid_range() -> [f64; DOF] {
+    std::array::from_fn(|i| {
+        let limit = JOINT_LIMITS[i];
+        if limit.lower.is_finite() && limit.upper.is_finite() {
+            0.5 * (limit.lower + limit.upper)
+        } else {
+            0.0
+        }
+    })
 }
 
 fn vr(name: &str) -> u32 {
@@ -52,7 +64,7 @@ fn plant(all_on: bool, mismatch: bool, integrator_step: Option<f64>) -> Instance
     instance.setup_experiment(0.0, None);
     instance.enter_initialization_mode();
     let mut reals: Vec<(String, f64)> = (0..DOF)
-        .map(|i| (format!("q0[{}]", i + 1), 0.3 + 0.1 * i as f64))
+        .map(|i| (format!("q0[{}]", i + 1), mid_range()[i]))
         .collect();
     if let Some(h) = integrator_step {
         reals.push(("integrator_step".to_owned(), h));
@@ -93,7 +105,7 @@ fn plant(all_on: bool, mismatch: bool, integrator_step: Option<f64>) -> Instance
 }
 
 fn main() {
-    let q: [f64; DOF] = std::array::from_fn(|i| 0.3 + 0.1 * i as f64);
+    let q = mid_range();
     let dq: [f64; DOF] = std::array::from_fn(|i| 0.2 - 0.05 * i as f64);
     let mut terms = Terms::<DOF>::default();
     println!(
@@ -162,7 +174,7 @@ fn main() {
             None,
         ),
         (
-            "every effect off, integrator_step 1e-4 (the old default)",
+            "every effect off, integrator_step 1e-4 (10 sub-steps)",
             false,
             false,
             Some(1e-4),

@@ -1,6 +1,6 @@
 //! Coulomb friction with stiction as a stick–slip state machine whose mode is frozen over
-//! each RK4 sub-step, so that within a sub-step the dynamics are smooth and RK4 keeps its
-//! order (a regularised tanh(q̇/v_s) law would be stiff: |∂τ/∂q̇| = c/v_s).
+//! each integrator sub-step, so that within a sub-step the dynamics are smooth and the
+//! Runge–Kutta method keeps its order (a regularised tanh(q̇/v_s) law would be stiff: |∂τ/∂q̇| = c/v_s).
 //!
 //! Per joint with level c > 0, at the start of a sub-step:
 //! - q̇ ≠ 0: sliding, friction −c sign(q̇) for the whole sub-step;
@@ -8,7 +8,7 @@
 //!   solved with them locked) and the holding torque τ_h each needs is computed; while
 //!   one exceeds its level, the joint with the largest excess |τ_h| − c is released to
 //!   slide against friction c sign(τ_h) (opposing the motion it starts) and the rest
-//!   re-solved. A held joint stays exactly still (q̈ = 0, q̇ = 0 at every RK4 stage).
+//!   re-solved. A held joint stays exactly still (q̈ = 0, q̇ = 0 at every Runge–Kutta stage).
 //!
 //! At the end of a sub-step a sliding joint whose velocity reversed sign is stopped
 //! (q̇ = 0), and becomes a stick candidate. The reversal instant is resolved to the

@@ -1,13 +1,14 @@
 //! Plant FMU: the robot generated from the URDF (build.rs) as a real robot for
 //! model-in-the-loop validation — (M + armature) q̈ = sat(τ) − c − g − friction (viscous,
 //! Coulomb/stiction) with optional hard stops, body mass/inertia mismatch and a tip payload,
-//! integrated by RK4 sub-steps inside `fmi2DoStep`; q, q̇ measured with Gaussian noise,
+//! integrated by Dormand–Prince 5 sub-steps inside `fmi2DoStep`; q, q̇ measured with Gaussian noise,
 //! encoder quantisation and delays; exported through the `fmu` layer.
 
 pub mod body_parameters;
 pub mod coulomb_friction;
 pub mod crba;
 pub mod delay_line;
+pub mod dormand_prince;
 pub mod forward_dynamics;
 pub mod joint_transform;
 pub mod plant_model;

@@ -1,15 +1,15 @@
 //! The plant FMU model: the robot's forward dynamics with armature, friction (viscous,
 //! Coulomb with stiction), actuator saturation, optional hard stops and model mismatch,
-//! integrated by RK4 sub-steps in `fmi2DoStep`, measured through noisy, quantised and
+//! integrated by fixed-step Dormand–Prince 5 sub-steps in `fmi2DoStep`, measured through noisy, quantised and
 //! delayed sensors (docs/fmu.md, "Plant").
 
 use crate::body_parameters::{scaled_bodies, OriginInertia};
 use crate::config;
 use crate::coulomb_friction::{release_stuck_joints, stop_at_velocity_reversal, SlipModes};
 use crate::delay_line::DelayLine;
+use crate::dormand_prince::dormand_prince_step;
 use crate::forward_dynamics::{forward_dynamics, DynamicsParameters, Payload};
 use crate::plant_variables::PlantVariables;
-use crate::rk4::rk4_step;
 use crate::robot::{Model, DOF, JOINT_LIMITS};
 use crate::rotation_to_quaternion::rotation_to_quaternion;
 use crate::sensor_noise::NoiseGenerator;
@@ -33,7 +33,7 @@ static INFO: LazyLock<ModelInfo> = LazyLock::new(|| {
     model_name: config::MODEL_IDENTIFIER.to_owned(),
     model_identifier: config::MODEL_IDENTIFIER.to_owned(),
     guid: config::GUID.to_owned(),
-    description: format!("Rigid-body plant of {} ({DOF} DOF, {}): (M + armature) q'' = sat(tau) - c - g - friction (viscous, Coulomb with stiction) [+ hard stops], optional body mass/inertia mismatch and tip payload, RK4; q and dq measured with Gaussian noise, encoder quantisation and output/input delays", config::MODEL_NAME, config::MODEL_SOURCE),
+    description: format!("Rigid-body plant of {} ({DOF} DOF, {}): (M + armature) q'' = sat(tau) - c - g - friction (viscous, Coulomb with stiction) [+ hard stops], optional body mass/inertia mismatch and tip payload, Dormand-Prince 5; q and dq measured with Gaussian noise, encoder quantisation and output/input delays", config::MODEL_NAME, config::MODEL_SOURCE),
     generation_tool: format!("fmu-plant {}", env!("CARGO_PKG_VERSION")),
     default_step_size: 0.001,
     default_stop_time: 1.0,
@@ -257,8 +257,8 @@ impl FmuModel for PlantModel {
         Ok(())
     }
 
-    /// Applies sat(τ of `input_delay_steps` steps ago), integrates [`sub_step_count`] RK4
-    /// sub-steps (Coulomb stick/slip modes frozen per sub-step, docs/fmu.md), then measures.
+    /// Applies sat(τ of `input_delay_steps` steps ago), integrates [`sub_step_count`]
+    /// Dormand–Prince sub-steps (Coulomb stick/slip modes frozen per sub-step, docs/fmu.md), then measures.
     fn do_step(&mut self, values: &mut Values, _time: f64, step: f64) -> Result<(), ModelError> {
         let v = plant_variables();
         let p = StepParameters::read(values);
@@ -288,7 +288,7 @@ impl FmuModel for PlantModel {
             } else {
                 SlipModes::free()
             };
-            rk4_step(&mut q, &mut dq, h, |q, dq, qdd| {
+            dormand_prince_step(&mut q, &mut dq, h, |q, dq, qdd| {
                 let mut total: [f64; DOF] = std::array::from_fn(|i| tau[i] + modes.friction[i]);
                 if with_stops {
                     let stops = hard_stop_torques(q, dq, p.stiffness, p.damping);

@@ -29,7 +29,7 @@ pub struct PlantVariables {
     pub payload_com: SlotRange,
     /// Viscous friction coefficients.
     pub friction: SlotRange,
-    /// RK4 sub-step.
+    /// Largest integrator sub-step.
     pub integrator_step: usize,
     /// Reflected rotor inertia added to M's diagonal.
     pub armature: SlotRange,
@@ -265,11 +265,11 @@ impl PlantVariables {
             "integrator_step",
             Causality::Parameter,
             Variability::Fixed,
-            2.5e-4,
+            1e-3,
             &Attributes {
                 max: Some(1.0),
                 ..param(
-                    "Maximum RK4 sub-step inside a communication step (a step within 1e-9 relative above a multiple uses that multiple)",
+                    "Maximum Dormand-Prince 5 sub-step inside a communication step (a step within 1e-9 relative above a multiple uses that multiple)",
                     Some("s"),
                     Some(1e-9),
                 )

@@ -3,10 +3,18 @@
 
 use fmu::conformance::{FmuLibrary, TestInstance};
 use fmu::FmuModel;
+use fmu_plant::dormand_prince::dormand_prince_step;
 use fmu_plant::forward_dynamics::{
     forward_dynamics, mass_matrix_and_forces, DynamicsParameters, Payload,
 };
 use fmu_plant::rk4::rk4_step;
+
+/// Which Runge–Kutta method integrates.
+#[derive(Clone, Copy, Debug)]
+enum Integrator {
+    Rk4,
+    DormandPrince,
+}
 use fmu_plant::robot::{Model, DOF};
 use fmu_plant::PlantModel;
 use robot_model::{RobotModel, Terms};
@@ -61,6 +69,7 @@ fn energy(q: &[f64; DOF], dq: &[f64; DOF], payload: &Payload) -> f64 {
 
 /// Integrates `seconds` from (q0, 0) with τ = 0; returns the energies at every 0.01 s.
 fn energies(
+    integrator: Integrator,
     q0: [f64; DOF],
     friction: [f64; DOF],
     payload: Payload,
@@ -78,9 +87,13 @@ fn energies(
         bodies: None,
     };
     for k in 1..=steps {
-        rk4_step(&mut q, &mut dq, h, |q, dq, qdd| {
+        let acceleration = |q: &[f64; DOF], dq: &[f64; DOF], qdd: &mut [f64; DOF]| {
             forward_dynamics(&Model, &parameters, q, dq, &ZERO, &[false; DOF], qdd).map(|_| ())
-        })
+        };
+        match integrator {
+            Integrator::Rk4 => rk4_step(&mut q, &mut dq, h, acceleration),
+            Integrator::DormandPrince => dormand_prince_step(&mut q, &mut dq, h, acceleration),
+        }
         .unwrap();
         if k % every == 0 {
             out.push(energy(&q, &dq, &payload));
@@ -99,13 +112,21 @@ fn max_drift(e: &[f64]) -> f64 {
 
 #[test]
 fn energy_is_conserved_without_friction() {
-    let e = energies(start_configuration(), ZERO, Payload::default(), 1e-4, 0.5);
+    let e = energies(
+        Integrator::Rk4,
+        start_configuration(),
+        ZERO,
+        Payload::default(),
+        1e-4,
+        0.5,
+    );
     let drift = max_drift(&e);
     println!("energy drift without payload over 0.5 s at h = 1e-4: {drift:.3e} J ({} samples, E0 = {:.6} J)", e.len(), e[0]);
     assert!(drift < 1e-8, "energy drift {drift:e} J");
 }
 
-/// The default integrator step (`integrator_step` start value) must keep the same bound.
+/// The plant's integrator (Dormand–Prince 5) at the default `integrator_step` must keep the
+/// same bound; RK4 figures printed for comparison.
 #[test]
 fn energy_is_conserved_at_the_default_integrator_step() {
     let table = PlantModel::variables();
@@ -113,15 +134,37 @@ fn energy_is_conserved_at_the_default_integrator_step() {
     let fmu::variable::VariableKind::Real { start: h, .. } = variable.kind else {
         panic!("integrator_step is not Real")
     };
-    for h_try in [h, 1e-3, 5e-4, 1e-3 / 3.0, 2.5e-4] {
-        let e = energies(start_configuration(), ZERO, Payload::default(), h_try, 0.5);
+    for (integrator, h_try) in [
+        (Integrator::Rk4, 1e-3),
+        (Integrator::Rk4, 5e-4),
+        (Integrator::Rk4, 1e-3 / 3.0),
+        (Integrator::Rk4, 2.5e-4),
+        (Integrator::DormandPrince, 1e-3),
+        (Integrator::DormandPrince, 5e-4),
+    ] {
+        let e = energies(
+            integrator,
+            start_configuration(),
+            ZERO,
+            Payload::default(),
+            h_try,
+            0.5,
+        );
         println!(
-            "energy drift over 0.5 s at h = {h_try:e}: {:.3e} J",
+            "energy drift over 0.5 s, {integrator:?} at h = {h_try:e}: {:.3e} J",
             max_drift(&e)
         );
     }
-    let e = energies(start_configuration(), ZERO, Payload::default(), h, 0.5);
+    let e = energies(
+        Integrator::DormandPrince,
+        start_configuration(),
+        ZERO,
+        Payload::default(),
+        h,
+        0.5,
+    );
     let drift = max_drift(&e);
+    println!("energy drift over 0.5 s with the plant's integrator at its default h = {h:e}: {drift:.3e} J");
     assert!(
         drift < 1e-8,
         "energy drift {drift:e} J at the default h = {h:e}"
@@ -134,7 +177,14 @@ fn energy_is_conserved_with_an_offset_payload() {
         mass: 2.0,
         com: [0.05, -0.03, 0.1],
     };
-    let e = energies(start_configuration(), ZERO, payload, 1e-4, 0.5);
+    let e = energies(
+        Integrator::Rk4,
+        start_configuration(),
+        ZERO,
+        payload,
+        1e-4,
+        0.5,
+    );
     let drift = max_drift(&e);
     println!("energy drift with a 2 kg offset payload over 0.5 s at h = 1e-4: {drift:.3e} J (E0 = {:.6} J)", e[0]);
     assert!(drift < 1e-8, "energy drift {drift:e} J");
@@ -143,6 +193,7 @@ fn energy_is_conserved_with_an_offset_payload() {
 #[test]
 fn friction_only_dissipates() {
     let e = energies(
+        Integrator::Rk4,
         start_configuration(),
         [0.5; DOF],
         Payload::default(),

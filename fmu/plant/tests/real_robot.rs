@@ -347,7 +347,15 @@ fn actuator_saturation_clamps_the_applied_torque() {
 
 #[test]
 fn hard_stops_keep_a_joint_driven_into_its_limit_near_it() {
-    let mut q0 = start_configuration();
+    // Mid-range, inside every limit (start_configuration() is beyond arm7's joint 4 limit).
+    let mut q0: [f64; DOF] = std::array::from_fn(|i| {
+        let limit = JOINT_LIMITS[i];
+        if limit.lower.is_finite() && limit.upper.is_finite() {
+            0.5 * (limit.lower + limit.upper)
+        } else {
+            0.0
+        }
+    });
     let upper = JOINT_LIMITS[0].upper;
     q0[0] = upper - 0.01;
     let stiffness = 1e4;
