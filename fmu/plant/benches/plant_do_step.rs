@@ -93,7 +93,7 @@ fn bench(c: &mut Criterion) {
                 n += 1;
                 // Back to the start state every 500 steps (one FMU-state restore per 500
                 // steps), so that the open-loop robot never wanders into a hard stop.
-                if n % 500 == 0 {
+                if n.is_multiple_of(500) {
                     instance.restore_state(&start);
                     time = 0.0;
                 }
