@@ -165,3 +165,49 @@ def test_output_latency_shrinks_the_stable_gain_range():
     assert delayed < undelayed / 4
     assert within_ten_times(undelayed, DOC_MAX_STABLE_KP[0])
     assert within_ten_times(delayed, DOC_MAX_STABLE_KP[5])
+
+
+def test_noise_and_delays_continue_bit_for_bit_after_fmu_state_restore_through_fmpy(tmp_path):
+    """FMPy's FMU2Slave: get + serialize the FMU state mid-run with noise, Coulomb, mismatch and
+    both delays on; the continuation after setFMUstate and after deserialize equals the first."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    description = read_model_description(str(ROBOT.plant))
+    refs = {v.name: v.valueReference for v in description.modelVariables}
+    slave = FMU2Slave(guid=description.guid, unzipDirectory=extract(str(ROBOT.plant), str(tmp_path)),
+                      modelIdentifier=description.coSimulation.modelIdentifier, instanceName="plant")
+    slave.instantiate()
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    reals = {**dict(zip(vector_names("q0", DOF), HOME)), **dict(zip(vector_names("noise_q_std", DOF), [1e-3] * DOF)),
+             **dict(zip(vector_names("noise_dq_std", DOF), [1e-2] * DOF)), "coulomb[2]": 1.0, "mass_scale[3]": 1.3}
+    slave.setReal([refs[n] for n in reals], list(reals.values()))
+    slave.setInteger([refs["noise_seed"], refs["output_delay_steps"], refs["input_delay_steps"]], [5, 3, 2])
+    slave.exitInitializationMode()
+    outputs = [refs[n] for n in vector_names("q", DOF) + vector_names("dq", DOF)]
+    taus = [refs[n] for n in vector_names("tau", DOF)]
+
+    def run(start: int, steps: int) -> np.ndarray:
+        rows = []
+        for n in range(start, start + steps):
+            slave.setReal(taus, list(2.0 * np.sin(0.05 * n + np.arange(DOF))))
+            slave.doStep(currentCommunicationPoint=n * 1e-3, communicationStepSize=1e-3)
+            rows.append(slave.getReal(outputs))
+        return np.array(rows)
+
+    run(0, 40)
+    state = slave.getFMUstate()
+    serialized = slave.serializeFMUstate(state)
+    first = run(40, 30)
+    slave.setFMUstate(state)
+    again = run(40, 30)
+    restored = slave.deSerializeFMUstate(serialized)
+    slave.setFMUstate(restored)
+    third = run(40, 30)
+    slave.freeFMUstate(state)
+    slave.freeFMUstate(restored)
+    slave.terminate()
+    slave.freeInstance()
+    assert np.array_equal(first, again) and np.array_equal(first, third)
+    assert np.std(np.diff(first[:, DOF:], axis=0)) > 1e-3  # the noise is really on
