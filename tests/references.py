@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cosim import vector_names
+from mil.cosim import vector_names
 from rotations import quaternion_from_axis_angle, quaternion_multiply, quaternion_to_matrix, axis_angle_between
 
 

@@ -8,7 +8,7 @@ from typing import Callable, Mapping
 import numpy as np
 from fmpy import read_model_description
 
-from cosim import CoSimulation, CoSimulationResult, ParameterChange, fmu_dof, read_plant_pose, vector_names
+from mil.cosim import CoSimulation, CoSimulationResult, ParameterChange, fmu_dof, read_plant_pose, vector_names
 from references import PeriodicPath, TaskReference
 from repo_paths import fmu_path
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Create or refresh the virtualenv at <repo>/.venv from tests/requirements.txt.
-# Idempotent: packages are (re)installed only when the requirements file changed,
-# tracked by a SHA-256 stamp stored inside the venv.
+# Create or refresh the virtualenv at <repo>/.venv from tests/requirements.txt, plus the
+# campaign package mil/ (Python + its Rust loop, built by maturin with cargo).
+# Idempotent: packages are (re)installed only when the requirements file (or mil/'s
+# sources) changed, tracked by SHA-256 stamps stored inside the venv.
 set -euo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,12 +27,25 @@ fi
 
 wanted="$(sha256sum "$requirements" | cut -d' ' -f1)"
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$wanted" ]; then
-    echo "setup_venv: $venv_dir is up to date"
-    exit 0
+    echo "setup_venv: $venv_dir requirements are up to date"
+else
+    echo "setup_venv: installing $requirements"
+    "$venv_dir/bin/python" -m pip install --quiet --upgrade pip
+    "$venv_dir/bin/python" -m pip install --quiet -r "$requirements"
+    echo "$wanted" > "$stamp"
+    rm -f "$venv_dir/.mil.sha256"
 fi
 
-echo "setup_venv: installing $requirements"
-"$venv_dir/bin/python" -m pip install --quiet --upgrade pip
-"$venv_dir/bin/python" -m pip install --quiet -r "$requirements"
-echo "$wanted" > "$stamp"
+# The campaign package: rebuilt when any of its sources changed (maturin is pinned in
+# requirements.txt, so no isolated build environment is fetched).
+mil_stamp="$venv_dir/.mil.sha256"
+mil_wanted="$(cd "$repo_root/mil" && find Cargo.toml Cargo.lock pyproject.toml src python -type f \
+    ! -name '*.so' ! -path '*__pycache__*' | LC_ALL=C sort | xargs sha256sum | sha256sum | cut -d' ' -f1)"
+if [ -f "$mil_stamp" ] && [ "$(cat "$mil_stamp")" = "$mil_wanted" ]; then
+    echo "setup_venv: mil is up to date"
+else
+    echo "setup_venv: building and installing mil/ (cargo + maturin)"
+    PATH="$venv_dir/bin:$PATH" "$venv_dir/bin/python" -m pip install --quiet --no-build-isolation --no-deps --force-reinstall "$repo_root/mil"
+    echo "$mil_wanted" > "$mil_stamp"
+fi
 echo "setup_venv: done"

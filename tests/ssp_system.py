@@ -1,7 +1,7 @@
 """Package controller + plant FMUs as an SSP (System Structure and Parameterization 1.0) archive.
 
 This is the second coupling path: FMPy's own SSP master (`fmpy.ssp.simulate_ssp`)
-instead of ours. Connections are the same name-based ones as in cosim.py.
+instead of ours. Connections are the same name-based ones as in mil.cosim.
 """
 
 from __future__ import annotations

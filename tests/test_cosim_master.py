@@ -1,4 +1,4 @@
-"""The co-simulation master (cosim.py) on toy FMUs whose closed loop has a closed-form solution.
+"""The co-simulation master (mil.cosim) on toy FMUs whose closed loop has a closed-form solution.
 
 Plant: m q̈ = τ integrated exactly with τ held over a step; controller: τ = kp (p_d − q) − kd q̇
 with direct feedthrough. With the master's ordering (plant outputs at t → controller
@@ -14,7 +14,7 @@ import csv
 import numpy as np
 import pytest
 
-from cosim import CoSimulation, CoSimulationError, ParameterChange
+from mil.cosim import CoSimulation, CoSimulationError, ParameterChange
 from toy_fmu.build_toy_fmus import build_toy_fmu
 
 MASS, Q0, H = 2.0, 0.3, 1e-3

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cosim import ParameterChange, read_plant_pose, vector_names
+from mil.cosim import ParameterChange, read_plant_pose, vector_names
 from references import MinimumJerkPose, PoseHold
 from rotations import quaternion_from_axis_angle, quaternion_multiply, rotation_angle_between
 from scenarios import (LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_NAMES,

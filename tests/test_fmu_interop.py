@@ -9,7 +9,7 @@ from fmpy.validation import validate_fmu
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import Parameter, ParameterSet
 
-from cosim import vector_names
+from mil.cosim import vector_names
 from pinocchio_oracle import PinocchioChain
 from repo_paths import MODELS_DIR, example_robot_data_dir, fmu_path
 from rotations import rotation_angle_between

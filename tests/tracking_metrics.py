@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cosim import CoSimulationResult
+from mil.cosim import CoSimulationResult
 from rotations import rotation_angle_between
 
 

@@ -1,4 +1,4 @@
-/* Toy FMI 2.0 Co-Simulation FMUs used to test the co-simulation master (tests/cosim.py):
+/* Toy FMI 2.0 Co-Simulation FMUs used to test the co-simulation master (mil/python/mil/cosim.py):
  * compiled with -DTOY_PLANT a 1-DOF point mass (exact zero-order-hold integration), with
  * -DTOY_CONTROLLER a PD law with direct feedthrough, tau = kp (p_d - q) - kd dq.
  * The closed loop then has a closed-form discrete solution the test compares against. */

@@ -1,6 +1,9 @@
 """A fixed-step co-simulation master for one controller FMU and one plant FMU (FMI 2.0 CS).
 
-Built on FMPy's low-level `FMU2Slave`. At every communication point t:
+Two backends run the same loop: `backend="fmpy"` (the reference, on FMPy's low-level
+`FMU2Slave`) and `backend="native"` (the Rust loop of `mil._native`, which calls the same
+FMI functions in the same order without Python in the loop; it agrees with FMPy to 1e-12,
+see tests/test_mil_native.py). At every communication point t:
   1. the plant's outputs at t are read,
   2. the controller's inputs are set (connected ones from the plant, by variable name,
      plus external inputs from a callable of t),
@@ -24,6 +27,19 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 ExternalInputs = Callable[[float], Mapping[str, float]]
+BACKENDS = ("fmpy", "native")
+
+
+@dataclass(frozen=True)
+class ExternalTable:
+    """External controller inputs sampled at every communication point: values[k, j] is
+    input names[j] at t_k = k h (for the native backend, which has no Python in the loop)."""
+
+    names: tuple[str, ...]
+    values: np.ndarray
+
+    def __call__(self, time: float) -> dict[str, float]:
+        raise CoSimulationError("ExternalTable is indexed by communication point, not called")
 
 
 class CoSimulationError(RuntimeError):
@@ -178,10 +194,28 @@ class CoSimulation:
     external_inputs: ExternalInputs | None = None
     changes: Iterable[ParameterChange] = ()
     csv_path: Path | None = None
+    backend: str = "fmpy"
+
+    @property
+    def points(self) -> int:
+        return int(round(self.stop_time / self.step)) + 1
 
     def run(self) -> CoSimulationResult:
-        if self.step <= 0 or self.stop_time < 0:
+        if not (self.step > 0 and np.isfinite(self.step)) or not (self.stop_time >= 0 and np.isfinite(self.stop_time)):
             raise CoSimulationError(f"need step > 0 and stop_time ≥ 0, got {self.step}, {self.stop_time}")
+        if self.backend not in BACKENDS:
+            raise CoSimulationError(f"unknown backend {self.backend!r} (one of {', '.join(BACKENDS)})")
+        if isinstance(self.external_inputs, ExternalTable) and self.external_inputs.values.shape != (
+                self.points, len(self.external_inputs.names)):
+            raise CoSimulationError(f"external table has shape {self.external_inputs.values.shape}, "
+                                    f"need ({self.points}, {len(self.external_inputs.names)})")
+        if self.backend == "native":
+            from mil.native_loop import run_native
+
+            result = run_native(self)
+            if self.csv_path is not None:
+                result.write_csv(self.csv_path)
+            return result
         controller = FmuInstance(self.controller_fmu, "controller")
         plant = FmuInstance(self.plant_fmu, "plant")
         try:
@@ -213,7 +247,7 @@ class CoSimulation:
         feed_controller = [plant_index[name] for name in from_plant]
         feed_plant = [controller_index[name] for name in to_plant]
 
-        points = int(round(self.stop_time / self.step)) + 1
+        points = self.points
         plant_values = np.zeros(len(plant_outputs))
         controller_values = np.zeros(len(controller_outputs))
         controller_in = np.zeros(len(from_plant) + len(external_names))
@@ -232,8 +266,11 @@ class CoSimulation:
             read_plant.get(plant_values)
             controller_in[: len(from_plant)] = plant_values[feed_controller]
             if external_names:
-                inputs = self.external_inputs(time)
-                controller_in[len(from_plant) :] = [inputs[name] for name in external_names]
+                if isinstance(self.external_inputs, ExternalTable):
+                    controller_in[len(from_plant) :] = self.external_inputs.values[int(round(time / self.step))]
+                else:
+                    inputs = self.external_inputs(time)
+                    controller_in[len(from_plant) :] = [inputs[name] for name in external_names]
             write_controller.set(controller_in)
 
         def exchange(time: float) -> None:
@@ -264,7 +301,10 @@ class CoSimulation:
     def _external_names(self, controller_inputs: list[str], from_plant: list[str]) -> list[str]:
         if self.external_inputs is None:
             return []
-        offered = list(self.external_inputs(0.0))
+        if isinstance(self.external_inputs, ExternalTable):
+            offered = list(self.external_inputs.names)
+        else:
+            offered = list(self.external_inputs(0.0))
         unknown = [name for name in offered if name not in controller_inputs]
         if unknown:
             raise CoSimulationError(f"external inputs that are not controller inputs: {unknown}")

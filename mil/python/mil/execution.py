@@ -1,0 +1,135 @@
+"""Running a campaign on Dask distributed: a LocalCluster (one single-threaded worker
+process per core by default) or an existing scheduler.
+
+Each run is one task keyed by its run key, so the scheduler never holds two copies of the
+same run; the run context (FMU bytes, fixed parameters) is scattered to every worker once
+and each worker loads the FMUs once. When a worker dies, the scheduler reschedules the
+tasks it held on the remaining workers (up to distributed.scheduler.allowed-failures
+times); results are stored as they arrive, keyed, so none is lost or kept twice.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import sys
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from mil.runs import RunContext, execute_run
+
+
+class SchedulerUnreachable(RuntimeError):
+    pass
+
+
+def check_reachable(address: str, timeout: float = 3.0) -> None:
+    """Open (and close) a TCP connection to tcp://HOST:PORT."""
+    host, port = address.split("://", 1)[1].rsplit(":", 1)
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout):
+            pass
+    except OSError as error:
+        raise SchedulerUnreachable(f"cannot reach the Dask scheduler at {address}: {error}") from None
+
+
+class Progress:
+    """A one-line progress bar with ETA on stderr (a line every 10 % when not a terminal)."""
+
+    def __init__(self, total: int, already: int, stream=sys.stderr):
+        self.total, self.done, self.already = total, already, already
+        self.started = time.monotonic()
+        self.stream = stream
+        self.tty = stream.isatty()
+        self.last_decile = -1
+
+    def update(self, done: int, passed: int) -> None:
+        self.done = done
+        elapsed = time.monotonic() - self.started
+        new = done - self.already
+        rate = new / elapsed if elapsed > 0 else 0.0
+        remaining = (self.total - done) / rate if rate > 0 else float("inf")
+        eta = "--:--" if remaining == float("inf") else time.strftime("%H:%M:%S", time.gmtime(remaining))
+        fraction = done / self.total if self.total else 1.0
+        width = 30
+        bar = "#" * int(fraction * width) + "-" * (width - int(fraction * width))
+        line = (f"[{bar}] {done}/{self.total} runs {fraction:4.0%}  {passed} of the new passed  "
+                f"{rate:5.1f} runs/s  ETA {eta}")
+        if self.tty:
+            self.stream.write("\r" + line)
+            self.stream.flush()
+        elif int(fraction * 10) != self.last_decile:
+            self.last_decile = int(fraction * 10)
+            self.stream.write(line + "\n")
+            self.stream.flush()
+
+    def close(self) -> None:
+        if self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+@dataclass
+class ExecutionOutcome:
+    computed: int
+    interrupted: bool
+    duplicates_dropped: int
+
+
+def default_workers() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def run_on_dask(context: RunContext, todo: list[tuple[int, str, dict[str, Any]]],
+                on_result: Callable[[dict[str, Any]], bool], *, workers: int | None = None,
+                scheduler: str | None = None, progress: Progress | None = None,
+                passed_so_far: Callable[[], int] = lambda: 0) -> ExecutionOutcome:
+    """Run `todo` (index, key, values) and hand every result to on_result (which stores it
+    and says whether it was new). Ctrl-C (SIGINT) cancels what has not finished."""
+    import dask
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    computed = duplicates = 0
+    interrupted = False
+    with dask.config.set({"distributed.worker.daemon": False, "distributed.scheduler.allowed-failures": 5,
+                          "distributed.admin.tick.limit": "30s"}):
+        if scheduler is not None:
+            check_reachable(scheduler)
+            client = Client(scheduler, timeout="10s")
+        else:
+            cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
+                                   dashboard_address=":0", host="127.0.0.1", silence_logs=40)
+            client = Client(cluster)
+        previous_handler = signal.getsignal(signal.SIGINT)
+        try:
+            if todo:
+                context_future = client.scatter(context, broadcast=True, hash=False)
+                futures = client.map(execute_run, [context_future] * len(todo), [i for i, _, _ in todo],
+                                     [k for _, k, _ in todo], [v for _, _, v in todo],
+                                     key=[f"mil-run-{k}" for _, k, _ in todo], pure=False)
+                try:
+                    for future in as_completed(futures):
+                        record = future.result()
+                        if on_result(record):
+                            computed += 1
+                        else:
+                            duplicates += 1
+                        if progress:
+                            progress.update(progress.already + computed, passed_so_far())
+                        future.release()
+                except KeyboardInterrupt:
+                    interrupted = True
+                    signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not break the clean-up
+                    client.cancel(futures)
+        finally:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            try:
+                client.close(timeout=10)
+                if cluster is not None:
+                    cluster.close(timeout=10)
+            finally:
+                signal.signal(signal.SIGINT, previous_handler)
+    return ExecutionOutcome(computed, interrupted, duplicates)
