@@ -25,8 +25,10 @@ import pyarrow.parquet as pq
 from mil.campaign_file import METRICS
 from mil.metrics import severity, verdict
 
-FLUSH_EVERY_RUNS = 25
-FLUSH_EVERY_SECONDS = 2.0
+# A part file is written after this many new runs or seconds, whichever comes first
+# (MIL_FLUSH_EVERY_RUNS / MIL_FLUSH_EVERY_SECONDS override them).
+FLUSH_EVERY_RUNS = int(os.environ.get("MIL_FLUSH_EVERY_RUNS", "25"))
+FLUSH_EVERY_SECONDS = float(os.environ.get("MIL_FLUSH_EVERY_SECONDS", "2.0"))
 
 
 def _table(records: list[dict[str, Any]], variables: list[str]) -> pa.Table:
