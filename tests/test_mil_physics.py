@@ -1,0 +1,50 @@
+"""Physics sanity of campaign runs: an unmodelled 1 kg payload raises the tracking error, and
+×4 stiffness cuts it to about a quarter.
+
+Operational-space inverse dynamics without the payload in its model: at rest the payload's
+weight F is balanced by the PD term only, Λ̂ K_P e = F, so the static error e = Λ̂⁻¹F / K_P
+falls as 1/K_P (docs/control.md); with ζ = 1 the damping follows K_D = 2√K_P."""
+
+from __future__ import annotations
+
+import pytest
+
+from mil.campaign_file import load_campaign
+from mil.runs import execute_run, expand_sweep, make_context, run_key
+from mil_fixtures import campaign_text, write_campaign
+
+TEXT = campaign_text(scenario='type = "regulation"\nduration = 1.5', acceptance="final_pos = { max = 0.001 }",
+                     extra="[metrics]\nwindow_start = 1.0\n", sweep="""[[sweep.grid]]
+variable = "plant.payload_mass"
+values = [0.0, 1.0]
+
+[[sweep.grid]]
+variable = "controller.kp"
+values = [400.0, 1600.0]
+""")
+
+
+@pytest.fixture(scope="module")
+def errors(tmp_path_factory):
+    campaign = load_campaign(write_campaign(tmp_path_factory.mktemp("physics"), TEXT))
+    context = make_context(campaign)
+    out = {}
+    for index, values in enumerate(expand_sweep(campaign)):
+        record = execute_run(context, index, run_key(context.fingerprint(), values), values)
+        out[(values["plant.payload_mass"], values["controller.kp"])] = record["metrics"]
+    return out
+
+
+def test_unmodelled_payload_raises_the_tracking_error(errors):
+    without, with_payload = errors[(0.0, 400.0)], errors[(1.0, 400.0)]
+    print(f"rms_pos without payload {without['rms_pos']:.3e} m, with 1 kg {with_payload['rms_pos']:.3e} m")
+    assert with_payload["rms_pos"] > 1e-3
+    assert with_payload["rms_pos"] > 20 * without["rms_pos"]
+
+
+def test_four_times_the_stiffness_cuts_the_error_to_a_quarter(errors):
+    soft, stiff = errors[(1.0, 400.0)], errors[(1.0, 1600.0)]
+    ratio = stiff["rms_pos"] / soft["rms_pos"]
+    print(f"rms_pos with 1 kg: K_P 400 {soft['rms_pos']:.3e} m, K_P 1600 {stiff['rms_pos']:.3e} m, ratio {ratio:.4f}")
+    assert 0.23 < ratio < 0.27
+    assert 0.23 < stiff["final_pos"] / soft["final_pos"] < 0.27
