@@ -26,6 +26,10 @@ cargo fmt --all -- --check
 stage "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 
+stage "cargo fmt + clippy: mil's native loop (its own crate, built by maturin)"
+cargo fmt --manifest-path mil/Cargo.toml -- --check
+cargo clippy --manifest-path mil/Cargo.toml --release --all-targets -- -D warnings
+
 stage "build FMUs"
 bash tests/fmu_builds.sh arm7 panda ur5
 # fmu-interop-tests (cargo test) imports these fresh FMUs with the crates.io `fmi` crate.

@@ -5,6 +5,7 @@
 //!   3. read the controller's outputs (direct feedthrough),
 //!   4. set the plant's inputs from them,
 //!   5. record, then step both FMUs from t_k to t_k + h (except after the last point).
+//!
 //! Initialisation: plant instantiate → setup → parameters → enter/exit initialisation;
 //! controller instantiate → setup → parameters → enter initialisation → inputs at t = 0 →
 //! exit initialisation.
@@ -128,7 +129,11 @@ pub fn run(
 
     let plant = start(plant_library, "plant", &spec.plant_parameters)?;
     plant.exit_initialization_mode()?;
-    let controller = start(controller_library, "controller", &spec.controller_parameters)?;
+    let controller = start(
+        controller_library,
+        "controller",
+        &spec.controller_parameters,
+    )?;
 
     let mut set_controller_inputs =
         |k: usize, plant_values: &mut [f64], controller_in: &mut [f64]| -> Result<(), LoopError> {
