@@ -141,7 +141,7 @@ def campaign_run(arguments) -> int:
 
         def keep(record) -> bool:
             new = store.add(record)
-            if new and verdict(record["metrics"], campaign.acceptance)[0]:
+            if new and not record["error"] and verdict(record["metrics"], campaign.acceptance)[0]:
                 passed[0] += 1
             return new
 

@@ -37,7 +37,7 @@ def _table(records: list[dict[str, Any]], variables: list[str]) -> pa.Table:
         columns[variable] = []
     for metric in METRICS:
         columns[metric] = []
-    columns.update(wall_time=[], worker=[], series_time=[], series_err_pos=[], series_err_ori=[])
+    columns.update(error=[], wall_time=[], worker=[], series_time=[], series_err_pos=[], series_err_ori=[])
     for record in records:
         columns["run_index"].append(record["run_index"])
         columns["run_key"].append(record["run_key"])
@@ -45,6 +45,7 @@ def _table(records: list[dict[str, Any]], variables: list[str]) -> pa.Table:
             columns[variable].append(float(record["values"][variable]))
         for metric in METRICS:
             columns[metric].append(float(record["metrics"][metric]))
+        columns["error"].append(record.get("error", ""))
         columns["wall_time"].append(record["wall_time"])
         columns["worker"].append(record["worker"])
         columns["series_time"].append(record["series"]["time"])
@@ -52,7 +53,7 @@ def _table(records: list[dict[str, Any]], variables: list[str]) -> pa.Table:
         columns["series_err_ori"].append(record["series"]["err_ori"])
     schema = pa.schema([("run_index", pa.int64()), ("run_key", pa.string())]
                        + [(v, pa.float64()) for v in variables] + [(m, pa.float64()) for m in METRICS]
-                       + [("wall_time", pa.float64()), ("worker", pa.string()),
+                       + [("error", pa.string()), ("wall_time", pa.float64()), ("worker", pa.string()),
                           ("series_time", pa.list_(pa.float64())), ("series_err_pos", pa.list_(pa.float64())),
                           ("series_err_ori", pa.list_(pa.float64()))])
     return pa.table(columns, schema=schema)
@@ -125,6 +126,8 @@ def finalise(directory: Path, manifest: dict[str, Any], criteria) -> dict[str, A
     passed, failed_criteria, scores = [], [], []
     for row in rows:
         ok, failed = verdict(row, criteria)
+        if row.get("error"):
+            ok, failed = False, [f"error: {row['error']}"] + failed
         passed.append(ok)
         failed_criteria.append("; ".join(failed))
         scores.append(severity(row, criteria))

@@ -6,6 +6,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 import os
 import tempfile
 import time
@@ -15,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from mil.campaign_file import Campaign
-from mil.cosim import CoSimulation, ExternalTable, read_plant_pose, vector_names
+from mil.campaign_file import METRICS, Campaign
+from mil.cosim import CoSimulation, CoSimulationError, ExternalTable, read_plant_pose, vector_names
 from mil.metrics import run_metrics
 
 FORMAT_VERSION = 1  # part of every run key: bump when a run's meaning changes
@@ -220,13 +221,22 @@ def execute_run(context: RunContext, index: int, key: str, values: dict[str, Any
     controller_fmu = _materialise(context.controller_bytes, context.controller_sha256, "controller")
     plant_fmu = _materialise(context.plant_bytes, context.plant_sha256, "plant")
     simulation = simulation_for(context, values, controller_fmu, plant_fmu)
-    if context.backend == "native":
-        from mil.native_loop import loaded_fmu, run_native
+    error = ""
+    try:
+        if context.backend == "native":
+            from mil.native_loop import loaded_fmu, run_native
 
-        result = run_native(simulation, loaded_fmu(controller_fmu, context.controller_sha256),
-                            loaded_fmu(plant_fmu, context.plant_sha256))
-    else:
-        result = simulation.run()
-    metrics, series = run_metrics(result, context.metrics, context.series_points)
+            result = run_native(simulation, loaded_fmu(controller_fmu, context.controller_sha256),
+                                loaded_fmu(plant_fmu, context.plant_sha256))
+        else:
+            result = simulation.run()
+        metrics, series = run_metrics(result, context.metrics, context.series_points)
+    except (RuntimeError, CoSimulationError) as failure:
+        # An FMU that rejects a swept value or fails mid-run makes a failed run, not a failed
+        # campaign: every metric is unbounded and the FMU's message is kept.
+        error = str(failure).splitlines()[0][:500]
+        metrics = {name: math.inf for name in METRICS}
+        series = {"time": [], "err_pos": [], "err_ori": []}
     return {"run_index": index, "run_key": key, "values": values, "metrics": metrics, "series": series,
-            "wall_time": time.perf_counter() - started, "worker": f"{os.uname().nodename}:{os.getpid()}"}
+            "error": error, "wall_time": time.perf_counter() - started,
+            "worker": f"{os.uname().nodename}:{os.getpid()}"}
