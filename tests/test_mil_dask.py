@@ -171,17 +171,20 @@ def test_ctrl_c_keeps_finished_runs_and_resume_recomputes_none_of_them(tmp_path)
     path = write_campaign(tmp_path, FORTY_RUNS.replace("duration = 0.6", "duration = 1.0"))
     out = tmp_path / "out"
     env = {**os.environ, "MIL_FLUSH_EVERY_RUNS": "1"}
+    # Its own process group, signalled as a whole: what Ctrl-C in a terminal does (the local
+    # cluster's worker processes get the SIGINT too and must leave the stopping to the client).
     process = subprocess.Popen([str(VENV_BIN / "mil"), "campaign", "run", str(path), "--workers", "2", "--out",
-                                str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+                                str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                               start_new_session=True)
     deadline = time.monotonic() + 180
     while len(list((out / "parts").glob("part-*.parquet"))) < 3:
         assert process.poll() is None, process.communicate()
         assert time.monotonic() < deadline, "no runs finished"
         time.sleep(0.05)
-    process.send_signal(signal.SIGINT)
+    os.killpg(process.pid, signal.SIGINT)
     _, stderr = process.communicate(timeout=120)
     assert process.returncode == 130, stderr
-    assert "--resume" in stderr
+    assert "--resume" in stderr and "Traceback" not in stderr, stderr
     first = json.loads((out / "last_execution.json").read_text())
     assert first["interrupted"] and 3 <= first["computed"] < 40, first
     kept = pq.read_table(out / "runs.parquet")

@@ -100,8 +100,14 @@ def run_on_dask(context: RunContext, todo: list[tuple[int, str, dict[str, Any]]]
             check_reachable(scheduler)
             client = Client(scheduler, timeout="10s")
         else:
-            cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
-                                   dashboard_address=":0", host="127.0.0.1", silence_logs=40)
+            # The worker processes start with SIGINT ignored (inherited): Ctrl-C in a terminal
+            # reaches the whole process group, and only this client decides what stops.
+            previous_handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
+            try:
+                cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1,
+                                       processes=True, dashboard_address=":0", host="127.0.0.1", silence_logs=40)
+            finally:
+                signal.signal(signal.SIGINT, previous_handler)
             client = Client(cluster)
         previous_handler = signal.getsignal(signal.SIGINT)
         try:
