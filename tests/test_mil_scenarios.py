@@ -64,3 +64,28 @@ def test_a_run_the_fmu_rejects_is_a_failed_run_with_the_message(tmp_path):
     record = execute_run(context, 0, run_key(context.fingerprint(), {}), {"plant.payload_mass": -1.0})
     assert "fmi2SetReal" in record["error"]
     assert all(math.isinf(value) for value in record["metrics"].values())
+
+
+def test_campaign_from_a_urdf_builds_its_fmus(tmp_path):
+    """robot.urdf + tip: mil builds the FMUs with build-fmus (here: cargo run in this
+    repository), validates the parameters against them and keeps them in DIR/fmus. Named
+    arm7 so that build-fmus reuses the cargo cache of tests/fmu_builds.sh arm7 (~10 s)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from repo_paths import MODELS_DIR
+
+    text = campaign_text(sweep='[[sweep.grid]]\nvariable = "plant.payload_mass"\nvalues = [0.0, 0.5]\n')
+    robot_start, robot_end = text.index("[robot]"), text.index("[controller]")
+    text = (text[:robot_start] + f'[robot]\nurdf = "{MODELS_DIR / "arm7.urdf"}"\ntip = "tcp"\nname = "arm7"\n'
+            + text[text.index("home = ", robot_start):robot_end] + text[robot_end:])
+    path = write_campaign(tmp_path, text)
+    out = tmp_path / "out"
+    done = subprocess.run([str(Path(sys.executable).parent / "mil"), "campaign", "run", str(path), "--workers", "1",
+                           "--out", str(out)], capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert done.returncode in (0, 1), done.stderr
+    assert sorted(p.name for p in (out / "fmus").iterdir()) == ["arm7_controller.fmu", "arm7_plant.fmu"]
+    import pyarrow.parquet as pq
+
+    assert pq.read_table(out / "runs.parquet").num_rows == 2

@@ -45,11 +45,11 @@ def _fail(message: str) -> int:
     return 2
 
 
-def _find_build_fmus(start: Path) -> list[str] | None:
-    """The build-fmus tool: on PATH, or `cargo run` in the repository holding `start`."""
+def _find_build_fmus(*starts: Path) -> list[str] | None:
+    """The build-fmus tool: on PATH, or `cargo run` in the repository holding one of `starts`."""
     if shutil.which("build-fmus"):
         return ["build-fmus"]
-    for directory in [start, *start.parents]:
+    for directory in [d for start in starts for d in (start, *start.parents)]:
         if (directory / "fmu" / "Cargo.toml").is_file() and shutil.which("cargo"):
             return ["cargo", "run", "--quiet", "--release", "--manifest-path", str(directory / "Cargo.toml"),
                     "-p", "fmu", "--bin", "build-fmus", "--"]
@@ -61,7 +61,7 @@ def _prepare(arguments) -> tuple[Campaign, Path | None]:
     campaign = load_campaign(arguments.campaign)
     built = None
     if campaign.urdf is not None:
-        command = _find_build_fmus(campaign.path.resolve().parent)
+        command = _find_build_fmus(campaign.urdf.parent, campaign.path.resolve().parent, Path.cwd())
         if command is None:
             raise campaign.located.error("robot.urdf", "building FMUs from a URDF needs the build-fmus tool "
                                                        "(on PATH, or run inside the repository with cargo)")
