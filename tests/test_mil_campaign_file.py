@@ -150,3 +150,43 @@ def test_campaign_error_carries_key_and_line(tmp_path):
     with pytest.raises(CampaignError) as error:
         load_campaign(write_campaign(tmp_path, _replace("duration = 0.3", "duration = -0.3")))
     assert error.value.key == "scenario.duration" and error.value.line is not None
+
+
+def test_sweep_expansion_is_seeded_and_respects_the_distributions(tmp_path):
+    from mil.runs import expand_sweep
+
+    sweep = """[[sweep.grid]]
+variable = "plant.payload_mass"
+values = [0.0, 1.0, 2.0]
+
+[[sweep.random]]
+variable = "plant.friction[1]"
+distribution = "uniform"
+low = 0.2
+high = 0.3
+
+[[sweep.random]]
+variable = "controller.kp_null"
+distribution = "normal"
+mean = 10.0
+std = 1.0
+
+[[sweep.random]]
+variable = "controller.law"
+distribution = "choice"
+values = [2, 4, 5]
+
+[sweep]
+samples = 50
+"""
+    runs = expand_sweep(load_campaign(write_campaign(tmp_path, campaign_text(sweep=sweep))))
+    assert len(runs) == 150
+    assert [r["plant.payload_mass"] for r in runs[::50]] == [0.0, 1.0, 2.0]  # grid slowest
+    assert runs[:50] == [dict(r, **{"plant.payload_mass": 0.0}) for r in runs[50:100]]  # same draws per point
+    assert all(0.2 <= r["plant.friction[1]"] < 0.3 for r in runs)
+    normal = [r["controller.kp_null"] for r in runs[:50]]
+    assert 9.0 < sum(normal) / 50 < 11.0 and len(set(normal)) == 50
+    assert {r["controller.law"] for r in runs} == {2, 4, 5}
+    assert expand_sweep(load_campaign(tmp_path / "campaign.toml")) == runs  # deterministic
+    other = write_campaign(tmp_path, campaign_text(sweep=sweep).replace("seed = 3", "seed = 4"), "other.toml")
+    assert expand_sweep(load_campaign(other)) != runs

@@ -19,6 +19,7 @@ import pytest
 
 from mil.campaign_file import load_campaign
 from mil.execution import run_on_dask
+from mil.native_loop import loaded_fmus
 from mil.runs import expand_sweep, make_context, run_key
 from mil_fixtures import campaign_text, write_campaign
 
@@ -119,7 +120,11 @@ def test_killed_worker_loses_and_duplicates_nothing(dask_cluster, tmp_path):
         return True
 
     outcome = run_on_dask(context, todo, on_result, scheduler=address)
+    # Each surviving worker process extracted and loaded each FMU exactly once for all its runs.
+    loaded = monitor.run(loaded_fmus)
     monitor.close()
+    assert list(loaded.values()) == [sorted([f"{context.controller_sha256[:16]}_controller.fmu",
+                                             f"{context.plant_sha256[:16]}_plant.fmu"])], loaded
     assert killed, "a worker was killed"
     dead = [p for p in processes[1:] if p.poll() is not None]
     assert len(dead) == 1 and dead[0].returncode == -signal.SIGKILL

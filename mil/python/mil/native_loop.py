@@ -95,6 +95,12 @@ def loaded_fmu(path: Path, sha256: str | None = None) -> LoadedFmu:
         return loaded
 
 
+def loaded_fmus() -> list[str]:
+    """File names of the FMUs this process has loaded (each once), sorted."""
+    with _lock:
+        return sorted(fmu.path.name for fmu in _cache.values())
+
+
 def run_native(simulation: CoSimulation, controller: LoadedFmu | None = None,
                plant: LoadedFmu | None = None) -> CoSimulationResult:
     """Run `simulation` in the Rust loop (same call order as the FMPy master)."""

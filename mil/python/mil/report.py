@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
-from mil.campaign_file import METRICS
+from mil.campaign_file import METRICS, Criterion
 
 
 def _figure_png(figure) -> str:
@@ -123,7 +123,7 @@ def write_report(directory: Path) -> Path:
         f"<tr><td>{html.escape(c['metric'])}</td><td>{html.escape(METRICS[c['metric']])}</td>"
         f"<td>{_fmt(c.get('min')) if c.get('min') is not None else ''}</td>"
         f"<td>{_fmt(c.get('max')) if c.get('max') is not None else ''}</td>"
-        f"<td>{sum(1 for r in runs if c['metric'] + ' ' in r['failed'] + ' ' and r['failed'])}</td></tr>"
+        f"<td>{sum(1 for r in runs if not Criterion(c['metric'], c['min'], c['max']).passes(r[c['metric']]))}</td></tr>"
         for c in criteria)
     figures = "".join(f'<h2>{html.escape(title)}</h2><img alt="{html.escape(title)}" src="{src}">'
                       for title, src in images)
