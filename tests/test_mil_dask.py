@@ -205,3 +205,19 @@ def test_ctrl_c_keeps_finished_runs_and_resume_recomputes_none_of_them(tmp_path)
     runs = pq.read_table(out / "runs.parquet")
     assert runs.num_rows == 40 and len(set(runs["run_key"].to_pylist())) == 40
     assert finished_keys <= set(runs["run_key"].to_pylist())
+
+
+def test_runs_that_cannot_execute_are_reported_not_fatal(dask_cluster, tmp_path):
+    """A worker-side failure outside the co-simulation (here: a corrupt FMU archive) leaves
+    those runs unfinished and named, instead of aborting the campaign with a traceback."""
+    import dataclasses
+
+    address, _ = dask_cluster
+    campaign = load_campaign(write_campaign(tmp_path, campaign_text()))
+    context = make_context(campaign)
+    broken = dataclasses.replace(context, controller_bytes=b"not a zip archive", controller_sha256="0" * 64)
+    todo = keyed_runs(campaign, context)[:3]
+    stored = []
+    outcome = run_on_dask(broken, todo, lambda r: stored.append(r) or True, scheduler=address)
+    assert stored == [] and outcome.computed == 0
+    assert len(outcome.not_executed) == 3 and all("BadZipFile" in m for m in outcome.not_executed), outcome

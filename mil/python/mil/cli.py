@@ -105,10 +105,11 @@ def campaign_run(arguments) -> int:
                 where = f"{campaign.path}: key '{key}'" + (f" (line {line})" if line else "")
                 return _fail(f"{where}: {error}" if isinstance(error, SchedulerUnreachable) else str(error))
         out = arguments.out or campaign.path.resolve().parent / f"campaign-{campaign.path.stem}"
-        if out.exists() and any(out.iterdir()) and not arguments.resume:
-            if (out / "manifest.json").exists():
+        if out.exists() and any(out.iterdir()):
+            if not (out / "manifest.json").exists():
+                return _fail(f"{out} exists, is not empty and holds no campaign: choose another --out")
+            if not arguments.resume:
                 return _fail(f"{out} holds results of a campaign: add --resume to continue it, or choose another --out")
-            return _fail(f"{out} exists and is not empty: choose another --out")
         context = make_context(campaign, arguments.backend)
         fingerprint = context.fingerprint()
         runs = expand_sweep(campaign)
@@ -151,7 +152,11 @@ def campaign_run(arguments) -> int:
         store.flush()
         progress.close()
         stats = {"runs": len(keyed), "skipped": skipped, "computed": outcome.computed,
-                 "duplicates_dropped": outcome.duplicates_dropped, "interrupted": outcome.interrupted}
+                 "duplicates_dropped": outcome.duplicates_dropped, "interrupted": outcome.interrupted,
+                 "not_executed": outcome.not_executed}
+        if outcome.not_executed:
+            print(f"mil: {len(outcome.not_executed)} runs could not be executed (first: {outcome.not_executed[0]}); "
+                  f"--resume retries them", file=sys.stderr)
         (out / "last_execution.json").write_text(json.dumps(stats, indent=2))
         print(f"mil: computed {outcome.computed}, skipped {skipped}, duplicates dropped "
               f"{outcome.duplicates_dropped}", file=sys.stderr)

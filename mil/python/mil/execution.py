@@ -76,6 +76,7 @@ class ExecutionOutcome:
     computed: int
     interrupted: bool
     duplicates_dropped: int
+    not_executed: list[str]
 
 
 def default_workers() -> int:
@@ -93,6 +94,7 @@ def run_on_dask(context: RunContext, todo: list[tuple[int, str, dict[str, Any]]]
 
     cluster = None
     computed = duplicates = 0
+    not_executed: list[str] = []
     interrupted = False
     with dask.config.set({"distributed.worker.daemon": False, "distributed.scheduler.allowed-failures": 5,
                           "distributed.admin.tick.limit": "30s"}):
@@ -118,7 +120,14 @@ def run_on_dask(context: RunContext, todo: list[tuple[int, str, dict[str, Any]]]
                                      key=[f"mil-run-{k}" for _, k, _ in todo], pure=False)
                 try:
                     for future in as_completed(futures):
-                        record = future.result()
+                        try:
+                            record = future.result()
+                        except Exception as error:  # noqa: BLE001 — e.g. KilledWorker, a worker without mil
+                            # The run could not be executed (not: it ran and failed). Keep going;
+                            # it stays unfinished, so --resume retries it.
+                            not_executed.append(f"{future.key}: {type(error).__name__}: {error}")
+                            future.release()
+                            continue
                         if on_result(record):
                             computed += 1
                         else:
@@ -138,4 +147,4 @@ def run_on_dask(context: RunContext, todo: list[tuple[int, str, dict[str, Any]]]
                     cluster.close(timeout=10)
             finally:
                 signal.signal(signal.SIGINT, previous_handler)
-    return ExecutionOutcome(computed, interrupted, duplicates)
+    return ExecutionOutcome(computed, interrupted, duplicates, not_executed)
