@@ -14,7 +14,7 @@ import pinocchio as pin
 import pytest
 from fmpy import simulate_fmu
 
-from cosim import vector_names
+from mil.cosim import vector_names
 from pinocchio_oracle import PinocchioChain
 from references import PoseHold
 from repo_paths import MODELS_DIR
