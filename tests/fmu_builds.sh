@@ -3,9 +3,12 @@
 # arm7 (the default robot), Panda (panda_link0 → panda_hand_tcp) and UR5 (→ tool0).
 # Usage: tests/fmu_builds.sh [robot...]   (default: all three; panda and ur5 need the venv of
 # tests/setup_venv.sh or EXAMPLE_ROBOT_DATA_DIR)
+# The binaries are linked for glibc 2.17 with cargo-zigbuild and PyPI's zig, which
+# tests/setup_venv.sh installs into .venv (build-fmus finds them there).
 set -euo pipefail
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo_root"
+bash tests/setup_venv.sh >/dev/null
 
 robot_data() {
     # example-robot-data's robots/ dir: $EXAMPLE_ROBOT_DATA_DIR, else asked from the venv.

@@ -1,7 +1,9 @@
 """Build a generated model crate with the `codegen` CLI and call its C ABI through ctypes.
 
 `codegen generate URDF --base B --tip T --name N --crate DIR` writes the crate; it is
-built with `cargo build --release` into target/generated and `lib<crate>.so` is loaded.
+built for glibc 2.17 with `cargo zigbuild --release --target x86_64-unknown-linux-gnu.2.17`
+(the build of the FMU binaries, see `build-fmus`) into target/generated and
+`lib<crate>.so` is loaded.
 Matrices cross the C ABI column-major (numpy order='F').
 """
 
@@ -10,7 +12,9 @@ from __future__ import annotations
 import ctypes
 import os
 import re
+import platform
 import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -19,6 +23,9 @@ import numpy as np
 from repo_paths import GENERATED_CRATES_DIR, GENERATED_TARGET_DIR, REPO_ROOT
 
 DOUBLE_P = ctypes.POINTER(ctypes.c_double)
+# The oldest glibc the built libraries must load on (manylinux2014), as build-fmus does.
+GLIBC_FLOOR = "2.17"
+TARGET_TRIPLE = f"{platform.machine()}-unknown-linux-gnu"
 
 
 class GeneratedModelError(RuntimeError):
@@ -46,13 +53,22 @@ def generate_crate(urdf: Path, name: str, base: str | None, tip: str | None) -> 
     return crate_dir
 
 
+def zig_environment() -> dict[str, str]:
+    """The environment for `cargo zigbuild`: the venv's bin first on PATH, where pip put
+    cargo-zigbuild and the Python that has the `ziglang` package."""
+    venv_bin = str(Path(sys.executable).parent)
+    return dict(os.environ, PATH=os.pathsep.join([venv_bin, os.environ.get("PATH", "")]))
+
+
 def build_crate(crate_dir: Path) -> Path:
-    """`cargo build --release` of a generated crate into target/generated; returns the .so path."""
+    """`cargo zigbuild --release` of a generated crate for glibc 2.17 into target/generated;
+    returns the .so path."""
     manifest = tomllib.loads((crate_dir / "Cargo.toml").read_text())
     lib_name = manifest.get("lib", {}).get("name") or manifest["package"]["name"].replace("-", "_")
-    env = dict(os.environ, CARGO_TARGET_DIR=str(GENERATED_TARGET_DIR))
-    _run(["cargo", "build", "--quiet", "--release", "--manifest-path", str(crate_dir / "Cargo.toml")], env)
-    library = GENERATED_TARGET_DIR / "release" / f"lib{lib_name}.so"
+    env = dict(zig_environment(), CARGO_TARGET_DIR=str(GENERATED_TARGET_DIR))
+    _run(["cargo", "zigbuild", "--quiet", "--release", "--target", f"{TARGET_TRIPLE}.{GLIBC_FLOOR}",
+          "--manifest-path", str(crate_dir / "Cargo.toml")], env)
+    library = GENERATED_TARGET_DIR / TARGET_TRIPLE / "release" / f"lib{lib_name}.so"
     if not library.is_file():
         raise GeneratedModelError(f"build of {crate_dir} produced no {library}")
     return library

@@ -5,6 +5,13 @@
 //! FMU_TOOL_XYZ/FMU_TOOL_RPY/FMU_NAME set and a per-robot target dir (target/fmu-<name>),
 //! then the XML and documentation from that binary, then a reproducible zip
 //! `<out>/<modelIdentifier>.fmu`.
+//!
+//! By default the FMU binaries are linked against glibc 2.17 (the manylinux2014 floor,
+//! so they load on RHEL/CentOS 7, Ubuntu 14.04 and every later Linux) with
+//! `cargo zigbuild --target <arch>-unknown-linux-gnu.2.17`: cargo-zigbuild and its zig
+//! toolchain come from PyPI (`cargo-zigbuild`, `ziglang`), which `tests/setup_venv.sh`
+//! installs into `.venv`. `--glibc X.Y` picks another floor, `--native` links against
+//! the build machine's glibc with plain `cargo build`.
 
 use clap::Parser;
 use fmu::fmu_archive::{write_fmu_archive, ArchiveError};
@@ -40,6 +47,81 @@ struct Args {
     /// Build only these FMU kinds (repeatable; default: controller and plant).
     #[arg(long = "only", value_parser = ["controller", "plant"])]
     only: Vec<String>,
+    /// Oldest glibc the FMU binaries must load on (linked with cargo-zigbuild).
+    #[arg(long, default_value = "2.17", value_parser = parse_glibc, conflicts_with = "native")]
+    glibc: String,
+    /// Link against this machine's glibc with plain `cargo build` (no cargo-zigbuild).
+    #[arg(long)]
+    native: bool,
+}
+
+/// `X.Y` with numeric X and Y (a glibc version as cargo-zigbuild's target suffix).
+fn parse_glibc(text: &str) -> Result<String, String> {
+    let mut parts = text.split('.');
+    match (parts.next(), parts.next(), parts.next()) {
+        (Some(major), Some(minor), None)
+            if [major, minor]
+                .iter()
+                .all(|p| !p.is_empty() && p.chars().all(|c| c.is_ascii_digit())) =>
+        {
+            Ok(text.to_owned())
+        }
+        _ => Err(format!(
+            "`{text}`: expected a glibc version MAJOR.MINOR, e.g. 2.17"
+        )),
+    }
+}
+
+/// How the FMU crates are compiled and linked.
+#[derive(Debug)]
+enum Toolchain {
+    /// `cargo build`: binaries need the build machine's glibc.
+    Native,
+    /// `cargo zigbuild --target TRIPLE.GLIBC`, with `path` (a PATH value) leading to
+    /// `cargo-zigbuild` and the Python that has `ziglang`.
+    Zig {
+        triple: String,
+        glibc: String,
+        path: std::ffi::OsString,
+    },
+}
+
+impl Toolchain {
+    /// The zig toolchain for `glibc` (cargo-zigbuild on PATH, else in `<root>/.venv/bin`,
+    /// which is then put first on PATH so that its `python3 -m ziglang` is found).
+    fn zig(glibc: &str, root: &Path) -> Result<Toolchain, PackagerError> {
+        let path = std::env::var_os("PATH").unwrap_or_default();
+        let on_path = |paths: &std::ffi::OsStr| {
+            std::env::split_paths(paths).any(|dir| dir.join("cargo-zigbuild").is_file())
+        };
+        let venv_bin = root.join(".venv").join("bin");
+        let path = if venv_bin.join("cargo-zigbuild").is_file() {
+            let dirs = std::iter::once(venv_bin).chain(std::env::split_paths(&path));
+            std::env::join_paths(dirs).map_err(|e| PackagerError::Toolchain(e.to_string()))?
+        } else if on_path(&path) {
+            path
+        } else {
+            return Err(PackagerError::Toolchain(
+                "cargo-zigbuild not found on PATH nor in .venv/bin: run `bash tests/setup_venv.sh` \
+                 (or `pip install cargo-zigbuild ziglang`), or pass --native to link against \
+                 this machine's glibc"
+                    .to_owned(),
+            ));
+        };
+        Ok(Toolchain::Zig {
+            triple: format!("{}-unknown-linux-gnu", std::env::consts::ARCH),
+            glibc: glibc.to_owned(),
+            path,
+        })
+    }
+
+    /// The directory cargo writes release artifacts to, under `target_dir`.
+    fn release_dir(&self, target_dir: &Path) -> PathBuf {
+        match self {
+            Toolchain::Native => target_dir.join("release"),
+            Toolchain::Zig { triple, .. } => target_dir.join(triple).join("release"),
+        }
+    }
 }
 
 /// Why packaging failed.
@@ -55,6 +137,8 @@ enum PackagerError {
     Archive(#[from] ArchiveError),
     #[error("invalid name {0:?}: use letters, digits and underscores")]
     BadName(String),
+    #[error("{0}")]
+    Toolchain(String),
 }
 
 /// The FMU kinds, in packaging order.
@@ -90,14 +174,29 @@ fn package(
     urdf: &Path,
     name: &str,
     target_dir: &Path,
+    toolchain: &Toolchain,
     out: &Path,
 ) -> Result<PathBuf, PackagerError> {
     let root = workspace_root();
     let description_bin = format!("{kind}-model-description");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
     let mut build = Command::new(&cargo);
-    build.current_dir(&root).args([
-        "build",
+    build.current_dir(&root);
+    match toolchain {
+        Toolchain::Native => {
+            build.arg("build");
+        }
+        Toolchain::Zig {
+            triple,
+            glibc,
+            path,
+        } => {
+            build
+                .args(["zigbuild", "--target", &format!("{triple}.{glibc}")])
+                .env("PATH", path);
+        }
+    }
+    build.args([
         "--release",
         "-p",
         &format!("fmu-{kind}"),
@@ -127,7 +226,7 @@ fn package(
     );
     build.stderr(std::process::Stdio::inherit());
     run(&mut build)?;
-    let release = target_dir.join("release");
+    let release = toolchain.release_dir(target_dir);
     let describe = |what: &str| run(Command::new(release.join(&description_bin)).arg(what));
     let identifier = String::from_utf8_lossy(&describe("identifier")?)
         .trim()
@@ -177,11 +276,16 @@ fn main_result(args: &Args) -> Result<(), PackagerError> {
         .unwrap_or_else(|| root.join("build/fmus").join(&name));
     std::fs::create_dir_all(&out).map_err(|e| PackagerError::Io(out.clone(), e))?;
     let target_dir = root.join("target").join(format!("fmu-{name}"));
+    let toolchain = if args.native {
+        Toolchain::Native
+    } else {
+        Toolchain::zig(&args.glibc, &root)?
+    };
     for kind in FMU_KINDS
         .into_iter()
         .filter(|k| args.only.is_empty() || args.only.iter().any(|o| o == k))
     {
-        let path = package(kind, args, &urdf, &name, &target_dir, &out)?;
+        let path = package(kind, args, &urdf, &name, &target_dir, &toolchain, &out)?;
         println!("{}", path.display());
     }
     Ok(())
