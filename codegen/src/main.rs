@@ -19,7 +19,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Derive the model and write a Rust module (--module) or a ready-to-build crate (--crate).
+    /// Derive the model and write a Rust module (--module), a ready-to-build crate with a
+    /// C ABI (--crate) and/or a Python module project (--python; `pip install DIR`).
     Generate {
         #[command(flatten)]
         chain: ChainArgs,
@@ -42,12 +43,16 @@ enum Command {
         #[arg(
             long,
             conflicts_with = "crate_dir",
-            required_unless_present = "crate_dir"
+            required_unless_present_any = ["crate_dir", "python_dir"]
         )]
         module: Option<PathBuf>,
         /// Write a crate (module + C ABI + robot.h) into this directory.
         #[arg(long = "crate")]
         crate_dir: Option<PathBuf>,
+        /// Write a PyO3 + maturin project of the Python module `<name>_model` (abi3,
+        /// CPython >= 3.9, NumPy arrays) into this directory; `pip install DIR` builds it.
+        #[arg(long = "python")]
+        python_dir: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
@@ -111,6 +116,7 @@ fn run(cli: Cli) -> Result<(), String> {
             name,
             module,
             crate_dir,
+            python_dir,
             quiet,
         } => {
             let text = read_urdf(&chain.urdf)?;
@@ -139,6 +145,11 @@ fn run(cli: Cli) -> Result<(), String> {
                 emit::emit_crate(&dir, &generated.module, &generated.meta)
                     .map_err(|e| e.to_string())?;
                 progress(&format!("wrote crate {}", dir.display()));
+            }
+            if let Some(dir) = python_dir {
+                emit::emit_python_project(&dir, &generated.module, &generated.meta)
+                    .map_err(|e| e.to_string())?;
+                progress(&format!("wrote Python project {}", dir.display()));
             }
             if !quiet {
                 eprint!("{}", generated.report);

@@ -7,10 +7,10 @@ use std::path::Path;
 use super::{EmitError, EmittedModule, ModuleMeta};
 
 /// Absolute path of the `robot-model` crate the generated crate depends on.
-const ROBOT_MODEL_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/robot-model");
+pub(super) const ROBOT_MODEL_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/robot-model");
 
 /// `value` as a TOML basic string.
-fn toml_string(value: &str) -> String {
+pub(super) fn toml_string(value: &str) -> String {
     let mut text = String::with_capacity(value.len() + 2);
     text.push('"');
     for c in value.chars() {
@@ -355,7 +355,7 @@ fn robot_h(meta: &ModuleMeta) -> String {
     )
 }
 
-fn write_file(path: &Path, contents: &str) -> Result<(), EmitError> {
+pub(super) fn write_file(path: &Path, contents: &str) -> Result<(), EmitError> {
     std::fs::write(path, contents).map_err(|source| EmitError::Io {
         path: path.display().to_string(),
         source,

@@ -1,7 +1,8 @@
 //! Rust emitter: a symbolic [`Graph`] plus [`ModelExprs`] → the text of a
 //! self-contained module implementing [`robot_model::RobotModel`] (see the
 //! "Generated module" section of `docs/architecture.md`), and a ready-to-build crate
-//! around it with a C ABI ([`emit_crate`]).
+//! around it with a C ABI ([`emit_crate`]), or a PyO3 + maturin project of a Python
+//! module around it ([`emit_python_project`]).
 //!
 //! ```no_run
 //! # use codegen::emit::{emit_module, emit_crate, ModuleMeta};
@@ -18,6 +19,7 @@ mod crate_files;
 mod error;
 mod float_literal;
 mod module_text;
+mod python_files;
 mod rustfmt_layout;
 mod straight_line;
 
@@ -27,6 +29,7 @@ use symbolic::OpCount;
 pub use crate_files::emit_crate;
 pub use error::EmitError;
 pub use module_text::{emit_module, emit_module_with};
+pub use python_files::emit_python_project;
 
 /// Everything about the robot the module states besides the expressions.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,0 +1,915 @@
+//! Writes a PyO3 + maturin project around an emitted module: a Python extension
+//! module `<module_name>_model` (abi3, CPython ≥ 3.9) whose functions return NumPy
+//! arrays, with type stubs. See `docs/python.md`.
+//!
+//! Files: `pyproject.toml` (maturin backend), `Cargo.toml` (pyo3 + numpy, path
+//! dependency on `robot-model`), `src/model.rs` (the module), `src/lib.rs` (the
+//! bindings), `<module>_model.pyi` (stubs, packaged by maturin with `py.typed`).
+//!
+//! The bindings are generated from one table, [`BINDINGS`]: each row names a generated
+//! function, its inputs, the value it fills and the arrays read out of that value. Every
+//! row gets a single-state function and a `<name>_batch` function over a leading batch
+//! axis; both call the same kernel, so a batch row equals the single call bit for bit.
+//! A function the generator gains is exposed by adding its row.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::crate_files::{toml_string, write_file, ROBOT_MODEL_PATH};
+use super::{EmitError, EmittedModule, ModuleMeta};
+
+/// One dimension of an output array.
+#[derive(Clone, Copy, Debug)]
+enum Dim {
+    /// A fixed size.
+    Fixed(usize),
+    /// The number of joints N.
+    Dof,
+}
+
+impl Dim {
+    /// The Rust expression of the size (`DOF` or a literal).
+    fn rust(self) -> String {
+        match self {
+            Dim::Fixed(n) => n.to_string(),
+            Dim::Dof => "DOF".to_owned(),
+        }
+    }
+
+    /// The size for a robot of `dof` joints.
+    fn size(self, dof: usize) -> usize {
+        match self {
+            Dim::Fixed(n) => n,
+            Dim::Dof => dof,
+        }
+    }
+}
+
+/// One NumPy array a binding returns.
+#[derive(Debug)]
+struct Output {
+    /// Dictionary key (or tuple position's name in the stubs).
+    key: &'static str,
+    /// Rust expression, on the kernel's `value`, of the term as a column-major `&[f64]`.
+    source: &'static str,
+    /// Shape: `[n]` for a vector, `[rows, cols]` for a matrix (source column-major).
+    shape: &'static [Dim],
+    /// What it is, for the docstring.
+    doc: &'static str,
+}
+
+/// How a binding returns its outputs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Returns {
+    /// The one output array.
+    Array,
+    /// A tuple of the outputs, in order.
+    Tuple,
+    /// A dict keyed by [`Output::key`].
+    Dict,
+}
+
+/// One generated function exposed to Python.
+#[derive(Debug)]
+struct Binding {
+    /// Python name (the batch variant is `<name>_batch`).
+    name: &'static str,
+    /// Docstring's first line.
+    doc: &'static str,
+    /// Whether it takes q̇ besides q.
+    needs_dq: bool,
+    /// Rust type of the value the generated function fills.
+    value_type: &'static str,
+    /// Rust expression of that value before the call.
+    value_init: &'static str,
+    /// The call filling `value` from `q` (and `dq`), both `&[f64; DOF]`.
+    call: &'static str,
+    /// The arrays read out of `value`.
+    outputs: &'static [Output],
+    /// How they are returned.
+    returns: Returns,
+}
+
+const POSITION: Output = Output {
+    key: "pos",
+    source: "&value.position",
+    shape: &[Dim::Fixed(3)],
+    doc: "tip position p(q) in the base frame [m]",
+};
+const ROTATION: Output = Output {
+    key: "rot",
+    source: "value.rotation.as_flattened()",
+    shape: &[Dim::Fixed(3), Dim::Fixed(3)],
+    doc: "tip rotation R(q), tip to base",
+};
+const JACOBIAN: Output = Output {
+    key: "J",
+    source: "value.jacobian.as_flattened()",
+    shape: &[Dim::Fixed(6), Dim::Dof],
+    doc: "geometric Jacobian J(q) of the tip origin, base frame, linear rows first",
+};
+const JACOBIAN_DOT_QDOT: Output = Output {
+    key: "jdqd",
+    source: "&value.jacobian_dot_qdot",
+    shape: &[Dim::Fixed(6)],
+    doc: "J̇(q, q̇) q̇, the tip's classical acceleration at q̈ = 0 (linear, angular)",
+};
+const MASS_MATRIX: Output = Output {
+    key: "M",
+    source: "value.mass_matrix.as_flattened()",
+    shape: &[Dim::Dof, Dim::Dof],
+    doc: "joint-space mass matrix M(q)",
+};
+const CORIOLIS: Output = Output {
+    key: "c",
+    source: "&value.coriolis",
+    shape: &[Dim::Dof],
+    doc: "Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇",
+};
+const GRAVITY: Output = Output {
+    key: "g",
+    source: "&value.gravity",
+    shape: &[Dim::Dof],
+    doc: "gravity torques g(q)",
+};
+
+/// Every generated function the Python module exposes.
+const BINDINGS: &[Binding] = &[
+    Binding {
+        name: "terms",
+        doc: "Every term at (q, q̇) in one fused call: a dict of separate arrays.",
+        needs_dq: true,
+        value_type: "robot_model::Terms<DOF>",
+        value_init: "robot_model::Terms::<DOF>::default()",
+        call: "model::terms(q, dq, &mut value)",
+        outputs: &[
+            MASS_MATRIX,
+            CORIOLIS,
+            GRAVITY,
+            JACOBIAN,
+            JACOBIAN_DOT_QDOT,
+            POSITION,
+            ROTATION,
+        ],
+        returns: Returns::Dict,
+    },
+    Binding {
+        name: "forward_kinematics",
+        doc: "Tip pose at q: (position, rotation).",
+        needs_dq: false,
+        value_type: "robot_model::Pose",
+        value_init: "robot_model::Pose::default()",
+        call: "model::forward_kinematics(q, &mut value)",
+        outputs: &[POSITION, ROTATION],
+        returns: Returns::Tuple,
+    },
+    Binding {
+        name: "jacobian",
+        doc: "Geometric Jacobian J(q) (6 × N, base frame, linear rows first).",
+        needs_dq: false,
+        value_type: "Jacobian",
+        value_init: "Jacobian { jacobian: [[0.0; 6]; DOF] }",
+        call: "model::jacobian(q, &mut value.jacobian)",
+        outputs: &[JACOBIAN],
+        returns: Returns::Array,
+    },
+    Binding {
+        name: "jacobian_derivative",
+        doc: "Time derivative J̇(q, q̇) of the Jacobian (6 × N).",
+        needs_dq: true,
+        value_type: "Jacobian",
+        value_init: "Jacobian { jacobian: [[0.0; 6]; DOF] }",
+        call: "model::jacobian_derivative(q, dq, &mut value.jacobian)",
+        outputs: &[Output {
+            key: "Jd",
+            doc: "J̇(q, q̇)",
+            ..JACOBIAN
+        }],
+        returns: Returns::Array,
+    },
+    Binding {
+        name: "jacobian_dot_qdot",
+        doc: "J̇(q, q̇) q̇: the tip's classical acceleration at q̈ = 0 (6).",
+        needs_dq: true,
+        value_type: "Twist",
+        value_init: "Twist { jacobian_dot_qdot: [0.0; 6] }",
+        call: "model::jacobian_dot_qdot(q, dq, &mut value.jacobian_dot_qdot)",
+        outputs: &[JACOBIAN_DOT_QDOT],
+        returns: Returns::Array,
+    },
+    Binding {
+        name: "mass_matrix",
+        doc: "Joint-space mass matrix M(q) (N × N).",
+        needs_dq: false,
+        value_type: "Torques",
+        value_init: "Torques::default()",
+        call: "model::mass_matrix(q, &mut value.mass_matrix)",
+        outputs: &[MASS_MATRIX],
+        returns: Returns::Array,
+    },
+    Binding {
+        name: "coriolis",
+        doc: "Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇ (N).",
+        needs_dq: true,
+        value_type: "Torques",
+        value_init: "Torques::default()",
+        call: "model::coriolis(q, dq, &mut value.coriolis)",
+        outputs: &[CORIOLIS],
+        returns: Returns::Array,
+    },
+    Binding {
+        name: "gravity",
+        doc: "Gravity torques g(q) (N).",
+        needs_dq: false,
+        value_type: "Torques",
+        value_init: "Torques::default()",
+        call: "model::gravity(q, &mut value.gravity)",
+        outputs: &[GRAVITY],
+        returns: Returns::Array,
+    },
+];
+
+/// The fixed part of `src/lib.rs`: input checks, array helpers, value holders.
+const LIB_PRELUDE: &str = r#"use numpy::{
+    PyArray, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+#[allow(clippy::all, dead_code)]
+mod model;
+
+use model::DOF;
+
+/// Holder of a Jacobian-shaped result, so every kernel fills a `value`.
+struct Jacobian {
+    jacobian: [[f64; 6]; DOF],
+}
+
+/// Holder of a 6-vector result.
+struct Twist {
+    jacobian_dot_qdot: [f64; 6],
+}
+
+/// Holder of the joint-space results (one of them is filled per call).
+struct Torques {
+    mass_matrix: [[f64; DOF]; DOF],
+    coriolis: [f64; DOF],
+    gravity: [f64; DOF],
+}
+
+impl Default for Torques {
+    fn default() -> Self {
+        Torques {
+            mass_matrix: [[0.0; DOF]; DOF],
+            coriolis: [0.0; DOF],
+            gravity: [0.0; DOF],
+        }
+    }
+}
+
+fn value_error(message: String) -> PyErr {
+    PyValueError::new_err(message)
+}
+
+/// `(a, b, …)`, as NumPy prints a shape.
+fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => {
+            let parts: Vec<String> = shape.iter().map(ToString::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
+
+/// `value` as a float64 NumPy array of `ndim` dimensions, else a ValueError naming `name`.
+fn float64_array<'a, 'py>(
+    name: &str,
+    value: &'a Bound<'py, PyAny>,
+    ndim: usize,
+) -> PyResult<&'a Bound<'py, PyArrayDyn<f64>>> {
+    let untyped = value.cast::<PyUntypedArray>().map_err(|_| {
+        let kind = value
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "?".to_owned());
+        value_error(format!("{name} must be a float64 NumPy array, got {kind}"))
+    })?;
+    let dtype = untyped.dtype();
+    if !dtype.is_equiv_to(&numpy::dtype::<f64>(value.py())) {
+        return Err(value_error(format!(
+            "{name} has dtype {dtype}, expected float64"
+        )));
+    }
+    if untyped.ndim() != ndim {
+        return Err(value_error(format!(
+            "{name} has shape {}, expected {} dimension(s)",
+            shape_text(untyped.shape()),
+            ndim
+        )));
+    }
+    value
+        .cast::<PyArrayDyn<f64>>()
+        .map_err(|e| value_error(format!("{name}: {e}")))
+}
+
+/// One joint-space vector (`q` or `dq`): a float64 array or a sequence of N finite floats.
+fn state(name: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; DOF]> {
+    let mut out = [0.0; DOF];
+    if value.cast::<PyUntypedArray>().is_ok() {
+        let array = float64_array(name, value, 1)?;
+        if array.shape() != [DOF] {
+            return Err(value_error(format!(
+                "{name} has shape {}, expected ({DOF},)",
+                shape_text(array.shape())
+            )));
+        }
+        // SAFETY: the GIL is held and this module never holds a Rust borrow of a caller's
+        // array, so nothing writes the data while it is copied.
+        match unsafe { array.as_slice() } {
+            Ok(data) => out.copy_from_slice(data),
+            Err(_) => {
+                // Not contiguous (a strided view): copy through a checked borrow.
+                let view = array.readonly();
+                for (slot, x) in out.iter_mut().zip(view.as_array().iter()) {
+                    *slot = *x;
+                }
+            }
+        }
+    } else {
+        let values: Vec<f64> = value.extract().map_err(|_| {
+            value_error(format!(
+                "{name} must be a float64 NumPy array or a sequence of {DOF} floats"
+            ))
+        })?;
+        if values.len() != DOF {
+            return Err(value_error(format!(
+                "{name} has {} values, expected {DOF}",
+                values.len()
+            )));
+        }
+        out.copy_from_slice(&values);
+    }
+    if let Some(i) = out.iter().position(|x| !x.is_finite()) {
+        return Err(value_error(format!(
+            "{name}[{i}] is {}: every value must be finite",
+            out[i]
+        )));
+    }
+    Ok(out)
+}
+
+/// A batch of joint-space vectors (`Q` or `DQ`): a float64 array of shape (B, N), finite.
+fn states(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; DOF]>> {
+    let array = float64_array(name, value, 2)?;
+    let view = array.readonly();
+    let view = view.as_array();
+    if view.shape()[1] != DOF {
+        return Err(value_error(format!(
+            "{name} has shape {}, expected (B, {DOF})",
+            shape_text(view.shape())
+        )));
+    }
+    let mut out = Vec::with_capacity(view.shape()[0]);
+    for (b, row) in view.outer_iter().enumerate() {
+        let mut x = [0.0; DOF];
+        for (i, (slot, v)) in x.iter_mut().zip(row.iter()).enumerate() {
+            if !v.is_finite() {
+                return Err(value_error(format!(
+                    "{name}[{b}, {i}] is {v}: every value must be finite"
+                )));
+            }
+            *slot = *v;
+        }
+        out.push(x);
+    }
+    Ok(out)
+}
+
+/// Copies a column-major `rows` × `cols` matrix (`cols` = 1: a vector) to `out`, row-major.
+#[inline]
+fn store(source: &[f64], rows: usize, cols: usize, out: &mut [f64]) {
+    for row in 0..rows {
+        for col in 0..cols {
+            out[row * cols + col] = source[col * rows + row];
+        }
+    }
+}
+
+/// The data of an array created by this module, for filling it.
+///
+/// # Safety
+/// `array` must have been created by this module and not yet been handed to Python, so
+/// that the returned slice is the only access to its data while it is alive.
+unsafe fn data_of<'a, D: numpy::ndarray::Dimension>(
+    array: &'a Bound<'_, PyArray<f64, D>>,
+) -> PyResult<&'a mut [f64]> {
+    // SAFETY: forwarded to the caller: no other reference to the data exists.
+    unsafe { array.as_slice_mut() }
+        .map_err(|e| PyRuntimeError::new_err(format!("new array not contiguous: {e}")))
+}
+
+/// A new C-ordered float64 array of `shape`, filled from the column-major `source`.
+fn array_of<'py, D: numpy::ndarray::Dimension>(
+    py: Python<'py>,
+    shape: D,
+    source: &[f64],
+) -> PyResult<Bound<'py, PyArray<f64, D>>> {
+    let (rows, cols) = match shape.slice() {
+        [n] => (*n, 1),
+        [r, c] => (*r, *c),
+        _ => (source.len(), 1),
+    };
+    debug_assert_eq!(rows * cols, source.len());
+    // SAFETY: uninitialised until `store` below writes every one of its rows·cols
+    // elements (source has exactly that many); it is not handed out before.
+    let array = unsafe { PyArray::<f64, D>::new(py, shape, false) };
+    // SAFETY: the array was just created here and is not shared yet.
+    store(source, rows, cols, unsafe { data_of(&array) }?);
+    Ok(array)
+}
+"#;
+
+/// The Python name of the extension module of `meta`.
+fn python_module_name(meta: &ModuleMeta) -> String {
+    format!("{}_model", meta.module_name)
+}
+
+fn shape_rust(shape: &[Dim]) -> String {
+    let dims: Vec<String> = shape.iter().map(|d| d.rust()).collect();
+    format!("[{}]", dims.join(", "))
+}
+
+fn shape_python(shape: &[Dim], dof: usize, batch: bool) -> String {
+    let mut dims: Vec<String> = shape.iter().map(|d| d.size(dof).to_string()).collect();
+    if batch {
+        dims.insert(0, "B".to_owned());
+    }
+    match dims.as_slice() {
+        [one] => format!("({one},)"),
+        _ => format!("({})", dims.join(", ")),
+    }
+}
+
+fn rows_cols(shape: &[Dim]) -> (String, String) {
+    match shape {
+        [n] => (n.rust(), "1".to_owned()),
+        [r, c] => (r.rust(), c.rust()),
+        _ => ("0".to_owned(), "0".to_owned()),
+    }
+}
+
+/// The docstring of one binding (single or batch) for `dof` joints.
+fn docstring(binding: &Binding, dof: usize, batch: bool) -> String {
+    let (q, dq) = if batch { ("Q", "DQ") } else { ("q", "dq") };
+    let mut text = String::new();
+    if batch {
+        let _ = writeln!(
+            text,
+            "{} Batch over the leading axis of {q}{}, without the GIL.",
+            binding.doc,
+            if binding.needs_dq { " and DQ" } else { "" }
+        );
+    } else {
+        let _ = writeln!(text, "{}", binding.doc);
+    }
+    text.push('\n');
+    let _ = writeln!(
+        text,
+        "{q}: float64 array of shape {}{}.",
+        if batch {
+            format!("(B, {dof})")
+        } else {
+            format!("({dof},)")
+        },
+        if batch {
+            ""
+        } else {
+            " (or a sequence of floats)"
+        }
+    );
+    if binding.needs_dq {
+        let _ = writeln!(text, "{dq}: joint velocities, same shape as {q}.");
+    }
+    let _ = writeln!(
+        text,
+        "Returns {}:",
+        match binding.returns {
+            Returns::Array => "a float64 array",
+            Returns::Tuple => "a tuple of float64 arrays",
+            Returns::Dict => "a dict of float64 arrays",
+        }
+    );
+    for output in binding.outputs {
+        let _ = writeln!(
+            text,
+            "  {} {}: {}",
+            output.key,
+            shape_python(output.shape, dof, batch),
+            output.doc
+        );
+    }
+    text.push_str("Raises ValueError on a wrong shape or dtype or a non-finite value.");
+    text
+}
+
+/// `text` as Rust `///` lines indented by `indent`.
+fn rust_doc(text: &str) -> String {
+    text.lines()
+        .map(|line| {
+            if line.is_empty() {
+                "///\n".to_owned()
+            } else {
+                format!("/// {line}\n")
+            }
+        })
+        .collect()
+}
+
+/// The return value of a binding, built from `arrays` (Rust expressions of the arrays).
+fn return_expression(binding: &Binding, arrays: &[String]) -> String {
+    match binding.returns {
+        Returns::Array => format!("Ok({}.into_any())", arrays[0]),
+        Returns::Tuple => format!(
+            "Ok(PyTuple::new(py, [{}])?.into_any())",
+            arrays
+                .iter()
+                .map(|a| format!("{a}.into_any()"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Returns::Dict => {
+            let mut text = String::from("{\n        let out = PyDict::new(py);\n");
+            for (output, array) in binding.outputs.iter().zip(arrays) {
+                let _ = writeln!(
+                    text,
+                    "        out.set_item(pyo3::intern!(py, {:?}), {array})?;",
+                    output.key
+                );
+            }
+            text.push_str("        Ok(out.into_any())\n    }");
+            text
+        }
+    }
+}
+
+/// The kernel and the single and batch `#[pyfunction]`s of one binding.
+fn binding_rs(binding: &Binding, dof: usize) -> String {
+    let name = binding.name;
+    let mut text = String::new();
+    // The kernel: the one place the generated function is called.
+    let _ = writeln!(
+        text,
+        "/// Kernel of `{name}` and `{name}_batch`: `{call}`.\n\
+         #[inline(never)]\n\
+         fn {name}_kernel(q: &[f64; DOF], {dq}: &[f64; DOF]) -> {ty} {{\n    \
+             let mut value = {init};\n    \
+             {call};\n    \
+             value\n\
+         }}\n",
+        call = binding.call,
+        ty = binding.value_type,
+        init = binding.value_init,
+        dq = if binding.needs_dq { "dq" } else { "_dq" },
+    );
+    let (params, reads) = if binding.needs_dq {
+        (
+            "q: &Bound<'py, PyAny>, dq: &Bound<'py, PyAny>",
+            "let q = state(\"q\", q)?;\n    let dq = state(\"dq\", dq)?;",
+        )
+    } else {
+        (
+            "q: &Bound<'py, PyAny>",
+            "let q = state(\"q\", q)?;\n    let dq = [0.0; DOF];",
+        )
+    };
+    // Single state.
+    let arrays: Vec<String> = binding
+        .outputs
+        .iter()
+        .map(|o| {
+            format!(
+                "array_of(py, numpy::ndarray::Dim({}), {})?",
+                shape_rust(o.shape),
+                o.source
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        text,
+        "{doc}#[pyfunction]\n\
+         fn {name}<'py>(py: Python<'py>, {params}) -> PyResult<Bound<'py, PyAny>> {{\n    \
+             {reads}\n    \
+             let value = {name}_kernel(&q, &dq);\n    \
+             {ret}\n\
+         }}\n",
+        doc = rust_doc(&docstring(binding, dof, false)),
+        ret = return_expression(binding, &arrays),
+    );
+    // Batch.
+    let (batch_params, batch_reads) = if binding.needs_dq {
+        (
+            "q: &Bound<'py, PyAny>, dq: &Bound<'py, PyAny>",
+            "let q = states(\"Q\", q)?;\n    let dq = states(\"DQ\", dq)?;\n    \
+             if dq.len() != q.len() {\n        \
+                 return Err(value_error(format!(\n            \
+                     \"DQ has {} rows but Q has {}: expected the same shape\",\n            \
+                     dq.len(),\n            q.len()\n        )));\n    }",
+        )
+    } else {
+        (
+            "q: &Bound<'py, PyAny>",
+            "let q = states(\"Q\", q)?;\n    let dq = vec![[0.0; DOF]; q.len()];",
+        )
+    };
+    let mut allocations = String::new();
+    let mut stores = String::new();
+    let mut arrays = Vec::new();
+    for (k, output) in binding.outputs.iter().enumerate() {
+        let dims: Vec<String> = output.shape.iter().map(|d| d.rust()).collect();
+        let (rows, cols) = rows_cols(output.shape);
+        let _ = writeln!(
+            allocations,
+            "    // SAFETY: uninitialised until the batch loop writes all of its B·size_{k}\n    \
+             // elements (row b of every output for every b); not handed out before.\n    \
+             let array_{k} = unsafe {{\n        \
+                 PyArrayDyn::<f64>::new(py, numpy::ndarray::IxDyn(&[q.len(), {dims}]), false)\n    \
+             }};\n    \
+             // SAFETY: created just above; handed to Python only after the batch loop.\n    \
+             let data_{k} = unsafe {{ data_of(&array_{k}) }}?;\n    \
+             let size_{k} = {rows} * {cols};",
+            dims = dims.join(", ")
+        );
+        let _ = writeln!(
+            stores,
+            "            let range = b * size_{k}..(b + 1) * size_{k};\n            \
+             store({src}, {rows}, {cols}, &mut data_{k}[range]);",
+            src = output.source,
+        );
+        arrays.push(format!("array_{k}"));
+    }
+    let _ = writeln!(
+        text,
+        "{doc}#[pyfunction]\n\
+         #[pyo3(name = \"{name}_batch\")]\n\
+         fn {name}_batch<'py>(py: Python<'py>, {batch_params}) -> PyResult<Bound<'py, PyAny>> {{\n    \
+             {batch_reads}\n\
+         {allocations}    \
+             py.detach(|| {{\n        \
+                 for (b, (q, dq)) in q.iter().zip(dq.iter()).enumerate() {{\n            \
+                     let value = {name}_kernel(q, dq);\n\
+         {stores}        \
+                 }}\n    \
+             }});\n    \
+             {ret}\n\
+         }}\n",
+        doc = rust_doc(&docstring(binding, dof, true)),
+        ret = return_expression(binding, &arrays),
+    );
+    text
+}
+
+fn lib_rs(meta: &ModuleMeta) -> String {
+    let dof = meta.joint_names.len();
+    let module = python_module_name(meta);
+    let mut text = format!(
+        "//! Python module `{module}`: the generated kinematics and dynamics of robot {robot:?}\n\
+         //! as NumPy functions (generated by codegen {version}: do not edit, regenerate instead).\n\
+         //!\n\
+         //! Every function checks its input (shape, dtype float64, finite) and raises\n\
+         //! ValueError naming the argument and the problem; `*_batch` functions run\n\
+         //! without the GIL and equal a loop of single calls bit for bit.\n\n",
+        robot = meta.robot_name,
+        version = env!("CARGO_PKG_VERSION"),
+    );
+    text.push_str(LIB_PRELUDE);
+    text.push('\n');
+    for binding in BINDINGS {
+        text.push_str(&binding_rs(binding, dof));
+    }
+    let _ = writeln!(
+        text,
+        "/// Module `{module}`: functions, and the robot's constants (DOF, NAME,\n\
+         /// JOINT_NAMES, GRAVITY, joint limits).\n\
+         #[pymodule]\n\
+         fn {module}(m: &Bound<'_, PyModule>) -> PyResult<()> {{"
+    );
+    for binding in BINDINGS {
+        let _ = writeln!(
+            text,
+            "    m.add_function(wrap_pyfunction!({0}, m)?)?;\n    \
+             m.add_function(wrap_pyfunction!({0}_batch, m)?)?;",
+            binding.name
+        );
+    }
+    text.push_str(
+        "    m.add(\"DOF\", DOF)?;\n    \
+         m.add(\"NAME\", model::NAME)?;\n    \
+         m.add(\"JOINT_NAMES\", PyTuple::new(m.py(), model::JOINT_NAMES)?)?;\n    \
+         m.add(\"GRAVITY\", PyTuple::new(m.py(), model::GRAVITY)?)?;\n    \
+         let limits = model::JOINT_LIMITS;\n    \
+         m.add(\"LOWER_LIMITS\", PyTuple::new(m.py(), limits.map(|l| l.lower))?)?;\n    \
+         m.add(\"UPPER_LIMITS\", PyTuple::new(m.py(), limits.map(|l| l.upper))?)?;\n    \
+         m.add(\"VELOCITY_LIMITS\", PyTuple::new(m.py(), limits.map(|l| l.velocity))?)?;\n    \
+         m.add(\"EFFORT_LIMITS\", PyTuple::new(m.py(), limits.map(|l| l.effort))?)?;\n    \
+         Ok(())\n}\n",
+    );
+    text
+}
+
+/// Python type of a binding's return value in the stubs.
+fn stub_return(binding: &Binding) -> String {
+    match binding.returns {
+        Returns::Array => "Array".to_owned(),
+        Returns::Tuple => format!("Tuple[{}]", vec!["Array"; binding.outputs.len()].join(", ")),
+        Returns::Dict => "Dict[str, Array]".to_owned(),
+    }
+}
+
+fn stub_docstring(text: &str) -> String {
+    let body: String = text
+        .lines()
+        .map(|line| {
+            if line.is_empty() {
+                "\n".to_owned()
+            } else {
+                format!("    {line}\n")
+            }
+        })
+        .collect();
+    format!("    \"\"\"{}    \"\"\"\n", body.trim_start())
+}
+
+fn pyi(meta: &ModuleMeta) -> String {
+    let dof = meta.joint_names.len();
+    let mut text = format!(
+        "# Generated by codegen {version}: do not edit, regenerate instead.\n\
+         \"\"\"Kinematics and dynamics of robot {robot:?} ({dof} joints), generated from its URDF.\"\"\"\n\
+         \n\
+         from typing import Dict, Sequence, Tuple, Union\n\
+         \n\
+         import numpy as np\n\
+         import numpy.typing as npt\n\
+         \n\
+         Array = npt.NDArray[np.float64]\n\
+         State = Union[Array, Sequence[float]]\n\
+         \n\
+         DOF: int\n\
+         NAME: str\n\
+         JOINT_NAMES: Tuple[str, ...]\n\
+         GRAVITY: Tuple[float, float, float]\n\
+         LOWER_LIMITS: Tuple[float, ...]\n\
+         UPPER_LIMITS: Tuple[float, ...]\n\
+         VELOCITY_LIMITS: Tuple[float, ...]\n\
+         EFFORT_LIMITS: Tuple[float, ...]\n",
+        version = env!("CARGO_PKG_VERSION"),
+        robot = meta.robot_name,
+    );
+    for binding in BINDINGS {
+        let (single, batch) = if binding.needs_dq {
+            ("q: State, dq: State", "Q: Array, DQ: Array")
+        } else {
+            ("q: State", "Q: Array")
+        };
+        let ret = stub_return(binding);
+        let _ = write!(
+            text,
+            "\ndef {name}({single}) -> {ret}:\n{doc}    ...\n\
+             \ndef {name}_batch({batch}) -> {ret}:\n{batch_doc}    ...\n",
+            name = binding.name,
+            doc = stub_docstring(&docstring(binding, dof, false)),
+            batch_doc = stub_docstring(&docstring(binding, dof, true)),
+        );
+    }
+    text
+}
+
+fn cargo_toml(meta: &ModuleMeta) -> String {
+    format!(
+        "# Generated by codegen {version}: do not edit, regenerate instead.\n\
+         [package]\n\
+         name = {name}\n\
+         version = \"0.1.0\"\n\
+         edition = \"2021\"\n\
+         publish = false\n\
+         description = {description}\n\
+         \n\
+         [lib]\n\
+         name = {lib}\n\
+         crate-type = [\"cdylib\"]\n\
+         \n\
+         [dependencies]\n\
+         robot-model = {{ path = {path} }}\n\
+         # abi3-py39: one wheel for every CPython >= 3.9.\n\
+         pyo3 = {{ version = \"0.30\", features = [\"extension-module\", \"abi3-py39\"] }}\n\
+         numpy = \"0.30\"\n\
+         \n\
+         # A standalone crate, not part of any enclosing workspace.\n\
+         [workspace]\n\
+         \n\
+         [profile.release]\n\
+         opt-level = 3\n\
+         codegen-units = 1\n",
+        version = env!("CARGO_PKG_VERSION"),
+        name = toml_string(&format!("{}-model-python", meta.module_name)),
+        lib = toml_string(&python_module_name(meta)),
+        description = toml_string(&format!(
+            "Python module of the generated kinematics and dynamics of robot {}",
+            meta.robot_name
+        )),
+        path = toml_string(ROBOT_MODEL_PATH),
+    )
+}
+
+fn pyproject_toml(meta: &ModuleMeta) -> String {
+    format!(
+        "# Generated by codegen {version}: do not edit, regenerate instead.\n\
+         # pip install <this directory>   (builds with maturin; needs cargo)\n\
+         [build-system]\n\
+         requires = [\"maturin>=1.16,<2\"]\n\
+         build-backend = \"maturin\"\n\
+         \n\
+         [project]\n\
+         name = {name}\n\
+         version = \"0.1.0\"\n\
+         description = {description}\n\
+         requires-python = \">=3.9\"\n\
+         dependencies = [\"numpy>=1.21\"]\n\
+         classifiers = [\n    \
+             \"Programming Language :: Rust\",\n    \
+             \"Programming Language :: Python :: Implementation :: CPython\",\n\
+         ]\n\
+         \n\
+         [tool.maturin]\n\
+         module-name = {module}\n",
+        version = env!("CARGO_PKG_VERSION"),
+        name = toml_string(&format!("{}-model", meta.module_name.replace('_', "-"))),
+        module = toml_string(&python_module_name(meta)),
+        description = toml_string(&format!(
+            "Generated kinematics and dynamics of robot {} (NumPy)",
+            meta.robot_name
+        )),
+    )
+}
+
+/// Writes the PyO3 + maturin project of the Python module `<module_name>_model` into
+/// `dir` (created if missing): `pyproject.toml`, `Cargo.toml`, `src/lib.rs`,
+/// `src/model.rs` and the stubs `<module_name>_model.pyi`. `pip install dir` builds
+/// and installs it.
+pub fn emit_python_project(
+    dir: &Path,
+    module: &EmittedModule,
+    meta: &ModuleMeta,
+) -> Result<(), EmitError> {
+    if !super::module_text::is_identifier(&meta.module_name) {
+        return Err(EmitError::InvalidModuleName(meta.module_name.clone()));
+    }
+    if meta.joint_names.is_empty() {
+        return Err(EmitError::NoJoints);
+    }
+    let src = dir.join("src");
+    std::fs::create_dir_all(&src).map_err(|source| EmitError::Io {
+        path: src.display().to_string(),
+        source,
+    })?;
+    write_file(&dir.join("pyproject.toml"), &pyproject_toml(meta))?;
+    write_file(&dir.join("Cargo.toml"), &cargo_toml(meta))?;
+    write_file(&src.join("lib.rs"), &lib_rs(meta))?;
+    write_file(&src.join("model.rs"), &module.code)?;
+    write_file(
+        &dir.join(format!("{}.pyi", python_module_name(meta))),
+        &pyi(meta),
+    )?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_binding_output_has_a_unique_key_and_a_known_shape() {
+        for binding in BINDINGS {
+            let mut keys: Vec<&str> = binding.outputs.iter().map(|o| o.key).collect();
+            keys.sort_unstable();
+            keys.dedup();
+            assert_eq!(keys.len(), binding.outputs.len(), "{}", binding.name);
+            assert!(binding
+                .outputs
+                .iter()
+                .all(|o| matches!(o.shape.len(), 1 | 2)));
+            assert!(binding.returns != Returns::Array || binding.outputs.len() == 1);
+        }
+    }
+
+    #[test]
+    fn docstring_names_batch_shapes() {
+        let text = docstring(&BINDINGS[0], 7, true);
+        assert!(text.contains("Q: float64 array of shape (B, 7)"), "{text}");
+        assert!(text.contains("M (B, 7, 7)"), "{text}");
+    }
+}

@@ -1,0 +1,222 @@
+"""The generated Python module (`codegen generate … --python DIR`, pip-installed) is right.
+
+For the Panda (→ panda_hand_tcp), the UR5 (→ tool0) and arm7:
+- `terms` and every single-term function agree with Pinocchio on 100 random states,
+  elementwise |ours − pinocchio| ≤ 1e-10 + 1e-9·|pinocchio| (the C-ABI tolerance);
+- every `<f>_batch` equals the loop of single calls bit for bit (np.array_equal);
+- `terms_batch` releases the GIL: a Python thread keeps running during the batch;
+- wrong shapes, dtypes, types and non-finite values raise ValueError naming the problem.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import zlib
+
+import numpy as np
+import pytest
+
+from pinocchio_oracle import PinocchioChain
+from python_module import build_module
+from robot_catalog import CHAINS
+from tracking_metrics import report
+
+STATES = 100
+RTOL, ATOL = 1e-9, 1e-10
+PYTHON_CHAINS = [case for case in CHAINS if case.name in ("panda_tcp", "ur5", "arm7")]
+# terms key → ModelTerms field of the oracle.
+TERM_FIELDS = {"M": "mass_matrix", "c": "coriolis", "g": "gravity", "J": "jacobian",
+               "jdqd": "jacobian_dot_qdot", "pos": "position", "rot": "rotation"}
+
+
+class Module:
+    """One robot's generated Python module, its Pinocchio oracle and random states."""
+
+    def __init__(self, case):
+        self.name = case.name
+        urdf = case.urdf()
+        self.module = build_module(urdf, case.name, case.base, case.tip)
+        self.oracle = PinocchioChain(urdf, case.resolved_base(), case.resolved_tip(),
+                                     list(self.module.JOINT_NAMES))
+        rng = np.random.default_rng(zlib.crc32(("python" + case.name).encode()))
+        self.states = [self.oracle.random_state(rng) for _ in range(STATES)]
+        self.Q = np.array([q for q, _ in self.states])
+        self.DQ = np.array([dq for _, dq in self.states])
+
+
+@pytest.fixture(scope="module", params=PYTHON_CHAINS, ids=lambda case: case.name)
+def robot(request) -> Module:
+    return Module(request.param)
+
+
+def scaled_error(ours: np.ndarray, reference: np.ndarray) -> float:
+    return float(np.max(np.abs(ours - reference) / (ATOL / RTOL + np.abs(reference))))
+
+
+def test_module_describes_the_robot(robot):
+    m = robot.module
+    assert m.DOF == robot.oracle.dof == len(m.JOINT_NAMES)
+    assert m.GRAVITY == (0.0, 0.0, -9.81)
+    lower, upper = robot.oracle.position_limits()
+    np.testing.assert_array_equal(np.array(m.LOWER_LIMITS), lower)
+    np.testing.assert_array_equal(np.array(m.UPPER_LIMITS), upper)
+
+
+def test_terms_agree_with_pinocchio(robot):
+    worst = dict.fromkeys(TERM_FIELDS, 0.0)
+    for q, dq in robot.states:
+        ours = robot.module.terms(q, dq)
+        assert set(ours) == set(TERM_FIELDS)
+        reference = robot.oracle.terms(q, dq)
+        for key, field in TERM_FIELDS.items():
+            expected = getattr(reference, field)
+            assert ours[key].shape == expected.shape and ours[key].dtype == np.float64
+            np.testing.assert_allclose(ours[key], expected, rtol=RTOL, atol=ATOL, err_msg=f"terms[{key!r}]")
+            worst[key] = max(worst[key], scaled_error(ours[key], expected))
+    for key, value in worst.items():
+        report("python module vs pinocchio", robot.name, term=key, worst_scaled_error=value,
+               states=len(robot.states))
+
+
+def test_terms_are_separate_arrays(robot):
+    q, dq = robot.states[0]
+    ours = robot.module.terms(q, dq)
+    for key, array in ours.items():
+        assert array.flags.c_contiguous and array.flags.owndata and array.flags.writeable, key
+
+
+def test_single_term_functions_agree_with_pinocchio(robot):
+    m = robot.module
+    for q, dq in robot.states:
+        reference = robot.oracle.terms(q, dq)
+        position, rotation = m.forward_kinematics(q)
+        checks = {
+            "position": position, "rotation": rotation, "jacobian": m.jacobian(q),
+            "jacobian_derivative": m.jacobian_derivative(q, dq),
+            "jacobian_dot_qdot": m.jacobian_dot_qdot(q, dq), "mass_matrix": m.mass_matrix(q),
+            "coriolis": m.coriolis(q, dq), "gravity": m.gravity(q),
+        }
+        for field, ours in checks.items():
+            np.testing.assert_allclose(ours, getattr(reference, field), rtol=RTOL, atol=ATOL, err_msg=field)
+
+
+def test_terms_accepts_sequences_and_strided_arrays(robot):
+    q, dq = robot.states[1]
+    expected = robot.module.terms(q, dq)
+    strided_q = np.repeat(q, 2)[::2]
+    assert not strided_q.flags.c_contiguous
+    for args in [(list(q), tuple(dq)), (strided_q, dq)]:
+        got = robot.module.terms(*args)
+        for key in expected:
+            np.testing.assert_array_equal(got[key], expected[key])
+
+
+def single_results(module, function: str, q, dq):
+    """One single call, normalised to a dict of arrays."""
+    takes_dq = function in ("terms", "jacobian_derivative", "jacobian_dot_qdot", "coriolis")
+    result = getattr(module, function)(q, dq) if takes_dq else getattr(module, function)(q)
+    if isinstance(result, dict):
+        return result, takes_dq
+    if isinstance(result, tuple):
+        return dict(enumerate(result)), takes_dq
+    return {0: result}, takes_dq
+
+
+@pytest.mark.parametrize("function", ["terms", "forward_kinematics", "jacobian", "jacobian_derivative",
+                                      "jacobian_dot_qdot", "mass_matrix", "coriolis", "gravity"])
+def test_batch_equals_single_calls_bit_for_bit(robot, function):
+    m = robot.module
+    singles = [single_results(m, function, q, dq)[0] for q, dq in robot.states]
+    _, takes_dq = single_results(m, function, *robot.states[0])
+    batch = getattr(m, f"{function}_batch")(robot.Q, robot.DQ) if takes_dq \
+        else getattr(m, f"{function}_batch")(robot.Q)
+    batch = batch if isinstance(batch, dict) else dict(enumerate(batch)) if isinstance(batch, tuple) else {0: batch}
+    assert set(batch) == set(singles[0])
+    for key, stacked in batch.items():
+        assert stacked.shape == (len(robot.states),) + singles[0][key].shape
+        for b, single in enumerate(singles):
+            assert np.array_equal(stacked[b], single[key]), f"{function}[{key!r}] row {b}"
+
+
+def test_empty_batch_has_the_right_shapes(robot):
+    n = robot.module.DOF
+    empty = np.zeros((0, n))
+    out = robot.module.terms_batch(empty, empty)
+    assert out["M"].shape == (0, n, n) and out["J"].shape == (0, 6, n) and out["pos"].shape == (0, 3)
+
+
+def test_terms_batch_releases_the_gil(robot):
+    """A Python thread counting while terms_batch runs in another one: with the GIL held
+    through the batch it could not run at all; here it keeps running throughout."""
+    states = 20_000
+    rng = np.random.default_rng(7)
+    Q = rng.uniform(-1, 1, (states, robot.module.DOF))
+    started = time.perf_counter()
+    robot.module.terms_batch(Q, Q)
+    one_batch = time.perf_counter() - started
+    stamps: list[float] = []
+    window: list[float] = []
+
+    def worker():
+        window.append(time.perf_counter())
+        for _ in range(5):
+            robot.module.terms_batch(Q, Q)
+        window.append(time.perf_counter())
+
+    thread = threading.Thread(target=worker)
+    thread.start()
+    while thread.is_alive():
+        stamps.append(time.perf_counter())
+    thread.join()
+    inside = np.array([t for t in stamps if window[0] <= t <= window[1]])
+    assert len(inside) > 2, "the counting thread never ran during the batches"
+    longest_gap = float(np.max(np.diff(np.concatenate([[window[0]], inside, [window[1]]]))))
+    report("python module GIL release", robot.name, batch_seconds=one_batch, longest_gap_seconds=longest_gap)
+    # Held GIL: one gap ≥ the whole batch (5 × one_batch). Released: gaps of a switch interval.
+    assert longest_gap < 0.5 * (window[1] - window[0]), (longest_gap, window[1] - window[0])
+
+
+def bad_inputs(n: int):
+    good = np.zeros(n)
+    nan, inf = good.copy(), good.copy()
+    nan[1], inf[n - 1] = np.nan, -np.inf
+    return [
+        ((np.zeros(n + 1), good), f"q has shape ({n + 1},), expected ({n},)"),
+        ((good, np.zeros(n - 1)), f"dq has shape ({n - 1},), expected ({n},)"),
+        ((np.zeros((n, 1)), good), "q has shape"),
+        ((np.zeros(n, dtype=np.float32), good), "q has dtype float32, expected float64"),
+        ((np.zeros(n, dtype=np.int64), good), "q has dtype int64, expected float64"),
+        ((good, nan), "dq[1] is NaN"),
+        ((inf, good), f"q[{n - 1}] is -inf"),
+        (("not a state", good), "q must be a float64 NumPy array or a sequence"),
+        (([0.0] * (n + 2), good), f"q has {n + 2} values, expected {n}"),
+        ((None, good), "q must be"),
+    ]
+
+
+def test_bad_single_input_raises_value_error(robot):
+    for args, message in bad_inputs(robot.module.DOF):
+        with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)").replace("[", r"\[")):
+            robot.module.terms(*args)
+    with pytest.raises(ValueError, match="q must be"):
+        robot.module.gravity({"q": 1})
+
+
+def test_bad_batch_input_raises_value_error(robot):
+    n = robot.module.DOF
+    Q = np.zeros((4, n))
+    nan = Q.copy()
+    nan[2, 3] = np.nan
+    cases = [
+        ((np.zeros((4, n + 1)), Q), rf"Q has shape \(4, {n + 1}\), expected \(B, {n}\)"),
+        ((Q, np.zeros((3, n))), "DQ has 3 rows but Q has 4"),
+        ((np.zeros(n), Q), "Q has shape"),
+        ((np.zeros((2, 2, n)), Q), "expected 2 dimension"),
+        ((Q.astype(np.float32), Q), "Q has dtype float32"),
+        ((Q, nan), r"DQ\[2, 3\] is NaN"),
+        ((Q.tolist(), Q), "Q must be a float64 NumPy array"),
+    ]
+    for args, message in cases:
+        with pytest.raises(ValueError, match=message):
+            robot.module.terms_batch(*args)
