@@ -3,7 +3,7 @@
 - libcosim (Open Simulation Platform, PyPI `libcosimpy`) closes the controller–plant loop
   of arm7 and the Panda (circle reference, operational-space inverse dynamics, 1 s at
   1 ms); FMPy running libcosim's coupling scheme (libcosim_master.run_fmpy_jacobi) gives
-  the same plant state and torques to ≤ 1e-9 (relative, floor 1). The project's
+  the same plant state and torques to ≤ 2e-11 (relative, floor 1; issue 13 asks ≤ 1e-9). The project's
   Gauss–Seidel master (cosim.py) applies each torque one step earlier: its run differs by
   far more than that, so the comparison would catch a shifted or wrongly wired loop, and
   both track the circle equally well.
@@ -29,7 +29,8 @@ from tracking_metrics import report
 
 STOP_TIME, STEP = 1.0, 1e-3
 CIRCLE = {"reference": 2}
-TOLERANCE = 1e-9
+# Issue 13 asks for ≤ 1e-9; measured worst 2.3e-12 (arm7 τ), so the test holds it to 10× that.
+TOLERANCE = 2e-11
 FMUS = [(robot, role) for robot in ("arm7", "panda", "ur5") for role in ("controller", "plant")]
 
 
