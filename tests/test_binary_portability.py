@@ -42,8 +42,8 @@ fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
 fmi2GetBooleanStatus fmi2GetStringStatus
 """.split())
 FMUS = [(robot, role) for robot in ("arm7", "panda", "ur5") for role in ("controller", "plant")]
-# One generated cdylib per kind of chain: the project's arm and two third-party robots.
-CDYLIB_CHAINS = [case for case in CHAINS if case.name in ("arm7", "panda_tcp", "ur5")]
+# Every chain the Pinocchio agreement tests build (the builds are shared: same target dir).
+CDYLIB_CHAINS = CHAINS
 
 
 class ElfFacts:
