@@ -40,11 +40,19 @@ fn project_has_every_binding_in_code_and_stubs() {
                 lib.contains(&format!("wrap_pyfunction!({exposed}, m)")),
                 "{exposed} not registered"
             );
-            assert!(stubs.contains(&format!("def {exposed}(")), "{exposed} not in stubs");
+            assert!(
+                stubs.contains(&format!("def {exposed}(")),
+                "{exposed} not in stubs"
+            );
         }
     }
-    for key in ["\"M\"", "\"c\"", "\"g\"", "\"J\"", "\"jdqd\"", "\"pos\"", "\"rot\""] {
-        assert!(lib.contains(&format!("intern!(py, {key})")), "terms key {key}");
+    for key in [
+        "\"M\"", "\"c\"", "\"g\"", "\"J\"", "\"jdqd\"", "\"pos\"", "\"rot\"",
+    ] {
+        assert!(
+            lib.contains(&format!("intern!(py, {key})")),
+            "terms key {key}"
+        );
     }
     assert!(lib.contains("py.detach("), "batches must release the GIL");
     std::fs::remove_dir_all(&dir).ok();
