@@ -7,7 +7,7 @@ FMUs step from t to t + h with the inputs they hold, then every connection is tr
 connections are transferred once per FMU before leaving it, so the controller starts from
 the plant's initial state and the plant from the controller's first torque. So the torque
 applied over [t, t + h] is the controller's output after its own step to t, computed from
-q(t − h): one communication step later than with the Gauss–Seidel master of cosim.py.
+q(t − h): one communication step later than with the Gauss–Seidel master of mil.cosim.
 
 `run_libcosim` and `run_fmpy_jacobi` run that scheme with the two engines and record the
 Real outputs of both FMUs right after every step, t = h … stop_time.
@@ -26,7 +26,7 @@ from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
-from cosim import Accessor, CoSimulationError, FmuInstance, vector_names
+from mil.cosim import Accessor, CoSimulationError, FmuInstance, vector_names
 
 
 @dataclass

@@ -4,7 +4,7 @@
   of arm7 and the Panda (circle reference, operational-space inverse dynamics, 1 s at
   1 ms); FMPy running libcosim's coupling scheme (libcosim_master.run_fmpy_jacobi) gives
   the same plant state and torques to ≤ 2e-11 (relative, floor 1; issue 13 asks ≤ 1e-9). The project's
-  Gauss–Seidel master (cosim.py) applies each torque one step earlier: its run differs by
+  Gauss–Seidel master (mil.cosim) applies each torque one step earlier: its run differs by
   far more than that, so the comparison would catch a shifted or wrongly wired loop, and
   both track the circle equally well.
 - `fmutool -check` (PyPI fmu-manipulation-toolbox: XSD and semantic checks) reports no
@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cosim import CoSimulation
+from mil.cosim import CoSimulation
 from libcosim_master import run_fmpy_jacobi, run_libcosim, worst_relative_difference
 from repo_paths import fmu_path
 from tracking_metrics import report
