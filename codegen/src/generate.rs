@@ -11,7 +11,10 @@ use sha2::{Digest, Sha256};
 use thiserror::Error;
 use urdf_model::{Chain, ChainJointKind, ChainOptions, ChainReport, Transform, UrdfError};
 
+use symbolic::{Expr, Graph};
+
 use crate::emit::{self, EmitError, EmittedModule, ModuleMeta};
+use crate::ModelExprs;
 
 /// Options of one code generation run.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,6 +68,11 @@ pub struct Generated {
     pub module: EmittedModule,
     /// The emitter's metadata (needed to wrap the module in a crate).
     pub meta: ModuleMeta,
+    /// The expression graph the module was emitted from (for other back-ends, e.g.
+    /// [`emit::emit_c`]).
+    pub graph: Graph,
+    /// The model's terms as nodes of `graph`.
+    pub exprs: ModelExprs<Expr>,
     /// Human-readable report: chain, lumping, snapping, operation counts, timings.
     pub report: String,
 }
@@ -163,6 +171,8 @@ pub fn generate_module_with_progress(
         chain_report,
         module,
         meta,
+        graph,
+        exprs,
         report,
     })
 }

@@ -19,7 +19,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Derive the model and write a Rust module (--module) or a ready-to-build crate (--crate).
+    /// Derive the model and write a Rust module (--module), a ready-to-build crate with C ABI,
+    /// libraries, C/C++ headers, CMake and pkg-config files (--crate), and/or C99 source (--c).
     Generate {
         #[command(flatten)]
         chain: ChainArgs,
@@ -39,15 +40,15 @@ enum Command {
         #[arg(long)]
         name: Option<String>,
         /// Write the module to this file.
-        #[arg(
-            long,
-            conflicts_with = "crate_dir",
-            required_unless_present = "crate_dir"
-        )]
+        #[arg(long, required_unless_present_any = ["crate_dir", "c_dir"])]
         module: Option<PathBuf>,
-        /// Write a crate (module + C ABI + robot.h) into this directory.
+        /// Write a crate (module, C ABI, <name>.h, <name>.hpp, CMake and pkg-config files)
+        /// into this directory.
         #[arg(long = "crate")]
         crate_dir: Option<PathBuf>,
+        /// Write the model as C99 source, <name>.h and <name>.c, into this directory.
+        #[arg(long = "c")]
+        c_dir: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
@@ -111,6 +112,7 @@ fn run(cli: Cli) -> Result<(), String> {
             name,
             module,
             crate_dir,
+            c_dir,
             quiet,
         } => {
             let text = read_urdf(&chain.urdf)?;
@@ -139,6 +141,17 @@ fn run(cli: Cli) -> Result<(), String> {
                 emit::emit_crate(&dir, &generated.module, &generated.meta)
                     .map_err(|e| e.to_string())?;
                 progress(&format!("wrote crate {}", dir.display()));
+            }
+            if let Some(dir) = c_dir {
+                let source = emit::emit_c(&generated.graph, &generated.exprs, &generated.meta)
+                    .map_err(|e| e.to_string())?;
+                emit::write_c_files(&dir, &source).map_err(|e| e.to_string())?;
+                progress(&format!(
+                    "wrote {} and {} in {}",
+                    source.header_name,
+                    source.source_name,
+                    dir.display()
+                ));
             }
             if !quiet {
                 eprint!("{}", generated.report);

@@ -1,6 +1,6 @@
-//! The emitted crate builds, and both its Rust API and its C ABI compute bit for bit
-//! what the symbolic graph evaluates to (the emitted code performs the same
-//! operations in the same order).
+//! The emitted crate builds, and its Rust API, its C ABI and the C99 source of the
+//! same model compute bit for bit what the symbolic graph evaluates to (the emitted
+//! code performs the same operations in the same order), split or not.
 
 #[path = "emit_fixture.rs"]
 mod emit_fixture;
@@ -8,7 +8,10 @@ mod emit_fixture;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use codegen::emit::{emit_crate, emit_module, emit_module_with, EmitError, EmitOptions};
+use codegen::emit::{
+    emit_c, emit_c_with, emit_crate, emit_module, emit_module_with, write_c_files, EmitError,
+    EmitOptions,
+};
 use emit_fixture::{planar_meta, planar_two_link};
 use symbolic::Expr;
 
@@ -41,18 +44,24 @@ fn main() {
 }
 "#;
 
-/// Calls the C ABI: NULL handling, then every term in the `robot_terms` layout.
+/// Calls the C ABI: NULL handling, then every term in the `planar2_terms` layout,
+/// then J̇ (in-place: the output buffer overlaps the input `q`).
 const MAIN_C: &str = r#"#include <stdio.h>
-#include "robot.h"
+#include "planar2.h"
 int main(void) {
-    double q[ROBOT_DOF] = {0.7, -1.3}, dq[ROBOT_DOF] = {0.25, 2.0};
-    double terms[ROBOT_TERMS_SIZE], m[ROBOT_DOF * ROBOT_DOF];
-    if (robot_dof() != ROBOT_DOF) return 2;
-    if (robot_mass_matrix(NULL, m) != -1 || robot_terms(q, NULL, terms) != -1) return 3;
-    if (robot_terms(q, dq, terms) != 0 || robot_mass_matrix(q, m) != 0) return 4;
-    for (int i = 0; i < ROBOT_DOF * ROBOT_DOF; ++i)
-        if (m[i] != terms[ROBOT_TERMS_MASS_MATRIX + i]) return 5;
-    for (int i = 0; i < ROBOT_TERMS_SIZE; ++i) printf("%.17g\n", terms[i]);
+    double q[PLANAR2_DOF] = {0.7, -1.3}, dq[PLANAR2_DOF] = {0.25, 2.0};
+    double terms[PLANAR2_TERMS_SIZE], m[PLANAR2_DOF * PLANAR2_DOF], jd[6 * PLANAR2_DOF];
+    int i;
+    if (planar2_dof() != PLANAR2_DOF) return 2;
+    if (planar2_mass_matrix(NULL, m) != -1 || planar2_terms(q, NULL, terms) != -1) return 3;
+    if (planar2_terms(q, dq, terms) != 0 || planar2_mass_matrix(q, m) != 0) return 4;
+    for (i = 0; i < PLANAR2_DOF * PLANAR2_DOF; ++i)
+        if (m[i] != terms[PLANAR2_TERMS_MASS_MATRIX + i]) return 5;
+    for (i = 0; i < PLANAR2_TERMS_SIZE; ++i) printf("%.17g\n", terms[i]);
+    jd[0] = q[0];
+    jd[1] = q[1];
+    if (planar2_jacobian_derivative(jd, dq, jd) != 0) return 6;
+    for (i = 0; i < 6 * PLANAR2_DOF; ++i) printf("%.17g\n", jd[i]);
     return 0;
 }
 "#;
@@ -143,7 +152,7 @@ fn check_crate(dir_name: &str, options: &EmitOptions) -> PathBuf {
     run(Command::new("cc")
         .arg(dir.join("main.c"))
         .arg("-I")
-        .arg(&dir)
+        .arg(dir.join("include"))
         .arg("-L")
         .arg(&lib_dir)
         .arg("-lplanar2_model")
@@ -151,8 +160,70 @@ fn check_crate(dir_name: &str, options: &EmitOptions) -> PathBuf {
         .arg("-o")
         .arg(&exe));
     let c = run(&mut Command::new(&exe));
-    assert_eq!(parse_lines(&c.stdout), expected_values(false));
+    assert_eq!(parse_lines(&c.stdout), expected_values(true));
+
+    // The C99 source of the same model, through the same header and test program.
+    let (graph, exprs) = planar_two_link();
+    let source = emit_c_with(&graph, &exprs, &planar_meta(), options).unwrap();
+    let header = std::fs::read_to_string(dir.join("include/planar2.h")).unwrap();
+    assert_eq!(
+        source.header, header,
+        "one header for the crate and the C99 source"
+    );
+    let c99_dir = dir.join("c99");
+    write_c_files(&c99_dir, &source).unwrap();
+    let c99_exe = dir.join("target/c99_check");
+    run(Command::new("cc")
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-pedantic",
+            "-Werror",
+            "-O2",
+        ])
+        .arg(dir.join("main.c"))
+        .arg(c99_dir.join("planar2.c"))
+        .arg("-I")
+        .arg(&c99_dir)
+        .arg("-lm")
+        .arg("-o")
+        .arg(&c99_exe));
+    let c99 = run(&mut Command::new(&c99_exe));
+    assert_eq!(parse_lines(&c99.stdout), expected_values(true));
     dir
+}
+
+#[test]
+fn c99_source_has_the_rust_modules_header_comment_and_functions() {
+    let (graph, exprs) = planar_two_link();
+    let meta = planar_meta();
+    let module = emit_module(&graph, &exprs, &meta).unwrap();
+    let source = emit_c(&graph, &exprs, &meta).unwrap();
+    assert_eq!(source.op_counts, module.op_counts);
+    let rust_header: String = module
+        .code
+        .lines()
+        .take_while(|line| line.starts_with("//"))
+        .map(|line| format!("{line}\n"))
+        .collect();
+    assert!(source.source.starts_with(&rust_header));
+    assert!(source.header.starts_with(&rust_header));
+    for function in &module.functions {
+        let definition = format!("int planar2_{}(", function.name);
+        assert!(source.source.contains(&definition), "{definition}");
+        let declaration = format!("int planar2_{}(", function.name);
+        assert!(source.header.contains(&declaration), "{declaration}");
+    }
+    assert!(!source.source.contains("malloc"));
+    assert_eq!(
+        source
+            .source
+            .lines()
+            .filter(|l| l.starts_with("#include"))
+            .collect::<Vec<_>>(),
+        ["#include \"planar2.h\"", "#include <math.h>"]
+    );
 }
 
 #[test]

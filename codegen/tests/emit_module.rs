@@ -171,19 +171,13 @@ fn invalid_input_is_a_typed_error() {
     velocity_in_mass.mass_matrix[1][1] = graph.variable("dq[0]");
     assert!(matches!(
         emit_module(&graph, &velocity_in_mass, &planar_meta()),
-        Err(EmitError::UnexpectedVariable {
-            function: "mass_matrix",
-            ..
-        })
+        Err(EmitError::UnexpectedVariable { ref function, .. }) if function == "mass_matrix"
     ));
     let mut out_of_range = exprs;
     out_of_range.gravity[0] = graph.variable("q[2]");
     assert!(matches!(
         emit_module(&graph, &out_of_range, &planar_meta()),
-        Err(EmitError::UnexpectedVariable {
-            function: "gravity",
-            ..
-        })
+        Err(EmitError::UnexpectedVariable { ref function, .. }) if function == "gravity"
     ));
     let tiny = Graph::new();
     assert!(matches!(

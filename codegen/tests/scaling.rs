@@ -5,18 +5,18 @@
 
 use codegen::{generate_module, Options};
 
-fn op_counts(dof: usize) -> Vec<(&'static str, usize)> {
+fn op_counts(dof: usize) -> Vec<(String, usize)> {
     let urdf = urdf_model::spatial_chain_urdf(dof);
     let generated = generate_module(&urdf, &Options::default()).expect("test arm generates");
     generated
         .module
         .op_counts
         .iter()
-        .map(|count| (count.function, count.ops.total))
+        .map(|count| (count.function.clone(), count.ops.total))
         .collect()
 }
 
-fn count_of(counts: &[(&'static str, usize)], function: &str) -> f64 {
+fn count_of(counts: &[(String, usize)], function: &str) -> f64 {
     counts
         .iter()
         .find(|(name, _)| *name == function)

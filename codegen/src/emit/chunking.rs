@@ -4,19 +4,20 @@
 //! so bodies longer than a threshold are cut into consecutive parts of at most
 //! `max_lets` `let`s. A value defined in one part and read in a later one travels
 //! through a scratch array: the defining part stores it (`w[k] = xN;`), the reading
-//! part loads it (`let xN = w[k];`). Each output assignment goes to the part that
+//! part loads it (`let xN = w[k];`). Works on language-neutral [`Statement`]s, so the
+//! Rust and C back-ends split identically. Each output assignment goes to the part that
 //! defines the last value it reads. Operations and their order are unchanged, so
 //! results are bit-identical to the unsplit body.
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use super::straight_line::StraightLineBody;
+use super::straight_line::{Statement, StraightLineBody};
 
 /// One part of a split body.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Part {
-    /// Statements, without indentation: loads, `let`s, output writes, stores.
-    pub statements: Vec<String>,
+    /// Loads, bindings, output writes, stores.
+    pub statements: Vec<Statement>,
 }
 
 /// A body split into parts sharing a scratch array of `scratch_len` doubles.
@@ -56,15 +57,6 @@ fn value_names(text: &str) -> impl Iterator<Item = &str> {
     })
 }
 
-/// Names a `let` defines: `let xN = …;` or `let (xS, xC) = …;`.
-fn defined_names(statement: &str) -> Vec<&str> {
-    let head = statement
-        .strip_prefix("let ")
-        .and_then(|rest| rest.split(" = ").next())
-        .unwrap_or("");
-    value_names(head).collect()
-}
-
 /// Values moving between parts: their scratch slots, and per part what it loads/stores.
 struct Transfers<'a> {
     slot_of: BTreeMap<&'a str, usize>,
@@ -96,12 +88,12 @@ pub(crate) fn split_body(body: &StraightLineBody, max_lets: usize) -> Option<Spl
     let part_count = body.lets.len().div_ceil(max_lets);
     let mut defined_in: BTreeMap<&str, usize> = BTreeMap::new();
     for (index, statement) in body.lets.iter().enumerate() {
-        for name in defined_names(statement) {
+        for name in statement.defined_names() {
             defined_in.insert(name, index / max_lets);
         }
     }
-    let mut lets: Vec<Vec<&str>> = vec![Vec::new(); part_count];
-    let mut writes: Vec<Vec<&str>> = vec![Vec::new(); part_count];
+    let mut lets: Vec<Vec<&Statement>> = vec![Vec::new(); part_count];
+    let mut writes: Vec<Vec<&Statement>> = vec![Vec::new(); part_count];
     let mut transfers = Transfers {
         slot_of: BTreeMap::new(),
         loads: vec![Vec::new(); part_count],
@@ -110,7 +102,7 @@ pub(crate) fn split_body(body: &StraightLineBody, max_lets: usize) -> Option<Spl
     };
     for (index, statement) in body.lets.iter().enumerate() {
         let part = index / max_lets;
-        for name in value_names(statement) {
+        for name in value_names(statement.read_text()) {
             if let Some(&from) = defined_in.get(name) {
                 if from != part {
                     transfers.import(name, from, part);
@@ -120,11 +112,11 @@ pub(crate) fn split_body(body: &StraightLineBody, max_lets: usize) -> Option<Spl
         lets[part].push(statement);
     }
     for statement in &body.writes {
-        let part = value_names(statement)
+        let part = value_names(statement.read_text())
             .filter_map(|name| defined_in.get(name).copied())
             .max()
             .unwrap_or(0);
-        for name in value_names(statement) {
+        for name in value_names(statement.read_text()) {
             if let Some(&from) = defined_in.get(name) {
                 if from != part {
                     transfers.import(name, from, part);
@@ -133,24 +125,29 @@ pub(crate) fn split_body(body: &StraightLineBody, max_lets: usize) -> Option<Spl
         }
         writes[part].push(statement);
     }
-    let parts = (0..part_count)
-        .map(|p| {
-            let mut statements = Vec::new();
-            statements.extend(
-                transfers.loads[p]
-                    .iter()
-                    .map(|(name, slot)| format!("let {name} = w[{slot}];")),
-            );
-            statements.extend(lets[p].iter().map(|s| (*s).to_owned()));
-            statements.extend(writes[p].iter().map(|s| (*s).to_owned()));
-            statements.extend(
-                transfers.stores[p]
-                    .iter()
-                    .map(|(name, slot)| format!("w[{slot}] = {name};")),
-            );
-            Part { statements }
-        })
-        .collect();
+    let parts =
+        (0..part_count)
+            .map(|p| {
+                let mut statements = Vec::new();
+                statements.extend(
+                    transfers.loads[p]
+                        .iter()
+                        .map(|(name, slot)| Statement::Load {
+                            name: (*name).to_owned(),
+                            slot: *slot,
+                        }),
+                );
+                statements.extend(lets[p].iter().map(|s| (*s).clone()));
+                statements.extend(writes[p].iter().map(|s| (*s).clone()));
+                statements.extend(transfers.stores[p].iter().map(|(name, slot)| {
+                    Statement::Store {
+                        name: (*name).to_owned(),
+                        slot: *slot,
+                    }
+                }));
+                Part { statements }
+            })
+            .collect();
     Some(SplitBody {
         parts,
         scratch_len: transfers.slot_of.len(),
@@ -160,36 +157,56 @@ pub(crate) fn split_body(body: &StraightLineBody, max_lets: usize) -> Option<Spl
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::emit::straight_line::Dialect;
+
+    fn let_(name: &str, value: &str) -> Statement {
+        Statement::Let {
+            name: name.into(),
+            value: value.into(),
+        }
+    }
+
+    fn write(target: &str, value: &str) -> Statement {
+        Statement::Write {
+            target: target.into(),
+            value: value.into(),
+        }
+    }
 
     #[test]
     fn names_are_whole_words_only() {
-        let text = "let (x1, x22) = x3.sin_cos(); out.matrix[0] = x4 * max5 + dq[1] + x;";
+        let text = "x3.sin_cos(); out.matrix[0] = x4 * max5 + dq[1] + x;";
         let names: Vec<&str> = value_names(text).collect();
-        assert_eq!(names, ["x1", "x22", "x3", "x4"]);
-        assert_eq!(
-            defined_names("let (x1, x22) = x3.sin_cos();"),
-            ["x1", "x22"]
-        );
-        assert_eq!(defined_names("let x7 = x1 + x2;"), ["x7"]);
+        assert_eq!(names, ["x3", "x4"]);
+        let sin_cos = Statement::SinCos {
+            sine: "x1".into(),
+            cosine: "x22".into(),
+            arg: "x3".into(),
+        };
+        assert_eq!(sin_cos.defined_names(), ["x1", "x22"]);
+        assert_eq!(let_("x7", "x1 + x2").defined_names(), ["x7"]);
     }
 
     #[test]
     fn values_cross_parts_through_the_scratch_array() {
         let body = StraightLineBody {
             lets: vec![
-                "let x0 = q[0] + q[1];".into(),
-                "let x1 = x0 * x0;".into(),
-                "let x2 = x0 - q[2];".into(),
-                "let x3 = x1 * x2;".into(),
+                let_("x0", "q[0] + q[1]"),
+                let_("x1", "x0 * x0"),
+                let_("x2", "x0 - q[2]"),
+                let_("x3", "x1 * x2"),
             ],
-            writes: vec!["out[0] = x1;".into(), "out[1] = x3 + x0;".into()],
+            writes: vec![write("out[0]", "x1"), write("out[1]", "x3 + x0")],
             ..StraightLineBody::default()
         };
         assert!(split_body(&body, 4).is_none());
         let split = split_body(&body, 2).unwrap();
         assert_eq!(split.scratch_len, 2);
+        let rendered = |part: &Part, dialect| -> Vec<String> {
+            part.statements.iter().map(|s| s.render(dialect)).collect()
+        };
         assert_eq!(
-            split.parts[0].statements,
+            rendered(&split.parts[0], Dialect::Rust),
             [
                 "let x0 = q[0] + q[1];",
                 "let x1 = x0 * x0;",
@@ -199,13 +216,21 @@ mod tests {
             ]
         );
         assert_eq!(
-            split.parts[1].statements,
+            rendered(&split.parts[1], Dialect::Rust),
             [
                 "let x0 = w[0];",
                 "let x1 = w[1];",
                 "let x2 = x0 - q[2];",
                 "let x3 = x1 * x2;",
                 "out[1] = x3 + x0;"
+            ]
+        );
+        assert_eq!(
+            rendered(&split.parts[1], Dialect::C)[..3],
+            [
+                "const double x0 = w[0];",
+                "const double x1 = w[1];",
+                "const double x2 = x0 - q[2];",
             ]
         );
     }

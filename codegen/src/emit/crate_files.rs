@@ -1,9 +1,13 @@
-//! Writes a ready-to-build crate around an emitted module: `Cargo.toml`,
-//! `src/lib.rs`, `src/model.rs`, `src/capi.rs` (C ABI) and the C header `robot.h`.
+//! Writes a ready-to-build crate around an emitted module: `Cargo.toml` (an rlib, a
+//! shared and a static library), `src/lib.rs`, `src/model.rs`, `src/capi.rs` (the C
+//! ABI, `<module>_*` symbols), `include/<module>.h` (C), `include/<module>.hpp` (C++),
+//! `cmake/<module>_model-config.cmake` (CMake package) and `<module>_model.pc`
+//! (pkg-config).
 
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::c_headers::{c_header, c_symbol, cpp_header};
 use super::{EmitError, EmittedModule, ModuleMeta};
 
 /// Absolute path of the `robot-model` crate the generated crate depends on.
@@ -38,7 +42,7 @@ fn cargo_toml(meta: &ModuleMeta) -> String {
          description = {description}\n\
          \n\
          [lib]\n\
-         crate-type = [\"rlib\", \"cdylib\"]\n\
+         crate-type = [\"rlib\", \"cdylib\", \"staticlib\"]\n\
          \n\
          [dependencies]\n\
          robot-model = {{ path = {path} }}\n\
@@ -63,23 +67,19 @@ fn lib_rs(meta: &ModuleMeta) -> String {
     format!(
         "//! Generated kinematics and dynamics of robot {:?} (do not edit, regenerate instead).\n\
          //!\n\
-         //! [`model`] implements `robot_model::RobotModel`; [`capi`] is its C ABI (`robot.h`).\n\
+         //! [`model`] implements `robot_model::RobotModel`; [`capi`] is its C ABI\n\
+         //! (`include/{}.h`, symbols `{}_*`).\n\
          \n\
          pub mod capi;\n\
          pub mod model;\n\
          \n\
          pub use model::*;\n",
-        meta.robot_name
+        meta.robot_name, meta.module_name, meta.module_name
     )
 }
 
-/// The C ABI, generic over the model's `DOF` (same text for every robot).
-const CAPI_RS: &str = r#"//! C ABI of the generated model, declared in `robot.h`.
-//!
-//! Every array is a `double` array, matrices column-major; each function returns 0 on
-//! success and -1 if any pointer is NULL. Inputs are copied before outputs are
-//! written, so input and output buffers may overlap.
-
+/// Helpers at the top of `capi.rs` (the same for every robot).
+const CAPI_PRELUDE: &str = r#"
 use core::ffi::c_int;
 
 use crate::model::{self, DOF};
@@ -103,255 +103,217 @@ unsafe fn write(target: *mut f64, values: &[f64]) {
     // SAFETY: the caller guarantees `target` is writable for `values.len()` doubles.
     unsafe { core::ptr::copy_nonoverlapping(values.as_ptr(), target, values.len()) };
 }
-
-/// Number of joints N.
-#[no_mangle]
-pub extern "C" fn robot_dof() -> usize {
-    DOF
-}
-
-/// Tip pose at `q`: `position` (3 doubles) and `rotation` (9, column-major).
-///
-/// # Safety
-/// `q` must be readable for N doubles, `position` writable for 3, `rotation` for 9.
-#[no_mangle]
-pub unsafe extern "C" fn robot_forward_kinematics(
-    q: *const f64,
-    position: *mut f64,
-    rotation: *mut f64,
-) -> c_int {
-    if q.is_null() || position.is_null() || rotation.is_null() {
-        return -1;
-    }
-    // SAFETY: non-NULL, sizes guaranteed by the caller.
-    let q = unsafe { read::<DOF>(q) };
-    let mut pose = robot_model::Pose::default();
-    model::forward_kinematics(&q, &mut pose);
-    // SAFETY: non-NULL, sizes guaranteed by the caller.
-    unsafe {
-        write(position, &pose.position);
-        write(rotation, pose.rotation.as_flattened());
-    }
-    0
-}
-
-/// Geometric Jacobian J(q): 6·N doubles, column-major, linear rows first.
-///
-/// # Safety
-/// `q` must be readable for N doubles and `j` writable for 6·N.
-#[no_mangle]
-pub unsafe extern "C" fn robot_jacobian(q: *const f64, j: *mut f64) -> c_int {
-    if q.is_null() || j.is_null() {
-        return -1;
-    }
-    // SAFETY: non-NULL, sizes guaranteed by the caller.
-    let q = unsafe { read::<DOF>(q) };
-    let mut out = [[0.0; 6]; DOF];
-    model::jacobian(&q, &mut out);
-    // SAFETY: non-NULL, size guaranteed by the caller.
-    unsafe { write(j, out.as_flattened()) };
-    0
-}
-
-/// Jacobian derivative J̇(q, q̇): 6·N doubles, column-major.
-///
-/// # Safety
-/// `q`, `dq` must be readable for N doubles each and `jd` writable for 6·N.
-#[no_mangle]
-pub unsafe extern "C" fn robot_jacobian_derivative(
-    q: *const f64,
-    dq: *const f64,
-    jd: *mut f64,
-) -> c_int {
-    if q.is_null() || dq.is_null() || jd.is_null() {
-        return -1;
-    }
-    // SAFETY: non-NULL, sizes guaranteed by the caller.
-    let (q, dq) = unsafe { (read::<DOF>(q), read::<DOF>(dq)) };
-    let mut out = [[0.0; 6]; DOF];
-    model::jacobian_derivative(&q, &dq, &mut out);
-    // SAFETY: non-NULL, size guaranteed by the caller.
-    unsafe { write(jd, out.as_flattened()) };
-    0
-}
-
-/// J̇(q, q̇) q̇, the tip's classical acceleration at q̈ = 0: 6 doubles.
-///
-/// # Safety
-/// `q`, `dq` must be readable for N doubles each and `out` writable for 6.
-#[no_mangle]
-pub unsafe extern "C" fn robot_jacobian_dot_qdot(
-    q: *const f64,
-    dq: *const f64,
-    out: *mut f64,
-) -> c_int {
-    if q.is_null() || dq.is_null() || out.is_null() {
-        return -1;
-    }
-    // SAFETY: non-NULL, sizes guaranteed by the caller.
-    let (q, dq) = unsafe { (read::<DOF>(q), read::<DOF>(dq)) };
-    let mut value = [0.0; 6];
-    model::jacobian_dot_qdot(&q, &dq, &mut value);
-    // SAFETY: non-NULL, size guaranteed by the caller.
-    unsafe { write(out, &value) };
-    0
-}
-
-/// Mass matrix M(q): N·N doubles, column-major.
-///
-/// # Safety
-/// `q` must be readable for N doubles and `m` writable for N·N.
-#[no_mangle]
-pub unsafe extern "C" fn robot_mass_matrix(q: *const f64, m: *mut f64) -> c_int {
-    if q.is_null() || m.is_null() {
-        return -1;
-    }
-    // SAFETY: non-NULL, size guaranteed by the caller.
-    let q = unsafe { read::<DOF>(q) };
-    let mut out = [[0.0; DOF]; DOF];
-    model::mass_matrix(&q, &mut out);
-    // SAFETY: non-NULL, size guaranteed by the caller.
-    unsafe { write(m, out.as_flattened()) };
-    0
-}
-
-/// Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇: N doubles.
-///
-/// # Safety
-/// `q`, `dq` must be readable for N doubles each and `c` writable for N.
-#[no_mangle]
-pub unsafe extern "C" fn robot_coriolis(q: *const f64, dq: *const f64, c: *mut f64) -> c_int {
-    if q.is_null() || dq.is_null() || c.is_null() {
-        return -1;
-    }
-    // SAFETY: non-NULL, sizes guaranteed by the caller.
-    let (q, dq) = unsafe { (read::<DOF>(q), read::<DOF>(dq)) };
-    let mut out = [0.0; DOF];
-    model::coriolis(&q, &dq, &mut out);
-    // SAFETY: non-NULL, size guaranteed by the caller.
-    unsafe { write(c, &out) };
-    0
-}
-
-/// Gravity torques g(q): N doubles.
-///
-/// # Safety
-/// `q` must be readable for N doubles and `g` writable for N.
-#[no_mangle]
-pub unsafe extern "C" fn robot_gravity(q: *const f64, g: *mut f64) -> c_int {
-    if q.is_null() || g.is_null() {
-        return -1;
-    }
-    // SAFETY: non-NULL, size guaranteed by the caller.
-    let q = unsafe { read::<DOF>(q) };
-    let mut out = [0.0; DOF];
-    model::gravity(&q, &mut out);
-    // SAFETY: non-NULL, size guaranteed by the caller.
-    unsafe { write(g, &out) };
-    0
-}
-
-/// Every term at once, in the layout of `robot_model::Terms` (see `robot.h`).
-///
-/// # Safety
-/// `q`, `dq` must be readable for N doubles each and `terms` writable for
-/// `ROBOT_TERMS_SIZE` doubles.
-#[no_mangle]
-pub unsafe extern "C" fn robot_terms(q: *const f64, dq: *const f64, terms: *mut f64) -> c_int {
-    if q.is_null() || dq.is_null() || terms.is_null() {
-        return -1;
-    }
-    // SAFETY: non-NULL, sizes guaranteed by the caller.
-    let (q, dq) = unsafe { (read::<DOF>(q), read::<DOF>(dq)) };
-    let mut out = robot_model::Terms::<DOF>::default();
-    model::terms(&q, &dq, &mut out);
-    let size = core::mem::size_of::<robot_model::Terms<DOF>>() / core::mem::size_of::<f64>();
-    // SAFETY: `Terms` is `repr(C)` and made only of f64 arrays, so it is `size`
-    // contiguous doubles; `terms` is writable for that many (caller's guarantee).
-    unsafe {
-        let source = core::ptr::addr_of!(out).cast::<f64>();
-        core::ptr::copy_nonoverlapping(source, terms, size);
-    }
-    0
-}
 "#;
 
-fn robot_h(meta: &ModuleMeta) -> String {
-    let n = meta.joint_names.len();
-    let guard: String = meta
-        .module_name
-        .chars()
-        .map(|c| c.to_ascii_uppercase())
-        .collect();
-    let offsets = [
-        ("POSITION", 3),
-        ("ROTATION", 9),
-        ("JACOBIAN", 6 * n),
-        ("JACOBIAN_DOT_QDOT", 6),
-        ("MASS_MATRIX", n * n),
-        ("CORIOLIS", n),
-        ("GRAVITY", n),
-    ];
-    let mut layout = String::new();
-    let mut offset = 0;
-    for (name, size) in offsets {
-        let _ = writeln!(
-            layout,
-            "#define ROBOT_TERMS_{name} {offset} /* {size} doubles */"
+/// `capi.rs`: one `extern "C"` wrapper per generated function, named
+/// `<module>_<function>`, copying inputs in and each output field out.
+fn capi_rs(meta: &ModuleMeta, module: &EmittedModule) -> String {
+    let header = format!("{}.h", meta.module_name);
+    let mut text = format!(
+        "//! C ABI of the generated model, declared in `include/{header}` (generated; do not\n\
+         //! edit). Every symbol is prefixed `{prefix}_`, so several robots link into one\n\
+         //! program.\n\
+         //!\n\
+         //! Every array is a `double` array, matrices column-major; each function returns 0\n\
+         //! on success and -1 if any pointer is NULL. Inputs are copied before outputs are\n\
+         //! written, so input and output buffers may overlap.\n",
+        prefix = meta.module_name
+    );
+    text.push_str(CAPI_PRELUDE);
+    let _ = write!(
+        text,
+        "\n/// Number of joints N.\n#[no_mangle]\npub extern \"C\" fn {}() -> usize {{\n    DOF\n}}\n",
+        c_symbol(meta, "dof")
+    );
+    for function in &module.functions {
+        let symbol = c_symbol(meta, &function.name);
+        let binding = function
+            .rust_output_param
+            .split(':')
+            .next()
+            .unwrap_or("out")
+            .trim();
+        let sizes: Vec<String> = function
+            .buffers
+            .iter()
+            .map(|b| format!("`{}` for {}", b.name, b.len()))
+            .collect();
+        let inputs: Vec<String> = function.inputs.iter().map(|i| format!("`{i}`")).collect();
+        let mut params: Vec<String> = function
+            .inputs
+            .iter()
+            .map(|i| format!("{i}: *const f64"))
+            .collect();
+        params.extend(
+            function
+                .buffers
+                .iter()
+                .map(|b| format!("{}: *mut f64", b.name)),
         );
-        offset += size;
+        let null_checks: Vec<String> = function
+            .inputs
+            .iter()
+            .chain(function.buffers.iter().map(|b| &b.name))
+            .map(|name| format!("{name}.is_null()"))
+            .collect();
+        let reads: Vec<String> = function
+            .inputs
+            .iter()
+            .map(|i| format!("read::<DOF>({i})"))
+            .collect();
+        let (read_pattern, read_values) = if function.inputs.len() == 1 {
+            (function.inputs.join(""), reads.join(""))
+        } else {
+            (
+                format!("({})", function.inputs.join(", ")),
+                format!("({})", reads.join(", ")),
+            )
+        };
+        let call_args: Vec<String> = function
+            .inputs
+            .iter()
+            .map(|i| format!("&{i}"))
+            .chain(std::iter::once("&mut result".to_owned()))
+            .collect();
+        let _ = write!(
+            text,
+            "\n/// {doc}\n\
+             ///\n\
+             /// # Safety\n\
+             /// {inputs} must be readable for N doubles each; writable: {sizes} doubles.\n\
+             #[no_mangle]\n\
+             pub unsafe extern \"C\" fn {symbol}({params}) -> c_int {{\n\
+             \x20   if {null_checks} {{\n\
+             \x20       return -1;\n\
+             \x20   }}\n\
+             \x20   // SAFETY: non-NULL, sizes guaranteed by the caller.\n\
+             \x20   let {read_pattern} = unsafe {{ {read_values} }};\n\
+             \x20   let mut result = {init};\n\
+             \x20   model::{name}({call_args});\n\
+             \x20   // SAFETY: non-NULL, sizes guaranteed by the caller; every offset plus its\n\
+             \x20   // length stays within its buffer's size.\n\
+             \x20   unsafe {{\n",
+            doc = function.doc,
+            inputs = inputs.join(", "),
+            sizes = sizes.join(", "),
+            params = params.join(", "),
+            null_checks = null_checks.join(" || "),
+            init = function.rust_output_init,
+            name = function.name,
+            call_args = call_args.join(", "),
+        );
+        for buffer in &function.buffers {
+            for field in &buffer.fields {
+                let path = field
+                    .rust_path
+                    .strip_prefix(binding)
+                    .map_or_else(|| field.rust_path.clone(), |rest| format!("result{rest}"));
+                let target = if field.offset == 0 {
+                    buffer.name.clone()
+                } else {
+                    format!("{}.add({})", buffer.name, field.offset)
+                };
+                let values = if field.matrix {
+                    format!("{path}.as_flattened()")
+                } else {
+                    format!("&{path}")
+                };
+                let _ = writeln!(text, "        write({target}, {values});");
+            }
+        }
+        text.push_str("    }\n    0\n}\n");
     }
-    let _ = writeln!(layout, "#define ROBOT_TERMS_SIZE {offset}");
+    text
+}
+
+/// Libraries a Rust `staticlib` needs from the system on Linux (what
+/// `rustc --print native-static-libs` reports for std).
+const NATIVE_STATIC_LIBS: &str = "-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc";
+
+/// `cmake/<lib>-config.cmake`: imported targets `<lib>::shared`, `<lib>::static` and
+/// `<lib>::<lib>` (the shared library), found in `<lib>_LIBRARY_DIR`.
+fn cmake_config(meta: &ModuleMeta) -> String {
+    let lib = format!("{}_model", meta.module_name);
+    let link_libs: Vec<&str> = NATIVE_STATIC_LIBS
+        .split(' ')
+        .filter_map(|flag| flag.strip_prefix("-l"))
+        .collect();
     format!(
-        "/* Generated by codegen {version}: do not edit, regenerate instead.\n\
-         \x20* C ABI of the kinematics and dynamics of robot {robot:?} (library {lib}).\n\
-         \x20*\n\
-         \x20* Conventions: joints base -> tip; SI units; every pointer is to a double array;\n\
-         \x20* matrices are column-major (element (row, col) of an R-row matrix at [col*R + row]);\n\
-         \x20* the Jacobian is the geometric Jacobian of the tip origin in the base frame, linear\n\
-         \x20* rows first. Every function returns 0 on success and -1 if a pointer is NULL.\n\
-         \x20*/\n\
-         #ifndef ROBOT_{guard}_H\n\
-         #define ROBOT_{guard}_H\n\
-         \n\
-         #include <stddef.h>\n\
-         \n\
-         #ifdef __cplusplus\n\
-         extern \"C\" {{\n\
-         #endif\n\
-         \n\
-         /* Degrees of freedom N. */\n\
-         #define ROBOT_DOF {n}\n\
-         \n\
-         /* Layout of robot_terms' output: offsets (in doubles) of each term. */\n\
-         {layout}\
-         \n\
-         size_t robot_dof(void);\n\
-         /* position: 3, rotation: 9 (column-major). */\n\
-         int robot_forward_kinematics(const double *q, double *position, double *rotation);\n\
-         /* j: 6*N. */\n\
-         int robot_jacobian(const double *q, double *j);\n\
-         /* jd: 6*N, dJ/dt. */\n\
-         int robot_jacobian_derivative(const double *q, const double *dq, double *jd);\n\
-         /* out: 6, J'(q, dq) dq = tip classical acceleration at ddq = 0. */\n\
-         int robot_jacobian_dot_qdot(const double *q, const double *dq, double *out);\n\
-         /* m: N*N. */\n\
-         int robot_mass_matrix(const double *q, double *m);\n\
-         /* c: N, c(q, dq) = C(q, dq) dq. */\n\
-         int robot_coriolis(const double *q, const double *dq, double *c);\n\
-         /* g: N. */\n\
-         int robot_gravity(const double *q, double *g);\n\
-         /* terms: ROBOT_TERMS_SIZE doubles, laid out as the ROBOT_TERMS_* offsets. */\n\
-         int robot_terms(const double *q, const double *dq, double *terms);\n\
-         \n\
-         #ifdef __cplusplus\n\
-         }}\n\
-         #endif\n\
-         \n\
-         #endif /* ROBOT_{guard}_H */\n",
+        "# Generated by codegen {version}: do not edit, regenerate instead.\n\
+         # CMake package of the generated model of robot {robot}:\n\
+         #   find_package({lib} REQUIRED)   # CMAKE_PREFIX_PATH or {lib}_DIR: this crate\n\
+         #   target_link_libraries(app PRIVATE {lib}::{lib})     # the shared library\n\
+         #   target_link_libraries(app PRIVATE {lib}::static)     # or the static library\n\
+         # Headers: {module}.h (C), {module}.hpp (C++; Eigen overloads if Eigen is found).\n\
+         # The libraries are those `cargo build --release` puts in the crate's target/release;\n\
+         # set {lib}_LIBRARY_DIR when CARGO_TARGET_DIR is elsewhere.\n\
+         cmake_minimum_required(VERSION 3.12)\n\
+         get_filename_component(_{lib}_root \"${{CMAKE_CURRENT_LIST_DIR}}/..\" ABSOLUTE)\n\
+         set({lib}_LIBRARY_DIR \"${{_{lib}_root}}/target/release\" CACHE PATH\n\
+         \x20   \"Directory holding lib{lib}.so and lib{lib}.a\")\n\
+         set({lib}_INCLUDE_DIRS \"${{_{lib}_root}}/include\")\n\
+         foreach(_{lib}_file lib{lib}.so lib{lib}.a)\n\
+         \x20 if(NOT EXISTS \"${{{lib}_LIBRARY_DIR}}/${{_{lib}_file}}\")\n\
+         \x20   set({lib}_FOUND FALSE)\n\
+         \x20   set({lib}_NOT_FOUND_MESSAGE \"${{{lib}_LIBRARY_DIR}}/${{_{lib}_file}} is missing: run `cargo build --release` in ${{_{lib}_root}} or set {lib}_LIBRARY_DIR\")\n\
+         \x20   return()\n\
+         \x20 endif()\n\
+         endforeach()\n\
+         if(NOT TARGET {lib}::shared)\n\
+         \x20 add_library({lib}::shared SHARED IMPORTED)\n\
+         \x20 set_target_properties({lib}::shared PROPERTIES\n\
+         \x20   IMPORTED_LOCATION \"${{{lib}_LIBRARY_DIR}}/lib{lib}.so\"\n\
+         \x20   IMPORTED_NO_SONAME TRUE\n\
+         \x20   INTERFACE_INCLUDE_DIRECTORIES \"${{{lib}_INCLUDE_DIRS}}\")\n\
+         \x20 add_library({lib}::static STATIC IMPORTED)\n\
+         \x20 set_target_properties({lib}::static PROPERTIES\n\
+         \x20   IMPORTED_LOCATION \"${{{lib}_LIBRARY_DIR}}/lib{lib}.a\"\n\
+         \x20   INTERFACE_INCLUDE_DIRECTORIES \"${{{lib}_INCLUDE_DIRS}}\"\n\
+         \x20   INTERFACE_LINK_LIBRARIES \"{link_libs}\")\n\
+         \x20 add_library({lib}::{lib} INTERFACE IMPORTED)\n\
+         \x20 set_target_properties({lib}::{lib} PROPERTIES INTERFACE_LINK_LIBRARIES {lib}::shared)\n\
+         endif()\n\
+         set({lib}_LIBRARIES {lib}::{lib})\n",
         version = env!("CARGO_PKG_VERSION"),
-        robot = meta.robot_name.replace("*/", "* /"),
-        lib = format_args!("{}_model", meta.module_name),
+        robot = format!("{:?}", meta.robot_name).replace(['\n', '\r'], " "),
+        module = meta.module_name,
+        link_libs = link_libs.join(";"),
+    )
+}
+
+/// `cmake/<lib>-config-version.cmake`: exact-major compatibility with the crate version.
+fn cmake_config_version() -> &'static str {
+    "# Generated by codegen: the package version is the generated crate's.\n\
+     set(PACKAGE_VERSION \"0.1.0\")\n\
+     if(PACKAGE_FIND_VERSION VERSION_GREATER PACKAGE_VERSION)\n\
+     \x20 set(PACKAGE_VERSION_COMPATIBLE FALSE)\n\
+     else()\n\
+     \x20 set(PACKAGE_VERSION_COMPATIBLE TRUE)\n\
+     \x20 if(PACKAGE_FIND_VERSION STREQUAL PACKAGE_VERSION)\n\
+     \x20   set(PACKAGE_VERSION_EXACT TRUE)\n\
+     \x20 endif()\n\
+     endif()\n"
+}
+
+/// `<lib>.pc`, relocatable (`${pcfiledir}` is the crate directory).
+fn pkg_config(meta: &ModuleMeta) -> String {
+    let lib = format!("{}_model", meta.module_name);
+    format!(
+        "# Generated by codegen {version}. PKG_CONFIG_PATH=<this crate>; libdir is the crate's\n\
+         # target/release (override with --define-variable=libdir=...). `--static` adds the\n\
+         # system libraries the static library needs.\n\
+         prefix=${{pcfiledir}}\n\
+         includedir=${{prefix}}/include\n\
+         libdir=${{prefix}}/target/release\n\
+         \n\
+         Name: {lib}\n\
+         Description: Generated kinematics and dynamics of robot {robot}\n\
+         Version: 0.1.0\n\
+         Cflags: -I${{includedir}}\n\
+         Libs: -L${{libdir}} -l{lib}\n\
+         Libs.private: {NATIVE_STATIC_LIBS}\n",
+        version = env!("CARGO_PKG_VERSION"),
+        robot = meta.robot_name.replace(['\n', '\r'], " "),
     )
 }
 
@@ -362,23 +324,48 @@ fn write_file(path: &Path, contents: &str) -> Result<(), EmitError> {
     })
 }
 
+fn create_dir(dir: &Path) -> Result<(), EmitError> {
+    std::fs::create_dir_all(dir).map_err(|source| EmitError::Io {
+        path: dir.display().to_string(),
+        source,
+    })
+}
+
 /// Writes a standalone crate `<module_name>-model` into `dir` (created if missing):
-/// `Cargo.toml` (`crate-type = ["rlib", "cdylib"]`, empty `[workspace]`, path
-/// dependency on `robot-model`), `src/model.rs` (the module), `src/lib.rs`,
-/// `src/capi.rs` (the C ABI of `docs/architecture.md`) and `robot.h`.
+/// `Cargo.toml` (`crate-type = ["rlib", "cdylib", "staticlib"]`, empty `[workspace]`,
+/// path dependency on `robot-model`), `src/model.rs` (the module), `src/lib.rs`,
+/// `src/capi.rs` (the C ABI of `docs/architecture.md`, symbols `<module_name>_*`),
+/// `include/<module_name>.h`, `include/<module_name>.hpp`,
+/// `cmake/<module_name>_model-config.cmake` (+ version file) and
+/// `<module_name>_model.pc`. After `cargo build --release` in `dir`,
+/// `target/release` holds `lib<module_name>_model.so` and `.a`.
 pub fn emit_crate(dir: &Path, module: &EmittedModule, meta: &ModuleMeta) -> Result<(), EmitError> {
-    if !super::module_text::is_identifier(&meta.module_name) {
+    if !super::functions::is_identifier(&meta.module_name) {
         return Err(EmitError::InvalidModuleName(meta.module_name.clone()));
     }
-    let src = dir.join("src");
-    std::fs::create_dir_all(&src).map_err(|source| EmitError::Io {
-        path: src.display().to_string(),
-        source,
-    })?;
+    let (src, include, cmake) = (dir.join("src"), dir.join("include"), dir.join("cmake"));
+    for directory in [&src, &include, &cmake] {
+        create_dir(directory)?;
+    }
+    let name = &meta.module_name;
+    let lib = format!("{name}_model");
     write_file(&dir.join("Cargo.toml"), &cargo_toml(meta))?;
     write_file(&src.join("lib.rs"), &lib_rs(meta))?;
     write_file(&src.join("model.rs"), &module.code)?;
-    write_file(&src.join("capi.rs"), CAPI_RS)?;
-    write_file(&dir.join("robot.h"), &robot_h(meta))?;
+    write_file(&src.join("capi.rs"), &capi_rs(meta, module))?;
+    write_file(&include.join(format!("{name}.h")), &c_header(meta, module))?;
+    write_file(
+        &include.join(format!("{name}.hpp")),
+        &cpp_header(meta, module),
+    )?;
+    write_file(
+        &cmake.join(format!("{lib}-config.cmake")),
+        &cmake_config(meta),
+    )?;
+    write_file(
+        &cmake.join(format!("{lib}-config-version.cmake")),
+        cmake_config_version(),
+    )?;
+    write_file(&dir.join(format!("{lib}.pc")), &pkg_config(meta))?;
     Ok(())
 }

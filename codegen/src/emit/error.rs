@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum EmitError {
     /// The module name is not a Rust identifier.
-    #[error("module name `{0}` is not a Rust identifier ([A-Za-z_][A-Za-z0-9_]*)")]
+    #[error("module name `{0}` is not an identifier ([A-Za-z_][A-Za-z0-9_]*, no Rust, C or C++ keyword)")]
     InvalidModuleName(String),
     /// The model has no joints.
     #[error("the model has no joints")]
@@ -25,7 +25,7 @@ pub enum EmitError {
     #[error("{function}: expression id {id} is not a node of the graph")]
     ForeignExpr {
         /// The function being emitted.
-        function: &'static str,
+        function: String,
         /// The offending node id.
         id: usize,
     },
@@ -33,7 +33,7 @@ pub enum EmitError {
     #[error("{function}: expression reads variable `{variable}`, which is not an input of it")]
     UnexpectedVariable {
         /// The function being emitted.
-        function: &'static str,
+        function: String,
         /// The variable's name.
         variable: String,
     },

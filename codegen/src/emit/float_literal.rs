@@ -14,9 +14,25 @@ pub(crate) fn float_literal(value: f64) -> String {
     }
 }
 
+/// The C99 expression denoting exactly `value`: the same shortest round-tripping
+/// decimal (a valid C `double` literal: `1.0`, `1e-5`, `-0.5`; C compilers convert
+/// decimal literals correctly rounded, so it denotes `value` exactly), or `NAN` /
+/// `INFINITY` of `<math.h>`.
+pub(crate) fn c_float_literal(value: f64) -> String {
+    if value.is_nan() {
+        "NAN".to_owned()
+    } else if value == f64::INFINITY {
+        "INFINITY".to_owned()
+    } else if value == f64::NEG_INFINITY {
+        "-INFINITY".to_owned()
+    } else {
+        format!("{value:?}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::float_literal;
+    use super::{c_float_literal, float_literal};
 
     #[test]
     fn literals_round_trip_and_look_like_floats() {
@@ -39,5 +55,7 @@ mod tests {
             );
         }
         assert_eq!(float_literal(f64::NEG_INFINITY), "f64::NEG_INFINITY");
+        assert_eq!(c_float_literal(f64::NEG_INFINITY), "-INFINITY");
+        assert_eq!(c_float_literal(-2.5e-300), float_literal(-2.5e-300));
     }
 }

@@ -8,197 +8,11 @@ use symbolic::{Expr, Graph};
 
 use super::chunking::split_body;
 use super::float_literal::float_literal;
+use super::functions::{checked_body, plans, validate, FunctionPlan};
 use super::rustfmt_layout::{array_statement, MAX_WIDTH};
-use super::straight_line::{straight_line_body, StraightLineBody};
+use super::straight_line::{Dialect, StraightLineBody};
 use super::{EmitError, EmitOptions, EmittedModule, FunctionOpCount, ModuleMeta};
 use crate::ModelExprs;
-
-/// Which joint-space inputs a function takes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Inputs {
-    /// `q` only.
-    Position,
-    /// `q` and `dq`.
-    PositionVelocity,
-}
-
-/// One generated function: signature pieces, doc line and output slots.
-struct FunctionPlan {
-    name: &'static str,
-    doc: &'static str,
-    inputs: Inputs,
-    /// Output parameter, e.g. `out: &mut [[f64; 6]; DOF]`.
-    output_param: &'static str,
-    outputs: Vec<(String, Expr)>,
-}
-
-fn column_major<const R: usize>(target: &str, columns: &[[Expr; R]]) -> Vec<(String, Expr)> {
-    let mut slots = Vec::with_capacity(columns.len() * R);
-    for (col, column) in columns.iter().enumerate() {
-        for (row, &expr) in column.iter().enumerate() {
-            slots.push((format!("{target}[{col}][{row}]"), expr));
-        }
-    }
-    slots
-}
-
-fn vector(target: &str, entries: &[Expr]) -> Vec<(String, Expr)> {
-    entries
-        .iter()
-        .enumerate()
-        .map(|(i, &e)| (format!("{target}[{i}]"), e))
-        .collect()
-}
-
-fn mass_matrix_slots(target: &str, columns: &[Vec<Expr>]) -> Vec<(String, Expr)> {
-    let mut slots = Vec::new();
-    for (col, column) in columns.iter().enumerate() {
-        for (row, &expr) in column.iter().enumerate() {
-            slots.push((format!("{target}[{col}][{row}]"), expr));
-        }
-    }
-    slots
-}
-
-fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), EmitError> {
-    if expected == found {
-        Ok(())
-    } else {
-        Err(EmitError::DimensionMismatch {
-            what,
-            expected,
-            found,
-        })
-    }
-}
-
-/// Rust keywords (strict and reserved, edition 2021), unusable as module names.
-const KEYWORDS: [&str; 51] = [
-    "abstract", "as", "async", "await", "become", "box", "break", "const", "continue", "crate",
-    "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "if", "impl", "in",
-    "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub", "ref",
-    "return", "self", "Self", "static", "struct", "super", "trait", "true", "try", "type",
-    "typeof", "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
-];
-
-/// Whether `name` is a plain Rust identifier ([A-Za-z_][A-Za-z0-9_]*, not `_`, not a
-/// keyword).
-pub(crate) fn is_identifier(name: &str) -> bool {
-    if KEYWORDS.contains(&name) {
-        return false;
-    }
-    let mut chars = name.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && name != "_"
-}
-
-/// Checks that every size matches the DOF (the joint-name count).
-fn validate(exprs: &ModelExprs<Expr>, meta: &ModuleMeta) -> Result<usize, EmitError> {
-    if !is_identifier(&meta.module_name) {
-        return Err(EmitError::InvalidModuleName(meta.module_name.clone()));
-    }
-    let dof = meta.joint_names.len();
-    if dof == 0 {
-        return Err(EmitError::NoJoints);
-    }
-    check_len("joint_types", dof, meta.joint_types.len())?;
-    check_len("joint_limits", dof, meta.joint_limits.len())?;
-    check_len("jacobian columns", dof, exprs.jacobian.len())?;
-    check_len(
-        "jacobian_derivative columns",
-        dof,
-        exprs.jacobian_derivative.len(),
-    )?;
-    check_len("mass_matrix columns", dof, exprs.mass_matrix.len())?;
-    for column in &exprs.mass_matrix {
-        check_len("mass_matrix column", dof, column.len())?;
-    }
-    check_len("coriolis", dof, exprs.coriolis.len())?;
-    check_len("gravity", dof, exprs.gravity.len())?;
-    Ok(dof)
-}
-
-fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
-    let mut fk = vector("pose.position", &exprs.position);
-    fk.extend(column_major("pose.rotation", &exprs.rotation));
-    let mut terms = vector("out.position", &exprs.position);
-    terms.extend(column_major("out.rotation", &exprs.rotation));
-    terms.extend(column_major("out.jacobian", &exprs.jacobian));
-    terms.extend(vector("out.jacobian_dot_qdot", &exprs.jacobian_dot_qdot));
-    terms.extend(mass_matrix_slots("out.mass_matrix", &exprs.mass_matrix));
-    terms.extend(vector("out.coriolis", &exprs.coriolis));
-    terms.extend(vector("out.gravity", &exprs.gravity));
-    vec![
-        FunctionPlan {
-            name: "forward_kinematics",
-            doc: "Forward kinematics of the tip: position p(q), rotation R(q) (column-major).",
-            inputs: Inputs::Position,
-            output_param: "pose: &mut robot_model::Pose",
-            outputs: fk,
-        },
-        FunctionPlan {
-            name: "jacobian",
-            doc: "Geometric Jacobian J(q), `out[col][row]`, linear rows first, base frame.",
-            inputs: Inputs::Position,
-            output_param: "out: &mut [[f64; 6]; DOF]",
-            outputs: column_major("out", &exprs.jacobian),
-        },
-        FunctionPlan {
-            name: "jacobian_derivative",
-            doc: "Jacobian time derivative J̇(q, q̇) = Σᵢ ∂J/∂qᵢ q̇ᵢ, `out[col][row]`.",
-            inputs: Inputs::PositionVelocity,
-            output_param: "out: &mut [[f64; 6]; DOF]",
-            outputs: column_major("out", &exprs.jacobian_derivative),
-        },
-        FunctionPlan {
-            name: "jacobian_dot_qdot",
-            doc: "J̇(q, q̇) q̇: the tip's classical acceleration at q̈ = 0 (linear, angular).",
-            inputs: Inputs::PositionVelocity,
-            output_param: "out: &mut [f64; 6]",
-            outputs: vector("out", &exprs.jacobian_dot_qdot),
-        },
-        FunctionPlan {
-            name: "mass_matrix",
-            doc: "Joint-space mass matrix M(q), `out[col][row]`.",
-            inputs: Inputs::Position,
-            output_param: "out: &mut [[f64; DOF]; DOF]",
-            outputs: mass_matrix_slots("out", &exprs.mass_matrix),
-        },
-        FunctionPlan {
-            name: "coriolis",
-            doc: "Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇.",
-            inputs: Inputs::PositionVelocity,
-            output_param: "out: &mut [f64; DOF]",
-            outputs: vector("out", &exprs.coriolis),
-        },
-        FunctionPlan {
-            name: "gravity",
-            doc: "Gravity torques g(q) for `GRAVITY`.",
-            inputs: Inputs::Position,
-            output_param: "out: &mut [f64; DOF]",
-            outputs: vector("out", &exprs.gravity),
-        },
-        FunctionPlan {
-            name: "terms",
-            doc: "Every term of `robot_model::Terms` at once, sharing all common work.",
-            inputs: Inputs::PositionVelocity,
-            output_param: "out: &mut robot_model::Terms<DOF>",
-            outputs: terms,
-        },
-    ]
-}
-
-/// Whether `name` is `{prefix}[i]` with i < dof.
-fn is_indexed_input(name: &str, prefix: &str, dof: usize) -> bool {
-    name.strip_prefix(prefix)
-        .and_then(|rest| rest.strip_prefix('['))
-        .and_then(|rest| rest.strip_suffix(']'))
-        .and_then(|index| index.parse::<usize>().ok())
-        .is_some_and(|index| index < dof)
-}
 
 /// Emits the function text of `plan`, checking handles and variables.
 fn function_text(
@@ -207,43 +21,26 @@ fn function_text(
     dof: usize,
     options: &EmitOptions,
 ) -> Result<(String, StraightLineBody), EmitError> {
-    if let Some((_, foreign)) = plan.outputs.iter().find(|(_, e)| e.id() >= graph.len()) {
-        return Err(EmitError::ForeignExpr {
-            function: plan.name,
-            id: foreign.id(),
-        });
-    }
-    let body = straight_line_body(graph, &plan.outputs);
-    let reads_dq = plan.inputs == Inputs::PositionVelocity;
-    let mut uses_q = false;
-    let mut uses_dq = false;
-    for variable in &body.variables {
-        if is_indexed_input(variable, "q", dof) {
-            uses_q = true;
-        } else if reads_dq && is_indexed_input(variable, "dq", dof) {
-            uses_dq = true;
-        } else {
-            return Err(EmitError::UnexpectedVariable {
-                function: plan.name,
-                variable: variable.clone(),
-            });
-        }
-    }
-    let q = if uses_q { "q" } else { "_q" };
-    let mut params = vec![format!("{q}: &[f64; DOF]")];
-    if reads_dq {
-        let dq = if uses_dq { "dq" } else { "_dq" };
-        params.push(format!("{dq}: &[f64; DOF]"));
-    }
-    params.push(plan.output_param.to_owned());
+    let (body, used) = checked_body(graph, plan, dof, Dialect::Rust)?;
+    let mut params: Vec<String> = plan
+        .interface
+        .inputs
+        .iter()
+        .zip(&used)
+        .map(|(input, &used)| {
+            let unused = if used { "" } else { "_" };
+            format!("{unused}{input}: &[f64; DOF]")
+        })
+        .collect();
+    params.push(plan.interface.rust_output_param.clone());
     let mut text = String::new();
-    let _ = writeln!(text, "/// {}", plan.doc);
+    let _ = writeln!(text, "/// {}", plan.interface.doc);
     let _ = writeln!(text, "///\n/// {}.", body.op_count);
     text.push_str("#[allow(clippy::approx_constant, clippy::excessive_precision)]\n");
     let Some(split) = split_body(&body, options.max_lets_per_function) else {
-        text.push_str(&signature(&format!("pub fn {}", plan.name), &params));
+        text.push_str(&signature(&format!("pub fn {}", plan.name()), &params));
         for statement in body.lets.iter().chain(&body.writes) {
-            let _ = writeln!(text, "    {statement}");
+            let _ = writeln!(text, "    {}", statement.render(Dialect::Rust));
         }
         text.push_str("}\n");
         return Ok((text, body));
@@ -257,13 +54,13 @@ fn function_text(
         .iter()
         .map(|p| p.trim_start_matches('_').to_owned())
         .collect();
-    text.push_str(&signature(&format!("pub fn {}", plan.name), &all_inputs));
+    text.push_str(&signature(&format!("pub fn {}", plan.name()), &all_inputs));
     let _ = writeln!(text, "    let mut w = [0.0; {}];", split.scratch_len);
     for index in 0..split.parts.len() {
         let _ = writeln!(
             text,
             "    {}_part{index}({}, &mut w);",
-            plan.name,
+            plan.name(),
             arguments.join(", ")
         );
     }
@@ -274,18 +71,18 @@ fn function_text(
         let _ = writeln!(
             text,
             "\n/// Part {index} of [`{}`] (split so the compiler handles it in pieces).",
-            plan.name
+            plan.name()
         );
         text.push_str("#[inline(never)]\n");
         text.push_str(
             "#[allow(unused_variables, clippy::approx_constant, clippy::excessive_precision)]\n",
         );
         text.push_str(&signature(
-            &format!("fn {}_part{index}", plan.name),
+            &format!("fn {}_part{index}", plan.name()),
             &part_params,
         ));
         for statement in &part.statements {
-            let _ = writeln!(text, "    {statement}");
+            let _ = writeln!(text, "    {}", statement.render(Dialect::Rust));
         }
         text.push_str("}\n");
     }
@@ -384,23 +181,23 @@ fn model_impl_text(plans: &[FunctionPlan]) -> String {
          \x20   const GRAVITY: [f64; 3] = GRAVITY;\n",
     );
     for plan in plans {
-        let (params, args) = match plan.inputs {
-            Inputs::Position => ("q: &[f64; DOF]", "q"),
-            Inputs::PositionVelocity => ("q: &[f64; DOF], dq: &[f64; DOF]", "q, dq"),
-        };
-        let out_name = plan.output_param.split(':').next().unwrap_or("out");
+        let inputs = &plan.interface.inputs;
+        let params: Vec<String> = inputs.iter().map(|i| format!("{i}: &[f64; DOF]")).collect();
+        let output = &plan.interface.rust_output_param;
+        let out_name = output.split(':').next().unwrap_or("out");
         let _ = write!(
             text,
             "\n    fn {name}(&self, {params}, {output}) {{\n        {name}({args}, {out_name});\n    }}\n",
-            name = plan.name,
-            output = plan.output_param,
+            name = plan.name(),
+            params = params.join(", "),
+            args = inputs.join(", "),
         );
     }
     text.push_str("}\n");
     text
 }
 
-fn header_text(meta: &ModuleMeta, counts: &[FunctionOpCount]) -> String {
+pub(crate) fn header_text(meta: &ModuleMeta, counts: &[FunctionOpCount]) -> String {
     let mut text = String::new();
     let _ = writeln!(
         text,
@@ -453,7 +250,7 @@ pub fn emit_module_with(
         let (text, body) = function_text(graph, plan, dof, options)?;
         functions.push(text);
         op_counts.push(FunctionOpCount {
-            function: plan.name,
+            function: plan.name().to_owned(),
             ops: body.op_count,
         });
     }
@@ -466,5 +263,9 @@ pub fn emit_module_with(
     }
     code.push('\n');
     code.push_str(&model_impl_text(&plans));
-    Ok(EmittedModule { code, op_counts })
+    Ok(EmittedModule {
+        code,
+        op_counts,
+        functions: plans.into_iter().map(|plan| plan.interface).collect(),
+    })
 }

@@ -1,15 +1,96 @@
-//! Straight-line code for a set of outputs: one `let` per shared node, single-use
+//! Straight-line code for a set of outputs: one binding per shared node, single-use
 //! nodes inlined into their user while the line stays short, outputs assigned last.
+//!
+//! The program (which nodes are bound, in which order, which are inlined where) is
+//! language-neutral and identical for every back-end; only the spelling of literals,
+//! `sin`/`cos` calls and statements depends on the [`Dialect`]. So the Rust module and
+//! the C99 source evaluate the same operations in the same order.
 
 use std::collections::BTreeSet;
 
 use symbolic::{Expr, ExprMap, Graph, Node, OpCount};
 
-use super::float_literal::float_literal;
+use super::float_literal::{c_float_literal, float_literal};
 
 /// Longest inlined expression text; longer ones are bound to a `let`. Keeps every
 /// emitted line well under rustfmt's 100 columns, so rustfmt leaves it alone.
 const INLINE_LIMIT: usize = 64;
+
+/// The language a body is spelled in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Dialect {
+    /// Rust: `let x = …;`, `a.sin()`, `let (s, c) = a.sin_cos();`.
+    Rust,
+    /// C99: `const double x = …;`, `sin(a)`, literals `NAN`/`INFINITY` of `<math.h>`.
+    C,
+}
+
+/// One statement of a straight-line body, before it is spelled in a [`Dialect`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Statement {
+    /// A new immutable value `name = value`.
+    Let { name: String, value: String },
+    /// The sine and cosine of one (atomic) argument.
+    SinCos {
+        sine: String,
+        cosine: String,
+        arg: String,
+    },
+    /// An output assignment `target = value`.
+    Write { target: String, value: String },
+    /// A value defined in an earlier part, read back from the scratch array.
+    Load { name: String, slot: usize },
+    /// A value needed by a later part, saved in the scratch array.
+    Store { name: String, slot: usize },
+}
+
+impl Statement {
+    /// The names this statement defines.
+    pub(crate) fn defined_names(&self) -> Vec<&str> {
+        match self {
+            Statement::Let { name, .. } | Statement::Load { name, .. } => vec![name],
+            Statement::SinCos { sine, cosine, .. } => vec![sine, cosine],
+            Statement::Write { .. } | Statement::Store { .. } => Vec::new(),
+        }
+    }
+
+    /// The expression text this statement reads.
+    pub(crate) fn read_text(&self) -> &str {
+        match self {
+            Statement::Let { value, .. } | Statement::Write { value, .. } => value,
+            Statement::SinCos { arg, .. } => arg,
+            Statement::Load { .. } => "",
+            Statement::Store { name, .. } => name,
+        }
+    }
+
+    /// The statement in `dialect`, without indentation.
+    pub(crate) fn render(&self, dialect: Dialect) -> String {
+        match (self, dialect) {
+            (Statement::Let { name, value }, Dialect::Rust) => format!("let {name} = {value};"),
+            (Statement::Let { name, value }, Dialect::C) => {
+                format!("const double {name} = {value};")
+            }
+            (Statement::SinCos { sine, cosine, arg }, Dialect::Rust) => {
+                let arg = if arg.starts_with('-') {
+                    format!("({arg})")
+                } else {
+                    arg.clone()
+                };
+                format!("let ({sine}, {cosine}) = {arg}.sin_cos();")
+            }
+            (Statement::SinCos { sine, cosine, arg }, Dialect::C) => {
+                format!("const double {sine} = sin({arg}), {cosine} = cos({arg});")
+            }
+            (Statement::Write { target, value }, _) => format!("{target} = {value};"),
+            (Statement::Load { name, slot }, Dialect::Rust) => format!("let {name} = w[{slot}];"),
+            (Statement::Load { name, slot }, Dialect::C) => {
+                format!("const double {name} = w[{slot}];")
+            }
+            (Statement::Store { name, slot }, _) => format!("w[{slot}] = {name};"),
+        }
+    }
+}
 
 /// Binding strength of an expression's outermost operator (Rust precedence).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -55,27 +136,33 @@ impl Rendered {
 /// The body of one generated function.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct StraightLineBody {
-    /// `let` statements in order, without indentation.
-    pub lets: Vec<String>,
-    /// Output assignments (`target = value;`), after all `lets`.
-    pub writes: Vec<String>,
+    /// Bindings ([`Statement::Let`], [`Statement::SinCos`]) in order.
+    pub lets: Vec<Statement>,
+    /// Output assignments ([`Statement::Write`]), after all `lets`.
+    pub writes: Vec<Statement>,
     /// Operations executed by the statements.
     pub op_count: OpCount,
     /// Names of the variables read, sorted.
     pub variables: BTreeSet<String>,
 }
 
-/// Emits statements computing `outputs` (pairs of assignment target and expression).
+/// Emits statements computing `outputs` (pairs of assignment target and expression),
+/// spelling expressions in `dialect`.
 ///
 /// Nodes are visited in topological (id) order; a node read more than once, or whose
 /// inlined text would exceed [`INLINE_LIMIT`], gets `let xK = …;`. A `sin` and `cos`
-/// of the same argument become one `let (xS, xC) = arg.sin_cos();`. Every expression
-/// handle must belong to `graph` (checked by the caller).
-pub(crate) fn straight_line_body(graph: &Graph, outputs: &[(String, Expr)]) -> StraightLineBody {
+/// of the same argument become one [`Statement::SinCos`]. Every expression handle must
+/// belong to `graph` (checked by the caller).
+pub(crate) fn straight_line_body(
+    graph: &Graph,
+    outputs: &[(String, Expr)],
+    dialect: Dialect,
+) -> StraightLineBody {
     let roots: Vec<Expr> = outputs.iter().map(|(_, e)| *e).collect();
     let schedule = graph.schedule(&roots);
     let mut emitter = Emitter {
         graph,
+        dialect,
         rendered: ExprMap::default(),
         statements: Vec::new(),
         next_name: 0,
@@ -98,7 +185,10 @@ pub(crate) fn straight_line_body(graph: &Graph, outputs: &[(String, Expr)]) -> S
     }
     let writes = outputs
         .iter()
-        .map(|(target, expr)| format!("{target} = {};", emitter.rendered_of(*expr).code))
+        .map(|(target, expr)| Statement::Write {
+            target: target.clone(),
+            value: emitter.rendered_of(*expr).code.clone(),
+        })
         .collect();
     StraightLineBody {
         lets: emitter.statements,
@@ -110,8 +200,9 @@ pub(crate) fn straight_line_body(graph: &Graph, outputs: &[(String, Expr)]) -> S
 
 struct Emitter<'g> {
     graph: &'g Graph,
+    dialect: Dialect,
     rendered: ExprMap<Rendered>,
-    statements: Vec<String>,
+    statements: Vec<Statement>,
     next_name: usize,
     variables: BTreeSet<String>,
 }
@@ -126,8 +217,10 @@ impl Emitter<'_> {
     /// Emits `let xK = code;` and returns the name as the new rendering.
     fn bind(&mut self, rendered: Rendered) -> Rendered {
         let name = self.fresh_name();
-        self.statements
-            .push(format!("let {name} = {};", rendered.code));
+        self.statements.push(Statement::Let {
+            name: name.clone(),
+            value: rendered.code,
+        });
         Rendered::atom(name)
     }
 
@@ -203,7 +296,11 @@ impl Emitter<'_> {
     fn render(&mut self, expr: Expr, schedule: &symbolic::Schedule) -> Rendered {
         match self.graph.node(expr) {
             Node::Constant(bits) => {
-                let code = float_literal(f64::from_bits(bits));
+                let value = f64::from_bits(bits);
+                let code = match self.dialect {
+                    Dialect::Rust => float_literal(value),
+                    Dialect::C => c_float_literal(value),
+                };
                 let precedence = if code.starts_with('-') {
                     Precedence::Unary
                 } else {
@@ -229,7 +326,10 @@ impl Emitter<'_> {
             Node::Mul(a, b) => self.binary(a, b, "*", Precedence::Multiplicative),
             Node::Div(a, b) => self.binary(a, b, "/", Precedence::Multiplicative),
             Node::Neg(a) => {
-                let inner = self.rendered_of(a).operand(Precedence::Unary);
+                let mut inner = self.rendered_of(a).operand(Precedence::Unary);
+                if self.dialect == Dialect::C && inner.starts_with('-') {
+                    inner = format!("({inner})"); // `--x` is C's decrement
+                }
                 Rendered {
                     code: format!("-{inner}"),
                     precedence: Precedence::Unary,
@@ -243,7 +343,10 @@ impl Emitter<'_> {
     /// `arg.sin()` / `arg.cos()`, or one `sin_cos()` when both are scheduled.
     fn render_trig(&mut self, expr: Expr, arg: Expr, schedule: &symbolic::Schedule) -> Rendered {
         self.make_atomic(arg);
-        let arg_code = self.rendered_of(arg).operand(Precedence::Atom);
+        let arg_code = match self.dialect {
+            Dialect::Rust => self.rendered_of(arg).operand(Precedence::Atom),
+            Dialect::C => self.rendered_of(arg).code.clone(),
+        };
         let sine = self
             .graph
             .find(Node::Sin(arg))
@@ -255,9 +358,11 @@ impl Emitter<'_> {
         match (sine, cosine) {
             (Some(sine), Some(cosine)) => {
                 let (sine_name, cosine_name) = (self.fresh_name(), self.fresh_name());
-                self.statements.push(format!(
-                    "let ({sine_name}, {cosine_name}) = {arg_code}.sin_cos();"
-                ));
+                self.statements.push(Statement::SinCos {
+                    sine: sine_name.clone(),
+                    cosine: cosine_name.clone(),
+                    arg: self.rendered_of(arg).code.clone(),
+                });
                 self.rendered.insert(sine, Rendered::atom(sine_name));
                 self.rendered.insert(cosine, Rendered::atom(cosine_name));
                 self.rendered_of(expr).clone()
@@ -268,8 +373,12 @@ impl Emitter<'_> {
                 } else {
                     "cos"
                 };
+                let code = match self.dialect {
+                    Dialect::Rust => format!("{arg_code}.{function}()"),
+                    Dialect::C => format!("{function}({arg_code})"),
+                };
                 Rendered {
-                    code: format!("{arg_code}.{function}()"),
+                    code,
                     precedence: Precedence::Atom,
                     atomic: false,
                 }
