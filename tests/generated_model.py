@@ -1,7 +1,9 @@
-"""Build a generated model crate with the `codegen` CLI and call its C ABI through ctypes.
+"""Build a generated model with the `codegen` CLI and call its C ABI through ctypes.
 
 `codegen generate URDF --base B --tip T --name N --crate DIR` writes the crate; it is
-built with `cargo build --release` into target/generated and `lib<crate>.so` is loaded.
+built with `cargo build --release` into target/generated and `lib<N>_model.so` is loaded.
+`--c DIR` writes the same model as C99 source (`N.h`, `N.c`), compiled here into a shared
+library with the same C ABI. Every symbol is prefixed with the module name N (`N_terms`).
 Matrices cross the C ABI column-major (numpy order='F').
 """
 
@@ -33,17 +35,39 @@ def _run(command: list[str], env: dict[str, str] | None = None) -> None:
         )
 
 
-def generate_crate(urdf: Path, name: str, base: str | None, tip: str | None) -> Path:
-    """Run `codegen generate ... --crate DIR`; returns DIR."""
-    crate_dir = GENERATED_CRATES_DIR / name
+def _generate(urdf: Path, name: str, base: str | None, tip: str | None, output: list[str]) -> None:
     command = ["cargo", "run", "--quiet", "--release", "-p", "codegen", "--", "generate", str(urdf)]
     if base:
         command += ["--base", base]
     if tip:
         command += ["--tip", tip]
-    command += ["--name", name, "--crate", str(crate_dir)]
-    _run(command)
+    _run(command + ["--name", name, "--quiet"] + output)
+
+
+def generate_crate(urdf: Path, name: str, base: str | None, tip: str | None) -> Path:
+    """Run `codegen generate ... --crate DIR`; returns DIR."""
+    crate_dir = GENERATED_CRATES_DIR / name
+    _generate(urdf, name, base, tip, ["--crate", str(crate_dir)])
     return crate_dir
+
+
+def generate_c_source(urdf: Path, name: str, base: str | None, tip: str | None) -> Path:
+    """Run `codegen generate ... --c DIR` (writes DIR/<name>.h and DIR/<name>.c); returns DIR."""
+    c_dir = GENERATED_CRATES_DIR / f"{name}-c99"
+    _generate(urdf, name, base, tip, ["--c", str(c_dir)])
+    return c_dir
+
+
+# gcc/clang flags the C99 source must compile cleanly with.
+C99_STRICT_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror"]
+
+
+def build_c_library(c_dir: Path, name: str, compiler: str, optimisation: str = "-O2") -> Path:
+    """Compile the C99 source N.c (strict flags, -Werror) into a shared library; returns its path."""
+    library = c_dir / f"lib{name}_{compiler}.so"
+    _run([compiler, *C99_STRICT_FLAGS, optimisation, "-fPIC", "-shared", str(c_dir / f"{name}.c"),
+          "-o", str(library), "-lm"])
+    return library
 
 
 def build_crate(crate_dir: Path) -> Path:
@@ -67,34 +91,61 @@ def joint_names_of_crate(crate_dir: Path) -> list[str]:
     raise GeneratedModelError(f"no JOINT_NAMES in {crate_dir / 'src'}")
 
 
-class GeneratedModel:
-    """ctypes view of one generated crate's C ABI (`robot_*` functions of robot.h)."""
+TERM_NAMES = ["position", "rotation", "jacobian", "jacobian_dot_qdot", "mass_matrix", "coriolis", "gravity"]
 
-    def __init__(self, library: Path, joint_names: list[str]):
+
+def unpack_terms(flat: np.ndarray, n: int) -> dict[str, np.ndarray]:
+    """The fused `<N>_terms` output, unpacked in the layout of robot_model::Terms."""
+    sizes = {"position": 3, "rotation": 9, "jacobian": 6 * n, "jacobian_dot_qdot": 6,
+             "mass_matrix": n * n, "coriolis": n, "gravity": n}
+    if flat.shape != (sum(sizes.values()),):
+        raise GeneratedModelError(f"terms of shape {flat.shape}, expected ({sum(sizes.values())},)")
+    shapes = {"rotation": (3, 3), "jacobian": (6, n), "mass_matrix": (n, n)}
+    out, offset = {}, 0
+    for key in TERM_NAMES:
+        chunk = flat[offset : offset + sizes[key]]
+        out[key] = chunk.reshape(shapes[key], order="F") if key in shapes else chunk
+        offset += sizes[key]
+    return out
+
+
+def terms_size(n: int) -> int:
+    return 3 + 9 + 6 * n + 6 + n * n + n + n
+
+
+class GeneratedModel:
+    """ctypes view of one generated model's C ABI (`<prefix>_*` functions of <prefix>.h),
+    from the crate's shared library or from the compiled C99 source."""
+
+    def __init__(self, library: Path, joint_names: list[str], prefix: str):
         self.library = ctypes.CDLL(str(library))
-        self.library.robot_dof.restype = ctypes.c_size_t
-        self.library.robot_dof.argtypes = []
+        self.prefix = prefix
+        self._functions = {}
+        dof = getattr(self.library, f"{prefix}_dof")
+        dof.restype = ctypes.c_size_t
+        dof.argtypes = []
         for function, n_args in [
-            ("robot_forward_kinematics", 3),
-            ("robot_jacobian", 2),
-            ("robot_jacobian_derivative", 3),
-            ("robot_jacobian_dot_qdot", 3),
-            ("robot_mass_matrix", 2),
-            ("robot_coriolis", 3),
-            ("robot_gravity", 2),
-            ("robot_terms", 3),
+            ("forward_kinematics", 3),
+            ("jacobian", 2),
+            ("jacobian_derivative", 3),
+            ("jacobian_dot_qdot", 3),
+            ("mass_matrix", 2),
+            ("coriolis", 3),
+            ("gravity", 2),
+            ("terms", 3),
         ]:
-            handle = getattr(self.library, function)
+            handle = getattr(self.library, f"{prefix}_{function}")
             handle.restype = ctypes.c_int
             handle.argtypes = [DOUBLE_P] * n_args
-        self.dof = int(self.library.robot_dof())
+            self._functions[function] = handle
+        self.dof = int(dof())
         if len(joint_names) != self.dof:
-            raise GeneratedModelError(f"robot_dof() = {self.dof} but {len(joint_names)} joint names")
+            raise GeneratedModelError(f"{prefix}_dof() = {self.dof} but {len(joint_names)} joint names")
         self.joint_names = joint_names
 
     def _call(self, function: str, *arrays: np.ndarray) -> None:
         pointers = [array.ctypes.data_as(DOUBLE_P) for array in arrays]
-        status = getattr(self.library, function)(*pointers)
+        status = self._functions[function](*pointers)
         if status != 0:
             raise GeneratedModelError(f"{function} returned {status}")
 
@@ -109,50 +160,41 @@ class GeneratedModel:
 
     def forward_kinematics(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         position, rotation = np.zeros(3), np.zeros((3, 3), order="F")
-        self._call("robot_forward_kinematics", *self._state(q), position, rotation)
+        self._call("forward_kinematics", *self._state(q), position, rotation)
         return position, rotation
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
         out = np.zeros((6, self.dof), order="F")
-        self._call("robot_jacobian", *self._state(q), out)
+        self._call("jacobian", *self._state(q), out)
         return out
 
     def jacobian_derivative(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         out = np.zeros((6, self.dof), order="F")
-        self._call("robot_jacobian_derivative", *self._state(q, dq), out)
+        self._call("jacobian_derivative", *self._state(q, dq), out)
         return out
 
     def jacobian_dot_qdot(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         out = np.zeros(6)
-        self._call("robot_jacobian_dot_qdot", *self._state(q, dq), out)
+        self._call("jacobian_dot_qdot", *self._state(q, dq), out)
         return out
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         out = np.zeros((self.dof, self.dof), order="F")
-        self._call("robot_mass_matrix", *self._state(q), out)
+        self._call("mass_matrix", *self._state(q), out)
         return out
 
     def coriolis(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         out = np.zeros(self.dof)
-        self._call("robot_coriolis", *self._state(q, dq), out)
+        self._call("coriolis", *self._state(q, dq), out)
         return out
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         out = np.zeros(self.dof)
-        self._call("robot_gravity", *self._state(q), out)
+        self._call("gravity", *self._state(q), out)
         return out
 
     def terms(self, q: np.ndarray, dq: np.ndarray) -> dict[str, np.ndarray]:
-        """The fused `robot_terms`, unpacked in the layout of robot_model::Terms."""
-        n = self.dof
-        flat = np.zeros(3 + 9 + 6 * n + 6 + n * n + n + n)
-        self._call("robot_terms", *self._state(q, dq), flat)
-        sizes = {"position": 3, "rotation": 9, "jacobian": 6 * n, "jacobian_dot_qdot": 6,
-                 "mass_matrix": n * n, "coriolis": n, "gravity": n}
-        shapes = {"rotation": (3, 3), "jacobian": (6, n), "mass_matrix": (n, n)}
-        out, offset = {}, 0
-        for key, size in sizes.items():
-            chunk = flat[offset : offset + size]
-            out[key] = chunk.reshape(shapes[key], order="F") if key in shapes else chunk
-            offset += size
-        return out
+        """The fused `<prefix>_terms`, unpacked in the layout of robot_model::Terms."""
+        flat = np.zeros(terms_size(self.dof))
+        self._call("terms", *self._state(q, dq), flat)
+        return unpack_terms(flat, self.dof)

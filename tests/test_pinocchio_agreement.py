@@ -1,7 +1,7 @@
 """The compiled generated code (through its C ABI) agrees with Pinocchio.
 
 For every chain of robot_catalog.CHAINS: generate the crate with the `codegen` CLI,
-build it, and compare FK (p, R), J, J̇, J̇q̇, M, c, g and the fused `robot_terms` on
+build it, and compare FK (p, R), J, J̇, J̇q̇, M, c, g and the fused `<name>_terms` on
 100 random states (q within the finite joint limits or ±π, q̇ ∈ [−2, 2]), elementwise
 |ours − pinocchio| ≤ 1e-10 + 1e-9·|pinocchio|. Joints are matched by name.
 """
@@ -32,7 +32,7 @@ class Pair:
         urdf = case.urdf()
         crate_dir = generate_crate(urdf, case.name, case.base, case.tip)
         names = joint_names_of_crate(crate_dir)
-        self.ours = GeneratedModel(build_crate(crate_dir), names)
+        self.ours = GeneratedModel(build_crate(crate_dir), names, case.name)
         self.oracle = PinocchioChain(urdf, case.resolved_base(), case.resolved_tip(), names)
         rng = np.random.default_rng(zlib.crc32(case.name.encode()))
         self.states = [self.oracle.random_state(rng) for _ in range(STATES)]
@@ -84,7 +84,7 @@ def test_fused_terms_agree_with_pinocchio(pair):
         reference = pair.oracle.terms(q, dq)
         for quantity, ours in fused.items():
             np.testing.assert_allclose(ours, getattr(reference, quantity), rtol=RTOL, atol=ATOL,
-                                       err_msg=f"robot_terms.{quantity}")
+                                       err_msg=f"{pair.name}_terms.{quantity}")
 
 
 def test_rotation_is_orthonormal(pair):

@@ -317,7 +317,12 @@ fn pkg_config(meta: &ModuleMeta) -> String {
     )
 }
 
+/// Writes `contents` to `path` unless the file already holds exactly that, so that
+/// regenerating an unchanged model does not make cargo rebuild the crate.
 fn write_file(path: &Path, contents: &str) -> Result<(), EmitError> {
+    if std::fs::read(path).is_ok_and(|existing| existing == contents.as_bytes()) {
+        return Ok(());
+    }
     std::fs::write(path, contents).map_err(|source| EmitError::Io {
         path: path.display().to_string(),
         source,
