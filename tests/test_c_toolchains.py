@@ -52,6 +52,8 @@ CASES = {case.name: case for case in CHAINS}
 C99_ROBOTS = ["arm7", "panda_link8", "ur5", "chain12"]
 C99_STATES = 1000
 PINOCCHIO_STATES = 100
+# Worst scaled errors against Pinocchio quoted in docs/validation.md; asserted within 10×.
+DOCUMENTED_WORST = {"arm7": 1.5e-13, "panda_link8": 9.1e-14, "ur5": 9.3e-10, "chain12": 1.6e-13}
 FUNCTIONS = ["forward_kinematics", "jacobian", "jacobian_derivative", "jacobian_dot_qdot",
              "mass_matrix", "coriolis", "gravity", "terms"]
 
@@ -124,6 +126,7 @@ def two_robot_program(executable: Path, label: str) -> None:
     values = [np.array([float(x) for x in line.split()]) for line in output]
     worst_arm7 = check_terms_against_pinocchio(arm7, arm7_states, values[0::2], f"{label} arm7")
     worst_ur5 = check_terms_against_pinocchio(ur5, ur5_states, values[1::2], f"{label} ur5")
+    assert worst_arm7 <= 10 * DOCUMENTED_WORST["arm7"] and worst_ur5 <= 10 * DOCUMENTED_WORST["ur5"]
     report("toolchains", label, worst_scaled_error_arm7=worst_arm7, worst_scaled_error_ur5=worst_ur5,
            states=len(lines))
 
@@ -300,6 +303,8 @@ def test_c99_source_equals_the_rust_code(c99):
                 total += ours.size
         report("C99 vs Rust", c99.robot.name, compiler=compiler, worst_relative_difference=worst,
                bit_identical_fraction=identical / total, states=len(states))
+        # docs/ says bit for bit (x86-64: same libm, no FMA contraction).
+        assert identical == total, f"{compiler}: {total - identical} of {total} outputs differ in the last bits"
 
 
 def test_c99_source_agrees_with_pinocchio(c99):
@@ -311,6 +316,7 @@ def test_c99_source_agrees_with_pinocchio(c99):
             np.testing.assert_allclose(model.jacobian_derivative(q, dq), c99.robot.oracle.terms(q, dq).jacobian_derivative,
                                        rtol=RTOL, atol=ATOL)
         report("C99 vs Pinocchio", c99.robot.name, compiler=compiler, worst_scaled_error=worst, states=len(states))
+        assert worst <= 10 * DOCUMENTED_WORST[c99.robot.name]
 
 
 def test_c99_source_refuses_null_pointers(c99):

@@ -15,7 +15,9 @@ use std::path::Path;
 
 use symbolic::{Expr, Graph};
 
-use super::c_headers::{block_comment_safe, c_header, c_parameters, c_symbol, generated_comment};
+use super::c_headers::{
+    block_comment_safe, c_header, c_parameters, c_symbol, generated_comment, macro_prefix,
+};
 use super::chunking::split_body;
 use super::functions::{checked_body, plans, validate, FunctionPlan};
 use super::straight_line::{Dialect, Statement};
@@ -87,9 +89,20 @@ pub fn emit_c_with(
          \n\
          #include <math.h>\n\
          \n\
+         /* Parts of split bodies stay separate functions (as the Rust code's\n\
+         \x20* #[inline(never)]): one huge inlined block compiles slower and runs no faster. */\n\
+         #if defined(__GNUC__)\n\
+         #define {upper}_NOINLINE __attribute__((noinline))\n\
+         #elif defined(_MSC_VER)\n\
+         #define {upper}_NOINLINE __declspec(noinline)\n\
+         #else\n\
+         #define {upper}_NOINLINE\n\
+         #endif\n\
+         \n\
          size_t {dof_symbol}(void) {{\n    return {dof};\n}}\n",
         name = meta.module_name,
         dof_symbol = c_symbol(meta, "dof"),
+        upper = macro_prefix(meta),
     );
     for function in &functions {
         source.push('\n');
@@ -156,26 +169,29 @@ fn function_text(
     );
     let split = split_body(&body, options.max_lets_per_function);
     // The parts, before the function calling them.
+    // `restrict`: the inputs are the function's local copies and `w` its own scratch
+    // array, so no two of them alias (as Rust's `&`/`&mut` guarantee for its parts).
     let mut part_params: Vec<String> = used_inputs
         .iter()
-        .map(|input| format!("const double *{input}"))
+        .map(|input| format!("const double *restrict {input}"))
         .collect();
     part_params.extend(
         interface
             .buffers
             .iter()
-            .map(|b| format!("double *{}", b.name)),
+            .map(|b| format!("double *restrict {}", b.name)),
     );
-    part_params.push("double *w".to_owned());
+    part_params.push("double *restrict w".to_owned());
     let part_names: Vec<String> = part_params
         .iter()
-        .filter_map(|p| p.rsplit('*').next().map(str::to_owned))
+        .filter_map(|p| p.rsplit(' ').next().map(str::to_owned))
         .collect();
     if let Some(split) = &split {
         for (index, part) in split.parts.iter().enumerate() {
             let _ = writeln!(
                 text,
-                "static void {symbol}_part{index}({}) {{",
+                "static {}_NOINLINE void {symbol}_part{index}({}) {{",
+                macro_prefix(meta),
                 part_params.join(", ")
             );
             for name in &part_names {
