@@ -151,7 +151,7 @@ pub(crate) fn c_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
             let upper = buffer.name.to_ascii_uppercase();
             let _ = writeln!(
                 text,
-                "\n/* Layout of {}'s output `{}`: offsets (in doubles) of each field. */",
+                "\n/* Layout of the output `{1}` of {0}: offsets (in doubles) of each field. */",
                 c_symbol(meta, &function.name),
                 buffer.name
             );

@@ -386,3 +386,70 @@ impl Emitter<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use symbolic::with_graph;
+
+    fn spelled(graph: &Graph, outputs: &[(String, Expr)], dialect: Dialect) -> Vec<String> {
+        let body = straight_line_body(graph, outputs, dialect);
+        body.lets
+            .iter()
+            .chain(&body.writes)
+            .map(|s| s.render(dialect))
+            .collect()
+    }
+
+    #[test]
+    fn one_program_spelled_in_rust_and_c() {
+        let mut graph = Graph::new();
+        let q0 = graph.variable("q[0]");
+        let q1 = graph.variable("q[1]");
+        let outputs = with_graph(&mut graph, || {
+            let shared = q0 * q1;
+            vec![
+                ("out[0]".to_owned(), q0.sin() * q0.cos() + shared),
+                ("out[1]".to_owned(), q1.sin() - shared * Expr::constant(0.1)),
+                ("out[2]".to_owned(), -(q0 - q1) * Expr::constant(-2.5)),
+            ]
+        });
+        let rust = spelled(&graph, &outputs, Dialect::Rust);
+        let c = spelled(&graph, &outputs, Dialect::C);
+        assert_eq!(rust.len(), c.len(), "{rust:?}\n{c:?}");
+        assert!(
+            rust.iter().any(|s| s.contains("q[0].sin_cos()")),
+            "{rust:?}"
+        );
+        assert!(
+            c.iter()
+                .any(|s| s.contains("sin(q[0])") && s.contains("cos(q[0])")),
+            "{c:?}"
+        );
+        assert!(rust.iter().any(|s| s.contains("q[1].sin()")), "{rust:?}");
+        assert!(c.iter().any(|s| s.contains("sin(q[1])")), "{c:?}");
+        assert!(c.iter().all(|s| !s.contains("--")), "{c:?}");
+        // The same statements (kinds, names, operand order), differing only in spelling.
+        let rust_body = straight_line_body(&graph, &outputs, Dialect::Rust);
+        let c_body = straight_line_body(&graph, &outputs, Dialect::C);
+        let bare = |text: &str| {
+            text.replace(['(', ')', ' ', '.'], "")
+                .replace("sin", "")
+                .replace("cos", "")
+        };
+        let pairs = rust_body
+            .lets
+            .iter()
+            .chain(&rust_body.writes)
+            .zip(c_body.lets.iter().chain(&c_body.writes));
+        for (r, c) in pairs {
+            assert_eq!(r.defined_names(), c.defined_names());
+            assert_eq!(bare(r.read_text()), bare(c.read_text()), "{r:?} vs {c:?}");
+            assert_eq!(
+                std::mem::discriminant(r),
+                std::mem::discriminant(c),
+                "{r:?} vs {c:?}"
+            );
+        }
+    }
+}
