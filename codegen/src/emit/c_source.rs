@@ -98,6 +98,12 @@ pub fn emit_c_with(
          #else\n\
          #define {upper}_NOINLINE\n\
          #endif\n\
+         /* The parts' pointers never alias: C99 restrict (__restrict in C++ and MSVC before C11). */\n\
+         #if defined(__cplusplus) || (defined(_MSC_VER) && !defined(__clang__) && (!defined(__STDC_VERSION__) || __STDC_VERSION__ < 201112L))\n\
+         #define {upper}_RESTRICT __restrict\n\
+         #else\n\
+         #define {upper}_RESTRICT restrict\n\
+         #endif\n\
          \n\
          size_t {dof_symbol}(void) {{\n    return {dof};\n}}\n",
         name = meta.module_name,
@@ -173,15 +179,15 @@ fn function_text(
     // array, so no two of them alias (as Rust's `&`/`&mut` guarantee for its parts).
     let mut part_params: Vec<String> = used_inputs
         .iter()
-        .map(|input| format!("const double *restrict {input}"))
+        .map(|input| format!("const double *{}_RESTRICT {input}", macro_prefix(meta)))
         .collect();
     part_params.extend(
         interface
             .buffers
             .iter()
-            .map(|b| format!("double *restrict {}", b.name)),
+            .map(|b| format!("double *{}_RESTRICT {}", macro_prefix(meta), b.name)),
     );
-    part_params.push("double *restrict w".to_owned());
+    part_params.push(format!("double *{}_RESTRICT w", macro_prefix(meta)));
     let part_names: Vec<String> = part_params
         .iter()
         .filter_map(|p| p.rsplit(' ').next().map(str::to_owned))
