@@ -59,6 +59,17 @@ fn has_layout(buffer: &OutputBuffer) -> bool {
     buffer.fields.len() > 1
 }
 
+/// Name of a buffer's layout (macros `<MODULE>_<LAYOUT>_<FIELD>`, C++ namespace
+/// `<layout>_layout` and struct `<Layout>`): the function's name, followed by the
+/// buffer's if the function has several buffers. Unique, as function names are.
+fn layout_name(function: &FunctionInterface, buffer: &OutputBuffer) -> String {
+    if function.buffers.len() == 1 {
+        function.name.clone()
+    } else {
+        format!("{}_{}", function.name, buffer.name)
+    }
+}
+
 /// `const double *q, const double *dq, double *terms`.
 pub(crate) fn c_parameters(function: &FunctionInterface, input_suffix: &str) -> String {
     let mut params: Vec<String> = function
@@ -88,7 +99,7 @@ fn argument_sizes(meta: &ModuleMeta, function: &FunctionInterface) -> String {
                 "{}: {}_{}_SIZE ({})",
                 buffer.name,
                 macro_prefix(meta),
-                buffer.name.to_ascii_uppercase(),
+                layout_name(function, buffer).to_ascii_uppercase(),
                 buffer.len()
             ));
         } else if let Some(field) = buffer.fields.first() {
@@ -148,7 +159,7 @@ pub(crate) fn c_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
     );
     for function in &module.functions {
         for buffer in function.buffers.iter().filter(|b| has_layout(b)) {
-            let upper = buffer.name.to_ascii_uppercase();
+            let upper = layout_name(function, buffer).to_ascii_uppercase();
             let _ = writeln!(
                 text,
                 "\n/* Layout of the output `{1}` of {0}: offsets (in doubles) of each field. */",
@@ -258,7 +269,9 @@ pub(crate) fn cpp_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
             let _ = writeln!(
                 text,
                 "\n/// Layout of {}'s output `{}` (offsets in doubles).\nnamespace {}_layout {{",
-                function.name, buffer.name, buffer.name
+                function.name,
+                buffer.name,
+                layout_name(function, buffer)
             );
             for field in &buffer.fields {
                 let _ = writeln!(
@@ -268,7 +281,11 @@ pub(crate) fn cpp_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
                 );
             }
             let _ = writeln!(text, "constexpr std::size_t size = {};", buffer.len());
-            let _ = writeln!(text, "}}  // namespace {}_layout", buffer.name);
+            let _ = writeln!(
+                text,
+                "}}  // namespace {}_layout",
+                layout_name(function, buffer)
+            );
         }
     }
     // Raw pointers and std::array.
@@ -320,7 +337,7 @@ pub(crate) fn cpp_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
                 text,
                 "\n/// The output of `{}` as matrices.\nstruct {} {{",
                 function.name,
-                camel_case(&buffer.name)
+                camel_case(&layout_name(function, buffer))
             );
             for field in &buffer.fields {
                 let _ = writeln!(
@@ -357,7 +374,11 @@ pub(crate) fn cpp_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
         );
         for buffer in &function.buffers {
             if has_layout(buffer) {
-                params.push(format!("{} &{}", camel_case(&buffer.name), buffer.name));
+                params.push(format!(
+                    "{} &{}",
+                    camel_case(&layout_name(function, buffer)),
+                    buffer.name
+                ));
                 for field in &buffer.fields {
                     let _ = writeln!(
                         body,
