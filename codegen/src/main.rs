@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{ArgGroup, Args, Parser, Subcommand};
 use codegen::{emit, generate, Options};
 
 #[derive(Parser)]
@@ -21,6 +21,12 @@ struct Cli {
 enum Command {
     /// Derive the model and write a Rust module (--module), a ready-to-build crate with C ABI,
     /// libraries, C/C++ headers, CMake and pkg-config files (--crate), and/or C99 source (--c).
+    #[command(group(
+        ArgGroup::new("output")
+            .required(true)
+            .multiple(true)
+            .args(["module", "crate_dir", "c_dir"])
+    ))]
     Generate {
         #[command(flatten)]
         chain: ChainArgs,
@@ -40,7 +46,7 @@ enum Command {
         #[arg(long)]
         name: Option<String>,
         /// Write the module to this file.
-        #[arg(long, required_unless_present_any = ["crate_dir", "c_dir"])]
+        #[arg(long)]
         module: Option<PathBuf>,
         /// Write a crate (module, C ABI, <name>.h, <name>.hpp, CMake and pkg-config files)
         /// into this directory.
