@@ -3,6 +3,9 @@
 # - libclang and clang's headers: the crates.io `fmi` importer used by
 #   fmu/interop-tests generates its FMI bindings with bindgen at build time.
 # - chromium: the campaign report (mil) is opened in headless Chromium by the tests.
+# - clang, cmake, g++, pkg-config and Eigen's headers: the generated model's C, C++,
+#   CMake, pkg-config and C99-source ways in are compiled by tests/test_c_toolchains.py
+#   with both gcc and clang, and a CMake consumer project finds its package.
 # Installs them with apt-get when missing (CI and fresh machines run as root);
 # otherwise says which command to run. Idempotent and quiet when all is present.
 set -euo pipefail
@@ -12,9 +15,23 @@ have_libclang() {
         compgen -G '/usr/lib/llvm-*/lib/clang/*/include/stddef.h' >/dev/null
 }
 
-packages=()
-have_libclang || packages+=(libclang-dev)
-command -v chromium >/dev/null 2>&1 || packages+=(chromium)
+have_eigen() {
+    [ -f /usr/include/eigen3/Eigen/Core ]
+}
+
+# Commands that must be on PATH, each with the Debian package that provides it.
+commands=(chromium:chromium clang:clang cmake:cmake g++:g++ pkg-config:pkg-config)
+
+missing() {
+    local entry
+    have_libclang || echo libclang-dev
+    have_eigen || echo libeigen3-dev
+    for entry in "${commands[@]}"; do
+        command -v "${entry%%:*}" >/dev/null 2>&1 || echo "${entry#*:}"
+    done
+}
+
+mapfile -t packages < <(missing)
 if [ ${#packages[@]} -eq 0 ]; then
     exit 0
 fi
@@ -26,5 +43,8 @@ echo "setup_system: installing ${packages[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
-have_libclang || { echo "setup_system: libclang still not found after install" >&2; exit 1; }
-command -v chromium >/dev/null 2>&1 || { echo "setup_system: chromium still not found after install" >&2; exit 1; }
+mapfile -t still_missing < <(missing)
+if [ ${#still_missing[@]} -ne 0 ]; then
+    echo "setup_system: still missing after install: ${still_missing[*]}" >&2
+    exit 1
+fi

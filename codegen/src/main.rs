@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{ArgGroup, Args, Parser, Subcommand};
 use codegen::{emit, generate, Options};
 
 #[derive(Parser)]
@@ -19,8 +19,15 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Derive the model and write a Rust module (--module), a ready-to-build crate with a
-    /// C ABI (--crate) and/or a Python module project (--python; `pip install DIR`).
+    /// Derive the model and write a Rust module (--module), a ready-to-build crate with C ABI,
+    /// libraries, C/C++ headers, CMake and pkg-config files (--crate), C99 source (--c), and/or
+    /// a Python module project (--python; `pip install DIR`).
+    #[command(group(
+        ArgGroup::new("output")
+            .required(true)
+            .multiple(true)
+            .args(["module", "crate_dir", "c_dir", "python_dir"])
+    ))]
     Generate {
         #[command(flatten)]
         chain: ChainArgs,
@@ -40,15 +47,15 @@ enum Command {
         #[arg(long)]
         name: Option<String>,
         /// Write the module to this file.
-        #[arg(
-            long,
-            conflicts_with = "crate_dir",
-            required_unless_present_any = ["crate_dir", "python_dir"]
-        )]
+        #[arg(long)]
         module: Option<PathBuf>,
-        /// Write a crate (module + C ABI + robot.h) into this directory.
+        /// Write a crate (module, C ABI, <name>.h, <name>.hpp, CMake and pkg-config files)
+        /// into this directory.
         #[arg(long = "crate")]
         crate_dir: Option<PathBuf>,
+        /// Write the model as C99 source, <name>.h and <name>.c, into this directory.
+        #[arg(long = "c")]
+        c_dir: Option<PathBuf>,
         /// Write a PyO3 + maturin project of the Python module `<name>_model` (abi3,
         /// CPython >= 3.9, NumPy arrays) into this directory; `pip install DIR` builds it.
         #[arg(long = "python")]
@@ -116,6 +123,7 @@ fn run(cli: Cli) -> Result<(), String> {
             name,
             module,
             crate_dir,
+            c_dir,
             python_dir,
             quiet,
         } => {
@@ -145,6 +153,17 @@ fn run(cli: Cli) -> Result<(), String> {
                 emit::emit_crate(&dir, &generated.module, &generated.meta)
                     .map_err(|e| e.to_string())?;
                 progress(&format!("wrote crate {}", dir.display()));
+            }
+            if let Some(dir) = c_dir {
+                let source = emit::emit_c(&generated.graph, &generated.exprs, &generated.meta)
+                    .map_err(|e| e.to_string())?;
+                emit::write_c_files(&dir, &source).map_err(|e| e.to_string())?;
+                progress(&format!(
+                    "wrote {} and {} in {}",
+                    source.header_name,
+                    source.source_name,
+                    dir.display()
+                ));
             }
             if let Some(dir) = python_dir {
                 emit::emit_python_project(&dir, &generated.module, &generated.meta)
