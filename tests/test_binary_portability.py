@@ -125,7 +125,7 @@ def test_generated_cdylib_exports_its_header(cdylib):
     facts, crate_dir = cdylib
     # Every function declaration of the header: `<type> [*]name(` at the start of a line.
     declaration = re.compile(r"^[A-Za-z_][\w ]*?[\s*]([A-Za-z_]\w*)\s*\(", re.M)
-    headers = sorted(crate_dir.glob("*.h"))
+    headers = sorted((crate_dir / "include").glob("*.h"))
     declared = {name for header in headers for name in declaration.findall(header.read_text())}
     assert declared, f"{crate_dir} has no header declaring a function"
     assert declared <= facts.exports, f"missing exports: {sorted(declared - facts.exports)}"
