@@ -9,7 +9,10 @@ use std::time::Instant;
 use robot_model::{JointLimit, JointType};
 use sha2::{Digest, Sha256};
 use thiserror::Error;
-use urdf_model::{Chain, ChainJointKind, ChainOptions, ChainReport, Transform, UrdfError};
+use urdf_model::{
+    Chain, ChainJointKind, ChainOptions, ChainReport, FrameOption, LockedJoint, Transform,
+    UrdfError,
+};
 
 use crate::emit::{self, EmitError, EmittedModule, ModuleMeta};
 
@@ -18,8 +21,14 @@ use crate::emit::{self, EmitError, EmittedModule, ModuleMeta};
 pub struct Options {
     /// Base link (default: the URDF root link).
     pub base: Option<String>,
-    /// Tip link (default: the single leaf below the base, when unambiguous).
+    /// Tip link: only the joints on the path base → tip move (the serial chain). Without
+    /// it the whole tree below the base is modelled.
     pub tip: Option<String>,
+    /// Task frames (after the tip, if any), each with an optional tool offset. Without a
+    /// tip and without frames, the single leaf below the base (if there is one).
+    pub frames: Vec<FrameOption>,
+    /// Movable joints held at constant values.
+    pub locked: Vec<LockedJoint>,
     /// Tool frame offset on the tip: translation [m].
     pub tool_xyz: [f64; 3],
     /// Tool frame offset on the tip: roll, pitch, yaw [rad] (URDF convention).
@@ -37,6 +46,8 @@ impl Default for Options {
         Options {
             base: None,
             tip: None,
+            frames: Vec::new(),
+            locked: Vec::new(),
             tool_xyz: [0.0; 3],
             tool_rpy: [0.0; 3],
             gravity: [0.0, 0.0, -9.81],
@@ -83,6 +94,14 @@ pub enum GenerateError {
         /// What is wrong with it.
         problem: String,
     },
+    /// No task frame was chosen (several leaves, no `--tip` or `--frame`).
+    #[error("no task frame: the tree below '{base}' has several leaves ({}); choose them with --frame LINK (or --tip LINK for a serial chain)", leaves.join(", "))]
+    NoFrame {
+        /// Base link.
+        base: String,
+        /// The leaf links below the base.
+        leaves: Vec<String>,
+    },
     /// The chain has no movable joint between base and tip.
     #[error("the chain {base} → {tip} has no movable joint")]
     NoJoints {
@@ -110,26 +129,33 @@ pub fn generate_module_with_progress(
     validate_options(options)?;
     let started = Instant::now();
     let urdf = urdf_model::parse_urdf(urdf_text)?;
-    let (chain, chain_report) = urdf.chain(&chain_options(options))?;
+    let (chain, chain_report) = urdf.tree(&chain_options(options))?;
+    if chain.frames.is_empty() {
+        return Err(GenerateError::NoFrame {
+            base: chain.base_link.clone(),
+            leaves: chain_report.leaves.clone(),
+        });
+    }
     if chain.dof() == 0 {
         return Err(GenerateError::NoJoints {
             base: chain.base_link.clone(),
-            tip: chain.tip_link.clone(),
+            tip: chain.tip_link().to_owned(),
         });
     }
     progress(&format!(
-        "parsed '{}': chain {} → {}, {} DOF ({:.0} ms)",
+        "parsed '{}': {} from {}, {} DOF, {} frames ({:.0} ms)",
         chain.robot_name,
+        if chain.is_serial() { "chain" } else { "tree" },
         chain.base_link,
-        chain.tip_link,
         chain.dof(),
+        chain.frames.len(),
         started.elapsed().as_secs_f64() * 1e3
     ));
 
     let derive_started = Instant::now();
     let (graph, exprs) = crate::derive::derive_symbolic(&chain, options.gravity);
     progress(&format!(
-        "derived FK, J, J̇, J̇q̇, M, c, g: {} graph nodes ({:.0} ms)",
+        "derived FK, J, J̇, J̇q̇ per frame, M, c, g, ID, FD: {} graph nodes ({:.0} ms)",
         graph.len(),
         derive_started.elapsed().as_secs_f64() * 1e3
     ));
@@ -174,7 +200,7 @@ pub fn inspect_chain(
 ) -> Result<(Chain, ChainReport), GenerateError> {
     validate_options(options)?;
     let urdf = urdf_model::parse_urdf(urdf_text)?;
-    Ok(urdf.chain(&chain_options(options))?)
+    Ok(urdf.tree(&chain_options(options))?)
 }
 
 fn validate_options(options: &Options) -> Result<(), GenerateError> {
@@ -227,6 +253,8 @@ fn chain_options(options: &Options) -> ChainOptions {
         base: options.base.clone(),
         tip: options.tip.clone(),
         tool: has_tool.then(|| Transform::from_xyz_rpy(options.tool_xyz, options.tool_rpy)),
+        frames: options.frames.clone(),
+        locked: options.locked.clone(),
         snap_tolerance: options.snap_tolerance,
         canonicalize_axes: true,
     }
@@ -269,11 +297,30 @@ fn module_meta(
     let header_lines = vec![
         format!("Source URDF SHA-256: {urdf_sha256}"),
         format!(
-            "Robot '{}', chain {} → {}, {} DOF",
+            "Robot '{}', {} from {}, {} DOF, frames: {}",
             chain.robot_name,
+            if chain.is_serial() { "chain" } else { "tree" },
             chain.base_link,
-            chain.tip_link,
-            chain.dof()
+            chain.dof(),
+            chain
+                .frames
+                .iter()
+                .map(|f| f.link.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        format!(
+            "Locked joints: {}",
+            if options.locked.is_empty() {
+                "none".to_owned()
+            } else {
+                options
+                    .locked
+                    .iter()
+                    .map(|l| format!("{} = {}", l.name, l.value))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
         ),
         format!(
             "Options: tool_xyz = {:?}, tool_rpy = {:?}, gravity = {:?}, snap_tolerance = {:e}",
@@ -307,6 +354,8 @@ pub fn chain_module_meta(
         module_name: module_name.to_owned(),
         robot_name: chain.robot_name.clone(),
         joint_names: chain.joints.iter().map(|j| j.name.clone()).collect(),
+        joint_parents: chain.joints.iter().map(|j| j.parent).collect(),
+        frame_names: chain.frames.iter().map(|f| f.link.clone()).collect(),
         joint_types: chain
             .joints
             .iter()
@@ -339,11 +388,20 @@ fn report_text(
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "chain {} → {} ({} DOF)",
+        "{} from {} ({} DOF), frames: {}",
+        if chain.is_serial() { "chain" } else { "tree" },
         chain.base_link,
-        chain.tip_link,
-        chain.dof()
+        chain.dof(),
+        chain
+            .frames
+            .iter()
+            .map(|f| f.link.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
+    for warning in &report.warnings {
+        let _ = writeln!(text, "warning: {warning}");
+    }
     for body in &report.bodies {
         let _ = writeln!(
             text,

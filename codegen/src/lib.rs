@@ -9,5 +9,5 @@ pub mod model_exprs;
 pub mod scalar;
 
 pub use generate::{generate_module, GenerateError, Generated, Options};
-pub use model_exprs::ModelExprs;
+pub use model_exprs::{FrameExprs, ModelExprs};
 pub use scalar::Scalar;

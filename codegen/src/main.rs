@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use codegen::{emit, generate, Options};
+use urdf_model::{FrameOption, LockedJoint, Transform};
 
 #[derive(Parser)]
 #[command(
@@ -75,9 +76,78 @@ struct ChainArgs {
     /// Base link (default: the root link).
     #[arg(long)]
     base: Option<String>,
-    /// Tip link (default: the single leaf below the base).
+    /// Tip link: model only the serial chain base → tip (default: the whole tree).
     #[arg(long)]
     tip: Option<String>,
+    /// A task frame on link LINK (repeatable; the first is the primary frame), with an
+    /// optional tool offset: `LINK`, `LINK@x,y,z` or `LINK@x,y,z,roll,pitch,yaw`.
+    #[arg(long = "frame", value_parser = parse_frame)]
+    frames: Vec<FrameOption>,
+    /// Hold joint NAME at VALUE (default 0) [rad or m]: `NAME` or `NAME=VALUE` (repeatable).
+    #[arg(long = "lock", value_parser = parse_lock)]
+    locked: Vec<LockedJoint>,
+}
+
+/// `LINK`, `LINK@x,y,z` or `LINK@x,y,z,r,p,y`.
+fn parse_frame(text: &str) -> Result<FrameOption, String> {
+    let (link, offset) = match text.split_once('@') {
+        Some((link, offset)) => (link, Some(offset)),
+        None => (text, None),
+    };
+    if link.is_empty() {
+        return Err(format!("`{text}`: empty link name"));
+    }
+    let tool = match offset {
+        None => None,
+        Some(offset) => {
+            let values: Vec<f64> = offset
+                .split(',')
+                .map(|part| part.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| format!("`{text}`: {e} (expected LINK@x,y,z[,r,p,y])"))?;
+            if !values.iter().all(|v| v.is_finite()) {
+                return Err(format!("`{text}`: offset values must be finite"));
+            }
+            match values.as_slice() {
+                [x, y, z] => Some(Transform::from_xyz_rpy([*x, *y, *z], [0.0; 3])),
+                [x, y, z, r, p, yaw] => Some(Transform::from_xyz_rpy([*x, *y, *z], [*r, *p, *yaw])),
+                _ => {
+                    return Err(format!(
+                        "`{text}`: expected 3 or 6 comma-separated numbers after '@', got {}",
+                        values.len()
+                    ))
+                }
+            }
+        }
+    };
+    Ok(FrameOption {
+        link: link.to_owned(),
+        tool,
+    })
+}
+
+/// `NAME` or `NAME=VALUE`.
+fn parse_lock(text: &str) -> Result<LockedJoint, String> {
+    let (name, value) = match text.split_once('=') {
+        Some((name, value)) => (
+            name,
+            value
+                .trim()
+                .parse::<f64>()
+                .map_err(|e| format!("`{text}`: {e} (expected NAME=VALUE)"))?,
+        ),
+        None => (text, 0.0),
+    };
+    if name.is_empty() {
+        return Err(format!("`{text}`: empty joint name"));
+    }
+    if !value.is_finite() {
+        return Err(format!("`{text}`: the value must be finite"));
+    }
+    Ok(LockedJoint {
+        name: name.to_owned(),
+        value,
+    })
 }
 
 fn parse_vec3(text: &str) -> Result<[f64; 3], String> {
@@ -117,6 +187,8 @@ fn run(cli: Cli) -> Result<(), String> {
             let options = Options {
                 base: chain.base,
                 tip: chain.tip,
+                frames: chain.frames,
+                locked: chain.locked,
                 tool_xyz,
                 tool_rpy,
                 gravity,
@@ -150,12 +222,17 @@ fn run(cli: Cli) -> Result<(), String> {
             let options = Options {
                 base: chain.base,
                 tip: chain.tip,
+                frames: chain.frames,
+                locked: chain.locked,
                 ..Options::default()
             };
-            let (_, chain_report) = generate::inspect_chain(&text, &options)
+            let (model, chain_report) = generate::inspect_chain(&text, &options)
                 .map_err(|e| format!("{}: {e}", chain.urdf.display()))?;
             print!("{}", chain_report.tree);
-            if !no_counts {
+            for warning in &chain_report.warnings {
+                println!("warning: {warning}");
+            }
+            if !no_counts && !model.frames.is_empty() && model.dof() > 0 {
                 let generated = generate::generate_module(&text, &options)
                     .map_err(|e| format!("{}: {e}", chain.urdf.display()))?;
                 print!("{}", generated.report);
@@ -177,7 +254,8 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("codegen: error: {message}");
-            ExitCode::FAILURE
+            // 2: the input (URDF or options) was refused; nothing was written.
+            ExitCode::from(2)
         }
     }
 }

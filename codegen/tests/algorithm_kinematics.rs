@@ -147,7 +147,12 @@ fn chain_without_joints_gives_the_tip_transform() {
     let mut rng = Rng::new(7);
     let chain = random_chain(&mut rng, 0);
     let t = terms(&chain, &[], &[], GRAVITY);
-    assert_close("position", &t.position, &chain.tip.translation, 0.0);
+    assert_close(
+        "position",
+        &t.position,
+        &chain.frames[0].offset.translation,
+        0.0,
+    );
     assert!(t.jacobian.is_empty() && t.mass_matrix.is_empty() && t.gravity.is_empty());
 }
 

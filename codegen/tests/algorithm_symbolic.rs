@@ -96,7 +96,7 @@ fn planar_chain_folds_out_of_plane_terms_to_constant_zeros() {
         joint.axis = [0.0, 0.0, 1.0];
         joint.parent_to_joint.rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     }
-    chain.tip.rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    chain.frames[0].offset.rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     let (graph, exprs) = derive_symbolic(&chain, GRAVITY);
     for column in exprs.jacobian.iter().chain(&exprs.jacobian_derivative) {
         for row in [2, 3, 4] {

@@ -18,6 +18,7 @@ const G0: f64 = 9.81;
 
 fn link(name: &str, x: f64, mass: f64, lc: f64, izz: f64) -> ChainJoint {
     ChainJoint {
+        parent: None,
         name: name.into(),
         child_link: format!("{name}_link"),
         kind: ChainJointKind::Revolute,
@@ -42,16 +43,16 @@ fn link(name: &str, x: f64, mass: f64, lc: f64, izz: f64) -> ChainJoint {
 }
 
 fn two_link() -> Chain {
-    Chain {
-        robot_name: "two_link".into(),
-        base_link: "base".into(),
-        tip_link: "tip".into(),
-        joints: vec![link("j1", 0.0, M1, LC1, I1), link("j2", L1, M2, LC2, I2)],
-        tip: Transform {
+    Chain::serial(
+        "two_link",
+        "base",
+        "tip",
+        vec![link("j1", 0.0, M1, LC1, I1), link("j2", L1, M2, LC2, I2)],
+        Transform {
             translation: [L2, 0.0, 0.0],
             ..Transform::IDENTITY
         },
-    }
+    )
 }
 
 #[test]
@@ -130,6 +131,7 @@ fn prismatic_cart_carries_the_whole_mass_and_no_bias() {
     // M_11 = m2 lc² + I_yy, c_0 = m2 lc sin q1 q̇1², g_1 = m2 g lc sin q1.
     let (m1, m2, lc, iyy) = (3.0, 1.2, 0.6, 0.04);
     let cart = ChainJoint {
+        parent: None,
         name: "slide".into(),
         child_link: "cart".into(),
         kind: ChainJointKind::Prismatic,
@@ -148,6 +150,7 @@ fn prismatic_cart_carries_the_whole_mass_and_no_bias() {
         },
     };
     let pendulum = ChainJoint {
+        parent: None,
         name: "swing".into(),
         child_link: "pole".into(),
         kind: ChainJointKind::Revolute,
@@ -165,13 +168,13 @@ fn prismatic_cart_carries_the_whole_mass_and_no_bias() {
             inertia: [[0.05, 0.0, 0.0], [0.0, iyy, 0.0], [0.0, 0.0, 0.02]],
         },
     };
-    let chain = Chain {
-        robot_name: "cart_pole".into(),
-        base_link: "base".into(),
-        tip_link: "pole".into(),
-        joints: vec![cart, pendulum],
-        tip: Transform::IDENTITY,
-    };
+    let chain = Chain::serial(
+        "cart_pole",
+        "base",
+        "pole",
+        vec![cart, pendulum],
+        Transform::IDENTITY,
+    );
     let mut rng = Rng::new(22);
     for _ in 0..200 {
         let q = rng.vec(2, -3.0, 3.0);

@@ -13,6 +13,8 @@ pub fn planar_two_link() -> (Graph, ModelExprs<Expr>) {
     let mut graph = Graph::new();
     let q = [graph.variable("q[0]"), graph.variable("q[1]")];
     let dq = [graph.variable("dq[0]"), graph.variable("dq[1]")];
+    let ddq = [graph.variable("ddq[0]"), graph.variable("ddq[1]")];
+    let tau = [graph.variable("tau[0]"), graph.variable("tau[1]")];
     let exprs = with_graph(&mut graph, || {
         let (l1, l2) = (0.5, 0.3);
         let (c1, s1) = (q[0].cos(), q[0].sin());
@@ -59,7 +61,26 @@ pub fn planar_two_link() -> (Graph, ModelExprs<Expr>) {
             0.5 * a * s2 * dq[0] * dq[0],
         ];
         let gravity = vec![9.81 * (1.5 * c1 + 0.3 * c12), 9.81 * 0.3 * c12];
+        // τ = M q̈ + c + g; q̈ = M⁻¹(τ − c − g) by Cramer's rule.
+        let bias = [coriolis[0] + gravity[0], coriolis[1] + gravity[1]];
+        let inverse_dynamics = (0..2)
+            .map(|r| mass_matrix[0][r] * ddq[0] + mass_matrix[1][r] * ddq[1] + bias[r])
+            .collect();
+        let (r0, r1) = (tau[0] - bias[0], tau[1] - bias[1]);
+        let (m00, m01, m11) = (mass_matrix[0][0], mass_matrix[1][0], mass_matrix[1][1]);
+        let det = m00 * m11 - m01 * m01;
+        let forward_dynamics = vec![(m11 * r0 - m01 * r1) / det, (m00 * r1 - m01 * r0) / det];
+        let frames = vec![codegen::FrameExprs {
+            position,
+            rotation,
+            jacobian: jacobian.clone(),
+            jacobian_derivative: jacobian_derivative.clone(),
+            jacobian_dot_qdot,
+        }];
         ModelExprs {
+            frames,
+            inverse_dynamics,
+            forward_dynamics,
             position,
             rotation,
             jacobian,
@@ -84,6 +105,8 @@ pub fn planar_meta() -> ModuleMeta {
         module_name: "planar2".into(),
         robot_name: "planar \"two\" link".into(),
         joint_names: vec!["shoulder".into(), "elbow".into()],
+        joint_parents: vec![None, Some(0)],
+        frame_names: vec!["tip".into()],
         joint_types: vec![JointType::Revolute, JointType::Revolute],
         joint_limits: vec![limit, limit],
         gravity: [0.0, 0.0, -9.81],

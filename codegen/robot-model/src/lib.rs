@@ -128,4 +128,118 @@ pub trait RobotModel<const N: usize> {
     fn gravity(&self, q: &[f64; N], gravity: &mut [f64; N]);
     /// Every term at once, sharing all common work (the fastest way to get several).
     fn terms(&self, q: &[f64; N], dq: &[f64; N], terms: &mut Terms<N>);
+
+    /// Inverse dynamics τ = M(q) q̈ + c(q, q̇) + g(q). Generated models override this
+    /// with their recursive Newton–Euler code; the default composes the terms.
+    fn inverse_dynamics(&self, q: &[f64; N], dq: &[f64; N], ddq: &[f64; N], tau: &mut [f64; N]) {
+        let mut mass = [[0.0; N]; N];
+        let mut coriolis = [0.0; N];
+        self.mass_matrix(q, &mut mass);
+        self.coriolis(q, dq, &mut coriolis);
+        self.gravity(q, tau);
+        for (row, value) in tau.iter_mut().enumerate() {
+            *value += coriolis[row];
+            for (col, column) in mass.iter().enumerate() {
+                *value += column[row] * ddq[col];
+            }
+        }
+    }
+
+    /// Forward dynamics q̈ = M(q)⁻¹(τ − c(q, q̇) − g(q)). Generated models override this
+    /// with their sparse tree factorisation; the default solves with a dense Cholesky
+    /// factorisation (NaN if M is not positive definite).
+    // Index loops read as the textbook Cholesky recurrences.
+    #[allow(clippy::needless_range_loop)]
+    fn forward_dynamics(&self, q: &[f64; N], dq: &[f64; N], tau: &[f64; N], ddq: &mut [f64; N]) {
+        let mut mass = [[0.0; N]; N];
+        let mut bias = [0.0; N];
+        self.inverse_dynamics(q, dq, &[0.0; N], &mut bias);
+        self.mass_matrix(q, &mut mass);
+        // M = L Lᵀ in place (lower triangle, mass[col][row]).
+        for j in 0..N {
+            let mut diagonal = mass[j][j];
+            for k in 0..j {
+                diagonal -= mass[k][j] * mass[k][j];
+            }
+            let pivot = diagonal.sqrt();
+            mass[j][j] = pivot;
+            for i in j + 1..N {
+                let mut value = mass[j][i];
+                for k in 0..j {
+                    value -= mass[k][i] * mass[k][j];
+                }
+                mass[j][i] = value / pivot;
+            }
+        }
+        for i in 0..N {
+            let mut value = tau[i] - bias[i];
+            for k in 0..i {
+                value -= mass[k][i] * ddq[k];
+            }
+            ddq[i] = value / mass[i][i];
+        }
+        for i in (0..N).rev() {
+            let mut value = ddq[i];
+            for k in i + 1..N {
+                value -= mass[i][k] * ddq[k];
+            }
+            ddq[i] = value / mass[i][i];
+        }
+    }
+}
+
+/// Every model term of a tree with `N` joints and `F` task frames at one state (q, q̇).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct TreeTerms<const N: usize, const F: usize> {
+    /// Pose of every task frame in the base frame.
+    pub poses: [Pose; F],
+    /// Geometric Jacobian of every frame, 6×N column-major, linear rows first.
+    pub jacobians: [[[f64; 6]; N]; F],
+    /// J̇q̇ of every frame: its classical acceleration at q̈ = 0.
+    pub jacobian_dot_qdot: [[f64; 6]; F],
+    /// Joint-space mass matrix M(q), N×N column-major (symmetric; zero between branches).
+    pub mass_matrix: [[f64; N]; N],
+    /// Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇.
+    pub coriolis: [f64; N],
+    /// Gravity torques g(q).
+    pub gravity: [f64; N],
+}
+
+impl<const N: usize, const F: usize> Default for TreeTerms<N, F> {
+    fn default() -> Self {
+        TreeTerms {
+            poses: [Pose::default(); F],
+            jacobians: [[[0.0; 6]; N]; F],
+            jacobian_dot_qdot: [[0.0; 6]; F],
+            mass_matrix: [[0.0; N]; N],
+            coriolis: [0.0; N],
+            gravity: [0.0; N],
+        }
+    }
+}
+
+/// A kinematic tree with `N` joints and `F` task frames: the multi-frame companion of
+/// [`RobotModel`], whose single-frame methods refer to the primary frame (frame 0).
+pub trait TreeModel<const N: usize, const F: usize>: RobotModel<N> {
+    /// Task frame names (their URDF links); frame 0 is the primary frame.
+    const FRAME_NAMES: [&'static str; F];
+    /// Parent joint of every joint (`None`: mounted on the base); depth-first order.
+    const JOINT_PARENTS: [Option<usize>; N];
+
+    /// Pose of every task frame.
+    fn frames_forward_kinematics(&self, q: &[f64; N], poses: &mut [Pose; F]);
+    /// Jacobian of every task frame (columns of joints off its branch are zero).
+    fn frames_jacobian(&self, q: &[f64; N], jacobians: &mut [[[f64; 6]; N]; F]);
+    /// J̇ of every task frame.
+    fn frames_jacobian_derivative(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        jacobian_dots: &mut [[[f64; 6]; N]; F],
+    );
+    /// J̇q̇ of every task frame.
+    fn frames_jacobian_dot_qdot(&self, q: &[f64; N], dq: &[f64; N], out: &mut [[f64; 6]; F]);
+    /// Every frame's pose, J, J̇q̇ and M, c, g at once, sharing all common work.
+    fn tree_terms(&self, q: &[f64; N], dq: &[f64; N], terms: &mut TreeTerms<N, F>);
 }

@@ -21,10 +21,10 @@ pub struct BodyMotion<S> {
     pub acceleration: Vec3<S>,
 }
 
-/// With ^{i−1}T_i = (R, r), in body i's frame:
-/// ω_i = Rᵀω_{i−1} (+ a q̇, revolute),
-/// ω̇_i = Rᵀω̇_{i−1} (+ (Rᵀω_{i−1}) × a q̇ + a q̈, revolute),
-/// a_i = Rᵀ(a_{i−1} + ω̇_{i−1} × r + ω_{i−1} × (ω_{i−1} × r)) (+ 2 ω_i × a q̇ + a q̈, prismatic),
+/// With ^λ(i)T_i = (R, r) (λ(i) the parent, the base for a root joint), in body i's frame:
+/// ω_i = Rᵀω_λ(i) (+ a q̇, revolute),
+/// ω̇_i = Rᵀω̇_λ(i) (+ (Rᵀω_λ(i)) × a q̇ + a q̈, revolute),
+/// a_i = Rᵀ(a_λ(i) + ω̇_λ(i) × r + ω_λ(i) × (ω_λ(i) × r)) (+ 2 ω_i × a q̇ + a q̈, prismatic),
 /// starting from a fixed base with linear acceleration `base_acceleration`.
 /// Iterates over the shortest of the joints, `dq` and `ddq`.
 pub fn body_accelerations<S: Scalar>(
@@ -33,31 +33,39 @@ pub fn body_accelerations<S: Scalar>(
     ddq: &[S],
     base_acceleration: Vec3<S>,
 ) -> Vec<BodyMotion<S>> {
-    let mut omega = Vec3::zero();
-    let mut omega_dot = Vec3::zero();
-    let mut acceleration = base_acceleration;
-    let mut motions = Vec::with_capacity(config.dof());
+    let base = BodyMotion {
+        omega: Vec3::zero(),
+        omega_dot: Vec3::zero(),
+        acceleration: base_acceleration,
+    };
+    let mut motions: Vec<BodyMotion<S>> = Vec::with_capacity(config.dof());
     for ((joint, transform), (&rate, &accel)) in config.joints().zip(dq.iter().zip(ddq)) {
+        let BodyMotion {
+            omega,
+            omega_dot,
+            acceleration,
+        } = match joint.parent.and_then(|p| motions.get(p)) {
+            Some(parent) => *parent,
+            None => base,
+        };
         let r = transform.translation;
         let rotation = &transform.rotation;
         let origin_acceleration = acceleration + omega_dot.cross(r) + omega.cross(omega.cross(r));
         let omega_in_child = rotation.transpose_mul_vec(omega);
         let omega_dot_in_child = rotation.transpose_mul_vec(omega_dot);
         let axis = joint.axis;
-        acceleration = rotation.transpose_mul_vec(origin_acceleration);
-        match joint.kind {
-            ChainJointKind::Revolute => {
-                omega = omega_in_child + axis.scale(rate);
-                omega_dot =
-                    omega_dot_in_child + omega_in_child.cross(axis).scale(rate) + axis.scale(accel);
-            }
+        let mut acceleration = rotation.transpose_mul_vec(origin_acceleration);
+        let (omega, omega_dot) = match joint.kind {
+            ChainJointKind::Revolute => (
+                omega_in_child + axis.scale(rate),
+                omega_dot_in_child + omega_in_child.cross(axis).scale(rate) + axis.scale(accel),
+            ),
             ChainJointKind::Prismatic => {
-                omega = omega_in_child;
-                omega_dot = omega_dot_in_child;
-                let coriolis = omega.cross(axis).scale(rate);
+                let coriolis = omega_in_child.cross(axis).scale(rate);
                 acceleration = acceleration + coriolis + coriolis + axis.scale(accel);
+                (omega_in_child, omega_dot_in_child)
             }
-        }
+        };
         motions.push(BodyMotion {
             omega,
             omega_dot,

@@ -1,4 +1,4 @@
-//! The chain's constant data as scalars, and the joint transforms at a configuration.
+//! The tree's constant data as scalars, and the joint transforms at a configuration.
 
 use super::joint_transform::joint_transform;
 use super::spatial::{SpatialInertia, SymMat3, Transform, Vec3};
@@ -9,6 +9,8 @@ use urdf_model::{Chain, ChainJointKind};
 /// One joint of the chain with its constants converted to scalars.
 #[derive(Clone, Debug)]
 pub struct JointModel<S> {
+    /// Index of the parent joint (`None`: mounted on the base); smaller than this one's.
+    pub parent: Option<usize>,
     /// Revolute or prismatic.
     pub kind: ChainJointKind,
     /// Transform from the previous body (or the base) to the joint frame at q = 0.
@@ -30,13 +32,22 @@ pub struct JointModel<S> {
     pub fixed_rotation_is_permutation: bool,
 }
 
-/// A serial chain's constants as scalars.
+/// A task frame's constants as scalars.
+#[derive(Clone, Debug)]
+pub struct FrameModel<S> {
+    /// The joint whose body carries the frame (`None`: the base).
+    pub body: Option<usize>,
+    /// Transform from that body (or the base) to the frame.
+    pub offset: Transform<S>,
+}
+
+/// A kinematic tree's constants as scalars (a serial chain: parent of i is i − 1).
 #[derive(Clone, Debug)]
 pub struct ChainModel<S> {
-    /// Movable joints, base → tip.
+    /// Movable joints, depth-first (parents first).
     pub joints: Vec<JointModel<S>>,
-    /// Transform from the last body (or the base) to the tip frame.
-    pub tip: Transform<S>,
+    /// Task frames; the first is the primary frame (the tip of a chain).
+    pub frames: Vec<FrameModel<S>>,
 }
 
 impl<S: Scalar> ChainModel<S> {
@@ -46,6 +57,7 @@ impl<S: Scalar> ChainModel<S> {
             .joints
             .iter()
             .map(|j| JointModel {
+                parent: j.parent,
                 kind: j.kind,
                 parent_to_joint: Transform::constant(&j.parent_to_joint),
                 axis: Vec3::constant(j.axis),
@@ -63,10 +75,44 @@ impl<S: Scalar> ChainModel<S> {
                     .all(|&x| x == 0.0 || x.abs() == 1.0),
             })
             .collect();
-        ChainModel {
-            joints,
-            tip: Transform::constant(&chain.tip),
+        let frames = chain
+            .frames
+            .iter()
+            .map(|f| FrameModel {
+                body: f.body,
+                offset: Transform::constant(&f.offset),
+            })
+            .collect();
+        ChainModel { joints, frames }
+    }
+
+    /// Parent joint of joint `i` (`None` for the base or an out-of-range index).
+    pub fn parent(&self, i: usize) -> Option<usize> {
+        self.joints.get(i).and_then(|j| j.parent)
+    }
+
+    /// Joints from the base to `body` inclusive, in that order (empty for the base).
+    pub fn path_to(&self, body: Option<usize>) -> Vec<usize> {
+        let mut path = Vec::new();
+        let mut current = body;
+        while let Some(k) = current {
+            path.push(k);
+            current = self.parent(k);
         }
+        path.reverse();
+        path
+    }
+
+    /// Whether joint `j` lies on the path from the base to `body`.
+    pub fn supports(&self, j: usize, body: Option<usize>) -> bool {
+        let mut current = body;
+        while let Some(k) = current {
+            if k == j {
+                return true;
+            }
+            current = self.parent(k);
+        }
+        false
     }
 
     /// Number of degrees of freedom.

@@ -20,32 +20,39 @@ pub fn motion_subspace<S: Scalar>(joint: &JointModel<S>) -> Motion<S> {
     }
 }
 
-/// CRBA (Featherstone Table 6.2): I^c_i = I_i + Σ children ^iX*_{i+1} I^c_{i+1} ^{i+1}X_i,
-/// F = I^c_j S_j, M_jj = S_jᵀF, then F ← ^{i−1}X*_i F and M_ij = M_ji = S_iᵀF up the chain.
-/// Returns `m[col][row]` (symmetric).
+/// CRBA (Featherstone Table 6.2) on a tree: I^c_i = I_i + Σ_{children c} ^iX*_c I^c_c ^cX_i,
+/// F = I^c_j S_j, M_jj = S_jᵀF, then for each ancestor i of j (k the child of i on the
+/// path) F ← ^iX*_k F and M_ij = M_ji = S_iᵀF. Entries of joints on different branches
+/// are structural zeros. Returns `m[col][row]` (symmetric).
 pub fn mass_matrix<S: Scalar>(config: &Configuration<'_, S>) -> Vec<Vec<S>> {
     let n = config.dof();
     let joints: Vec<_> = config.joints().collect();
     let mut m = vec![vec![S::zero(); n]; n];
-    let mut composite = None;
+    let mut composite = vec![None; n];
     for j in (0..n).rev() {
-        let (joint, _) = joints[j];
-        let inertia = match composite {
-            Some(child) => joint.inertia + child,
+        let (joint, transform) = joints[j];
+        let inertia = match composite[j] {
+            Some(children) => joint.inertia + children,
             None => joint.inertia,
         };
         let subspace = motion_subspace(joint);
         let mut force: Force<S> = inertia.mul_motion(subspace);
         m[j][j] = force.dot_motion(subspace);
-        for i in (0..j).rev() {
-            let (_, child_transform) = joints[i + 1];
-            force = child_transform.force_to_parent(force);
+        let mut child = j;
+        while let Some(i) = joints[child].0.parent {
+            force = joints[child].1.force_to_parent(force);
             let value = force.dot_motion(motion_subspace(joints[i].0));
             m[j][i] = value;
             m[i][j] = value;
+            child = i;
         }
-        let (_, transform) = joints[j];
-        composite = Some(inertia_to_parent(joint, transform, config.q()[j], &inertia));
+        if let Some(p) = joint.parent {
+            let to_parent = inertia_to_parent(joint, transform, config.q()[j], &inertia);
+            composite[p] = Some(match composite[p] {
+                Some(sum) => sum + to_parent,
+                None => to_parent,
+            });
+        }
     }
     m
 }

@@ -8,8 +8,9 @@ use crate::Scalar;
 use urdf_model::ChainJointKind;
 
 /// g_i = a_i · (g_i⁽ⁱ⁾ × h^c_i) (revolute), −M_i a_i · g_i⁽ⁱ⁾ (prismatic), with the gravity
-/// vector in body i's frame g_i⁽ⁱ⁾ = ^0R_iᵀ g, composite mass M_i = m_i + M_{i+1} and
-/// composite first moment h^c_i = h_i + R_{i+1} h^c_{i+1} + M_{i+1} r_{i+1} (frame i).
+/// vector in body i's frame g_i⁽ⁱ⁾ = ^0R_iᵀ g, composite mass M_i = m_i + Σ_c M_c and
+/// composite first moment h^c_i = h_i + Σ_c (R_c h^c_c + M_c r_c) over the children c
+/// (frame i).
 pub fn gravity<S: Scalar>(
     config: &Configuration<'_, S>,
     kinematics: &Kinematics<S>,
@@ -19,11 +20,11 @@ pub fn gravity<S: Scalar>(
     let g = Vec3::constant(gravity);
     let joints: Vec<_> = config.joints().collect();
     let mut tau = vec![S::zero(); n];
-    // (M_{i+1}, h^c_{i+1} expressed in frame i) carried up the chain.
-    let mut carried: Option<(S, Vec3<S>)> = None;
+    // (Σ M_c, Σ h^c_c expressed in frame i) of the children of each body.
+    let mut carried: Vec<Option<(S, Vec3<S>)>> = vec![None; n];
     for i in (0..n).rev() {
         let (joint, transform) = joints[i];
-        let (mass, first_moment) = match carried {
+        let (mass, first_moment) = match carried[i] {
             Some((mass, moment)) => (
                 joint.inertia.mass + mass,
                 joint.inertia.first_moment + moment,
@@ -38,10 +39,14 @@ pub fn gravity<S: Scalar>(
             ChainJointKind::Revolute => joint.axis.dot(local_gravity.cross(first_moment)),
             ChainJointKind::Prismatic => -(joint.axis.dot(local_gravity) * mass),
         };
-        carried = Some((
-            mass,
-            transform.rotation.mul_vec(first_moment) + transform.translation.scale(mass),
-        ));
+        if let Some(p) = joint.parent {
+            let moment =
+                transform.rotation.mul_vec(first_moment) + transform.translation.scale(mass);
+            carried[p] = Some(match carried[p] {
+                Some((sum_mass, sum_moment)) => (sum_mass + mass, sum_moment + moment),
+                None => (mass, moment),
+            });
+        }
     }
     tau
 }

@@ -1,4 +1,4 @@
-//! Geometric Jacobian of the tip frame origin in the base frame, linear rows first.
+//! Geometric Jacobian of a task frame's origin in the base frame, linear rows first.
 
 use super::chain_model::Configuration;
 use super::forward_kinematics::Kinematics;
@@ -18,19 +18,32 @@ pub fn joint_axes_world<S: Scalar>(
         .collect()
 }
 
-/// Column i: revolute [z_i × (p − p_i); z_i], prismatic [z_i; 0] (Siciliano eq. 3.30).
+/// Jacobian of task frame `frame`: column i, for a joint i supporting the frame,
+/// revolute [z_i × (p − p_i); z_i], prismatic [z_i; 0] (Siciliano eq. 3.30); columns of
+/// joints on other branches are structural zeros.
 pub fn jacobian<S: Scalar>(
     config: &Configuration<'_, S>,
     kinematics: &Kinematics<S>,
+    frame: usize,
 ) -> Vec<[S; 6]> {
-    let p = kinematics.tip.translation;
+    let model = config.model();
+    let Some(body) = model.frames.get(frame).map(|f| f.body) else {
+        return vec![[S::zero(); 6]; config.dof()];
+    };
+    let p = kinematics.frames[frame].translation;
     let axes = joint_axes_world(config, kinematics);
     config
         .joints()
         .zip(axes.iter().zip(&kinematics.bodies))
-        .map(|((joint, _), (&z, body))| match joint.kind {
-            ChainJointKind::Revolute => stack(z.cross(p - body.translation), z),
-            ChainJointKind::Prismatic => stack(z, Vec3::zero()),
+        .enumerate()
+        .map(|(i, ((joint, _), (&z, pose)))| {
+            if !model.supports(i, body) {
+                return [S::zero(); 6];
+            }
+            match joint.kind {
+                ChainJointKind::Revolute => stack(z.cross(p - pose.translation), z),
+                ChainJointKind::Prismatic => stack(z, Vec3::zero()),
+            }
         })
         .collect()
 }

@@ -1,4 +1,4 @@
-//! Rigid-body algorithms on a serial [`urdf_model::Chain`], generic over
+//! Rigid-body algorithms on a kinematic tree ([`urdf_model::Chain`]), generic over
 //! [`crate::Scalar`]: run on `f64` they evaluate the model, run on symbolic scalars they
 //! build the expressions that `emit` turns into code.
 //!
@@ -8,6 +8,7 @@
 pub mod body_accelerations;
 pub mod chain_model;
 pub mod crba;
+pub mod forward_dynamics;
 pub mod forward_kinematics;
 pub mod gravity;
 pub mod jacobian;
@@ -16,8 +17,9 @@ pub mod joint_transform;
 pub mod rnea;
 pub mod spatial;
 
-pub use chain_model::{ChainModel, Configuration, JointModel};
+pub use chain_model::{ChainModel, Configuration, FrameModel, JointModel};
 pub use crba::mass_matrix;
+pub use forward_dynamics::{forward_dynamics, solve_mass_matrix};
 pub use forward_kinematics::{forward_kinematics, Kinematics};
 pub use gravity::gravity;
 pub use jacobian::jacobian;

@@ -25,7 +25,7 @@ pub fn inverse_dynamics<S: Scalar>(
 /// f_i = m a_i + ω̇_i × h + ω_i × (ω_i × h), n_i = Ī ω̇_i + ω_i × Ī ω_i + h × a_i about the
 /// origin, or, when I_c is sparser than Ī, at the centre of mass c:
 /// f_i = m (a_i + ω̇_i × c + ω_i × (ω_i × c)), n_i = I_c ω̇_i + ω_i × I_c ω_i + c × f_i;
-/// backward f_{i−1} += R f_i, n_{i−1} += R n_i + r × R f_i, τ_i = aᵀn_i or aᵀf_i.
+/// backward to the parent λ(i): f_λ(i) += R f_i, n_λ(i) += R n_i + r × R f_i, τ_i = aᵀn_i or aᵀf_i.
 /// Lengths of `dq`, `ddq` must equal the configuration's (checked by the callers).
 pub(crate) fn newton_euler<S: Scalar>(
     config: &Configuration<'_, S>,
@@ -66,17 +66,24 @@ pub(crate) fn newton_euler<S: Scalar>(
         .collect();
     let joints: Vec<_> = config.joints().collect();
     let mut tau = vec![S::zero(); forces.len()];
-    let mut carried: Option<Force<S>> = None;
+    // Force transmitted by each body's children (summed into the parent, children first).
+    let mut carried: Vec<Option<Force<S>>> = vec![None; forces.len()];
     for (i, (&(joint, transform), &body_force)) in joints.iter().zip(&forces).enumerate().rev() {
-        let force = match carried {
-            Some(child) => body_force + child,
+        let force = match carried[i] {
+            Some(children) => body_force + children,
             None => body_force,
         };
         tau[i] = match joint.kind {
             ChainJointKind::Revolute => joint.axis.dot(force.moment),
             ChainJointKind::Prismatic => joint.axis.dot(force.force),
         };
-        carried = Some(transform.force_to_parent(force));
+        if let Some(p) = joint.parent {
+            let to_parent = transform.force_to_parent(force);
+            carried[p] = Some(match carried[p] {
+                Some(sum) => sum + to_parent,
+                None => to_parent,
+            });
+        }
     }
     tau
 }

@@ -274,6 +274,127 @@ pub unsafe extern "C" fn robot_terms(q: *const f64, dq: *const f64, terms: *mut 
     }
     0
 }
+
+/// Inverse dynamics τ = M q̈ + c + g: N doubles.
+///
+/// # Safety
+/// `q`, `dq`, `ddq` must be readable for N doubles each and `tau` writable for N.
+#[no_mangle]
+pub unsafe extern "C" fn robot_inverse_dynamics(
+    q: *const f64,
+    dq: *const f64,
+    ddq: *const f64,
+    tau: *mut f64,
+) -> c_int {
+    if q.is_null() || dq.is_null() || ddq.is_null() || tau.is_null() {
+        return -1;
+    }
+    // SAFETY: non-NULL, sizes guaranteed by the caller.
+    let (q, dq, ddq) = unsafe { (read::<DOF>(q), read::<DOF>(dq), read::<DOF>(ddq)) };
+    let mut out = [0.0; DOF];
+    model::inverse_dynamics(&q, &dq, &ddq, &mut out);
+    // SAFETY: non-NULL, size guaranteed by the caller.
+    unsafe { write(tau, &out) };
+    0
+}
+
+/// Forward dynamics q̈ = M⁻¹(τ − c − g): N doubles.
+///
+/// # Safety
+/// `q`, `dq`, `tau` must be readable for N doubles each and `ddq` writable for N.
+#[no_mangle]
+pub unsafe extern "C" fn robot_forward_dynamics(
+    q: *const f64,
+    dq: *const f64,
+    tau: *const f64,
+    ddq: *mut f64,
+) -> c_int {
+    if q.is_null() || dq.is_null() || tau.is_null() || ddq.is_null() {
+        return -1;
+    }
+    // SAFETY: non-NULL, sizes guaranteed by the caller.
+    let (q, dq, tau) = unsafe { (read::<DOF>(q), read::<DOF>(dq), read::<DOF>(tau)) };
+    let mut out = [0.0; DOF];
+    model::forward_dynamics(&q, &dq, &tau, &mut out);
+    // SAFETY: non-NULL, size guaranteed by the caller.
+    unsafe { write(ddq, &out) };
+    0
+}
+
+/// Number of task frames F.
+#[no_mangle]
+pub extern "C" fn robot_frames() -> usize {
+    model::FRAMES
+}
+
+/// Pose of every task frame: `positions` (3·F doubles), `rotations` (9·F, each
+/// column-major), frame after frame.
+///
+/// # Safety
+/// `q` must be readable for N doubles, `positions` writable for 3·F, `rotations` for 9·F.
+#[no_mangle]
+pub unsafe extern "C" fn robot_frames_forward_kinematics(
+    q: *const f64,
+    positions: *mut f64,
+    rotations: *mut f64,
+) -> c_int {
+    if q.is_null() || positions.is_null() || rotations.is_null() {
+        return -1;
+    }
+    // SAFETY: non-NULL, size guaranteed by the caller.
+    let q = unsafe { read::<DOF>(q) };
+    let mut poses = [robot_model::Pose::default(); model::FRAMES];
+    model::frames_forward_kinematics(&q, &mut poses);
+    for (f, pose) in poses.iter().enumerate() {
+        // SAFETY: non-NULL; frame f's slots are within the 3·F and 9·F doubles the
+        // caller guarantees.
+        unsafe {
+            write(positions.add(3 * f), &pose.position);
+            write(rotations.add(9 * f), pose.rotation.as_flattened());
+        }
+    }
+    0
+}
+
+/// Jacobian of every task frame: 6·N·F doubles, frame after frame, each column-major.
+///
+/// # Safety
+/// `q` must be readable for N doubles and `j` writable for 6·N·F.
+#[no_mangle]
+pub unsafe extern "C" fn robot_frames_jacobian(q: *const f64, j: *mut f64) -> c_int {
+    if q.is_null() || j.is_null() {
+        return -1;
+    }
+    // SAFETY: non-NULL, size guaranteed by the caller.
+    let q = unsafe { read::<DOF>(q) };
+    let mut out = [[[0.0; 6]; DOF]; model::FRAMES];
+    model::frames_jacobian(&q, &mut out);
+    // SAFETY: non-NULL, size guaranteed by the caller.
+    unsafe { write(j, out.as_flattened().as_flattened()) };
+    0
+}
+
+/// J̇q̇ of every task frame: 6·F doubles.
+///
+/// # Safety
+/// `q`, `dq` must be readable for N doubles each and `out` writable for 6·F.
+#[no_mangle]
+pub unsafe extern "C" fn robot_frames_jacobian_dot_qdot(
+    q: *const f64,
+    dq: *const f64,
+    out: *mut f64,
+) -> c_int {
+    if q.is_null() || dq.is_null() || out.is_null() {
+        return -1;
+    }
+    // SAFETY: non-NULL, sizes guaranteed by the caller.
+    let (q, dq) = unsafe { (read::<DOF>(q), read::<DOF>(dq)) };
+    let mut values = [[0.0; 6]; model::FRAMES];
+    model::frames_jacobian_dot_qdot(&q, &dq, &mut values);
+    // SAFETY: non-NULL, size guaranteed by the caller.
+    unsafe { write(out, values.as_flattened()) };
+    0
+}
 "#;
 
 fn robot_h(meta: &ModuleMeta) -> String {
@@ -322,6 +443,8 @@ fn robot_h(meta: &ModuleMeta) -> String {
          \n\
          /* Degrees of freedom N. */\n\
          #define ROBOT_DOF {n}\n\
+         /* Task frames F: {frame_list}. */\n\
+         #define ROBOT_FRAMES {frames}\n\
          \n\
          /* Layout of robot_terms' output: offsets (in doubles) of each term. */\n\
          {layout}\
@@ -343,6 +466,18 @@ fn robot_h(meta: &ModuleMeta) -> String {
          int robot_gravity(const double *q, double *g);\n\
          /* terms: ROBOT_TERMS_SIZE doubles, laid out as the ROBOT_TERMS_* offsets. */\n\
          int robot_terms(const double *q, const double *dq, double *terms);\n\
+         /* tau: N, inverse dynamics tau = M(q) ddq + c(q, dq) + g(q). */\n\
+         int robot_inverse_dynamics(const double *q, const double *dq, const double *ddq, double *tau);\n\
+         /* ddq: N, forward dynamics ddq = M(q)^-1 (tau - c - g). */\n\
+         int robot_forward_dynamics(const double *q, const double *dq, const double *tau, double *ddq);\n\
+         /* Number of task frames F (frame 0 is the tip of the functions above). */\n\
+         size_t robot_frames(void);\n\
+         /* positions: 3*F, rotations: 9*F (each column-major), frame after frame. */\n\
+         int robot_frames_forward_kinematics(const double *q, double *positions, double *rotations);\n\
+         /* j: 6*N*F, frame after frame. */\n\
+         int robot_frames_jacobian(const double *q, double *j);\n\
+         /* out: 6*F, each frame's classical acceleration at ddq = 0. */\n\
+         int robot_frames_jacobian_dot_qdot(const double *q, const double *dq, double *out);\n\
          \n\
          #ifdef __cplusplus\n\
          }}\n\
@@ -352,6 +487,8 @@ fn robot_h(meta: &ModuleMeta) -> String {
         version = env!("CARGO_PKG_VERSION"),
         robot = meta.robot_name.replace("*/", "* /"),
         lib = format_args!("{}_model", meta.module_name),
+        frames = meta.frame_names.len(),
+        frame_list = meta.frame_names.join(", ").replace("*/", "* /"),
     )
 }
 

@@ -11,6 +11,9 @@ pub enum EmitError {
     /// The model has no joints.
     #[error("the model has no joints")]
     NoJoints,
+    /// The model has no task frame.
+    #[error("the model has no task frame")]
+    NoFrames,
     /// A term or metadata list does not have the size the DOF implies.
     #[error("{what} has {found} entries, expected {expected}")]
     DimensionMismatch {

@@ -37,6 +37,10 @@ pub struct ModuleMeta {
     pub robot_name: String,
     /// Joint names, base → tip (their count is the DOF).
     pub joint_names: Vec<String>,
+    /// Parent joint index of each joint (`None`: on the base); depth-first order.
+    pub joint_parents: Vec<Option<usize>>,
+    /// Task frame names (their links); the first is the primary frame.
+    pub frame_names: Vec<String>,
     /// Joint types, base → tip.
     pub joint_types: Vec<JointType>,
     /// Joint limits, base → tip.

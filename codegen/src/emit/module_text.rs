@@ -8,7 +8,7 @@ use symbolic::{Expr, Graph};
 
 use super::chunking::split_body;
 use super::float_literal::float_literal;
-use super::rustfmt_layout::{array_statement, MAX_WIDTH};
+use super::rustfmt_layout::{array_statement, array_statement_next_line, MAX_WIDTH};
 use super::straight_line::{straight_line_body, StraightLineBody};
 use super::{EmitError, EmitOptions, EmittedModule, FunctionOpCount, ModuleMeta};
 use crate::ModelExprs;
@@ -20,6 +20,31 @@ enum Inputs {
     Position,
     /// `q` and `dq`.
     PositionVelocity,
+    /// `q`, `dq` and `ddq` (inverse dynamics).
+    PositionVelocityAcceleration,
+    /// `q`, `dq` and `tau` (forward dynamics).
+    PositionVelocityTorque,
+}
+
+impl Inputs {
+    /// The joint-space input parameters, in order.
+    fn names(self) -> &'static [&'static str] {
+        match self {
+            Inputs::Position => &["q"],
+            Inputs::PositionVelocity => &["q", "dq"],
+            Inputs::PositionVelocityAcceleration => &["q", "dq", "ddq"],
+            Inputs::PositionVelocityTorque => &["q", "dq", "tau"],
+        }
+    }
+}
+
+/// Which trait a generated function implements a method of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Implements {
+    /// `robot_model::RobotModel<DOF>` (the primary frame and the joint-space terms).
+    RobotModel,
+    /// `robot_model::TreeModel<DOF, FRAMES>` (every task frame).
+    TreeModel,
 }
 
 /// One generated function: signature pieces, doc line and output slots.
@@ -27,6 +52,7 @@ struct FunctionPlan {
     name: &'static str,
     doc: &'static str,
     inputs: Inputs,
+    implements: Implements,
     /// Output parameter, e.g. `out: &mut [[f64; 6]; DOF]`.
     output_param: &'static str,
     outputs: Vec<(String, Expr)>,
@@ -118,6 +144,21 @@ fn validate(exprs: &ModelExprs<Expr>, meta: &ModuleMeta) -> Result<usize, EmitEr
     }
     check_len("coriolis", dof, exprs.coriolis.len())?;
     check_len("gravity", dof, exprs.gravity.len())?;
+    check_len("inverse_dynamics", dof, exprs.inverse_dynamics.len())?;
+    check_len("forward_dynamics", dof, exprs.forward_dynamics.len())?;
+    check_len("joint_parents", dof, meta.joint_parents.len())?;
+    check_len("frames", meta.frame_names.len(), exprs.frames.len())?;
+    if exprs.frames.is_empty() {
+        return Err(EmitError::NoFrames);
+    }
+    for frame in &exprs.frames {
+        check_len("frame jacobian columns", dof, frame.jacobian.len())?;
+        check_len(
+            "frame jacobian_derivative columns",
+            dof,
+            frame.jacobian_derivative.len(),
+        )?;
+    }
     Ok(dof)
 }
 
@@ -131,11 +172,46 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
     terms.extend(mass_matrix_slots("out.mass_matrix", &exprs.mass_matrix));
     terms.extend(vector("out.coriolis", &exprs.coriolis));
     terms.extend(vector("out.gravity", &exprs.gravity));
+    let mut frames_fk = Vec::new();
+    let mut frames_jacobian = Vec::new();
+    let mut frames_jacobian_derivative = Vec::new();
+    let mut frames_jdqd = Vec::new();
+    let mut tree_terms = Vec::new();
+    for (f, frame) in exprs.frames.iter().enumerate() {
+        frames_fk.extend(vector(&format!("poses[{f}].position"), &frame.position));
+        frames_fk.extend(column_major(
+            &format!("poses[{f}].rotation"),
+            &frame.rotation,
+        ));
+        frames_jacobian.extend(column_major(&format!("out[{f}]"), &frame.jacobian));
+        frames_jacobian_derivative.extend(column_major(
+            &format!("out[{f}]"),
+            &frame.jacobian_derivative,
+        ));
+        frames_jdqd.extend(vector(&format!("out[{f}]"), &frame.jacobian_dot_qdot));
+        tree_terms.extend(vector(&format!("out.poses[{f}].position"), &frame.position));
+        tree_terms.extend(column_major(
+            &format!("out.poses[{f}].rotation"),
+            &frame.rotation,
+        ));
+        tree_terms.extend(column_major(
+            &format!("out.jacobians[{f}]"),
+            &frame.jacobian,
+        ));
+        tree_terms.extend(vector(
+            &format!("out.jacobian_dot_qdot[{f}]"),
+            &frame.jacobian_dot_qdot,
+        ));
+    }
+    tree_terms.extend(mass_matrix_slots("out.mass_matrix", &exprs.mass_matrix));
+    tree_terms.extend(vector("out.coriolis", &exprs.coriolis));
+    tree_terms.extend(vector("out.gravity", &exprs.gravity));
     vec![
         FunctionPlan {
             name: "forward_kinematics",
             doc: "Forward kinematics of the tip: position p(q), rotation R(q) (column-major).",
             inputs: Inputs::Position,
+            implements: Implements::RobotModel,
             output_param: "pose: &mut robot_model::Pose",
             outputs: fk,
         },
@@ -143,6 +219,7 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
             name: "jacobian",
             doc: "Geometric Jacobian J(q), `out[col][row]`, linear rows first, base frame.",
             inputs: Inputs::Position,
+            implements: Implements::RobotModel,
             output_param: "out: &mut [[f64; 6]; DOF]",
             outputs: column_major("out", &exprs.jacobian),
         },
@@ -150,6 +227,7 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
             name: "jacobian_derivative",
             doc: "Jacobian time derivative J̇(q, q̇) = Σᵢ ∂J/∂qᵢ q̇ᵢ, `out[col][row]`.",
             inputs: Inputs::PositionVelocity,
+            implements: Implements::RobotModel,
             output_param: "out: &mut [[f64; 6]; DOF]",
             outputs: column_major("out", &exprs.jacobian_derivative),
         },
@@ -157,6 +235,7 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
             name: "jacobian_dot_qdot",
             doc: "J̇(q, q̇) q̇: the tip's classical acceleration at q̈ = 0 (linear, angular).",
             inputs: Inputs::PositionVelocity,
+            implements: Implements::RobotModel,
             output_param: "out: &mut [f64; 6]",
             outputs: vector("out", &exprs.jacobian_dot_qdot),
         },
@@ -164,6 +243,7 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
             name: "mass_matrix",
             doc: "Joint-space mass matrix M(q), `out[col][row]`.",
             inputs: Inputs::Position,
+            implements: Implements::RobotModel,
             output_param: "out: &mut [[f64; DOF]; DOF]",
             outputs: mass_matrix_slots("out", &exprs.mass_matrix),
         },
@@ -171,6 +251,7 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
             name: "coriolis",
             doc: "Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇.",
             inputs: Inputs::PositionVelocity,
+            implements: Implements::RobotModel,
             output_param: "out: &mut [f64; DOF]",
             outputs: vector("out", &exprs.coriolis),
         },
@@ -178,6 +259,7 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
             name: "gravity",
             doc: "Gravity torques g(q) for `GRAVITY`.",
             inputs: Inputs::Position,
+            implements: Implements::RobotModel,
             output_param: "out: &mut [f64; DOF]",
             outputs: vector("out", &exprs.gravity),
         },
@@ -185,8 +267,65 @@ fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
             name: "terms",
             doc: "Every term of `robot_model::Terms` at once, sharing all common work.",
             inputs: Inputs::PositionVelocity,
+            implements: Implements::RobotModel,
             output_param: "out: &mut robot_model::Terms<DOF>",
             outputs: terms,
+        },
+        FunctionPlan {
+            name: "inverse_dynamics",
+            doc: "Inverse dynamics τ = M(q) q̈ + c(q, q̇) + g(q) (recursive Newton–Euler).",
+            inputs: Inputs::PositionVelocityAcceleration,
+            implements: Implements::RobotModel,
+            output_param: "out: &mut [f64; DOF]",
+            outputs: vector("out", &exprs.inverse_dynamics),
+        },
+        FunctionPlan {
+            name: "forward_dynamics",
+            doc: "Forward dynamics q̈ = M(q)⁻¹(τ − c − g) (sparse LᵀDL of M along the tree).",
+            inputs: Inputs::PositionVelocityTorque,
+            implements: Implements::RobotModel,
+            output_param: "out: &mut [f64; DOF]",
+            outputs: vector("out", &exprs.forward_dynamics),
+        },
+        FunctionPlan {
+            name: "frames_forward_kinematics",
+            doc: "Pose of every task frame (`FRAME_NAMES` order).",
+            inputs: Inputs::Position,
+            implements: Implements::TreeModel,
+            output_param: "poses: &mut [robot_model::Pose; FRAMES]",
+            outputs: frames_fk,
+        },
+        FunctionPlan {
+            name: "frames_jacobian",
+            doc: "Geometric Jacobian of every task frame, `out[frame][col][row]`.",
+            inputs: Inputs::Position,
+            implements: Implements::TreeModel,
+            output_param: "out: &mut [[[f64; 6]; DOF]; FRAMES]",
+            outputs: frames_jacobian,
+        },
+        FunctionPlan {
+            name: "frames_jacobian_derivative",
+            doc: "J̇(q, q̇) of every task frame, `out[frame][col][row]`.",
+            inputs: Inputs::PositionVelocity,
+            implements: Implements::TreeModel,
+            output_param: "out: &mut [[[f64; 6]; DOF]; FRAMES]",
+            outputs: frames_jacobian_derivative,
+        },
+        FunctionPlan {
+            name: "frames_jacobian_dot_qdot",
+            doc: "J̇q̇ of every task frame: its classical acceleration at q̈ = 0.",
+            inputs: Inputs::PositionVelocity,
+            implements: Implements::TreeModel,
+            output_param: "out: &mut [[f64; 6]; FRAMES]",
+            outputs: frames_jdqd,
+        },
+        FunctionPlan {
+            name: "tree_terms",
+            doc: "Every frame's pose, J, J̇q̇ and M, c, g at once, sharing all common work.",
+            inputs: Inputs::PositionVelocity,
+            implements: Implements::TreeModel,
+            output_param: "out: &mut robot_model::TreeTerms<DOF, FRAMES>",
+            outputs: tree_terms,
         },
     ]
 }
@@ -214,27 +353,30 @@ fn function_text(
         });
     }
     let body = straight_line_body(graph, &plan.outputs);
-    let reads_dq = plan.inputs == Inputs::PositionVelocity;
-    let mut uses_q = false;
-    let mut uses_dq = false;
+    let inputs = plan.inputs.names();
+    let mut used = vec![false; inputs.len()];
     for variable in &body.variables {
-        if is_indexed_input(variable, "q", dof) {
-            uses_q = true;
-        } else if reads_dq && is_indexed_input(variable, "dq", dof) {
-            uses_dq = true;
-        } else {
-            return Err(EmitError::UnexpectedVariable {
-                function: plan.name,
-                variable: variable.clone(),
-            });
+        match inputs
+            .iter()
+            .position(|prefix| is_indexed_input(variable, prefix, dof))
+        {
+            Some(k) => used[k] = true,
+            None => {
+                return Err(EmitError::UnexpectedVariable {
+                    function: plan.name,
+                    variable: variable.clone(),
+                })
+            }
         }
     }
-    let q = if uses_q { "q" } else { "_q" };
-    let mut params = vec![format!("{q}: &[f64; DOF]")];
-    if reads_dq {
-        let dq = if uses_dq { "dq" } else { "_dq" };
-        params.push(format!("{dq}: &[f64; DOF]"));
-    }
+    let mut params: Vec<String> = inputs
+        .iter()
+        .zip(&used)
+        .map(|(name, &used)| {
+            let prefix = if used { "" } else { "_" };
+            format!("{prefix}{name}: &[f64; DOF]")
+        })
+        .collect();
     params.push(plan.output_param.to_owned());
     let mut text = String::new();
     let _ = writeln!(text, "/// {}", plan.doc);
@@ -343,6 +485,35 @@ fn constants_text(meta: &ModuleMeta, dof: usize) -> String {
         "{}",
         array_statement("pub const JOINT_NAMES: [&str; DOF] = ", &names)
     );
+    let parents: Vec<String> = meta
+        .joint_parents
+        .iter()
+        .map(|p| match p {
+            Some(p) => format!("Some({p})"),
+            None => "None".to_owned(),
+        })
+        .collect();
+    let frames: Vec<String> = meta.frame_names.iter().map(|n| format!("{n:?}")).collect();
+    let _ = writeln!(
+        text,
+        "/// Parent joint of every joint (`None`: on the base); joints are depth-first."
+    );
+    let _ = writeln!(
+        text,
+        "{}",
+        array_statement_next_line("pub const JOINT_PARENTS: [Option<usize>; DOF] = ", &parents)
+    );
+    let _ = writeln!(text, "/// Number of task frames.");
+    let _ = writeln!(text, "pub const FRAMES: usize = {};", frames.len());
+    let _ = writeln!(
+        text,
+        "/// Task frames (their URDF links); the first is the primary frame of `RobotModel`."
+    );
+    let _ = writeln!(
+        text,
+        "{}",
+        array_statement("pub const FRAME_NAMES: [&str; FRAMES] = ", &frames)
+    );
     let _ = writeln!(text, "/// Joint types, base → tip.");
     let _ = writeln!(
         text,
@@ -383,18 +554,48 @@ fn model_impl_text(plans: &[FunctionPlan]) -> String {
          \x20   const JOINT_LIMITS: [robot_model::JointLimit; DOF] = JOINT_LIMITS;\n\
          \x20   const GRAVITY: [f64; 3] = GRAVITY;\n",
     );
-    for plan in plans {
-        let (params, args) = match plan.inputs {
-            Inputs::Position => ("q: &[f64; DOF]", "q"),
-            Inputs::PositionVelocity => ("q: &[f64; DOF], dq: &[f64; DOF]", "q, dq"),
-        };
+    let delegate = |text: &mut String, plan: &FunctionPlan| {
+        let inputs = plan.inputs.names();
+        let mut params: Vec<String> = vec!["&self".to_owned()];
+        params.extend(inputs.iter().map(|n| format!("{n}: &[f64; DOF]")));
+        params.push(plan.output_param.to_owned());
         let out_name = plan.output_param.split(':').next().unwrap_or("out");
-        let _ = write!(
+        let one_line = format!("    fn {}({}) {{", plan.name, params.join(", "));
+        text.push('\n');
+        if one_line.chars().count() <= MAX_WIDTH {
+            text.push_str(&one_line);
+            text.push('\n');
+        } else {
+            let _ = writeln!(text, "    fn {}(", plan.name);
+            for param in &params {
+                let _ = writeln!(text, "        {param},");
+            }
+            text.push_str("    ) {\n");
+        }
+        let _ = writeln!(
             text,
-            "\n    fn {name}(&self, {params}, {output}) {{\n        {name}({args}, {out_name});\n    }}\n",
-            name = plan.name,
-            output = plan.output_param,
+            "        {}({}, {out_name});\n    }}",
+            plan.name,
+            inputs.join(", ")
         );
+    };
+    for plan in plans
+        .iter()
+        .filter(|p| p.implements == Implements::RobotModel)
+    {
+        delegate(&mut text, plan);
+    }
+    text.push_str(
+        "}\n\n\
+         impl robot_model::TreeModel<DOF, FRAMES> for Model {\n\
+         \x20   const FRAME_NAMES: [&'static str; FRAMES] = FRAME_NAMES;\n\
+         \x20   const JOINT_PARENTS: [Option<usize>; DOF] = JOINT_PARENTS;\n",
+    );
+    for plan in plans
+        .iter()
+        .filter(|p| p.implements == Implements::TreeModel)
+    {
+        delegate(&mut text, plan);
     }
     text.push_str("}\n");
     text

@@ -9,6 +9,31 @@ const SHORT_ITEM_WIDTH: usize = 10;
 
 /// `{prefix}[items…];` at top level: one line if it fits, else packed ("mixed") when
 /// every item is short, else one item per line (multi-line items indented).
+/// [`array_statement`] for items that are not literals (`Some(3)`): rustfmt moves such
+/// an array to the next line when it fits there on one line, else puts one item per line.
+pub(crate) fn array_statement_next_line(prefix: &str, items: &[String]) -> String {
+    let one_line = format!("{prefix}[{}];", items.join(", "));
+    let next_line = format!("    [{}];", items.join(", "));
+    if one_line.len() > MAX_WIDTH
+        && next_line.len() <= MAX_WIDTH
+        && !items.iter().any(|item| item.contains('\n'))
+    {
+        return format!("{}\n{next_line}", prefix.trim_end());
+    }
+    if one_line.len() <= MAX_WIDTH {
+        return one_line;
+    }
+    // Non-literal items are never packed several to a line.
+    let mut text = format!("{prefix}[\n");
+    for item in items {
+        text.push_str("    ");
+        text.push_str(item);
+        text.push_str(",\n");
+    }
+    text.push_str("];");
+    text
+}
+
 pub(crate) fn array_statement(prefix: &str, items: &[String]) -> String {
     let multi_line = items.iter().any(|item| item.contains('\n'));
     let one_line = format!("{prefix}[{}];", items.join(", "));

@@ -175,6 +175,7 @@ pub fn random_chain(rng: &mut Rng, dof: usize) -> Chain {
                 rng.unit_vector()
             };
             ChainJoint {
+                parent: None,
                 name: format!("joint{i}"),
                 child_link: format!("link{i}"),
                 kind,
@@ -190,13 +191,7 @@ pub fn random_chain(rng: &mut Rng, dof: usize) -> Chain {
             }
         })
         .collect();
-    Chain {
-        robot_name: "random".into(),
-        base_link: "base".into(),
-        tip_link: "tip".into(),
-        joints,
-        tip: random_transform(rng, 0.2),
-    }
+    Chain::serial("random", "base", "tip", joints, random_transform(rng, 0.2))
 }
 
 /// World frame of every body by the naive product of homogeneous transforms.
@@ -227,9 +222,9 @@ pub fn naive_tip(chain: &Chain, q: &[f64]) -> (M3, [f64; 3]) {
         [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
         [0.0; 3],
     ));
-    let offset = mat_vec(&r, chain.tip.translation);
+    let offset = mat_vec(&r, chain.frames[0].offset.translation);
     (
-        mat_mul(&r, &chain.tip.rotation),
+        mat_mul(&r, &chain.frames[0].offset.rotation),
         [p[0] + offset[0], p[1] + offset[1], p[2] + offset[2]],
     )
 }
@@ -322,6 +317,7 @@ pub fn panda_like_chain() -> Chain {
         .iter()
         .enumerate()
         .map(|(i, &(rotation, translation))| ChainJoint {
+            parent: None,
             name: format!("panda_joint{}", i + 1),
             child_link: format!("panda_link{}", i + 1),
             kind: ChainJointKind::Revolute,
@@ -340,14 +336,14 @@ pub fn panda_like_chain() -> Chain {
         })
         .collect();
     let (s, c) = (-std::f64::consts::FRAC_PI_4).sin_cos();
-    Chain {
-        robot_name: "panda_like".into(),
-        base_link: "base_link".into(),
-        tip_link: "tcp".into(),
+    Chain::serial(
+        "panda_like",
+        "base_link",
+        "tcp",
         joints,
-        tip: Transform {
+        Transform {
             rotation: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
             translation: [0.0, 0.0, 0.2104],
         },
-    }
+    )
 }

@@ -51,9 +51,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     println!(
         "TIP {} | {} | {}",
-        chain.tip_link,
-        numbers(&chain.tip.translation),
-        numbers(&chain.tip.rotation.concat())
+        chain.tip_link(),
+        numbers(&chain.frames[0].offset.translation),
+        numbers(&chain.frames[0].offset.rotation.concat())
     );
     Ok(())
 }

@@ -1,10 +1,10 @@
 //! Axis canonicalisation: a joint whose axis a is not ±x/±y/±z gets its frame rotated
 //! by R (R·e_z = a) so the axis becomes +z; the rotation is absorbed into the joint's
-//! `parent_to_joint`, its body inertia and the next transform, so FK/M/c/g are unchanged.
+//! `parent_to_joint`, its body inertia and the transforms of its children and frames, so FK/M/c/g are unchanged.
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::chain::{ChainJoint, Transform};
+use crate::chain::{ChainJoint, TaskFrame};
 use crate::lumping::rotate_inertia;
 use crate::snapping::Snapper;
 use crate::transform_algebra::{compose, pure_rotation};
@@ -34,7 +34,7 @@ pub(crate) fn rotation_taking_z_to(a: &Vector3<f64>) -> Matrix3<f64> {
 /// is +z. Returns the names of the joints whose frames were rotated.
 pub(crate) fn canonicalize_axes(
     joints: &mut [ChainJoint],
-    tip: &mut Transform,
+    frames: &mut [TaskFrame],
     snapper: &mut Snapper,
     rotate_frames: bool,
 ) -> Vec<String> {
@@ -57,9 +57,11 @@ pub(crate) fn canonicalize_axes(
         joint.axis = [0.0, 0.0, 1.0];
         joint.body = rotate_inertia(&joint.body, &rotation);
         rotated.push(joint.name.clone());
-        match joints.get_mut(k + 1) {
-            Some(next) => next.parent_to_joint = compose(&new_to_old, &next.parent_to_joint),
-            None => *tip = compose(&new_to_old, tip),
+        for child in joints.iter_mut().filter(|j| j.parent == Some(k)) {
+            child.parent_to_joint = compose(&new_to_old, &child.parent_to_joint);
+        }
+        for frame in frames.iter_mut().filter(|f| f.body == Some(k)) {
+            frame.offset = compose(&new_to_old, &frame.offset);
         }
     }
     rotated

@@ -76,11 +76,14 @@ impl RigidInertia {
 pub struct ChainJoint {
     /// URDF joint name.
     pub name: String,
+    /// Index of the parent movable joint (the body this joint is mounted on), `None` for
+    /// a joint on the base. Always smaller than this joint's own index (depth-first order).
+    pub parent: Option<usize>,
     /// Name of the URDF link this joint moves (the chain body).
     pub child_link: String,
     /// Revolute or prismatic.
     pub kind: ChainJointKind,
-    /// Transform from the previous body frame (or the base link) to this joint's frame at q = 0.
+    /// Transform from the parent body frame (or the base link) to this joint's frame at q = 0.
     pub parent_to_joint: Transform,
     /// Unit joint axis in this joint's frame.
     pub axis: [f64; 3],
@@ -91,25 +94,95 @@ pub struct ChainJoint {
     pub body: RigidInertia,
 }
 
-/// A serial chain from a base link to a tip frame.
+/// A task frame: a URDF link (plus an optional tool offset) rigidly attached to one body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskFrame {
+    /// The URDF link the frame is attached to (its name names the frame).
+    pub link: String,
+    /// The movable joint whose body carries the frame, `None` when the frame is fixed to
+    /// the base.
+    pub body: Option<usize>,
+    /// Transform from that body's frame (or the base) to the task frame, including
+    /// fixed joints, locked joints and the tool offset.
+    pub offset: Transform,
+}
+
+/// A kinematic tree (a serial chain is the special case where joint i's parent is
+/// i − 1) with its task frames: the model that the derivations consume.
+///
+/// Joints are numbered depth-first from the base, children in URDF document order, so
+/// a joint's parent always comes before it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
     /// Robot name from the URDF.
     pub robot_name: String,
     /// Base link name (the fixed frame of all base-frame quantities).
     pub base_link: String,
-    /// Tip link name.
-    pub tip_link: String,
-    /// Movable joints, base → tip.
+    /// Movable joints in depth-first order.
     pub joints: Vec<ChainJoint>,
-    /// Transform from the last joint's frame (or the base, for a chain without joints)
-    /// to the tip frame, including fixed joints and the tool offset.
-    pub tip: Transform,
+    /// Task frames; the first is the primary frame (the old single "tip").
+    pub frames: Vec<TaskFrame>,
 }
 
 impl Chain {
+    /// A serial chain: joint i's parent becomes i − 1 (whatever `joints` say), and one
+    /// task frame `tip_link` at `tip` on the last body (the base without joints).
+    pub fn serial(
+        robot_name: impl Into<String>,
+        base_link: impl Into<String>,
+        tip_link: impl Into<String>,
+        mut joints: Vec<ChainJoint>,
+        tip: Transform,
+    ) -> Chain {
+        for (i, joint) in joints.iter_mut().enumerate() {
+            joint.parent = i.checked_sub(1);
+        }
+        let frames = vec![TaskFrame {
+            link: tip_link.into(),
+            body: joints.len().checked_sub(1),
+            offset: tip,
+        }];
+        Chain {
+            robot_name: robot_name.into(),
+            base_link: base_link.into(),
+            joints,
+            frames,
+        }
+    }
+
     /// Number of degrees of freedom.
     pub fn dof(&self) -> usize {
         self.joints.len()
+    }
+
+    /// The primary task frame (the tip of a serial chain), if any.
+    pub fn tip(&self) -> Option<&TaskFrame> {
+        self.frames.first()
+    }
+
+    /// Name of the primary frame's link, or the base link when there is no frame.
+    pub fn tip_link(&self) -> &str {
+        self.tip()
+            .map_or(self.base_link.as_str(), |f| f.link.as_str())
+    }
+
+    /// Whether every joint's parent is the joint before it (a serial chain).
+    pub fn is_serial(&self) -> bool {
+        self.joints
+            .iter()
+            .enumerate()
+            .all(|(i, j)| j.parent == i.checked_sub(1))
+    }
+
+    /// Joint indices from the base to `body` (inclusive), in that order.
+    pub fn path_to(&self, body: Option<usize>) -> Vec<usize> {
+        let mut path = Vec::new();
+        let mut current = body;
+        while let Some(k) = current {
+            path.push(k);
+            current = self.joints.get(k).and_then(|j| j.parent);
+        }
+        path.reverse();
+        path
     }
 }

@@ -42,6 +42,10 @@ pub struct ChainReport {
     pub canonicalized_joints: Vec<String>,
     /// The whole URDF tree as indented text, annotated with the chain.
     pub tree: String,
+    /// The leaf links below the base, depth-first (the candidate task frames).
+    pub leaves: Vec<String>,
+    /// Things accepted but worth knowing (mimic joints modelled as independent, …).
+    pub warnings: Vec<String>,
 }
 
 /// Indented URDF tree, one line per link, marking the chain and where each link is lumped.
@@ -49,13 +53,27 @@ pub(crate) fn tree_text(urdf: &Urdf, chain: &Chain, owners: &[Owner]) -> String 
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "robot '{}': {} links, {} joints; chain {} → {} ({} DOF)",
+        "robot '{}': {} links, {} joints; base {}, {} DOF ({}), frames: {}",
         urdf.name,
         urdf.links.len(),
         urdf.joints.len(),
         chain.base_link,
-        chain.tip_link,
-        chain.dof()
+        chain.dof(),
+        if chain.is_serial() {
+            "serial chain"
+        } else {
+            "tree"
+        },
+        if chain.frames.is_empty() {
+            "none".to_owned()
+        } else {
+            chain
+                .frames
+                .iter()
+                .map(|f| f.link.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
     );
     let mut stack = vec![(urdf.root, 0_usize)];
     while let Some((link, depth)) = stack.pop() {
@@ -72,10 +90,14 @@ pub(crate) fn tree_text(urdf: &Urdf, chain: &Chain, owners: &[Owner]) -> String 
                 Owner::Base => String::new(),
             }
         };
-        let tip = if urdf.links[link].name == chain.tip_link {
-            " [tip]"
-        } else {
-            ""
+        let tip = match chain
+            .frames
+            .iter()
+            .position(|f| f.link == urdf.links[link].name)
+        {
+            Some(0) => " [tip]".to_owned(),
+            Some(k) => format!(" [frame {}]", k + 1),
+            None => String::new(),
         };
         let via = match urdf.parent_joint[link] {
             Some(j) => {
@@ -104,9 +126,12 @@ pub(crate) fn tree_text(urdf: &Urdf, chain: &Chain, owners: &[Owner]) -> String 
     for (k, joint) in chain.joints.iter().enumerate() {
         let _ = writeln!(
             out,
-            "body {} ({}): mass {} kg, com {:?}",
+            "body {} ({}, on {}): mass {} kg, com {:?}",
             k + 1,
             joint.name,
+            joint
+                .parent
+                .map_or_else(|| "the base".to_owned(), |p| format!("body {}", p + 1)),
             joint.body.mass,
             joint.body.com
         );

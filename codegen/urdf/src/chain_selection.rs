@@ -1,28 +1,56 @@
-//! Chain selection: the path base → tip, its movable joints, fixed joints folded into
-//! constant transforms, and every rigidly attached link lumped into its chain body.
+//! Model selection: the serial chain base → tip or the whole tree below the base, its
+//! movable joints (depth-first), fixed and locked joints folded into constant
+//! transforms, every rigidly attached link lumped into its body, and the task frames.
 
 use crate::axis_canonicalization::canonicalize_axes;
-use crate::chain::{Chain, ChainJoint, ChainJointKind, ChainLimit, RigidInertia, Transform};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+use crate::chain::{
+    Chain, ChainJoint, ChainJointKind, ChainLimit, RigidInertia, TaskFrame, Transform,
+};
 use crate::chain_report::{tree_text, ChainReport, LumpedBody, SnapReport};
 use crate::error::UrdfError;
 use crate::lumping::{combine_inertias, inertial_in_body_frame};
 use crate::model::{JointType, Urdf};
 use crate::rpy_rotation::origin_transform;
 use crate::snapping::Snapper;
-use crate::transform_algebra::compose;
+use crate::transform_algebra::{compose, from_parts};
 
 /// Default snapping tolerance of [`ChainOptions`].
 pub const DEFAULT_SNAP_TOLERANCE: f64 = 1e-9;
 
-/// How to cut a serial chain out of the URDF tree.
+/// A task frame to model: a link, with an optional tool offset on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameOption {
+    /// Link name.
+    pub link: String,
+    /// Extra constant offset on the link frame (tool centre point).
+    pub tool: Option<Transform>,
+}
+
+/// A movable joint held at a constant value (it becomes a fixed joint).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LockedJoint {
+    /// Joint name.
+    pub name: String,
+    /// Joint position it is locked at \[rad or m\].
+    pub value: f64,
+}
+
+/// How to cut the model (a serial chain or the whole tree) out of the URDF tree.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChainOptions {
     /// Base link (default: the root link).
     pub base: Option<String>,
-    /// Tip link (default: the single leaf below the base).
+    /// Tip link. [`Urdf::chain`]: default the single leaf below the base. [`Urdf::tree`]:
+    /// when given, only the joints on the path base → tip move (the serial chain).
     pub tip: Option<String>,
     /// Extra constant offset on the tip frame (tool centre point).
     pub tool: Option<Transform>,
+    /// Further task frames (after the tip, if any), each with its own tool offset.
+    pub frames: Vec<FrameOption>,
+    /// Movable joints held at constant values (folded like fixed joints).
+    pub locked: Vec<LockedJoint>,
     /// Snapping tolerance for constants (0 disables snapping).
     pub snap_tolerance: f64,
     /// Rotate joint frames so every axis is ±x/±y/±z (non-coordinate axes become +z).
@@ -35,6 +63,8 @@ impl Default for ChainOptions {
             base: None,
             tip: None,
             tool: None,
+            frames: Vec::new(),
+            locked: Vec::new(),
             snap_tolerance: DEFAULT_SNAP_TOLERANCE,
             canonicalize_axes: true,
         }
@@ -50,66 +80,223 @@ pub(crate) enum Owner {
     Body(usize),
 }
 
+/// Which joints of the subtree below the base become coordinates.
+enum Selection {
+    /// Only the joints on the path base → tip (mimic joints on it are an error).
+    Path(usize),
+    /// Every movable joint below the base (mimic joints are independent coordinates).
+    WholeTree,
+}
+
 impl Urdf {
     /// The serial chain base → tip with lumped bodies, and a report of what was done.
+    /// Extra task frames (`options.frames`) may be on any link below the base.
     pub fn chain(&self, options: &ChainOptions) -> Result<(Chain, ChainReport), UrdfError> {
         validate_options(options)?;
-        let base = match &options.base {
-            Some(name) => *self
-                .link_index
-                .get(name)
-                .ok_or_else(|| UrdfError::UnknownBase { name: name.clone() })?,
-            None => self.root,
-        };
+        let base = self.base_index(options)?;
         let tip = match &options.tip {
-            Some(name) => *self
-                .link_index
-                .get(name)
-                .ok_or_else(|| UrdfError::UnknownTip { name: name.clone() })?,
+            Some(name) => self.tip_index(name)?,
             None => self.single_leaf_below(base)?,
         };
-        let path = self.path_joints(base, tip)?;
-        let mut chain_index: Vec<Option<usize>> = vec![None; self.joints.len()];
-        let mut movable = Vec::new();
-        for &j in &path {
+        self.select(options, base, Selection::Path(tip))
+    }
+
+    /// The whole kinematic tree below the base: every movable joint except the locked
+    /// ones, numbered depth-first in URDF document order (parents before children).
+    /// With `options.tip` this is [`Urdf::chain`]. The task frames are `options.frames`;
+    /// without any, the single leaf below the base when there is exactly one (with
+    /// `options.tool`), else none.
+    pub fn tree(&self, options: &ChainOptions) -> Result<(Chain, ChainReport), UrdfError> {
+        if options.tip.is_some() {
+            return self.chain(options);
+        }
+        validate_options(options)?;
+        if options.tool.is_some() && !options.frames.is_empty() {
+            return Err(UrdfError::ToolWithoutTip);
+        }
+        let base = self.base_index(options)?;
+        self.select(options, base, Selection::WholeTree)
+    }
+
+    fn base_index(&self, options: &ChainOptions) -> Result<usize, UrdfError> {
+        match &options.base {
+            Some(name) => self
+                .link_index
+                .get(name)
+                .copied()
+                .ok_or_else(|| UrdfError::UnknownBase { name: name.clone() }),
+            None => Ok(self.root),
+        }
+    }
+
+    fn tip_index(&self, name: &str) -> Result<usize, UrdfError> {
+        self.link_index
+            .get(name)
+            .copied()
+            .ok_or_else(|| UrdfError::UnknownTip {
+                name: name.to_owned(),
+            })
+    }
+
+    /// Locked joints by joint index, validated (exists, movable, once, finite).
+    fn locked_values(&self, options: &ChainOptions) -> Result<Vec<Option<f64>>, UrdfError> {
+        let mut locked = vec![None; self.joints.len()];
+        for lock in &options.locked {
+            let Some(j) = self.joints.iter().position(|j| j.name == lock.name) else {
+                return Err(UrdfError::UnknownLockedJoint {
+                    name: lock.name.clone(),
+                });
+            };
             let joint = &self.joints[j];
             if joint.kind == JointType::Fixed {
-                continue;
-            }
-            if let Some(mimic) = &joint.mimic {
-                return Err(UrdfError::MimicOnChain {
-                    joint: joint.name.clone(),
-                    mimicked: mimic.joint.clone(),
+                return Err(UrdfError::LockedFixedJoint {
+                    name: joint.name.clone(),
                     line: joint.line,
                 });
             }
-            chain_index[j] = Some(movable.len());
-            movable.push(j);
+            if locked[j].is_some() {
+                return Err(UrdfError::DuplicateLock {
+                    name: joint.name.clone(),
+                    line: joint.line,
+                });
+            }
+            if !lock.value.is_finite() {
+                return Err(UrdfError::NonFiniteLock {
+                    name: joint.name.clone(),
+                    value: lock.value,
+                    line: joint.line,
+                });
+            }
+            locked[j] = Some(lock.value);
+        }
+        Ok(locked)
+    }
+
+    /// The task frames as (link index, tool offset), validated (exist, once, below base).
+    fn frame_links(
+        &self,
+        options: &ChainOptions,
+        base: usize,
+        selection: &Selection,
+    ) -> Result<Vec<(usize, Option<Transform>)>, UrdfError> {
+        let mut frames = Vec::new();
+        match selection {
+            Selection::Path(tip) => frames.push((*tip, options.tool)),
+            Selection::WholeTree if options.frames.is_empty() => {
+                if let [leaf] = self.leaves_below(base).as_slice() {
+                    frames.push((*leaf, options.tool));
+                } else if options.tool.is_some() {
+                    return Err(UrdfError::ToolWithoutTip);
+                }
+            }
+            Selection::WholeTree => {}
+        }
+        for frame in &options.frames {
+            let Some(&link) = self.link_index.get(&frame.link) else {
+                return Err(UrdfError::UnknownFrame {
+                    name: frame.link.clone(),
+                });
+            };
+            if frames.iter().any(|&(l, _)| l == link) {
+                return Err(UrdfError::DuplicateFrame {
+                    name: frame.link.clone(),
+                });
+            }
+            frames.push((link, frame.tool));
+        }
+        let first_requested = usize::from(matches!(selection, Selection::Path(_)));
+        for &(link, _) in &frames[first_requested.min(frames.len())..] {
+            if link != base && !self.is_below(link, base) {
+                return Err(UrdfError::FrameNotBelowBase {
+                    base: self.links[base].name.clone(),
+                    frame: self.links[link].name.clone(),
+                    line: self.links[link].line,
+                });
+            }
+        }
+        Ok(frames)
+    }
+
+    /// Cuts the model: the selected movable joints (depth-first), fixed and locked joints
+    /// folded into constant transforms, every link lumped into the body it moves with.
+    fn select(
+        &self,
+        options: &ChainOptions,
+        base: usize,
+        selection: Selection,
+    ) -> Result<(Chain, ChainReport), UrdfError> {
+        let locked = self.locked_values(options)?;
+        let frame_links = self.frame_links(options, base, &selection)?;
+        let mut warnings = Vec::new();
+        let mut is_coordinate = vec![false; self.joints.len()];
+        match selection {
+            Selection::Path(tip) => {
+                for j in self.path_joints(base, tip)? {
+                    let joint = &self.joints[j];
+                    if joint.kind == JointType::Fixed || locked[j].is_some() {
+                        continue;
+                    }
+                    if let Some(mimic) = &joint.mimic {
+                        return Err(UrdfError::MimicOnChain {
+                            joint: joint.name.clone(),
+                            mimicked: mimic.joint.clone(),
+                            line: joint.line,
+                        });
+                    }
+                    is_coordinate[j] = true;
+                }
+            }
+            Selection::WholeTree => {
+                for (j, joint) in self.joints.iter().enumerate() {
+                    let (parent, _) = self.joint_links[j];
+                    let below = parent == base || self.is_below(parent, base);
+                    is_coordinate[j] =
+                        below && joint.kind != JointType::Fixed && locked[j].is_none();
+                    if is_coordinate[j] {
+                        if let Some(mimic) = &joint.mimic {
+                            warnings.push(format!(
+                                "line {}: joint '{}' mimics '{}': modelled as an independent \
+                                 coordinate (as Pinocchio does by default)",
+                                joint.line, joint.name, mimic.joint
+                            ));
+                        }
+                    }
+                }
+            }
         }
 
         let mut snapper = Snapper::new(options.snap_tolerance);
         let mut owners = vec![Owner::Base; self.links.len()];
         let mut owner_to_link = vec![Transform::IDENTITY; self.links.len()];
-        let mut parent_to_joint = vec![Transform::IDENTITY; movable.len()];
-        // Depth-first walk of the subtree below the base, every off-path joint locked at 0.
-        let mut stack = vec![base];
-        while let Some(link) = stack.pop() {
-            for &j in self.child_joints[link].iter().rev() {
-                let child = self.child_link(j);
-                let origin = origin_transform(&self.joints[j].origin, &mut snapper);
-                match chain_index[j] {
-                    Some(k) => {
-                        parent_to_joint[k] = compose(&owner_to_link[link], &origin);
-                        owners[child] = Owner::Body(k);
-                        owner_to_link[child] = Transform::IDENTITY;
-                    }
-                    None => {
-                        owners[child] = owners[link];
-                        owner_to_link[child] = compose(&owner_to_link[link], &origin);
-                    }
-                }
-                stack.push(child);
+        let mut movable: Vec<usize> = Vec::new();
+        let mut parents: Vec<Option<usize>> = Vec::new();
+        let mut parent_to_joint: Vec<Transform> = Vec::new();
+        // Depth-first walk below the base, children in document order: a joint's index is
+        // assigned when it is visited, so parents come before their children.
+        let mut stack: Vec<usize> = self.child_joints[base].iter().rev().copied().collect();
+        while let Some(j) = stack.pop() {
+            let (link, child) = self.joint_links[j];
+            let joint = &self.joints[j];
+            let origin = origin_transform(&joint.origin, &mut snapper);
+            if is_coordinate[j] {
+                let k = movable.len();
+                movable.push(j);
+                parents.push(match owners[link] {
+                    Owner::Body(p) => Some(p),
+                    Owner::Base => None,
+                });
+                parent_to_joint.push(compose(&owner_to_link[link], &origin));
+                owners[child] = Owner::Body(k);
+                owner_to_link[child] = Transform::IDENTITY;
+            } else {
+                let motion = match locked[j] {
+                    Some(value) => joint_motion(joint.kind, &joint.axis, value),
+                    None => Transform::IDENTITY,
+                };
+                owners[child] = owners[link];
+                owner_to_link[child] = compose(&compose(&owner_to_link[link], &origin), &motion);
             }
+            stack.extend(self.child_joints[child].iter().rev().copied());
         }
 
         let mut parts: Vec<Vec<RigidInertia>> = vec![Vec::new(); movable.len()];
@@ -157,6 +344,7 @@ impl Urdf {
             );
             joints.push(ChainJoint {
                 name: joint.name.clone(),
+                parent: parents[k],
                 child_link: self.links[self.child_link(j)].name.clone(),
                 kind,
                 parent_to_joint: parent_to_joint[k],
@@ -166,28 +354,42 @@ impl Urdf {
             });
         }
 
-        let mut tip_transform = owner_to_link[tip];
-        if let Some(tool) = &options.tool {
-            tip_transform = compose(&tip_transform, tool);
-        }
+        let mut frames: Vec<TaskFrame> = frame_links
+            .iter()
+            .map(|&(link, tool)| {
+                let offset = match &tool {
+                    Some(tool) => compose(&owner_to_link[link], tool),
+                    None => owner_to_link[link],
+                };
+                TaskFrame {
+                    link: self.links[link].name.clone(),
+                    body: match owners[link] {
+                        Owner::Body(k) => Some(k),
+                        Owner::Base => None,
+                    },
+                    offset,
+                }
+            })
+            .collect();
         let canonicalized_joints = canonicalize_axes(
             &mut joints,
-            &mut tip_transform,
+            &mut frames,
             &mut snapper,
             options.canonicalize_axes,
         );
         for joint in &mut joints {
             snapper.transform(&mut joint.parent_to_joint);
         }
-        snapper.transform(&mut tip_transform);
+        for frame in &mut frames {
+            snapper.transform(&mut frame.offset);
+        }
 
-        check_finite(&joints, &tip_transform)?;
+        check_finite(&joints, &frames)?;
         let chain = Chain {
             robot_name: self.name.clone(),
             base_link: self.links[base].name.clone(),
-            tip_link: self.links[tip].name.clone(),
             joints,
-            tip: tip_transform,
+            frames,
         };
         let bodies = chain
             .joints
@@ -210,6 +412,12 @@ impl Urdf {
             },
             canonicalized_joints,
             tree,
+            leaves: self
+                .leaves_below(base)
+                .iter()
+                .map(|&l| self.links[l].name.clone())
+                .collect(),
+            warnings,
         };
         Ok((chain, report))
     }
@@ -294,7 +502,7 @@ fn validate_options(options: &ChainOptions) -> Result<(), UrdfError> {
 }
 
 /// Every number of the chain must be finite (URDF numbers near f64::MAX can overflow).
-fn check_finite(joints: &[ChainJoint], tip: &Transform) -> Result<(), UrdfError> {
+fn check_finite(joints: &[ChainJoint], frames: &[TaskFrame]) -> Result<(), UrdfError> {
     let transform_finite = |t: &Transform| {
         t.rotation
             .iter()
@@ -313,10 +521,29 @@ fn check_finite(joints: &[ChainJoint], tip: &Transform) -> Result<(), UrdfError>
             });
         }
     }
-    if !transform_finite(tip) {
+    if frames.iter().any(|f| !transform_finite(&f.offset)) {
         return Err(UrdfError::NonFiniteChain {
             joint: "tip".to_owned(),
         });
     }
     Ok(())
+}
+
+/// The joint's own motion at position `value`: a rotation by `value` about the (unit)
+/// axis, or a translation by `value` along it.
+fn joint_motion(kind: JointType, axis: &[f64; 3], value: f64) -> Transform {
+    let axis = Vector3::from(*axis);
+    let norm = axis.norm();
+    if norm == 0.0 {
+        return Transform::IDENTITY;
+    }
+    let unit = axis / norm;
+    match kind {
+        JointType::Prismatic => from_parts(&Matrix3::identity(), &(unit * value)),
+        JointType::Fixed => Transform::IDENTITY,
+        JointType::Revolute | JointType::Continuous => {
+            let rotation = Rotation3::from_axis_angle(&Unit::new_unchecked(unit), value);
+            from_parts(rotation.matrix(), &Vector3::zeros())
+        }
+    }
 }

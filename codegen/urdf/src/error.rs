@@ -272,6 +272,63 @@ pub enum UrdfError {
         /// 1-based line of the joint.
         line: usize,
     },
+    /// A requested task frame link does not exist.
+    #[error("task frame '{name}': no link of that name")]
+    UnknownFrame {
+        /// The requested link name.
+        name: String,
+    },
+    /// The same task frame was requested twice.
+    #[error("task frame '{name}' is requested twice")]
+    DuplicateFrame {
+        /// The link name.
+        name: String,
+    },
+    /// A task frame link is not below the base link.
+    #[error("line {line}: task frame link '{frame}' is not below base link '{base}'")]
+    FrameNotBelowBase {
+        /// Base link.
+        base: String,
+        /// The frame's link.
+        frame: String,
+        /// 1-based line of the frame's `<link>`.
+        line: usize,
+    },
+    /// A joint to lock does not exist.
+    #[error("locked joint '{name}': no joint of that name")]
+    UnknownLockedJoint {
+        /// The requested joint name.
+        name: String,
+    },
+    /// A joint to lock is fixed already.
+    #[error("line {line}: locked joint '{name}' is a fixed joint (nothing to lock)")]
+    LockedFixedJoint {
+        /// Joint name.
+        name: String,
+        /// 1-based line of the joint.
+        line: usize,
+    },
+    /// The same joint was locked twice.
+    #[error("line {line}: joint '{name}' is locked twice")]
+    DuplicateLock {
+        /// Joint name.
+        name: String,
+        /// 1-based line of the joint.
+        line: usize,
+    },
+    /// A locked joint's value is not finite.
+    #[error("line {line}: locked joint '{name}': value {value} is not a finite number")]
+    NonFiniteLock {
+        /// Joint name.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// 1-based line of the joint.
+        line: usize,
+    },
+    /// A tool offset was given without a tip (each task frame carries its own offset).
+    #[error("a tool offset needs a tip link (--tip); give the offset to a task frame instead")]
+    ToolWithoutTip,
     /// Composing the chain overflowed (URDF numbers near the f64 range).
     #[error(
         "chain body of joint '{joint}': transform or inertia overflowed to a non-finite value"

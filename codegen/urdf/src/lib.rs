@@ -26,9 +26,11 @@ mod topology;
 mod transform_algebra;
 mod xml_tree;
 
-pub use chain::{Chain, ChainJoint, ChainJointKind, ChainLimit, RigidInertia, Transform};
+pub use chain::{
+    Chain, ChainJoint, ChainJointKind, ChainLimit, RigidInertia, TaskFrame, Transform,
+};
 pub use chain_report::{ChainReport, LumpedBody, SnapReport};
-pub use chain_selection::{ChainOptions, DEFAULT_SNAP_TOLERANCE};
+pub use chain_selection::{ChainOptions, FrameOption, LockedJoint, DEFAULT_SNAP_TOLERANCE};
 pub use error::UrdfError;
 pub use inertia_validation::{
     principal_moments, INERTIA_ABSOLUTE_TOLERANCE, INERTIA_RELATIVE_TOLERANCE,

@@ -98,8 +98,8 @@ fn chain_fk(chain: &Chain, q: &[f64]) -> (Vec<Frame>, Frame) {
     let tip = then(
         &frame,
         &Frame {
-            r: chain.tip.rotation,
-            p: chain.tip.translation,
+            r: chain.frames[0].offset.rotation,
+            p: chain.frames[0].offset.translation,
         },
     );
     (bodies, tip)
@@ -195,7 +195,7 @@ fn chain_fk_matches_urdf_fk() {
         for seed in 0..20 {
             let q = sample_q(chain.dof(), seed);
             let (_, tip) = chain_fk(&chain, &q);
-            let reference = urdf_fk(&urdf, &chain.base_link, &chain.tip_link, &q);
+            let reference = urdf_fk(&urdf, &chain.base_link, chain.tip_link(), &q);
             assert_frames_close(&tip, &reference, 1e-12, urdf.name());
         }
     }
@@ -305,7 +305,7 @@ fn snapping_makes_rounded_right_angles_exact() {
     );
     assert_eq!(t.translation, [0.0, 0.0, 0.5]);
     assert_eq!(
-        chain.tip.rotation,
+        chain.frames[0].offset.rotation,
         [[-1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0]]
     );
     assert!(report.snapped.count >= 4, "{:?}", report.snapped);
@@ -329,7 +329,7 @@ fn spatial_chain_scales_to_thirty_dof() {
     let (chain, _) = urdf.chain(&ChainOptions::default()).expect("chain");
     assert_eq!(chain.dof(), 30);
     assert_eq!(
-        (chain.base_link.as_str(), chain.tip_link.as_str()),
+        (chain.base_link.as_str(), chain.tip_link()),
         ("base_link", "tip")
     );
     let prismatic = chain

@@ -76,7 +76,7 @@ fn composite_matches_hand_computation() {
     };
     let (chain, report) = urdf.chain(&options).expect("chain");
     assert_eq!(chain.dof(), 1);
-    assert_eq!(chain.tip.translation, [0.0, 0.0, 0.2]);
+    assert_eq!(chain.frames[0].offset.translation, [0.0, 0.0, 0.2]);
     let mut lumped = report.bodies[0].links.clone();
     lumped.sort();
     assert_eq!(

@@ -74,7 +74,7 @@ fn two_link_model() {
     check_chain(&urdf, None, None, 2, &["joint1", "joint2"]);
     let (chain, _) = urdf.chain(&ChainOptions::default()).expect("chain");
     assert_eq!(
-        (chain.base_link.as_str(), chain.tip_link.as_str()),
+        (chain.base_link.as_str(), chain.tip_link()),
         ("base_link", "tip")
     );
     assert!(chain.joints.iter().all(|j| j.axis == [0.0, 0.0, 1.0]));
@@ -101,7 +101,7 @@ fn arm7_model_uses_defaults_and_lumps_the_hand() {
     check_chain(&urdf, None, None, 7, &joints);
     let (chain, report) = urdf.chain(&ChainOptions::default()).expect("chain");
     assert_eq!(
-        (chain.base_link.as_str(), chain.tip_link.as_str()),
+        (chain.base_link.as_str(), chain.tip_link()),
         ("base_link", "tcp")
     );
     assert_eq!(report.bodies[6].links, ["link7", "flange", "hand", "tcp"]);
