@@ -29,6 +29,8 @@ pub struct Options {
     pub frames: Vec<FrameOption>,
     /// Movable joints held at constant values.
     pub locked: Vec<LockedJoint>,
+    /// Treat every warning (small inertia violations, mimic joints, no robot name) as an error.
+    pub strict: bool,
     /// Tool frame offset on the tip: translation [m].
     pub tool_xyz: [f64; 3],
     /// Tool frame offset on the tip: roll, pitch, yaw [rad] (URDF convention).
@@ -48,6 +50,7 @@ impl Default for Options {
             tip: None,
             frames: Vec::new(),
             locked: Vec::new(),
+            strict: false,
             tool_xyz: [0.0; 3],
             tool_rpy: [0.0; 3],
             gravity: [0.0, 0.0, -9.81],
@@ -255,6 +258,7 @@ fn chain_options(options: &Options) -> ChainOptions {
         tool: has_tool.then(|| Transform::from_xyz_rpy(options.tool_xyz, options.tool_rpy)),
         frames: options.frames.clone(),
         locked: options.locked.clone(),
+        strict: options.strict,
         snap_tolerance: options.snap_tolerance,
         canonicalize_axes: true,
     }

@@ -86,6 +86,9 @@ struct ChainArgs {
     /// Hold joint NAME at VALUE (default 0) [rad or m]: `NAME` or `NAME=VALUE` (repeatable).
     #[arg(long = "lock", value_parser = parse_lock)]
     locked: Vec<LockedJoint>,
+    /// Make every warning (small inertia violations, mimic joints, no robot name) an error.
+    #[arg(long)]
+    strict: bool,
 }
 
 /// `LINK`, `LINK@x,y,z` or `LINK@x,y,z,r,p,y`.
@@ -189,6 +192,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 tip: chain.tip,
                 frames: chain.frames,
                 locked: chain.locked,
+                strict: chain.strict,
                 tool_xyz,
                 tool_rpy,
                 gravity,
@@ -224,6 +228,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 tip: chain.tip,
                 frames: chain.frames,
                 locked: chain.locked,
+                strict: chain.strict,
                 ..Options::default()
             };
             let (model, chain_report) = generate::inspect_chain(&text, &options)

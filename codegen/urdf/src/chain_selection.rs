@@ -10,11 +10,16 @@ use crate::chain::{
 };
 use crate::chain_report::{tree_text, ChainReport, LumpedBody, SnapReport};
 use crate::error::UrdfError;
+use crate::inertia_validation::{principal_moments, validate_inertial};
 use crate::lumping::{combine_inertias, inertial_in_body_frame};
 use crate::model::{JointType, Urdf};
 use crate::rpy_rotation::origin_transform;
 use crate::snapping::Snapper;
 use crate::transform_algebra::{compose, from_parts};
+
+/// A link whose principal moments break the triangle inequality by at most this fraction
+/// of the largest principal moment of the (lumped) body it belongs to is a warning.
+pub const TRIANGLE_WARNING_RELATIVE: f64 = 1e-6;
 
 /// Default snapping tolerance of [`ChainOptions`].
 pub const DEFAULT_SNAP_TOLERANCE: f64 = 1e-9;
@@ -55,6 +60,9 @@ pub struct ChainOptions {
     pub snap_tolerance: f64,
     /// Rotate joint frames so every axis is ±x/±y/±z (non-coordinate axes become +z).
     pub canonicalize_axes: bool,
+    /// Every warning (small inertia violations, mimic joints, a missing robot name) is
+    /// an error instead.
+    pub strict: bool,
 }
 
 impl Default for ChainOptions {
@@ -67,6 +75,7 @@ impl Default for ChainOptions {
             locked: Vec::new(),
             snap_tolerance: DEFAULT_SNAP_TOLERANCE,
             canonicalize_axes: true,
+            strict: false,
         }
     }
 }
@@ -227,7 +236,7 @@ impl Urdf {
     ) -> Result<(Chain, ChainReport), UrdfError> {
         let locked = self.locked_values(options)?;
         let frame_links = self.frame_links(options, base, &selection)?;
-        let mut warnings = Vec::new();
+        let mut warnings: Vec<UrdfError> = self.warnings.clone();
         let mut is_coordinate = vec![false; self.joints.len()];
         match selection {
             Selection::Path(tip) => {
@@ -254,11 +263,11 @@ impl Urdf {
                         below && joint.kind != JointType::Fixed && locked[j].is_none();
                     if is_coordinate[j] {
                         if let Some(mimic) = &joint.mimic {
-                            warnings.push(format!(
-                                "line {}: joint '{}' mimics '{}': modelled as an independent \
-                                 coordinate (as Pinocchio does by default)",
-                                joint.line, joint.name, mimic.joint
-                            ));
+                            warnings.push(UrdfError::MimicJoint {
+                                joint: joint.name.clone(),
+                                mimicked: mimic.joint.clone(),
+                                line: joint.line,
+                            });
                         }
                     }
                 }
@@ -302,12 +311,22 @@ impl Urdf {
         let mut parts: Vec<Vec<RigidInertia>> = vec![Vec::new(); movable.len()];
         let mut lumped: Vec<Vec<String>> = vec![Vec::new(); movable.len()];
         let mut ignored_links = Vec::new();
+        let mut triangle_violations: Vec<(usize, f64, UrdfError)> = Vec::new();
         for (l, link) in self.links.iter().enumerate() {
             let below_base = l == base || self.is_below(l, base);
             match owners[l] {
                 Owner::Body(k) => {
                     lumped[k].push(link.name.clone());
                     if let Some(inertial) = &link.inertial {
+                        // Only inertias that enter the model are validated.
+                        match validate_inertial(&link.name, link.line, inertial) {
+                            Ok(warning) => warnings.extend(warning),
+                            Err(error @ UrdfError::InertiaTriangleInequality { moments, .. }) => {
+                                let excess = moments[2] - moments[0] - moments[1];
+                                triangle_violations.push((k, excess, error));
+                            }
+                            Err(error) => return Err(error),
+                        }
                         parts[k].push(inertial_in_body_frame(
                             inertial,
                             &owner_to_link[l],
@@ -317,6 +336,20 @@ impl Urdf {
                 }
                 Owner::Base if below_base => ignored_links.push(link.name.clone()),
                 Owner::Base => {}
+            }
+        }
+
+        let bodies: Vec<RigidInertia> = parts.iter().map(|p| combine_inertias(p)).collect();
+        // A link breaking the triangle inequality by at most TRIANGLE_WARNING_RELATIVE of
+        // the largest principal moment of the body it is lumped into is a warning.
+        for (k, excess, error) in triangle_violations {
+            let scale = principal_moments(&bodies[k].inertia)
+                .iter()
+                .fold(0.0_f64, |m, v| m.max(v.abs()));
+            if excess <= TRIANGLE_WARNING_RELATIVE * scale {
+                warnings.push(error);
+            } else {
+                return Err(error);
             }
         }
 
@@ -350,7 +383,7 @@ impl Urdf {
                 parent_to_joint: parent_to_joint[k],
                 axis: joint.axis,
                 limit,
-                body: combine_inertias(&parts[k]),
+                body: bodies[k],
             });
         }
 
@@ -385,6 +418,11 @@ impl Urdf {
         }
 
         check_finite(&joints, &frames)?;
+        if options.strict {
+            if let Some(first) = warnings.first() {
+                return Err(first.clone());
+            }
+        }
         let chain = Chain {
             robot_name: self.name.clone(),
             base_link: self.links[base].name.clone(),
@@ -417,7 +455,7 @@ impl Urdf {
                 .iter()
                 .map(|&l| self.links[l].name.clone())
                 .collect(),
-            warnings,
+            warnings: warnings.iter().map(ToString::to_string).collect(),
         };
         Ok((chain, report))
     }

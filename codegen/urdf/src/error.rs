@@ -326,6 +326,16 @@ pub enum UrdfError {
         /// 1-based line of the joint.
         line: usize,
     },
+    /// A mimic joint in the whole tree (a warning: it is an independent coordinate).
+    #[error("line {line}: joint '{joint}' mimics '{mimicked}': modelled as an independent coordinate (as Pinocchio's default)")]
+    MimicJoint {
+        /// Joint name.
+        joint: String,
+        /// The mimicked joint.
+        mimicked: String,
+        /// 1-based line of the joint.
+        line: usize,
+    },
     /// A tool offset was given without a tip (each task frame carries its own offset).
     #[error("a tool offset needs a tip link (--tip); give the offset to a task frame instead")]
     ToolWithoutTip,

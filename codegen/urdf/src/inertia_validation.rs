@@ -23,12 +23,12 @@ pub fn principal_moments(inertia: &[[f64; 3]; 3]) -> [f64; 3] {
     moments
 }
 
-/// Checks m ≥ 0, λ₁ ≥ −ε and λ₁ + λ₂ ≥ λ₃ − ε, ε = max(ε_rel·|λ|max, ε_abs), for one link's inertial.
-pub(crate) fn validate_inertial(
-    link: &str,
-    line: usize,
-    inertial: &Inertial,
-) -> Result<(), UrdfError> {
+/// Negative principal moments down to this value [kg·m²] are a warning, not an error
+/// (below the relative rounding tolerance, which covers tensors printed to few digits).
+pub const INERTIA_NEGATIVE_WARNING: f64 = -1e-9;
+
+/// Checks m ≥ 0 for one link's inertial.
+pub(crate) fn validate_mass(link: &str, line: usize, inertial: &Inertial) -> Result<(), UrdfError> {
     if inertial.mass < 0.0 {
         return Err(UrdfError::NegativeMass {
             link: link.to_owned(),
@@ -36,15 +36,35 @@ pub(crate) fn validate_inertial(
             line,
         });
     }
+    Ok(())
+}
+
+/// Checks a link's inertia that enters the model: λ₁ ≥ −ε and λ₁ + λ₂ ≥ λ₃ − ε,
+/// ε = max(ε_rel·|λ|max, ε_abs) pass silently (printed rounding); a negative λ₁ down to
+/// [`INERTIA_NEGATIVE_WARNING`] is returned as `Ok(Some(warning))`; anything else is an error.
+pub(crate) fn validate_inertial(
+    link: &str,
+    line: usize,
+    inertial: &Inertial,
+) -> Result<Option<UrdfError>, UrdfError> {
+    validate_mass(link, line, inertial)?;
     let moments = principal_moments(&inertial.inertia);
     let scale = moments.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let tolerance = (INERTIA_RELATIVE_TOLERANCE * scale).max(INERTIA_ABSOLUTE_TOLERANCE);
-    if moments[0] < -tolerance || !moments.iter().all(|m| m.is_finite()) {
-        return Err(UrdfError::InertiaNotPositiveDefinite {
-            link: link.to_owned(),
-            moments,
-            line,
-        });
+    let not_positive = || UrdfError::InertiaNotPositiveDefinite {
+        link: link.to_owned(),
+        moments,
+        line,
+    };
+    if !moments.iter().all(|m| m.is_finite()) {
+        return Err(not_positive());
+    }
+    if moments[0] < -tolerance {
+        // A sliver of negative inertia: warn if the tensor with λ₁ clamped to 0 is physical.
+        if moments[0] >= INERTIA_NEGATIVE_WARNING && moments[1] >= moments[2] - tolerance {
+            return Ok(Some(not_positive()));
+        }
+        return Err(not_positive());
     }
     if moments[0] + moments[1] < moments[2] - tolerance {
         return Err(UrdfError::InertiaTriangleInequality {
@@ -53,7 +73,7 @@ pub(crate) fn validate_inertial(
             line,
         });
     }
-    Ok(())
+    Ok(None)
 }
 
 #[cfg(test)]
@@ -81,7 +101,7 @@ mod tests {
             mass: 1.0,
             inertia: [[0.5, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.000005]],
         };
-        assert!(validate_inertial("plate", 1, &inertial).is_ok());
+        assert!(matches!(validate_inertial("plate", 1, &inertial), Ok(None)));
         let broken = Inertial {
             inertia: [[0.5, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.001]],
             ..inertial
@@ -95,6 +115,20 @@ mod tests {
             inertia: [[1e-35, 2e-35, 0.0], [2e-35, 1e-35, 0.0], [0.0, 0.0, 0.0]],
             ..inertial
         };
-        assert!(validate_inertial("point", 1, &noise).is_ok());
+        assert!(matches!(validate_inertial("point", 1, &noise), Ok(None)));
+        // A sliver of negative inertia is a warning, a large one an error.
+        let sliver = Inertial {
+            inertia: [[1e-6, 0.0, 0.0], [0.0, 1e-6, 0.0], [0.0, 0.0, -5e-10]],
+            ..inertial
+        };
+        assert!(matches!(
+            validate_inertial("antenna", 1, &sliver),
+            Ok(Some(UrdfError::InertiaNotPositiveDefinite { .. }))
+        ));
+        let negative = Inertial {
+            inertia: [[1e-3, 0.0, 0.0], [0.0, 1e-3, 0.0], [0.0, 0.0, -1e-6]],
+            ..inertial
+        };
+        assert!(validate_inertial("antenna", 1, &negative).is_err());
     }
 }

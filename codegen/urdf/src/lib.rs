@@ -33,7 +33,8 @@ pub use chain_report::{ChainReport, LumpedBody, SnapReport};
 pub use chain_selection::{ChainOptions, FrameOption, LockedJoint, DEFAULT_SNAP_TOLERANCE};
 pub use error::UrdfError;
 pub use inertia_validation::{
-    principal_moments, INERTIA_ABSOLUTE_TOLERANCE, INERTIA_RELATIVE_TOLERANCE,
+    principal_moments, INERTIA_ABSOLUTE_TOLERANCE, INERTIA_NEGATIVE_WARNING,
+    INERTIA_RELATIVE_TOLERANCE,
 };
 pub use lumping::combine_inertias;
 pub use model::{Inertial, Joint, JointType, Limit, Link, Mimic, Origin, Urdf};

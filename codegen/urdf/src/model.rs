@@ -2,6 +2,8 @@
 
 use std::collections::HashMap;
 
+use crate::error::UrdfError;
+
 /// A URDF `<origin>`: translation `xyz` \[m\] and fixed-axis roll-pitch-yaw `rpy` \[rad\]
 /// (R = Rz(yaw)·Ry(pitch)·Rx(roll)); both default to zero.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -129,12 +131,20 @@ pub struct Urdf {
     pub(crate) joint_links: Vec<(usize, usize)>,
     /// For each link, the indices of the joints whose parent it is, in document order.
     pub(crate) child_joints: Vec<Vec<usize>>,
+    /// Problems accepted while parsing (a missing robot name), as the error they become
+    /// under `strict`.
+    pub(crate) warnings: Vec<UrdfError>,
 }
 
 impl Urdf {
     /// Robot name.
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// Problems accepted while parsing (each as the error it is under `strict`).
+    pub fn warnings(&self) -> &[UrdfError] {
+        &self.warnings
     }
 
     /// Links in document order.

@@ -2,7 +2,7 @@
 //! number, then validates the tree topology and the inertias.
 
 use crate::error::UrdfError;
-use crate::inertia_validation::validate_inertial;
+use crate::inertia_validation::validate_mass;
 use crate::model::{Inertial, Joint, JointType, Limit, Link, Mimic, Origin, Urdf};
 use crate::topology::build_topology;
 use crate::xml_tree::{read_element_tree, Element};
@@ -16,7 +16,9 @@ pub fn parse_urdf(text: &str) -> Result<Urdf, UrdfError> {
             found: root.name,
         });
     }
-    let name = required_attribute(&root, "robot", "name")?.to_owned();
+    // A missing robot name is a warning (ur3.urdf has none): the robot is called "robot".
+    let missing_name = required_attribute(&root, "robot", "name").err();
+    let name = root.attribute("name").unwrap_or("robot").to_owned();
     let links = root
         .children_named("link")
         .map(read_link)
@@ -28,12 +30,16 @@ pub fn parse_urdf(text: &str) -> Result<Urdf, UrdfError> {
     if links.is_empty() {
         return Err(UrdfError::NoLinks { robot: name });
     }
+    // Masses are checked everywhere; inertia tensors only where they enter a model
+    // (`Urdf::chain`, `Urdf::tree`), since links lumped into the base never move.
     for link in &links {
         if let Some(inertial) = &link.inertial {
-            validate_inertial(&link.name, link.line, inertial)?;
+            validate_mass(&link.name, link.line, inertial)?;
         }
     }
-    build_topology(name, links, joints)
+    let mut urdf = build_topology(name, links, joints)?;
+    urdf.warnings.extend(missing_name);
+    Ok(urdf)
 }
 
 fn required_attribute<'a>(

@@ -37,6 +37,7 @@ pub(crate) fn build_topology(
     let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
     let mut child_joints: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
     let mut joint_links = Vec::with_capacity(joints.len());
+    let mut warnings = Vec::new();
     for (j, joint) in joints.iter().enumerate() {
         let lookup = |link: &str, role: &'static str| {
             link_index
@@ -61,7 +62,9 @@ pub(crate) fn build_topology(
         }
         if let Some(mimic) = &joint.mimic {
             if !joint_lines.contains_key(mimic.joint.as_str()) {
-                return Err(UrdfError::UnknownMimicJoint {
+                // Mimic joints are independent coordinates: the target is never used, so
+                // a dangling one (alex_psyonic_hands.urdf) is a warning.
+                warnings.push(UrdfError::UnknownMimicJoint {
                     joint: joint.name.clone(),
                     mimicked: mimic.joint.clone(),
                     line: joint.line,
@@ -93,6 +96,7 @@ pub(crate) fn build_topology(
         parent_joint,
         joint_links,
         child_joints,
+        warnings,
     })
 }
 

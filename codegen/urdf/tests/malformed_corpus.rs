@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use urdf_model::{parse_urdf, ChainOptions, UrdfError};
+use urdf_model::{parse_urdf, ChainOptions, FrameOption, LockedJoint, UrdfError};
 
 fn read(name: &str) -> String {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -47,6 +47,33 @@ macro_rules! parse_failure {
         #[test]
         fn $test() {
             let (text, error) = parse_error($file);
+            assert!(matches!(error, $pattern), "{}: unexpected error {error:?}", $file);
+            assert_names(&error, &[$($name),*]);
+            let marker: Option<(&str, usize)> = $marker;
+            if let Some((marker, nth)) = marker {
+                let expected = format!("line {}:", line_of(&text, marker, nth));
+                assert!(
+                    error.to_string().starts_with(&expected),
+                    "{error} does not start with {expected}"
+                );
+            }
+        }
+    };
+}
+
+/// Model-selection failures of URDFs that parse: inertias are validated only where they
+/// enter the model, and warnings (a dangling mimic target) are errors under `strict`.
+macro_rules! model_failure {
+    ($test:ident, $file:literal, $pattern:pat, [$($name:literal),*], $marker:expr) => {
+        #[test]
+        fn $test() {
+            let text = read($file);
+            let urdf = parse_urdf(&text).unwrap_or_else(|e| panic!("{} must parse: {e}", $file));
+            let strict = ChainOptions { strict: true, ..ChainOptions::default() };
+            let error = match urdf.tree(&strict) {
+                Ok(_) => panic!("{}: model selection must fail", $file),
+                Err(e) => e,
+            };
             assert!(matches!(error, $pattern), "{}: unexpected error {error:?}", $file);
             assert_names(&error, &[$($name),*]);
             let marker: Option<(&str, usize)> = $marker;
@@ -152,14 +179,14 @@ parse_failure!(
     ["heavy_link", "-2.5"],
     Some(("<link name=\"heavy_link\"", 0))
 );
-parse_failure!(
+model_failure!(
     not_positive_definite,
     "not_positive_definite",
     UrdfError::InertiaNotPositiveDefinite { .. },
     ["neg_link"],
     Some(("<link name=\"neg_link\"", 0))
 );
-parse_failure!(
+model_failure!(
     triangle_inequality,
     "triangle_inequality",
     UrdfError::InertiaTriangleInequality { .. },
@@ -265,7 +292,7 @@ parse_failure!(
     ["j_eff", "effort"],
     Some(("<limit", 0))
 );
-parse_failure!(
+model_failure!(
     unknown_mimic_target,
     "unknown_mimic_target",
     UrdfError::UnknownMimicJoint { .. },
@@ -431,4 +458,270 @@ fn overflowing_numbers_are_an_error() {
         Err(UrdfError::NonFiniteChain { joint }) => assert_eq!(joint, "tip"),
         other => panic!("expected an overflow error, got {other:?}"),
     }
+}
+
+/// A tree: base → (j_left → left_link → j_left2 → left_tip, fixed) and
+/// (j_right → right_link), a fixed sensor on the base, a mimic joint on the right.
+const TREE: &str = r#"<robot name="tree">
+  <link name="base_link"/>
+  <link name="sensor"><inertial><mass value="0.1"/>
+    <inertia ixx="1" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <link name="left_link"><inertial><mass value="1"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <link name="left_tip"/>
+  <link name="right_link"><inertial><mass value="1"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <link name="right_finger"/>
+  <joint name="j_sensor" type="fixed"><parent link="base_link"/><child link="sensor"/></joint>
+  <joint name="j_left" type="revolute"><parent link="base_link"/><child link="left_link"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j_left_tip" type="fixed"><parent link="left_link"/><child link="left_tip"/>
+    <origin xyz="0 0 0.3"/></joint>
+  <joint name="j_right" type="revolute"><parent link="base_link"/><child link="right_link"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j_finger" type="prismatic"><parent link="right_link"/><child link="right_finger"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="0.1" effort="1" velocity="1"/>
+    <mimic joint="j_right" multiplier="0.5"/></joint>
+</robot>"#;
+
+fn tree_error(text: &str, options: &ChainOptions) -> UrdfError {
+    let urdf = parse_urdf(text).unwrap_or_else(|e| panic!("must parse: {e}"));
+    match urdf.tree(options) {
+        Ok(_) => panic!("model selection must fail for {options:?}"),
+        Err(e) => e,
+    }
+}
+
+fn frame(link: &str) -> FrameOption {
+    FrameOption {
+        link: link.into(),
+        tool: None,
+    }
+}
+
+fn lock(name: &str, value: f64) -> LockedJoint {
+    LockedJoint {
+        name: name.into(),
+        value,
+    }
+}
+
+#[test]
+fn whole_tree_is_accepted_with_a_mimic_warning() {
+    // The sensor's inertia breaks the triangle inequality but is lumped into the fixed
+    // base: it enters no model and is not validated.
+    let urdf = parse_urdf(TREE).expect("parses");
+    let options = ChainOptions {
+        frames: vec![frame("left_tip"), frame("right_finger")],
+        ..ChainOptions::default()
+    };
+    let (tree, report) = urdf.tree(&options).expect("whole tree");
+    let names: Vec<&str> = tree.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, ["j_left", "j_right", "j_finger"]);
+    let parents: Vec<Option<usize>> = tree.joints.iter().map(|j| j.parent).collect();
+    assert_eq!(parents, [None, None, Some(1)]);
+    assert_eq!(tree.frames[0].body, Some(0));
+    assert_eq!(tree.frames[0].offset.translation, [0.0, 0.0, 0.3]);
+    assert_eq!(tree.frames[1].body, Some(2));
+    assert_eq!(report.warnings.len(), 1, "{:?}", report.warnings);
+    assert!(
+        report.warnings[0].contains("j_finger"),
+        "{:?}",
+        report.warnings
+    );
+    // Under strict the warning is the error, with the joint's line.
+    let strict = ChainOptions {
+        strict: true,
+        ..options.clone()
+    };
+    let error = tree_error(TREE, &strict);
+    assert!(matches!(error, UrdfError::MimicJoint { .. }), "{error:?}");
+    let expected = format!("line {}:", line_of(TREE, "<joint name=\"j_finger\"", 0));
+    assert!(error.to_string().starts_with(&expected), "{error}");
+}
+
+#[test]
+fn locked_joint_moves_the_frames_and_leaves_the_coordinates() {
+    let urdf = parse_urdf(TREE).expect("parses");
+    let options = ChainOptions {
+        frames: vec![frame("right_finger")],
+        locked: vec![lock("j_right", 0.0), lock("j_finger", 0.05)],
+        ..ChainOptions::default()
+    };
+    let (tree, _) = urdf.tree(&options).expect("locked tree");
+    assert_eq!(tree.dof(), 1);
+    assert_eq!(tree.frames[0].body, None);
+    assert!((tree.frames[0].offset.translation[0] - 0.05).abs() < 1e-15);
+}
+
+#[test]
+fn unknown_frame() {
+    let error = tree_error(
+        TREE,
+        &ChainOptions {
+            frames: vec![frame("no_such_link")],
+            ..ChainOptions::default()
+        },
+    );
+    assert!(matches!(error, UrdfError::UnknownFrame { .. }), "{error:?}");
+    assert_names(&error, &["no_such_link"]);
+}
+
+#[test]
+fn duplicate_frame() {
+    let error = tree_error(
+        TREE,
+        &ChainOptions {
+            frames: vec![frame("left_tip"), frame("left_tip")],
+            ..ChainOptions::default()
+        },
+    );
+    assert!(
+        matches!(error, UrdfError::DuplicateFrame { .. }),
+        "{error:?}"
+    );
+    assert_names(&error, &["left_tip"]);
+}
+
+#[test]
+fn frame_not_below_base() {
+    let error = tree_error(
+        TREE,
+        &ChainOptions {
+            base: Some("right_link".into()),
+            frames: vec![frame("left_tip")],
+            ..ChainOptions::default()
+        },
+    );
+    assert!(
+        matches!(error, UrdfError::FrameNotBelowBase { .. }),
+        "{error:?}"
+    );
+    assert_names(&error, &["left_tip", "right_link"]);
+    let expected = format!("line {}:", line_of(TREE, "<link name=\"left_tip\"", 0));
+    assert!(error.to_string().starts_with(&expected), "{error}");
+}
+
+#[test]
+fn unknown_locked_joint() {
+    let error = tree_error(
+        TREE,
+        &ChainOptions {
+            locked: vec![lock("j_nowhere", 0.0)],
+            ..ChainOptions::default()
+        },
+    );
+    assert!(
+        matches!(error, UrdfError::UnknownLockedJoint { .. }),
+        "{error:?}"
+    );
+    assert_names(&error, &["j_nowhere"]);
+}
+
+#[test]
+fn locked_fixed_joint() {
+    let error = tree_error(
+        TREE,
+        &ChainOptions {
+            locked: vec![lock("j_sensor", 0.0)],
+            ..ChainOptions::default()
+        },
+    );
+    assert!(
+        matches!(error, UrdfError::LockedFixedJoint { .. }),
+        "{error:?}"
+    );
+    let expected = format!("line {}:", line_of(TREE, "<joint name=\"j_sensor\"", 0));
+    assert!(error.to_string().starts_with(&expected), "{error}");
+    assert_names(&error, &["j_sensor"]);
+}
+
+#[test]
+fn joint_locked_twice() {
+    let error = tree_error(
+        TREE,
+        &ChainOptions {
+            locked: vec![lock("j_left", 0.0), lock("j_left", 0.5)],
+            ..ChainOptions::default()
+        },
+    );
+    assert!(
+        matches!(error, UrdfError::DuplicateLock { .. }),
+        "{error:?}"
+    );
+    let expected = format!("line {}:", line_of(TREE, "<joint name=\"j_left\"", 0));
+    assert!(error.to_string().starts_with(&expected), "{error}");
+}
+
+#[test]
+fn non_finite_lock_value() {
+    let error = tree_error(
+        TREE,
+        &ChainOptions {
+            locked: vec![lock("j_left", f64::NAN)],
+            ..ChainOptions::default()
+        },
+    );
+    assert!(
+        matches!(error, UrdfError::NonFiniteLock { .. }),
+        "{error:?}"
+    );
+    assert_names(&error, &["j_left", "NaN"]);
+}
+
+#[test]
+fn tool_offset_without_a_tip() {
+    let error = tree_error(
+        TREE,
+        &ChainOptions {
+            tool: Some(urdf_model::Transform::IDENTITY),
+            frames: vec![frame("left_tip")],
+            ..ChainOptions::default()
+        },
+    );
+    assert!(matches!(error, UrdfError::ToolWithoutTip), "{error:?}");
+    assert_names(&error, &["--tip"]);
+}
+
+#[test]
+fn missing_robot_name_is_a_warning_and_strict_error() {
+    let text = TREE.replace("<robot name=\"tree\">", "<robot>");
+    let urdf = parse_urdf(&text).expect("a missing name is a warning");
+    assert_eq!(urdf.name(), "robot");
+    let (_, report) = urdf
+        .tree(&ChainOptions::default())
+        .expect("accepted with warnings");
+    assert!(
+        report.warnings.iter().any(|w| w.contains("'name'")),
+        "{:?}",
+        report.warnings
+    );
+    let error = tree_error(
+        &text,
+        &ChainOptions {
+            strict: true,
+            ..ChainOptions::default()
+        },
+    );
+    assert!(
+        matches!(error, UrdfError::MissingAttribute { .. }),
+        "{error:?}"
+    );
+    assert!(error.to_string().starts_with("line 1:"), "{error}");
+}
+
+#[test]
+fn inertia_of_a_moving_body_is_validated() {
+    // The same broken sensor inertia, now on a moving link: an error naming link and line.
+    let text = TREE.replace(
+        "<joint name=\"j_sensor\" type=\"fixed\"><parent link=\"base_link\"/>",
+        "<joint name=\"j_sensor\" type=\"fixed\"><parent link=\"left_link\"/>",
+    );
+    let error = tree_error(&text, &ChainOptions::default());
+    assert!(
+        matches!(error, UrdfError::InertiaTriangleInequality { .. }),
+        "{error:?}"
+    );
+    let expected = format!("line {}:", line_of(&text, "<link name=\"sensor\"", 0));
+    assert!(error.to_string().starts_with(&expected), "{error}");
 }
