@@ -24,6 +24,27 @@ fn main() {
         ("planar_4dof", "planar_4dof.urdf"),
         ("arm7", "arm7.urdf"),
     ];
+    // A deterministic spatial tree (trunk of 2, three branches of 4, a prismatic joint
+    // and oblique axes), with its three leaf frames: the tree identity tests' model.
+    let tree_urdf = out.join("spatial_tree.urdf");
+    std::fs::write(&tree_urdf, urdf_model::spatial_tree_urdf(2, 3, 4))
+        .unwrap_or_else(|e| panic!("cannot write {}: {e}", tree_urdf.display()));
+    let text = urdf_model::spatial_tree_urdf(2, 3, 4);
+    let options = codegen::Options {
+        name: Some("spatial_tree".to_owned()),
+        frames: ["tip_1", "tip_2", "tip_3"]
+            .iter()
+            .map(|&link| urdf_model::FrameOption {
+                link: link.to_owned(),
+                tool: None,
+            })
+            .collect(),
+        ..codegen::Options::default()
+    };
+    let generated =
+        codegen::generate_module(&text, &options).unwrap_or_else(|e| panic!("spatial tree: {e}"));
+    std::fs::write(out.join("spatial_tree.rs"), generated.code)
+        .unwrap_or_else(|e| panic!("cannot write spatial_tree.rs: {e}"));
     for (module, file) in own {
         let robot = Robot {
             module,

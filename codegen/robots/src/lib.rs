@@ -41,3 +41,9 @@ pub mod panda {
 pub mod ur5 {
     include!(concat!(env!("OUT_DIR"), "/ur5.rs"));
 }
+
+/// A deterministic 14-DOF spatial tree (`urdf_model::spatial_tree_urdf(2, 3, 4)`: a
+/// trunk of 2 joints and three branches of 4), with task frames `tip_1` … `tip_3`.
+pub mod spatial_tree {
+    include!(concat!(env!("OUT_DIR"), "/spatial_tree.rs"));
+}

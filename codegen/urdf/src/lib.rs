@@ -40,4 +40,4 @@ pub use lumping::combine_inertias;
 pub use model::{Inertial, Joint, JointType, Limit, Link, Mimic, Origin, Urdf};
 pub use parse::parse_urdf;
 pub use rpy_rotation::rotation_from_rpy_row_major;
-pub use spatial_chain::spatial_chain_urdf;
+pub use spatial_chain::{spatial_chain_urdf, spatial_tree_urdf};
