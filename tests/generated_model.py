@@ -33,14 +33,18 @@ def _run(command: list[str], env: dict[str, str] | None = None) -> None:
         )
 
 
-def generate_crate(urdf: Path, name: str, base: str | None, tip: str | None) -> Path:
-    """Run `codegen generate ... --crate DIR`; returns DIR."""
+def generate_crate(urdf: Path, name: str, base: str | None, tip: str | None,
+                   frames: list[str] | tuple[str, ...] = (), extra: list[str] | tuple[str, ...] = ()) -> Path:
+    """Run `codegen generate ... --crate DIR`; returns DIR (no tip: the whole tree)."""
     crate_dir = GENERATED_CRATES_DIR / name
     command = ["cargo", "run", "--quiet", "--release", "-p", "codegen", "--", "generate", str(urdf)]
     if base:
         command += ["--base", base]
     if tip:
         command += ["--tip", tip]
+    for frame in frames:
+        command += ["--frame", frame]
+    command += list(extra)
     command += ["--name", name, "--crate", str(crate_dir)]
     _run(command)
     return crate_dir
@@ -83,10 +87,18 @@ class GeneratedModel:
             ("robot_coriolis", 3),
             ("robot_gravity", 2),
             ("robot_terms", 3),
+            ("robot_inverse_dynamics", 4),
+            ("robot_forward_dynamics", 4),
+            ("robot_frames_forward_kinematics", 3),
+            ("robot_frames_jacobian", 2),
+            ("robot_frames_jacobian_dot_qdot", 3),
         ]:
             handle = getattr(self.library, function)
             handle.restype = ctypes.c_int
             handle.argtypes = [DOUBLE_P] * n_args
+        self.library.robot_frames.restype = ctypes.c_size_t
+        self.library.robot_frames.argtypes = []
+        self.frames = int(self.library.robot_frames())
         self.dof = int(self.library.robot_dof())
         if len(joint_names) != self.dof:
             raise GeneratedModelError(f"robot_dof() = {self.dof} but {len(joint_names)} joint names")
@@ -98,10 +110,9 @@ class GeneratedModel:
         if status != 0:
             raise GeneratedModelError(f"{function} returned {status}")
 
-    def _state(self, q: np.ndarray, dq: np.ndarray | None = None) -> list[np.ndarray]:
+    def _state(self, q: np.ndarray, *rest: np.ndarray) -> list[np.ndarray]:
         arrays = [np.ascontiguousarray(q, dtype=np.float64)]
-        if dq is not None:
-            arrays.append(np.ascontiguousarray(dq, dtype=np.float64))
+        arrays += [np.ascontiguousarray(v, dtype=np.float64) for v in rest if v is not None]
         for array in arrays:
             if array.shape != (self.dof,):
                 raise ValueError(f"state of shape {array.shape}, expected ({self.dof},)")
@@ -156,3 +167,34 @@ class GeneratedModel:
             out[key] = chunk.reshape(shapes[key], order="F") if key in shapes else chunk
             offset += size
         return out
+
+    def inverse_dynamics(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
+        out = np.zeros(self.dof)
+        self._call("robot_inverse_dynamics", *self._state(q, dq, ddq), out)
+        return out
+
+    def forward_dynamics(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        out = np.zeros(self.dof)
+        self._call("robot_forward_dynamics", *self._state(q, dq, tau), out)
+        return out
+
+    def frames_forward_kinematics(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (F, 3) and rotations (F, 3, 3) of every task frame."""
+        positions = np.zeros(3 * self.frames)
+        rotations = np.zeros(9 * self.frames)
+        self._call("robot_frames_forward_kinematics", *self._state(q), positions, rotations)
+        return (positions.reshape(self.frames, 3),
+                np.stack([rotations[9 * f : 9 * f + 9].reshape(3, 3, order="F") for f in range(self.frames)]))
+
+    def frames_jacobian(self, q: np.ndarray) -> np.ndarray:
+        """Jacobians (F, 6, N) of every task frame."""
+        flat = np.zeros(6 * self.dof * self.frames)
+        self._call("robot_frames_jacobian", *self._state(q), flat)
+        size = 6 * self.dof
+        return np.stack([flat[size * f : size * (f + 1)].reshape(6, self.dof, order="F") for f in range(self.frames)])
+
+    def frames_jacobian_dot_qdot(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """J̇q̇ (F, 6) of every task frame."""
+        flat = np.zeros(6 * self.frames)
+        self._call("robot_frames_jacobian_dot_qdot", *self._state(q, dq), flat)
+        return flat.reshape(self.frames, 6)

@@ -213,9 +213,81 @@ class PinocchioChain:
         coriolis_matrix = pin.computeCoriolisMatrix(self.model, self.data, q_pin, v)
         return (coriolis_matrix @ v)[self.idx_v]
 
+    def inverse_dynamics(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
+        """τ = rnea(q, q̇, q̈) with gravity, in our order."""
+        a = np.zeros(self.model.nv)
+        a[self.idx_v] = ddq
+        tau = pin.rnea(self.model, self.data, self.configuration(q), self.velocity(dq), a)
+        return tau[self.idx_v]
+
     def forward_dynamics(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """q̈ = M⁻¹(τ − c − g) by the ABA, in our order."""
         tau_pin = np.zeros(self.model.nv)
         tau_pin[self.idx_v] = tau
         ddq = pin.aba(self.model, self.data, self.configuration(q), self.velocity(dq), tau_pin)
         return ddq[self.idx_v]
+
+
+class PinocchioTree(PinocchioChain):
+    """Pinocchio's full model of a URDF (no reduction), fixed at `base`, with task frames
+    `frames` (links), addressed in our joint order (matched by name)."""
+
+    def __init__(self, urdf_path: Path, base: str, frames: list[str], joint_names: list[str]):
+        self.model = pin.buildModelFromUrdf(str(urdf_path))
+        self.data = self.model.createData()
+        self.base_id = self.model.getFrameId(base, pin.FrameType.BODY)
+        if self.base_id >= self.model.nframes:
+            raise ValueError(f"{urdf_path}: no link named {base}")
+        self.frame_ids = []
+        for frame in frames:
+            frame_id = self.model.getFrameId(frame, pin.FrameType.BODY)
+            if frame_id >= self.model.nframes:
+                raise ValueError(f"{urdf_path}: no link named {frame}")
+            self.frame_ids.append(frame_id)
+        self.tip_id = self.frame_ids[0]
+        if self.model.nv != len(joint_names):
+            raise ValueError(f"Pinocchio's model has {self.model.nv} DOF, generated code {len(joint_names)}")
+        self.joint_ids = [self.model.getJointId(name) for name in joint_names]
+        for name, joint_id in zip(joint_names, self.joint_ids):
+            if joint_id >= self.model.njoints:
+                raise ValueError(f"joint {name} of the generated code is not in Pinocchio's model")
+        self.idx_v = np.array([self.model.joints[j].idx_v for j in self.joint_ids])
+        pin.framesForwardKinematics(self.model, self.data, pin.neutral(self.model))
+        if self.model.frames[self.base_id].parentJoint != 0:
+            raise ValueError(f"base {base} moves with a joint")
+        base_placement = self.data.oMf[self.base_id]
+        self.world_to_base = base_placement.inverse()
+        self.rotation_base_world = self.world_to_base.rotation
+        self.model.gravity.linear = base_placement.rotation @ GRAVITY_IN_BASE
+
+    def frame_terms(self, q: np.ndarray, dq: np.ndarray) -> list[ModelTerms]:
+        """Every frame's terms (M, c, g repeated), in our order and the base frame."""
+        model, data = self.model, self.data
+        q_pin, v = self.configuration(q), self.velocity(dq)
+        pin.forwardKinematics(model, data, q_pin, v, np.zeros(model.nv))
+        pin.updateFramePlacements(model, data)
+        poses = [self.world_to_base * data.oMf[frame_id] for frame_id in self.frame_ids]
+        accelerations = [self._to_base(pin.getFrameClassicalAcceleration(model, data, frame_id, LWA).vector)
+                         for frame_id in self.frame_ids]
+        pin.computeJointJacobians(model, data, q_pin)
+        pin.computeJointJacobiansTimeVariation(model, data, q_pin, v)
+        pin.crba(model, data, q_pin)
+        upper = np.triu(data.M)
+        mass = upper + np.triu(upper, 1).T
+        gravity = pin.computeGeneralizedGravity(model, data, q_pin).copy()
+        coriolis = pin.nonLinearEffects(model, data, q_pin, v) - gravity
+        order = self.idx_v
+        out = []
+        for frame_id, pose, acceleration in zip(self.frame_ids, poses, accelerations):
+            out.append(ModelTerms(
+                position=pose.translation.copy(),
+                rotation=pose.rotation.copy(),
+                jacobian=self._to_base(self._our_columns(pin.getFrameJacobian(model, data, frame_id, LWA))),
+                jacobian_derivative=self._to_base(self._our_columns(
+                    pin.getFrameJacobianTimeVariation(model, data, frame_id, LWA))),
+                jacobian_dot_qdot=acceleration,
+                mass_matrix=mass[np.ix_(order, order)],
+                coriolis=coriolis[order],
+                gravity=gravity[order],
+            ))
+        return out

@@ -75,3 +75,53 @@ CHAINS = [
 ]
 # The oracle self-checks need no generator: every chain whose URDF is a file already.
 ORACLE_CHAINS = [case for case in CHAINS if case.name != "chain12"]
+
+
+def _spatial_tree(trunk: int, branches: int, per_branch: int) -> Callable[[], Path]:
+    """`codegen tree-urdf`, written once to target/generated-crates/."""
+
+    def locate() -> Path:
+        path = GENERATED_CRATES_DIR / f"tree_{trunk}_{branches}x{per_branch}.urdf"
+        result = subprocess.run(
+            ["cargo", "run", "--quiet", "--release", "-p", "codegen", "--", "tree-urdf", "--trunk", str(trunk),
+             "--branches", str(branches), "--per-branch", str(per_branch)],
+            cwd=REPO_ROOT, capture_output=True, text=True,
+        )
+        if result.returncode != 0:
+            raise MissingDependency(f"codegen tree-urdf failed:\n{result.stderr}")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(result.stdout)
+        return path
+
+    return locate
+
+
+@dataclass(frozen=True)
+class TreeCase:
+    """The whole tree of one URDF (every movable joint), with task frames (links)."""
+
+    name: str
+    locate_urdf: Callable[[], Path]
+    frames: tuple[str, ...]
+    base: str | None = None
+
+    def urdf(self) -> Path:
+        return self.locate_urdf()
+
+    def resolved_base(self) -> str:
+        return self.base or urdf_root(self.urdf())
+
+
+# Real branched robots of example-robot-data, whole trees, fixed base; frames on hands,
+# feet, head. iCub: the reduced model (29 DOF) with 5 frames, as in the benchmark.
+TREES = [
+    TreeCase("baxter_tree", _robot_data("baxter_description/urdf/baxter.urdf"),
+             ("left_gripper", "right_gripper", "head_camera_link")),
+    TreeCase("icub_tree", _robot_data("icub_description/robots/icub_reduced.urdf"),
+             ("l_hand_dh_frame", "r_hand_dh_frame", "l_sole", "r_sole", "imu_frame")),
+    TreeCase("talos_tree", _robot_data("talos_data/robots/talos_reduced.urdf"),
+             ("gripper_left_base_link", "gripper_right_base_link", "left_sole_link", "right_sole_link")),
+    TreeCase("tiago_tree", _robot_data("tiago_description/robots/tiago_no_hand.urdf"),
+             ("arm_tool_link", "xtion_optical_frame", "wheel_left_link")),
+    TreeCase("spatial_tree", _spatial_tree(2, 3, 4), ("tip_1", "tip_2", "tip_3")),
+]

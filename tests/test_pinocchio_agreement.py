@@ -92,3 +92,20 @@ def test_rotation_is_orthonormal(pair):
         _, rotation = pair.ours.forward_kinematics(q)
         np.testing.assert_allclose(rotation.T @ rotation, np.eye(3), atol=1e-12)
         assert np.linalg.det(rotation) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_inverse_and_forward_dynamics_agree_with_rnea_and_aba(pair):
+    """ID vs pin.rnea and FD vs pin.aba on every chain, 100 states, q̈ ∈ [−5, 5], τ = rnea(q, q̇, q̈′)."""
+    rng = np.random.default_rng(zlib.crc32(pair.name.encode()) + 1)
+    worst = {"inverse_dynamics": 0.0, "forward_dynamics": 0.0}
+    for q, dq in pair.states:
+        ddq = rng.uniform(-5.0, 5.0, pair.ours.dof)
+        tau = pair.oracle.inverse_dynamics(q, dq, rng.uniform(-5.0, 5.0, pair.ours.dof))
+        for quantity, ours, reference in [
+            ("inverse_dynamics", pair.ours.inverse_dynamics(q, dq, ddq), pair.oracle.inverse_dynamics(q, dq, ddq)),
+            ("forward_dynamics", pair.ours.forward_dynamics(q, dq, tau), pair.oracle.forward_dynamics(q, dq, tau)),
+        ]:
+            np.testing.assert_allclose(ours, reference, rtol=RTOL, atol=ATOL, err_msg=f"{quantity} at q={q}")
+            worst[quantity] = max(worst[quantity], worst_relative_error(ours, reference))
+    for quantity, value in worst.items():
+        report("pinocchio agreement", pair.name, quantity=quantity, worst_scaled_error=value, states=len(pair.states))

@@ -67,6 +67,18 @@ enum Command {
         #[arg(long)]
         dof: usize,
     },
+    /// Print the URDF of the deterministic spatial test tree (frames `tip_1` … `tip_B`).
+    TreeUrdf {
+        /// Joints of the trunk.
+        #[arg(long)]
+        trunk: usize,
+        /// Number of branches on the trunk.
+        #[arg(long)]
+        branches: usize,
+        /// Joints per branch.
+        #[arg(long)]
+        per_branch: usize,
+    },
 }
 
 #[derive(Args)]
@@ -249,6 +261,20 @@ fn run(cli: Cli) -> Result<(), String> {
                 return Err("--dof must be at least 1".to_owned());
             }
             print!("{}", urdf_model::spatial_chain_urdf(dof));
+            Ok(())
+        }
+        Command::TreeUrdf {
+            trunk,
+            branches,
+            per_branch,
+        } => {
+            if trunk + branches * per_branch == 0 {
+                return Err("the tree needs at least one joint".to_owned());
+            }
+            print!(
+                "{}",
+                urdf_model::spatial_tree_urdf(trunk, branches, per_branch)
+            );
             Ok(())
         }
     }

@@ -1,0 +1,126 @@
+"""Whole-tree models (every movable joint, several task frames) agree with Pinocchio's full model.
+
+For every tree of robot_catalog.TREES: generate the crate with the `codegen` CLI (no
+--tip: the whole tree; --frame per task frame), build it, and compare on 100 random
+states with Pinocchio's unreduced model (joints matched by name): every frame's pose,
+J, J̇q̇ (through the C ABI's frames_* functions and, for frame 0, the single-frame ones),
+M, c, g, inverse dynamics vs `rnea` and forward dynamics vs `aba` (at τ = rnea(q, q̇, q̈),
+q̈ ∈ [−5, 5]: torques sized for every joint), elementwise
+|ours − pinocchio| ≤ 1e-10 + 1e-9·|pinocchio|; forward dynamics norm-wise,
+max|ours − aba| ≤ 1e-9·max(1, max|aba|).
+
+The crates are generated with `--snap-tolerance 0`, i.e. exactly the URDF's numbers as
+Pinocchio reads them: the mass matrices of these robots are ill-conditioned (cond(M) up
+to 5e6 for iCub, light finger and wrist bodies), so the ~1e-9 changes of snapping move
+q̈ by up to 1e-4 there — a property of the robot, not of either algorithm. For the same
+reason FD is compared norm-wise: two exact algorithms differ by about cond(M)·ε in the
+smallest entries of q̈.
+"""
+
+from __future__ import annotations
+
+import zlib
+
+import numpy as np
+import pytest
+
+from generated_model import GeneratedModel, build_crate, generate_crate, joint_names_of_crate
+from pinocchio_oracle import PinocchioTree
+from robot_catalog import TREES
+from tracking_metrics import report
+
+STATES = 100
+RTOL, ATOL = 1e-9, 1e-10
+
+
+class TreePair:
+    def __init__(self, case):
+        self.name = case.name
+        urdf = case.urdf()
+        crate_dir = generate_crate(urdf, case.name, case.base, None, case.frames, ["--snap-tolerance", "0"])
+        names = joint_names_of_crate(crate_dir)
+        self.ours = GeneratedModel(build_crate(crate_dir), names)
+        self.oracle = PinocchioTree(urdf, case.resolved_base(), list(case.frames), names)
+        rng = np.random.default_rng(zlib.crc32(case.name.encode()))
+        self.states = [self.oracle.random_state(rng) for _ in range(STATES)]
+        self.accelerations = [rng.uniform(-5.0, 5.0, self.ours.dof) for _ in range(STATES)]
+
+
+@pytest.fixture(scope="module", params=TREES, ids=lambda case: case.name)
+def tree(request) -> TreePair:
+    return TreePair(request.param)
+
+
+def worst_relative_error(ours: np.ndarray, reference: np.ndarray) -> float:
+    return float(np.max(np.abs(ours - reference) / (ATOL / RTOL + np.abs(reference))))
+
+
+def check(what: str, ours: np.ndarray, reference: np.ndarray, worst: dict[str, float]) -> None:
+    assert ours.shape == reference.shape, what
+    assert np.all(np.isfinite(ours)), what
+    np.testing.assert_allclose(ours, reference, rtol=RTOL, atol=ATOL, err_msg=what)
+    worst[what] = max(worst.get(what, 0.0), worst_relative_error(ours, reference))
+
+
+def test_whole_tree_dof_and_frames(tree):
+    assert tree.ours.dof == tree.oracle.dof
+    assert tree.ours.frames == len(tree.oracle.frame_ids)
+    assert tree.ours.dof > 6
+
+
+def test_every_frame_agrees_with_pinocchio(tree):
+    worst: dict[str, float] = {}
+    for q, dq in tree.states:
+        references = tree.oracle.frame_terms(q, dq)
+        positions, rotations = tree.ours.frames_forward_kinematics(q)
+        jacobians = tree.ours.frames_jacobian(q)
+        accelerations = tree.ours.frames_jacobian_dot_qdot(q, dq)
+        for f, reference in enumerate(references):
+            check("position", positions[f], reference.position, worst)
+            check("rotation", rotations[f], reference.rotation, worst)
+            check("jacobian", jacobians[f], reference.jacobian, worst)
+            check("jacobian_dot_qdot", accelerations[f], reference.jacobian_dot_qdot, worst)
+        # The single-frame functions are frame 0.
+        check("jacobian_derivative (frame 0)", tree.ours.jacobian_derivative(q, dq),
+              references[0].jacobian_derivative, worst)
+        position, _ = tree.ours.forward_kinematics(q)
+        check("position (frame 0)", position, references[0].position, worst)
+    for quantity, value in worst.items():
+        report("pinocchio tree agreement", tree.name, quantity=quantity, worst_scaled_error=value,
+               states=len(tree.states))
+
+
+def test_dynamics_agree_with_pinocchio(tree):
+    worst: dict[str, float] = {}
+    for (q, dq), ddq in zip(tree.states, tree.accelerations):
+        reference = tree.oracle.frame_terms(q, dq)[0]
+        mass = tree.ours.mass_matrix(q)
+        check("mass_matrix", mass, reference.mass_matrix, worst)
+        check("coriolis", tree.ours.coriolis(q, dq), reference.coriolis, worst)
+        check("gravity", tree.ours.gravity(q), reference.gravity, worst)
+        check("inverse_dynamics", tree.ours.inverse_dynamics(q, dq, ddq),
+              tree.oracle.inverse_dynamics(q, dq, ddq), worst)
+        # τ that Pinocchio says accelerates at q̈ ∈ [−5, 5]: physically sized torques for
+        # every joint (light fingers included), then FD(τ) vs aba(τ).
+        tau = tree.oracle.inverse_dynamics(q, dq, ddq[::-1].copy())
+        ours, reference = tree.ours.forward_dynamics(q, dq, tau), tree.oracle.forward_dynamics(q, dq, tau)
+        assert np.all(np.isfinite(ours))
+        error = float(np.max(np.abs(ours - reference)) / max(1.0, np.max(np.abs(reference))))
+        assert error <= RTOL, f"forward dynamics vs aba: {error:.3g} at q={q}"
+        worst["forward_dynamics (norm-wise)"] = max(worst.get("forward_dynamics (norm-wise)", 0.0), error)
+    for quantity, value in worst.items():
+        report("pinocchio tree agreement", tree.name, quantity=quantity, worst_scaled_error=value,
+               states=len(tree.states))
+
+
+def test_mass_matrix_has_structural_zeros_between_branches(tree):
+    """M_ij is exactly zero when neither of joints i, j supports the other (Pinocchio's topology)."""
+    supports = [set(tree.oracle.model.supports[j]) for j in range(tree.oracle.model.njoints)]
+    ids = tree.oracle.joint_ids
+    unrelated = np.array([[ids[i] not in supports[ids[j]] and ids[j] not in supports[ids[i]]
+                           for j in range(len(ids))] for i in range(len(ids))])
+    assert unrelated.any(), "a tree has joints on different branches"
+    for q, _ in tree.states[:10]:
+        mass = tree.ours.mass_matrix(q)
+        assert np.all(mass[unrelated] == 0.0)
+        assert np.all(np.diag(mass) > 0.0)
