@@ -95,17 +95,22 @@ def test_rotation_is_orthonormal(pair):
 
 
 def test_inverse_and_forward_dynamics_agree_with_rnea_and_aba(pair):
-    """ID vs pin.rnea and FD vs pin.aba on every chain, 100 states, q̈ ∈ [−5, 5], τ = rnea(q, q̇, q̈′)."""
+    """ID vs pin.rnea (elementwise) and FD vs pin.aba on every chain, 100 states,
+    q̈ ∈ [−5, 5], τ = rnea(q, q̇, q̈′). FD is compared norm-wise, max|ours − aba| ≤
+    1e-9·max(1, max|aba|): with light wrists cond(M) reaches 1e6 (UR, Kinova), and two
+    exact algorithms then differ by about cond(M)·ε in the smallest entries of q̈."""
     rng = np.random.default_rng(zlib.crc32(pair.name.encode()) + 1)
-    worst = {"inverse_dynamics": 0.0, "forward_dynamics": 0.0}
+    worst = {"inverse_dynamics": 0.0, "forward_dynamics (norm-wise)": 0.0}
     for q, dq in pair.states:
         ddq = rng.uniform(-5.0, 5.0, pair.ours.dof)
+        ours, reference = pair.ours.inverse_dynamics(q, dq, ddq), pair.oracle.inverse_dynamics(q, dq, ddq)
+        np.testing.assert_allclose(ours, reference, rtol=RTOL, atol=ATOL, err_msg=f"inverse dynamics at q={q}")
+        worst["inverse_dynamics"] = max(worst["inverse_dynamics"], worst_relative_error(ours, reference))
         tau = pair.oracle.inverse_dynamics(q, dq, rng.uniform(-5.0, 5.0, pair.ours.dof))
-        for quantity, ours, reference in [
-            ("inverse_dynamics", pair.ours.inverse_dynamics(q, dq, ddq), pair.oracle.inverse_dynamics(q, dq, ddq)),
-            ("forward_dynamics", pair.ours.forward_dynamics(q, dq, tau), pair.oracle.forward_dynamics(q, dq, tau)),
-        ]:
-            np.testing.assert_allclose(ours, reference, rtol=RTOL, atol=ATOL, err_msg=f"{quantity} at q={q}")
-            worst[quantity] = max(worst[quantity], worst_relative_error(ours, reference))
+        ours, reference = pair.ours.forward_dynamics(q, dq, tau), pair.oracle.forward_dynamics(q, dq, tau)
+        assert np.all(np.isfinite(ours))
+        error = float(np.max(np.abs(ours - reference)) / max(1.0, np.max(np.abs(reference))))
+        assert error <= RTOL, f"forward dynamics vs aba: {error:.3g} at q={q}"
+        worst["forward_dynamics (norm-wise)"] = max(worst["forward_dynamics (norm-wise)"], error)
     for quantity, value in worst.items():
         report("pinocchio agreement", pair.name, quantity=quantity, worst_scaled_error=value, states=len(pair.states))

@@ -15,10 +15,11 @@
 use std::path::{Path, PathBuf};
 
 /// The environment variables that select the robot.
-pub const ROBOT_VARIABLES: [&str; 6] = [
+pub const ROBOT_VARIABLES: [&str; 7] = [
     "FMU_URDF",
     "FMU_BASE",
     "FMU_TIP",
+    "FMU_FRAME",
     "FMU_TOOL_XYZ",
     "FMU_TOOL_RPY",
     "FMU_NAME",
@@ -48,6 +49,12 @@ pub fn run(build: &FmuBuild<'_>) {
     let options = codegen::Options {
         base: std::env::var("FMU_BASE").ok(),
         tip: std::env::var("FMU_TIP").ok(),
+        // Whole-tree models: the controller's task frame (the primary frame).
+        frames: std::env::var("FMU_FRAME")
+            .ok()
+            .map(|link| urdf_model::FrameOption { link, tool: None })
+            .into_iter()
+            .collect(),
         tool_xyz: triple("FMU_TOOL_XYZ"),
         tool_rpy: triple("FMU_TOOL_RPY"),
         name: std::env::var("FMU_NAME").ok(),

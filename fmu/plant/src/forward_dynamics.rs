@@ -1,5 +1,6 @@
 //! Forward dynamics of the robot with viscous joint friction and a point payload at the tip:
-//! q̈ = (M + m JₚᵀJₚ)⁻¹ (τ − c − g − F q̇ − m Jₚᵀ(J̇ₚq̇ − g₀)), solved by Cholesky.
+//! q̈ = (M + m JₚᵀJₚ)⁻¹ (τ − c − g − F q̇ − m Jₚᵀ(J̇ₚq̇ − g₀)), solved by Cholesky; without
+//! a payload, the model's own forward dynamics q̈ = FD(q, q̇, τ − F q̇).
 
 use fmu::ModelError;
 use nalgebra::{Cholesky, SMatrix, SVector};
@@ -86,6 +87,22 @@ pub fn forward_dynamics<const N: usize, R: RobotModel<N>>(
     payload: &Payload,
     qdd: &mut [f64; N],
 ) -> Result<(), ModelError> {
+    if payload.mass == 0.0 {
+        // No payload: the generated forward dynamics (sparse LᵀDL along the tree) with
+        // the friction torque subtracted, q̈ = FD(q, q̇, τ − F q̇).
+        let mut applied = *tau;
+        for ((t, f), v) in applied.iter_mut().zip(friction).zip(dq) {
+            *t -= f * v;
+        }
+        model.forward_dynamics(q, dq, &applied, qdd);
+        return if qdd.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(ModelError::NonFinite {
+                quantity: "joint acceleration",
+            })
+        };
+    }
     let mut terms = Terms::<N>::default();
     model.terms(q, dq, &mut terms);
     let (mass, force) = mass_matrix_and_forces(&terms, R::GRAVITY, dq, tau, friction, payload);

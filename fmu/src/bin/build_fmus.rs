@@ -22,9 +22,13 @@ struct Args {
     /// Base link.
     #[arg(long)]
     base: Option<String>,
-    /// Tip link.
+    /// Tip link: model only the serial chain base → tip (default: the whole tree).
     #[arg(long)]
     tip: Option<String>,
+    /// Task frame of a whole-tree model (the controller's task; the plant integrates the
+    /// whole tree). Not needed with --tip or a single-leaf URDF.
+    #[arg(long)]
+    frame: Option<String>,
     /// Tool offset translation X,Y,Z [m].
     #[arg(long)]
     tool_xyz: Option<String>,
@@ -112,6 +116,7 @@ fn package(
     for (var, value) in [
         ("FMU_BASE", &args.base),
         ("FMU_TIP", &args.tip),
+        ("FMU_FRAME", &args.frame),
         ("FMU_TOOL_XYZ", &args.tool_xyz),
         ("FMU_TOOL_RPY", &args.tool_rpy),
     ] {
