@@ -179,10 +179,12 @@ pub enum UrdfError {
         line: usize,
     },
     /// More than one link has no parent joint.
-    #[error("the robot has several root links: {}", roots.join(", "))]
+    #[error("line {line}: the robot has several root links: {}", roots.join(", "))]
     MultipleRoots {
         /// The links without parent joint.
         roots: Vec<String>,
+        /// 1-based line of the second root link (the first that cannot be the root).
+        line: usize,
     },
     /// A link with negative mass.
     #[error("line {line}: link '{link}': negative mass {mass}")]

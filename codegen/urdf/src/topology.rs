@@ -84,6 +84,7 @@ pub(crate) fn build_topology(
         _ => {
             return Err(UrdfError::MultipleRoots {
                 roots: roots.iter().map(|&l| links[l].name.clone()).collect(),
+                line: roots.get(1).map_or(0, |&l| links[l].line),
             })
         }
     };

@@ -135,7 +135,7 @@ parse_failure!(
     "two_roots",
     UrdfError::MultipleRoots { .. },
     ["base_link", "orphan"],
-    None
+    Some(("<link name=\"orphan\"", 0))
 );
 parse_failure!(
     duplicate_link,

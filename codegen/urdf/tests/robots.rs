@@ -198,3 +198,54 @@ fn kinova_parses() {
     assert_eq!(chain.joints[0].limit.lower, f64::NEG_INFINITY);
     assert!(chain.joints[1].limit.lower.is_finite());
 }
+
+/// The example-robot-data URDFs whose whole tree is refused, with the reason (the list
+/// docs/codegen.md gives). Everything else must be accepted.
+const REFUSED: [(&str, &str); 8] = [
+    ("alex_psyonic_hands.urdf", "LeftPsyonicAbilityBaseLink"),
+    ("allegro_left_hand.urdf", "link_11.0"),
+    ("allegro_right_hand.urdf", "link_3.0"),
+    ("hyq_no_sensors.urdf", "lf_foot"),
+    ("pr2.urdf", "sensor_mount_link"),
+    ("romeo_laas_small.urdf", "LHipPitch_link"),
+    ("romeo_small.urdf", "RShoulderYawLink"),
+    ("ur3.urdf", "has no links"),
+];
+
+fn urdf_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            urdf_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "urdf") {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn whole_trees_of_example_robot_data_are_accepted() {
+    let Some(dir) = robot_data_dir() else { return };
+    let mut files = Vec::new();
+    urdf_files(&dir, &mut files);
+    files.sort();
+    assert_eq!(files.len(), 69, "example-robot-data ships 69 URDFs");
+    let mut accepted = 0;
+    for path in &files {
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{e}"));
+        let file = path.file_name().and_then(|f| f.to_str()).unwrap_or("");
+        let result = parse_urdf(&text).and_then(|urdf| urdf.tree(&ChainOptions::default()));
+        match (result, REFUSED.iter().find(|(name, _)| *name == file)) {
+            (Ok(_), None) => accepted += 1,
+            (Err(error), Some((_, reason))) => {
+                assert!(error.to_string().contains(reason), "{file}: {error}")
+            }
+            (Ok(_), Some(_)) => panic!("{file} is accepted now: update REFUSED and the docs"),
+            (Err(error), None) => panic!("{file} is refused: {error}"),
+        }
+    }
+    assert_eq!(accepted, 61);
+}
