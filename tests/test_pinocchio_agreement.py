@@ -96,9 +96,13 @@ def test_rotation_is_orthonormal(pair):
 
 def test_inverse_and_forward_dynamics_agree_with_rnea_and_aba(pair):
     """ID vs pin.rnea (elementwise) and FD vs pin.aba on every chain, 100 states,
-    q̈ ∈ [−5, 5], τ = rnea(q, q̇, q̈′). FD is compared norm-wise, max|ours − aba| ≤
-    1e-9·max(1, max|aba|): with light wrists cond(M) reaches 1e6 (UR, Kinova), and two
-    exact algorithms then differ by about cond(M)·ε in the smallest entries of q̈."""
+    q̈ ∈ [−5, 5], τ = rnea(q, q̇, q̈′). FD is checked by its residual in Pinocchio's
+    equation of motion, max|rnea(q, q̇, FD(τ)) − τ| ≤ 1e-9·max(1, max|τ|), and its
+    distance to aba, norm-wise, is reported: these crates are generated with the default
+    snapping (URDF constants moved by up to 1e-9), and with light wrists cond(M) reaches
+    1e6 (UR, Kinova), so q̈ itself moves by up to ~1.5e-9 relative (Kinova) between the
+    snapped and the unsnapped robot. The whole-tree test compares with aba directly on
+    unsnapped crates."""
     rng = np.random.default_rng(zlib.crc32(pair.name.encode()) + 1)
     worst = {"inverse_dynamics": 0.0, "forward_dynamics (norm-wise)": 0.0}
     for q, dq in pair.states:
@@ -110,7 +114,10 @@ def test_inverse_and_forward_dynamics_agree_with_rnea_and_aba(pair):
         ours, reference = pair.ours.forward_dynamics(q, dq, tau), pair.oracle.forward_dynamics(q, dq, tau)
         assert np.all(np.isfinite(ours))
         error = float(np.max(np.abs(ours - reference)) / max(1.0, np.max(np.abs(reference))))
-        assert error <= RTOL, f"forward dynamics vs aba: {error:.3g} at q={q}"
+        residual = pair.oracle.inverse_dynamics(q, dq, ours) - tau
+        backward = float(np.max(np.abs(residual)) / max(1.0, np.max(np.abs(tau))))
+        assert backward <= RTOL, f"rnea(FD(τ)) − τ: {backward:.3g} at q={q}"
         worst["forward_dynamics (norm-wise)"] = max(worst["forward_dynamics (norm-wise)"], error)
+        worst["forward_dynamics residual"] = max(worst.get("forward_dynamics residual", 0.0), backward)
     for quantity, value in worst.items():
         report("pinocchio agreement", pair.name, quantity=quantity, worst_scaled_error=value, states=len(pair.states))

@@ -5,12 +5,14 @@
 
 use std::path::{Path, PathBuf};
 
-/// One model to generate: module name, URDF path, base and tip links.
+/// One model to generate: module name, URDF path, base and tip links, task frames (a
+/// whole tree when there is no tip).
 struct Robot {
     module: &'static str,
     urdf: PathBuf,
     base: Option<&'static str>,
     tip: Option<&'static str>,
+    frames: &'static [&'static str],
 }
 
 fn main() {
@@ -51,6 +53,7 @@ fn main() {
             urdf: models.join(file),
             base: None,
             tip: None,
+            frames: &[],
         };
         generate(&robot, &out);
     }
@@ -62,12 +65,28 @@ fn main() {
                 urdf: dir.join("panda_description/urdf/panda.urdf"),
                 base: Some("panda_link0"),
                 tip: Some("panda_link8"),
+                frames: &[],
             },
             Robot {
                 module: "ur5",
                 urdf: dir.join("ur_description/urdf/ur5_robot.urdf"),
                 base: None,
                 tip: Some("tool0"),
+                frames: &[],
+            },
+            // The whole tree of iCub (29 DOF) with 5 task frames: the tree benchmark.
+            Robot {
+                module: "icub",
+                urdf: dir.join("icub_description/robots/icub_reduced.urdf"),
+                base: None,
+                tip: None,
+                frames: &[
+                    "l_hand_dh_frame",
+                    "r_hand_dh_frame",
+                    "l_sole",
+                    "r_sole",
+                    "imu_frame",
+                ],
             },
         ];
         for robot in &external {
@@ -89,6 +108,14 @@ fn generate(robot: &Robot, out: &Path) {
         name: Some(robot.module.to_owned()),
         base: robot.base.map(str::to_owned),
         tip: robot.tip.map(str::to_owned),
+        frames: robot
+            .frames
+            .iter()
+            .map(|&link| urdf_model::FrameOption {
+                link: link.to_owned(),
+                tool: None,
+            })
+            .collect(),
         ..codegen::Options::default()
     };
     let generated = codegen::generate_module(&text, &options)

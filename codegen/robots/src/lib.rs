@@ -47,3 +47,12 @@ pub mod ur5 {
 pub mod spatial_tree {
     include!(concat!(env!("OUT_DIR"), "/spatial_tree.rs"));
 }
+
+/// iCub from `example-robot-data` (`icub_reduced.urdf`), the whole tree (29 DOF) with
+/// frames `l_hand_dh_frame`, `r_hand_dh_frame`, `l_sole`, `r_sole`, `imu_frame`, when
+/// `EXAMPLE_ROBOT_DATA_DIR` was set at build time.
+#[cfg(example_robot_data)]
+#[allow(clippy::approx_constant)]
+pub mod icub {
+    include!(concat!(env!("OUT_DIR"), "/icub.rs"));
+}
