@@ -395,6 +395,41 @@ pub unsafe extern "C" fn robot_frames_jacobian_dot_qdot(
     unsafe { write(out, values.as_flattened()) };
     0
 }
+
+/// Every frame's pose, J, J̇q̇ and M, c, g at once (`robot_tree_terms`): 12·F doubles of
+/// poses (per frame position 3, rotation 9 column-major), 6·N·F of Jacobians, 6·F of
+/// J̇q̇, N·N of M, N of c, N of g (`ROBOT_TREE_TERMS_SIZE` in all).
+///
+/// # Safety
+/// `q`, `dq` must be readable for N doubles each and `out` writable for
+/// `ROBOT_TREE_TERMS_SIZE` doubles.
+#[no_mangle]
+pub unsafe extern "C" fn robot_tree_terms(q: *const f64, dq: *const f64, out: *mut f64) -> c_int {
+    if q.is_null() || dq.is_null() || out.is_null() {
+        return -1;
+    }
+    // SAFETY: non-NULL, sizes guaranteed by the caller.
+    let (q, dq) = unsafe { (read::<DOF>(q), read::<DOF>(dq)) };
+    let mut terms = robot_model::TreeTerms::<DOF, { model::FRAMES }>::default();
+    model::tree_terms(&q, &dq, &mut terms);
+    let mut offset = 0;
+    let mut put = |values: &[f64]| {
+        // SAFETY: non-NULL; the pieces add up to the ROBOT_TREE_TERMS_SIZE doubles the
+        // caller guarantees.
+        unsafe { write(out.add(offset), values) };
+        offset += values.len();
+    };
+    for pose in &terms.poses {
+        put(&pose.position);
+        put(pose.rotation.as_flattened());
+    }
+    put(terms.jacobians.as_flattened().as_flattened());
+    put(terms.jacobian_dot_qdot.as_flattened());
+    put(terms.mass_matrix.as_flattened());
+    put(&terms.coriolis);
+    put(&terms.gravity);
+    0
+}
 "#;
 
 fn robot_h(meta: &ModuleMeta) -> String {
@@ -478,6 +513,10 @@ fn robot_h(meta: &ModuleMeta) -> String {
          int robot_frames_jacobian(const double *q, double *j);\n\
          /* out: 6*F, each frame's classical acceleration at ddq = 0. */\n\
          int robot_frames_jacobian_dot_qdot(const double *q, const double *dq, double *out);\n\
+         /* out: ROBOT_TREE_TERMS_SIZE = 12*F + 6*N*F + 6*F + N*N + 2*N doubles: per frame position (3)\n\
+         \x20* and rotation (9), then the F Jacobians, the F J'dq, M, c, g. */\n\
+         #define ROBOT_TREE_TERMS_SIZE {tree_size}\n\
+         int robot_tree_terms(const double *q, const double *dq, double *out);\n\
          \n\
          #ifdef __cplusplus\n\
          }}\n\
@@ -488,6 +527,10 @@ fn robot_h(meta: &ModuleMeta) -> String {
         robot = meta.robot_name.replace("*/", "* /"),
         lib = format_args!("{}_model", meta.module_name),
         frames = meta.frame_names.len(),
+        tree_size = {
+            let f = meta.frame_names.len();
+            12 * f + 6 * n * f + 6 * f + n * n + 2 * n
+        },
         frame_list = meta.frame_names.join(", ").replace("*/", "* /"),
     )
 }
