@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# UNFINISHED: the timing program does not compile yet against pin 4.1.0's headers (a boost
-# variant static assertion inside Model::addJoint, JointModelMimic); see docs/benchmarks.md.
+# UNFINISHED: the timing program compiles (with the compile definitions of Pinocchio's
+# CMake target) but aborts in Model::addJoint with boost::bad_get against pin 4.1.0's
+# libpinocchio_default; see docs/benchmarks.md.
 #
 # Side-by-side speed of the generated code and Pinocchio's C++ (PyPI `pin` headers and
 # libraries from .venv), same states, same machine, one run each. Not part of CI.
@@ -32,7 +33,10 @@ icub_lib=$(gen icub_tree "$robots/icub_description/robots/icub_reduced.urdf" "${
 echo "compiling the timing program against Pinocchio $($python -c 'import pinocchio; print(pinocchio.__version__)')"
 $python tests/bench/export_pinocchio_model.py "$robots/panda_description/urdf/panda.urdf" "$out/panda.txt" chain panda_link8
 $python tests/bench/export_pinocchio_model.py "$robots/icub_description/robots/icub_reduced.urdf" "$out/icub.txt" tree "${icub_frames[@]}"
+# The compile definitions of Pinocchio's CMake target (lib/cmake/pinocchio).
 g++ -O3 -march=native -DNDEBUG -std=c++17 -I"$prefix/include" -I"$eigen" \
+  -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS \
+  -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION \
   tests/bench/pinocchio_side_by_side.cpp -o "$out/side_by_side" \
   -L"$prefix/lib" -Wl,-rpath,"$prefix/lib" -lpinocchio_default -ldl
 echo "load: $(uptime)"
