@@ -3,6 +3,7 @@
 fn main() {
     fmu_build_support::run(&fmu_build_support::FmuBuild {
         kind: "plant",
-        hashed_sources: &["src", "../src"],
+        chain_bodies: true,
+        hashed_sources: &["src", "../src", "../../control/src"],
     });
 }

@@ -1,9 +1,13 @@
-//! Forward dynamics of the robot with viscous joint friction and a point payload at the tip:
-//! q̈ = (M + m JₚᵀJₚ)⁻¹ (τ − c − g − F q̇ − m Jₚᵀ(J̇ₚq̇ − g₀)), solved by Cholesky; without
-//! a payload, the model's own forward dynamics q̈ = FD(q, q̇, τ − F q̇).
+//! Forward dynamics of the plant: q̈ = (M + diag(armature) + m JₚᵀJₚ)⁻¹ (τ − c − g − F q̇ −
+//! m Jₚᵀ(J̇ₚq̇ − g₀)), solved by Cholesky, with M, c, g from the generated model of the URDF
+//! or, under model mismatch, from numeric CRBA/RNEA on the scaled bodies (payload lumped in).
+//! The URDF's own rigid robot (no payload, armature, mismatch or held joint) uses the
+//! generated forward dynamics q̈ = FD(q, q̇, τ − F q̇) instead.
 
+use crate::body_parameters::{ChainBody, OriginInertia};
+use control::cholesky::CholeskyFactor;
 use fmu::ModelError;
-use nalgebra::{Cholesky, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 use robot_model::{RobotModel, Terms};
 
 /// A point mass rigidly attached to the tip frame.
@@ -77,47 +81,122 @@ pub fn mass_matrix_and_forces<const N: usize>(
     (mass, force)
 }
 
-/// q̈ of the robot `model` at (q, q̇) under τ, friction and payload (equation in the module doc).
+/// What the plant's equation of motion depends on besides (q, q̇, τ).
+#[derive(Clone, Copy, Debug)]
+pub struct DynamicsParameters<'a, const N: usize> {
+    /// Reflected rotor inertia added to M's diagonal (`armature[i]`) [kg·m²].
+    pub armature: [f64; N],
+    /// Viscous friction coefficients F (`friction[i]`).
+    pub viscous: [f64; N],
+    /// Tip payload (used by the generated path; already lumped into `bodies` otherwise).
+    pub payload: Payload,
+    /// `Some`: scaled bodies (model mismatch) → numeric CRBA and RNEA on them with the
+    /// payload lumped in; `None`: the generated model of the URDF.
+    pub bodies: Option<(&'a [ChainBody; N], &'a [OriginInertia; N])>,
+}
+
+/// M_tot = M(q) + diag(armature) (+ m JₚᵀJₚ) and f = −c − g − F q̇ (− m Jₚᵀ(J̇ₚq̇ − g₀)) at (q, q̇):
+/// the single place the rigid-body model is evaluated (the swap point for another
+/// dynamics implementation, e.g. generated forward dynamics). The generated path calls the
+/// fused `terms` (J, J̇q̇, FK come along but share the trigonometry: 190 ns against 253 ns
+/// for separate M, c, g calls, docs/benchmarks.md).
+pub fn joint_space_dynamics<const N: usize, R: RobotModel<N>>(
+    model: &R,
+    parameters: &DynamicsParameters<'_, N>,
+    q: &[f64; N],
+    dq: &[f64; N],
+) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+    let zero = [0.0; N];
+    let (mut mass, mut force) = match parameters.bodies {
+        Some((bodies, inertias)) => {
+            let transforms = crate::joint_transform::joint_transforms(bodies, q);
+            let mass = crate::crba::mass_matrix(bodies, inertias, &transforms);
+            let bias = crate::rnea::bias_forces(bodies, inertias, &transforms, R::GRAVITY, dq);
+            (mass, SVector::<f64, N>::from_fn(|i, _| -bias[i]))
+        }
+        None => {
+            // The fused terms (one sin/cos per joint, shared subexpressions) beat separate
+            // mass_matrix + coriolis + gravity calls even with J, J̇q̇, FK thrown away
+            // (docs/benchmarks.md, plant step breakdown).
+            let mut terms = Terms::<N>::default();
+            model.terms(q, dq, &mut terms);
+            mass_matrix_and_forces(&terms, R::GRAVITY, dq, &zero, &zero, &parameters.payload)
+        }
+    };
+    for i in 0..N {
+        mass[(i, i)] += parameters.armature[i];
+        force[i] -= parameters.viscous[i] * dq[i];
+    }
+    (mass, force)
+}
+
+/// q̈ = M_tot⁻¹ (τ + f) at (q, q̇) (equation of [`joint_space_dynamics`]), by the fixed-size
+/// Cholesky of `control::cholesky` (about 4× faster than nalgebra's at 7×7);
+/// joints with `held[i]` are locked (q̈_i = 0, the rest solved with M_FF): the stick phase
+/// of Coulomb friction. Returns the holding torques (M_tot q̈ − τ − f)_i of the held joints
+/// (0 for the others): what friction must supply to keep them still.
 pub fn forward_dynamics<const N: usize, R: RobotModel<N>>(
     model: &R,
+    parameters: &DynamicsParameters<'_, N>,
     q: &[f64; N],
     dq: &[f64; N],
     tau: &[f64; N],
-    friction: &[f64; N],
-    payload: &Payload,
+    held: &[bool; N],
     qdd: &mut [f64; N],
-) -> Result<(), ModelError> {
-    if payload.mass == 0.0 {
-        // No payload: the generated forward dynamics (sparse LᵀDL along the tree) with
-        // the friction torque subtracted, q̈ = FD(q, q̇, τ − F q̇).
+) -> Result<[f64; N], ModelError> {
+    let any_held = held.iter().any(|h| *h);
+    let rigid_urdf_model = parameters.bodies.is_none()
+        && parameters.payload.mass == 0.0
+        && parameters.armature.iter().all(|a| *a == 0.0);
+    if rigid_urdf_model && !any_held {
+        // The URDF's own robot: the generated forward dynamics (sparse LᵀDL along the
+        // tree), q̈ = FD(q, q̇, τ − F q̇); nothing is held, so no holding torques.
         let mut applied = *tau;
-        for ((t, f), v) in applied.iter_mut().zip(friction).zip(dq) {
+        for ((t, f), v) in applied.iter_mut().zip(&parameters.viscous).zip(dq) {
             *t -= f * v;
         }
         model.forward_dynamics(q, dq, &applied, qdd);
-        return if qdd.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(ModelError::NonFinite {
+        if !qdd.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::NonFinite {
                 quantity: "joint acceleration",
-            })
-        };
+            });
+        }
+        return Ok([0.0; N]);
     }
-    let mut terms = Terms::<N>::default();
-    model.terms(q, dq, &mut terms);
-    let (mass, force) = mass_matrix_and_forces(&terms, R::GRAVITY, dq, tau, friction, payload);
-    let cholesky = Cholesky::new(mass).ok_or(ModelError::Numerical {
+    let (mass, mut force) = joint_space_dynamics(model, parameters, q, dq);
+    for i in 0..N {
+        force[i] += tau[i];
+    }
+    let mut reduced = mass;
+    let mut rhs = force;
+    if any_held {
+        for i in (0..N).filter(|i| held[*i]) {
+            for k in 0..N {
+                reduced[(i, k)] = 0.0;
+                reduced[(k, i)] = 0.0;
+            }
+            reduced[(i, i)] = 1.0;
+            rhs[i] = 0.0;
+        }
+    }
+    let cholesky = CholeskyFactor::new(&reduced).ok_or(ModelError::Numerical {
         reason: "mass matrix is not positive definite",
     })?;
-    let solution = cholesky.solve(&force);
+    let solution = cholesky.solve(&rhs);
     for (o, s) in qdd.iter_mut().zip(solution.iter()) {
         *o = *s;
     }
-    if qdd.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(ModelError::NonFinite {
+    if !qdd.iter().all(|x| x.is_finite()) {
+        return Err(ModelError::NonFinite {
             quantity: "joint acceleration",
-        })
+        });
     }
+    let mut holding = [0.0; N];
+    if any_held {
+        let m_qdd = mass * solution;
+        for i in (0..N).filter(|i| held[*i]) {
+            holding[i] = m_qdd[i] - force[i];
+        }
+    }
+    Ok(holding)
 }
