@@ -5,12 +5,14 @@
 
 use std::path::{Path, PathBuf};
 
-/// One model to generate: module name, URDF path, base and tip links.
+/// One model to generate: module name, URDF path, base and tip links, task frames (a
+/// whole tree when there is no tip).
 struct Robot {
     module: &'static str,
     urdf: PathBuf,
     base: Option<&'static str>,
     tip: Option<&'static str>,
+    frames: &'static [&'static str],
 }
 
 fn main() {
@@ -24,12 +26,34 @@ fn main() {
         ("planar_4dof", "planar_4dof.urdf"),
         ("arm7", "arm7.urdf"),
     ];
+    // A deterministic spatial tree (trunk of 2, three branches of 4, a prismatic joint
+    // and oblique axes), with its three leaf frames: the tree identity tests' model.
+    let tree_urdf = out.join("spatial_tree.urdf");
+    std::fs::write(&tree_urdf, urdf_model::spatial_tree_urdf(2, 3, 4))
+        .unwrap_or_else(|e| panic!("cannot write {}: {e}", tree_urdf.display()));
+    let text = urdf_model::spatial_tree_urdf(2, 3, 4);
+    let options = codegen::Options {
+        name: Some("spatial_tree".to_owned()),
+        frames: ["tip_1", "tip_2", "tip_3"]
+            .iter()
+            .map(|&link| urdf_model::FrameOption {
+                link: link.to_owned(),
+                tool: None,
+            })
+            .collect(),
+        ..codegen::Options::default()
+    };
+    let generated =
+        codegen::generate_module(&text, &options).unwrap_or_else(|e| panic!("spatial tree: {e}"));
+    std::fs::write(out.join("spatial_tree.rs"), generated.code)
+        .unwrap_or_else(|e| panic!("cannot write spatial_tree.rs: {e}"));
     for (module, file) in own {
         let robot = Robot {
             module,
             urdf: models.join(file),
             base: None,
             tip: None,
+            frames: &[],
         };
         generate(&robot, &out);
     }
@@ -41,12 +65,28 @@ fn main() {
                 urdf: dir.join("panda_description/urdf/panda.urdf"),
                 base: Some("panda_link0"),
                 tip: Some("panda_link8"),
+                frames: &[],
             },
             Robot {
                 module: "ur5",
                 urdf: dir.join("ur_description/urdf/ur5_robot.urdf"),
                 base: None,
                 tip: Some("tool0"),
+                frames: &[],
+            },
+            // The whole tree of iCub (29 DOF) with 5 task frames: the tree benchmark.
+            Robot {
+                module: "icub",
+                urdf: dir.join("icub_description/robots/icub_reduced.urdf"),
+                base: None,
+                tip: None,
+                frames: &[
+                    "l_hand_dh_frame",
+                    "r_hand_dh_frame",
+                    "l_sole",
+                    "r_sole",
+                    "imu_frame",
+                ],
             },
         ];
         for robot in &external {
@@ -68,6 +108,14 @@ fn generate(robot: &Robot, out: &Path) {
         name: Some(robot.module.to_owned()),
         base: robot.base.map(str::to_owned),
         tip: robot.tip.map(str::to_owned),
+        frames: robot
+            .frames
+            .iter()
+            .map(|&link| urdf_model::FrameOption {
+                link: link.to_owned(),
+                tool: None,
+            })
+            .collect(),
         ..codegen::Options::default()
     };
     let generated = codegen::generate_module(&text, &options)

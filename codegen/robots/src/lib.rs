@@ -41,3 +41,18 @@ pub mod panda {
 pub mod ur5 {
     include!(concat!(env!("OUT_DIR"), "/ur5.rs"));
 }
+
+/// A deterministic 14-DOF spatial tree (`urdf_model::spatial_tree_urdf(2, 3, 4)`: a
+/// trunk of 2 joints and three branches of 4), with task frames `tip_1` … `tip_3`.
+pub mod spatial_tree {
+    include!(concat!(env!("OUT_DIR"), "/spatial_tree.rs"));
+}
+
+/// iCub from `example-robot-data` (`icub_reduced.urdf`), the whole tree (29 DOF) with
+/// frames `l_hand_dh_frame`, `r_hand_dh_frame`, `l_sole`, `r_sole`, `imu_frame`, when
+/// `EXAMPLE_ROBOT_DATA_DIR` was set at build time.
+#[cfg(example_robot_data)]
+#[allow(clippy::approx_constant)]
+pub mod icub {
+    include!(concat!(env!("OUT_DIR"), "/icub.rs"));
+}

@@ -153,7 +153,11 @@ pub(crate) fn c_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
          #endif\n\
          \n\
          /* Degrees of freedom N. */\n\
-         #define {prefix}_DOF {n}\n",
+         #define {prefix}_DOF {n}\n\
+         /* Task frames F: {frame_list}. */\n\
+         #define {prefix}_FRAMES {frames}\n",
+        frames = meta.frame_names.len(),
+        frame_list = block_comment_safe(&meta.frame_names.join(", ")),
         robot = block_comment_safe(&format!("{:?}", meta.robot_name)),
         module = meta.module_name,
     );
@@ -180,8 +184,11 @@ pub(crate) fn c_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
     }
     let _ = writeln!(
         text,
-        "\n/* Number of joints N. */\nsize_t {}(void);",
-        c_symbol(meta, "dof")
+        "\n/* Number of joints N. */\nsize_t {}(void);\n\
+         /* Number of task frames F (frame 0 is the tip of the single-frame functions). */\n\
+         size_t {}(void);",
+        c_symbol(meta, "dof"),
+        c_symbol(meta, "frames")
     );
     for function in &module.functions {
         let _ = writeln!(
@@ -259,7 +266,12 @@ pub(crate) fn cpp_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
          /// Degrees of freedom.\n\
          constexpr std::size_t dof = {n};\n\
          /// Joint names, base -> tip.\n\
-         constexpr const char *joint_names[dof] = {{{joints}}};\n",
+         constexpr const char *joint_names[dof] = {{{joints}}};\n\
+         /// Task frames (their URDF links); the first is the primary frame.\n\
+         constexpr std::size_t frames = {frame_count};\n\
+         constexpr const char *frame_names[frames] = {{{frame_names}}};\n",
+        frame_count = meta.frame_names.len(),
+        frame_names = meta.frame_names.iter().map(|f| c_string(f)).collect::<Vec<_>>().join(", "),
         robot = format!("{:?}", meta.robot_name).replace(['\n', '\r'], " "),
         robot_literal = c_string(&meta.robot_name),
         joints = joint_names.join(", "),

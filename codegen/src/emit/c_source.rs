@@ -105,7 +105,11 @@ pub fn emit_c_with(
          #define {upper}_RESTRICT restrict\n\
          #endif\n\
          \n\
-         size_t {dof_symbol}(void) {{\n    return {dof};\n}}\n",
+         size_t {dof_symbol}(void) {{\n    return {dof};\n}}\n\
+         \n\
+         size_t {frames_symbol}(void) {{\n    return {frames};\n}}\n",
+        frames_symbol = c_symbol(meta, "frames"),
+        frames = meta.frame_names.len(),
         name = meta.module_name,
         dof_symbol = c_symbol(meta, "dof"),
         upper = macro_prefix(meta),

@@ -125,6 +125,11 @@ fn capi_rs(meta: &ModuleMeta, module: &EmittedModule) -> String {
         "\n/// Number of joints N.\n#[no_mangle]\npub extern \"C\" fn {}() -> usize {{\n    DOF\n}}\n",
         c_symbol(meta, "dof")
     );
+    let _ = write!(
+        text,
+        "\n/// Number of task frames F.\n#[no_mangle]\npub extern \"C\" fn {}() -> usize {{\n    model::FRAMES\n}}\n",
+        c_symbol(meta, "frames")
+    );
     for function in &module.functions {
         let symbol = c_symbol(meta, &function.name);
         let binding = function

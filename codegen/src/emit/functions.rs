@@ -21,9 +21,19 @@ pub(crate) struct Slot {
     pub col: usize,
 }
 
+/// Which trait of `robot_model` a generated function implements a method of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Implements {
+    /// `robot_model::RobotModel<DOF>` (the primary frame and the joint-space terms).
+    RobotModel,
+    /// `robot_model::TreeModel<DOF, FRAMES>` (every task frame).
+    TreeModel,
+}
+
 /// One generated function: its interface and what each output slot computes.
 pub(crate) struct FunctionPlan {
     pub interface: FunctionInterface,
+    pub implements: Implements,
     pub outputs: Vec<(Slot, Expr)>,
 }
 
@@ -60,7 +70,10 @@ impl FunctionPlan {
 /// Builds plans from a list of (field name, rows, cols, matrix, rust path, columns).
 struct PlanBuilder {
     interface: FunctionInterface,
+    implements: Implements,
     outputs: Vec<(Slot, Expr)>,
+    /// The buffer fields are added to.
+    current: usize,
 }
 
 impl PlanBuilder {
@@ -80,16 +93,31 @@ impl PlanBuilder {
                 rust_output_init: rust_output_init.to_owned(),
                 buffers: Vec::new(),
             },
+            implements: Implements::RobotModel,
             outputs: Vec::new(),
+            current: 0,
         }
     }
 
-    /// Starts a new C output buffer `name`.
+    /// Marks the function as a `TreeModel` method.
+    fn tree_model(mut self) -> Self {
+        self.implements = Implements::TreeModel;
+        self
+    }
+
+    /// Adds fields to C output buffer `name` from here on (created on first use).
     fn buffer(mut self, name: &str) -> Self {
-        self.interface.buffers.push(OutputBuffer {
-            name: name.to_owned(),
-            fields: Vec::new(),
-        });
+        let buffers = &mut self.interface.buffers;
+        self.current = match buffers.iter().position(|b| b.name == name) {
+            Some(index) => index,
+            None => {
+                buffers.push(OutputBuffer {
+                    name: name.to_owned(),
+                    fields: Vec::new(),
+                });
+                buffers.len() - 1
+            }
+        };
         self
     }
 
@@ -102,10 +130,10 @@ impl PlanBuilder {
         matrix: bool,
         columns: &[C],
     ) -> Self {
-        let Some(buffer_index) = self.interface.buffers.len().checked_sub(1) else {
+        let buffer_index = self.current;
+        let Some(buffer) = self.interface.buffers.get_mut(buffer_index) else {
             return self;
         };
-        let buffer = &mut self.interface.buffers[buffer_index];
         let rows = columns.first().map_or(0, |c| c.as_ref().len());
         let offset = buffer.len();
         let field_index = buffer.fields.len();
@@ -138,6 +166,7 @@ impl PlanBuilder {
     fn build(self) -> FunctionPlan {
         FunctionPlan {
             interface: self.interface,
+            implements: self.implements,
             outputs: self.outputs,
         }
     }
@@ -145,9 +174,120 @@ impl PlanBuilder {
 
 const Q: &[&str] = &["q"];
 const Q_DQ: &[&str] = &["q", "dq"];
+const Q_DQ_DDQ: &[&str] = &["q", "dq", "ddq"];
+const Q_DQ_TAU: &[&str] = &["q", "dq", "tau"];
 
 /// The generated functions, in emission order.
 pub(crate) fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
+    let frames = &exprs.frames;
+    // Per-frame functions: one field per frame, frame after frame in each buffer.
+    let mut frames_fk = PlanBuilder::new(
+        "frames_forward_kinematics",
+        "Pose of every task frame (`FRAME_NAMES` order).",
+        Q,
+        "poses: &mut [robot_model::Pose; FRAMES]",
+        "[robot_model::Pose::default(); model::FRAMES]",
+    )
+    .tree_model();
+    for (f, frame) in frames.iter().enumerate() {
+        frames_fk = frames_fk
+            .buffer("positions")
+            .vector(
+                &format!("position_{f}"),
+                &format!("poses[{f}].position"),
+                &frame.position,
+            )
+            .buffer("rotations")
+            .field(
+                &format!("rotation_{f}"),
+                &format!("poses[{f}].rotation"),
+                true,
+                &frame.rotation,
+            );
+    }
+    let mut frames_jacobian = PlanBuilder::new(
+        "frames_jacobian",
+        "Geometric Jacobian of every task frame, `out[frame][col][row]`.",
+        Q,
+        "out: &mut [[[f64; 6]; DOF]; FRAMES]",
+        "[[[0.0; 6]; DOF]; model::FRAMES]",
+    )
+    .tree_model()
+    .buffer("j");
+    let mut frames_jacobian_derivative = PlanBuilder::new(
+        "frames_jacobian_derivative",
+        "J̇(q, q̇) of every task frame, `out[frame][col][row]`.",
+        Q_DQ,
+        "out: &mut [[[f64; 6]; DOF]; FRAMES]",
+        "[[[0.0; 6]; DOF]; model::FRAMES]",
+    )
+    .tree_model()
+    .buffer("jd");
+    let mut frames_jdqd = PlanBuilder::new(
+        "frames_jacobian_dot_qdot",
+        "J̇q̇ of every task frame: its classical acceleration at q̈ = 0.",
+        Q_DQ,
+        "out: &mut [[f64; 6]; FRAMES]",
+        "[[0.0; 6]; model::FRAMES]",
+    )
+    .tree_model()
+    .buffer("out");
+    let mut tree_terms = PlanBuilder::new(
+        "tree_terms",
+        "Every frame's pose, J, J̇q̇ and M, c, g at once, sharing all common work.",
+        Q_DQ,
+        "out: &mut robot_model::TreeTerms<DOF, FRAMES>",
+        "robot_model::TreeTerms::<DOF, { model::FRAMES }>::default()",
+    )
+    .tree_model()
+    .buffer("tree_terms");
+    for (f, frame) in frames.iter().enumerate() {
+        frames_jacobian = frames_jacobian.field(
+            &format!("jacobian_{f}"),
+            &format!("out[{f}]"),
+            true,
+            &frame.jacobian,
+        );
+        frames_jacobian_derivative = frames_jacobian_derivative.field(
+            &format!("jacobian_derivative_{f}"),
+            &format!("out[{f}]"),
+            true,
+            &frame.jacobian_derivative,
+        );
+        frames_jdqd = frames_jdqd.vector(
+            &format!("jacobian_dot_qdot_{f}"),
+            &format!("out[{f}]"),
+            &frame.jacobian_dot_qdot,
+        );
+        // Frame after frame: pose, J, J̇q̇ (the order the Rust emitter writes them).
+        tree_terms = tree_terms
+            .vector(
+                &format!("position_{f}"),
+                &format!("out.poses[{f}].position"),
+                &frame.position,
+            )
+            .field(
+                &format!("rotation_{f}"),
+                &format!("out.poses[{f}].rotation"),
+                true,
+                &frame.rotation,
+            )
+            .field(
+                &format!("jacobian_{f}"),
+                &format!("out.jacobians[{f}]"),
+                true,
+                &frame.jacobian,
+            )
+            .vector(
+                &format!("jacobian_dot_qdot_{f}"),
+                &format!("out.jacobian_dot_qdot[{f}]"),
+                &frame.jacobian_dot_qdot,
+            );
+    }
+    let tree_terms = tree_terms
+        .field("mass_matrix", "out.mass_matrix", true, &exprs.mass_matrix)
+        .vector("coriolis", "out.coriolis", &exprs.coriolis)
+        .vector("gravity", "out.gravity", &exprs.gravity);
     vec![
         PlanBuilder::new(
             "forward_kinematics",
@@ -246,6 +386,31 @@ pub(crate) fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
         .vector("coriolis", "out.coriolis", &exprs.coriolis)
         .vector("gravity", "out.gravity", &exprs.gravity)
         .build(),
+        PlanBuilder::new(
+            "inverse_dynamics",
+            "Inverse dynamics τ = M(q) q̈ + c(q, q̇) + g(q) (recursive Newton–Euler).",
+            Q_DQ_DDQ,
+            "out: &mut [f64; DOF]",
+            "[0.0; DOF]",
+        )
+        .buffer("tau")
+        .vector("inverse_dynamics", "out", &exprs.inverse_dynamics)
+        .build(),
+        PlanBuilder::new(
+            "forward_dynamics",
+            "Forward dynamics q̈ = M(q)⁻¹(τ − c − g) (sparse LᵀDL of M along the tree).",
+            Q_DQ_TAU,
+            "out: &mut [f64; DOF]",
+            "[0.0; DOF]",
+        )
+        .buffer("ddq")
+        .vector("forward_dynamics", "out", &exprs.forward_dynamics)
+        .build(),
+        frames_fk.build(),
+        frames_jacobian.build(),
+        frames_jacobian_derivative.build(),
+        frames_jdqd.build(),
+        tree_terms.build(),
     ]
 }
 
@@ -352,6 +517,21 @@ pub(crate) fn validate(exprs: &ModelExprs<Expr>, meta: &ModuleMeta) -> Result<us
     }
     check_len("coriolis", dof, exprs.coriolis.len())?;
     check_len("gravity", dof, exprs.gravity.len())?;
+    check_len("inverse_dynamics", dof, exprs.inverse_dynamics.len())?;
+    check_len("forward_dynamics", dof, exprs.forward_dynamics.len())?;
+    check_len("joint_parents", dof, meta.joint_parents.len())?;
+    check_len("frames", meta.frame_names.len(), exprs.frames.len())?;
+    if exprs.frames.is_empty() {
+        return Err(EmitError::NoFrames);
+    }
+    for frame in &exprs.frames {
+        check_len("frame jacobian columns", dof, frame.jacobian.len())?;
+        check_len(
+            "frame jacobian_derivative columns",
+            dof,
+            frame.jacobian_derivative.len(),
+        )?;
+    }
     Ok(dof)
 }
 

@@ -8,8 +8,8 @@ use symbolic::{Expr, Graph};
 
 use super::chunking::split_body;
 use super::float_literal::float_literal;
-use super::functions::{checked_body, plans, validate, FunctionPlan};
-use super::rustfmt_layout::{array_statement, MAX_WIDTH};
+use super::functions::{checked_body, plans, validate, FunctionPlan, Implements};
+use super::rustfmt_layout::{array_statement, array_statement_next_line, MAX_WIDTH};
 use super::straight_line::{Dialect, StraightLineBody};
 use super::{EmitError, EmitOptions, EmittedModule, FunctionOpCount, ModuleMeta};
 use crate::ModelExprs;
@@ -140,6 +140,35 @@ fn constants_text(meta: &ModuleMeta, dof: usize) -> String {
         "{}",
         array_statement("pub const JOINT_NAMES: [&str; DOF] = ", &names)
     );
+    let parents: Vec<String> = meta
+        .joint_parents
+        .iter()
+        .map(|p| match p {
+            Some(p) => format!("Some({p})"),
+            None => "None".to_owned(),
+        })
+        .collect();
+    let frames: Vec<String> = meta.frame_names.iter().map(|n| format!("{n:?}")).collect();
+    let _ = writeln!(
+        text,
+        "/// Parent joint of every joint (`None`: on the base); joints are depth-first."
+    );
+    let _ = writeln!(
+        text,
+        "{}",
+        array_statement_next_line("pub const JOINT_PARENTS: [Option<usize>; DOF] = ", &parents)
+    );
+    let _ = writeln!(text, "/// Number of task frames.");
+    let _ = writeln!(text, "pub const FRAMES: usize = {};", frames.len());
+    let _ = writeln!(
+        text,
+        "/// Task frames (their URDF links); the first is the primary frame of `RobotModel`."
+    );
+    let _ = writeln!(
+        text,
+        "{}",
+        array_statement("pub const FRAME_NAMES: [&str; FRAMES] = ", &frames)
+    );
     let _ = writeln!(text, "/// Joint types, base → tip.");
     let _ = writeln!(
         text,
@@ -180,18 +209,49 @@ fn model_impl_text(plans: &[FunctionPlan]) -> String {
          \x20   const JOINT_LIMITS: [robot_model::JointLimit; DOF] = JOINT_LIMITS;\n\
          \x20   const GRAVITY: [f64; 3] = GRAVITY;\n",
     );
-    for plan in plans {
+    let delegate = |text: &mut String, plan: &FunctionPlan| {
         let inputs = &plan.interface.inputs;
-        let params: Vec<String> = inputs.iter().map(|i| format!("{i}: &[f64; DOF]")).collect();
         let output = &plan.interface.rust_output_param;
+        let mut params: Vec<String> = vec!["&self".to_owned()];
+        params.extend(inputs.iter().map(|n| format!("{n}: &[f64; DOF]")));
+        params.push(output.clone());
         let out_name = output.split(':').next().unwrap_or("out");
-        let _ = write!(
+        let one_line = format!("    fn {}({}) {{", plan.name(), params.join(", "));
+        text.push('\n');
+        if one_line.chars().count() <= MAX_WIDTH {
+            text.push_str(&one_line);
+            text.push('\n');
+        } else {
+            let _ = writeln!(text, "    fn {}(", plan.name());
+            for param in &params {
+                let _ = writeln!(text, "        {param},");
+            }
+            text.push_str("    ) {\n");
+        }
+        let _ = writeln!(
             text,
-            "\n    fn {name}(&self, {params}, {output}) {{\n        {name}({args}, {out_name});\n    }}\n",
-            name = plan.name(),
-            params = params.join(", "),
-            args = inputs.join(", "),
+            "        {}({}, {out_name});\n    }}",
+            plan.name(),
+            inputs.join(", ")
         );
+    };
+    for plan in plans
+        .iter()
+        .filter(|p| p.implements == Implements::RobotModel)
+    {
+        delegate(&mut text, plan);
+    }
+    text.push_str(
+        "}\n\n\
+         impl robot_model::TreeModel<DOF, FRAMES> for Model {\n\
+         \x20   const FRAME_NAMES: [&'static str; FRAMES] = FRAME_NAMES;\n\
+         \x20   const JOINT_PARENTS: [Option<usize>; DOF] = JOINT_PARENTS;\n",
+    );
+    for plan in plans
+        .iter()
+        .filter(|p| p.implements == Implements::TreeModel)
+    {
+        delegate(&mut text, plan);
     }
     text.push_str("}\n");
     text

@@ -26,15 +26,18 @@ mod topology;
 mod transform_algebra;
 mod xml_tree;
 
-pub use chain::{Chain, ChainJoint, ChainJointKind, ChainLimit, RigidInertia, Transform};
+pub use chain::{
+    Chain, ChainJoint, ChainJointKind, ChainLimit, RigidInertia, TaskFrame, Transform,
+};
 pub use chain_report::{ChainReport, LumpedBody, SnapReport};
-pub use chain_selection::{ChainOptions, DEFAULT_SNAP_TOLERANCE};
+pub use chain_selection::{ChainOptions, FrameOption, LockedJoint, DEFAULT_SNAP_TOLERANCE};
 pub use error::UrdfError;
 pub use inertia_validation::{
-    principal_moments, INERTIA_ABSOLUTE_TOLERANCE, INERTIA_RELATIVE_TOLERANCE,
+    principal_moments, INERTIA_ABSOLUTE_TOLERANCE, INERTIA_NEGATIVE_WARNING,
+    INERTIA_RELATIVE_TOLERANCE,
 };
 pub use lumping::combine_inertias;
 pub use model::{Inertial, Joint, JointType, Limit, Link, Mimic, Origin, Urdf};
 pub use parse::parse_urdf;
 pub use rpy_rotation::rotation_from_rpy_row_major;
-pub use spatial_chain::spatial_chain_urdf;
+pub use spatial_chain::{spatial_chain_urdf, spatial_tree_urdf};

@@ -15,10 +15,11 @@
 use std::path::{Path, PathBuf};
 
 /// The environment variables that select the robot.
-pub const ROBOT_VARIABLES: [&str; 6] = [
+pub const ROBOT_VARIABLES: [&str; 7] = [
     "FMU_URDF",
     "FMU_BASE",
     "FMU_TIP",
+    "FMU_FRAME",
     "FMU_TOOL_XYZ",
     "FMU_TOOL_RPY",
     "FMU_NAME",
@@ -52,6 +53,12 @@ pub fn run(build: &FmuBuild<'_>) {
     let options = codegen::Options {
         base: std::env::var("FMU_BASE").ok(),
         tip: std::env::var("FMU_TIP").ok(),
+        // Whole-tree models: the controller's task frame (the primary frame).
+        frames: std::env::var("FMU_FRAME")
+            .ok()
+            .map(|link| urdf_model::FrameOption { link, tool: None })
+            .into_iter()
+            .collect(),
         tool_xyz: triple("FMU_TOOL_XYZ"),
         tool_rpy: triple("FMU_TOOL_RPY"),
         name: std::env::var("FMU_NAME").ok(),
@@ -122,6 +129,11 @@ pub fn chain_bodies_source(chain: &urdf_model::Chain, gravity: [f64; 3]) -> Stri
          /// after lumping, snapping and axis canonicalisation: the data the generated code was derived from).\n\
          pub const BODIES: [crate::body_parameters::ChainBody; DOF] = [\n",
     );
+    // The primary frame's offset from its body (the last joint's, for a serial chain;
+    // the numeric mismatch path assumes a serial chain).
+    let tip = chain
+        .tip()
+        .map_or(urdf_model::Transform::IDENTITY, |frame| frame.offset);
     for joint in &chain.joints {
         let body = &joint.body;
         let _ = writeln!(
@@ -147,7 +159,7 @@ pub fn chain_bodies_source(chain: &urdf_model::Chain, gravity: [f64; 3]) -> Stri
          pub const TIP: ([[f64; 3]; 3], [f64; 3]) = ({:?}, {:?});\n\
          /// Gravity the model was generated with, base frame [m/s²].\n\
          pub const CHAIN_GRAVITY: [f64; 3] = {gravity:?};",
-        chain.tip.rotation, chain.tip.translation
+        tip.rotation, tip.translation
     );
     out
 }

@@ -1,6 +1,8 @@
 //! Forward dynamics of the plant: q̈ = (M + diag(armature) + m JₚᵀJₚ)⁻¹ (τ − c − g − F q̇ −
 //! m Jₚᵀ(J̇ₚq̇ − g₀)), solved by Cholesky, with M, c, g from the generated model of the URDF
 //! or, under model mismatch, from numeric CRBA/RNEA on the scaled bodies (payload lumped in).
+//! The URDF's own rigid robot (no payload, armature, mismatch or held joint) uses the
+//! generated forward dynamics q̈ = FD(q, q̇, τ − F q̇) instead.
 
 use crate::body_parameters::{ChainBody, OriginInertia};
 use control::cholesky::CholeskyFactor;
@@ -142,11 +144,29 @@ pub fn forward_dynamics<const N: usize, R: RobotModel<N>>(
     held: &[bool; N],
     qdd: &mut [f64; N],
 ) -> Result<[f64; N], ModelError> {
+    let any_held = held.iter().any(|h| *h);
+    let rigid_urdf_model = parameters.bodies.is_none()
+        && parameters.payload.mass == 0.0
+        && parameters.armature.iter().all(|a| *a == 0.0);
+    if rigid_urdf_model && !any_held {
+        // The URDF's own robot: the generated forward dynamics (sparse LᵀDL along the
+        // tree), q̈ = FD(q, q̇, τ − F q̇); nothing is held, so no holding torques.
+        let mut applied = *tau;
+        for ((t, f), v) in applied.iter_mut().zip(&parameters.viscous).zip(dq) {
+            *t -= f * v;
+        }
+        model.forward_dynamics(q, dq, &applied, qdd);
+        if !qdd.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::NonFinite {
+                quantity: "joint acceleration",
+            });
+        }
+        return Ok([0.0; N]);
+    }
     let (mass, mut force) = joint_space_dynamics(model, parameters, q, dq);
     for i in 0..N {
         force[i] += tau[i];
     }
-    let any_held = held.iter().any(|h| *h);
     let mut reduced = mass;
     let mut rhs = force;
     if any_held {
