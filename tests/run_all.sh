@@ -17,8 +17,9 @@ python=.venv/bin/python
 EXAMPLE_ROBOT_DATA_DIR="$("$python" tests/repo_paths.py)"
 export EXAMPLE_ROBOT_DATA_DIR
 echo "EXAMPLE_ROBOT_DATA_DIR=$EXAMPLE_ROBOT_DATA_DIR"
-# The Rust tests that use the third-party robots must run, not be compiled out.
-export REQUIRE_EXAMPLE_ROBOT_DATA=1
+# The Rust tests that use the third-party robots fail without it (the opt-out,
+# ALLOW_MISSING_EXAMPLE_ROBOT_DATA=1, is never set here).
+unset ALLOW_MISSING_EXAMPLE_ROBOT_DATA
 
 stage "cargo fmt"
 cargo fmt --all -- --check

@@ -3,7 +3,11 @@
 For every chain of robot_catalog.CHAINS: generate the crate with the `codegen` CLI,
 build it, and compare FK (p, R), J, J̇, J̇q̇, M, c, g and the fused `robot_terms` on
 100 random states (q within the finite joint limits or ±π, q̇ ∈ [−2, 2]), elementwise
-|ours − pinocchio| ≤ 1e-10 + 1e-9·|pinocchio|. Joints are matched by name.
+|ours − pinocchio| ≤ 1e-10 + 1e-9·|pinocchio|. Joints are matched by name. Every chain
+must also sit ≥ 1000× inside that bound (worst scaled error ≤ 1e-12, within 10× of the
+worst figure docs/validation.md §1 reports, 1.5e-13): a model that is
+merely "within tolerance" hides a modelling change such as over-eager constant snapping
+(UR5's gravity was only 1.3× inside with the former 1e-9 snapping tolerance).
 """
 
 from __future__ import annotations
@@ -20,6 +24,8 @@ from tracking_metrics import report
 
 STATES = 100
 RTOL, ATOL = 1e-9, 1e-10
+# Required margin: worst scaled error ≤ RTOL / MARGIN on every chain and quantity.
+MARGIN = 1000.0
 QUANTITIES = ["position", "rotation", "jacobian", "jacobian_derivative", "jacobian_dot_qdot",
               "mass_matrix", "coriolis", "gravity"]
 
@@ -76,6 +82,7 @@ def test_function_agrees_with_pinocchio(pair, quantity):
         np.testing.assert_allclose(ours, reference, rtol=RTOL, atol=ATOL, err_msg=f"{quantity} at q={q}, dq={dq}")
         worst = max(worst, worst_relative_error(ours, reference))
     report("pinocchio agreement", pair.name, quantity=quantity, worst_scaled_error=worst, states=len(pair.states))
+    assert worst <= RTOL / MARGIN, f"{quantity}: worst scaled error {worst:.2e} is not {MARGIN:g}× inside {RTOL:g}"
 
 
 def test_fused_terms_agree_with_pinocchio(pair):

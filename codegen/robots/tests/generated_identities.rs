@@ -304,14 +304,16 @@ fn ur5_identities() {
     check_identities(robots::ur5::Model, 8);
 }
 
-/// The third-party models are only built when the test set-up provides them; the test
-/// command always does (and sets REQUIRE_EXAMPLE_ROBOT_DATA), so their absence there is
-/// a failure, not a silent skip.
+/// The third-party models are built only when EXAMPLE_ROBOT_DATA_DIR is set at build
+/// time (the test command always sets it); their absence is a failure, not a silent
+/// skip, unless `ALLOW_MISSING_EXAMPLE_ROBOT_DATA=1` opts out explicitly.
 #[cfg(not(example_robot_data))]
 #[test]
-fn third_party_models_are_built_when_the_test_setup_asks() {
+fn third_party_models_are_built_unless_opted_out() {
     assert!(
-        std::env::var_os("REQUIRE_EXAMPLE_ROBOT_DATA").is_none(),
-        "EXAMPLE_ROBOT_DATA_DIR was not set when the robots crate was built"
+        std::env::var("ALLOW_MISSING_EXAMPLE_ROBOT_DATA").is_ok_and(|v| v == "1"),
+        "EXAMPLE_ROBOT_DATA_DIR was not set when the robots crate was built, so the Panda and \
+         UR5 models were not generated: set it (`.venv/bin/python tests/repo_paths.py` prints \
+         it) or opt out with ALLOW_MISSING_EXAMPLE_ROBOT_DATA=1"
     );
 }

@@ -11,8 +11,12 @@ use crate::rpy_rotation::origin_transform;
 use crate::snapping::Snapper;
 use crate::transform_algebra::compose;
 
-/// Default snapping tolerance of [`ChainOptions`].
-pub const DEFAULT_SNAP_TOLERANCE: f64 = 1e-9;
+/// Default snapping tolerance of [`ChainOptions`]: only literals within 1e-13 of an exact
+/// constant snap (full-precision π/2 = `1.5707963267948966`), so a URDF rounded to 11–12
+/// digits (UR5's `1.57079632679`, Kinova's `3.14159265359`) is taken as written, as
+/// Pinocchio takes it. At 1e-12 Kinova's rounded π still snapped and moved its gravity
+/// by 3.4e-11 relative (docs/validation.md §1).
+pub const DEFAULT_SNAP_TOLERANCE: f64 = 1e-13;
 
 /// How to cut a serial chain out of the URDF tree.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,7 +5,10 @@
 // Index loops mirror the component formulas of the hand computations.
 #![allow(clippy::needless_range_loop)]
 
-use urdf_model::{parse_urdf, spatial_chain_urdf, Chain, ChainJointKind, ChainOptions, Urdf};
+use urdf_model::{
+    parse_urdf, spatial_chain_urdf, Chain, ChainJointKind, ChainOptions, Urdf,
+    DEFAULT_SNAP_TOLERANCE,
+};
 
 type Mat = [[f64; 3]; 3];
 
@@ -287,38 +290,84 @@ fn assert_canonicalisation_is_invisible(text: &str, snap_tolerance: f64) {
     }
 }
 
-#[test]
-fn snapping_makes_rounded_right_angles_exact() {
-    let text = r#"<robot name="snap">
+/// One joint and a fixed tip frame whose origins use the literals `angle_a`, `angle_b`,
+/// `angle_pi` and the x offset `offset`.
+fn right_angle_urdf(angle_a: &str, angle_b: &str, angle_pi: &str, offset: &str) -> String {
+    format!(
+        r#"<robot name="snap">
   <link name="base_link"/><link name="a"/><link name="tip"/>
   <joint name="j1" type="revolute"><parent link="base_link"/><child link="a"/>
-    <origin xyz="1e-12 0 0.5" rpy="0 1.57079632679 0"/><axis xyz="0 1 0"/></joint>
+    <origin xyz="{offset} 0 0.5" rpy="0 {angle_a} 0"/><axis xyz="0 1 0"/></joint>
   <joint name="t" type="fixed"><parent link="a"/><child link="tip"/>
-    <origin rpy="-1.570796327 0 3.14159265359"/></joint>
-</robot>"#;
-    let urdf = parse_urdf(text).expect("parses");
+    <origin rpy="-{angle_b} 0 {angle_pi}"/></joint>
+</robot>"#
+    )
+}
+
+const EXACT_JOINT_ROTATION: [[f64; 3]; 3] = [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]];
+const EXACT_TIP_ROTATION: [[f64; 3]; 3] = [[-1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0]];
+
+#[test]
+fn default_snapping_makes_full_precision_right_angles_exact() {
+    let text = right_angle_urdf(
+        "1.5707963267948966",
+        "1.5707963267948966",
+        "3.141592653589793",
+        "1e-16",
+    );
+    let urdf = parse_urdf(&text).expect("parses");
     let (chain, report) = urdf.chain(&ChainOptions::default()).expect("chain");
     let t = chain.joints[0].parent_to_joint;
-    assert_eq!(
-        t.rotation,
-        [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]]
-    );
+    assert_eq!(t.rotation, EXACT_JOINT_ROTATION);
     assert_eq!(t.translation, [0.0, 0.0, 0.5]);
-    assert_eq!(
-        chain.tip.rotation,
-        [[-1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0]]
-    );
+    assert_eq!(chain.tip.rotation, EXACT_TIP_ROTATION);
     assert!(report.snapped.count >= 4, "{:?}", report.snapped);
+    assert!(report.snapped.max_change < 1e-15, "{:?}", report.snapped);
+}
+
+#[test]
+fn default_snapping_keeps_rounded_literals_as_written() {
+    // UR5's `1.57079632679` (4.9e-12 off π/2), Kinova's `3.14159265359` (2.1e-13 off π),
+    // `1.570796327` (2.1e-10 off) and a 1e-12 offset: Pinocchio uses them as written, so
+    // the default must too (snapping them cost UR5 all but 1.3× of its 1e-9 margin).
+    let text = right_angle_urdf("1.57079632679", "1.570796327", "3.14159265359", "1e-12");
+    let urdf = parse_urdf(&text).expect("parses");
+    let (chain, report) = urdf.chain(&ChainOptions::default()).expect("chain");
+    assert!(
+        report.snapped.max_change <= DEFAULT_SNAP_TOLERANCE,
+        "{:?}",
+        report.snapped
+    );
+    let t = chain.joints[0].parent_to_joint;
+    assert_ne!(t.rotation, EXACT_JOINT_ROTATION);
+    assert_eq!(t.rotation[0][0], 1.57079632679_f64.cos());
+    assert_eq!(t.translation[0], 1e-12);
+    assert!(chain
+        .tip
+        .rotation
+        .iter()
+        .flatten()
+        .any(|v| v.abs() > 0.0 && v.abs() < 1e-9));
+    assert_ne!(chain.tip.rotation, EXACT_TIP_ROTATION);
+    // An explicit, looser tolerance still snaps them, and says by how much.
+    let loose = ChainOptions {
+        snap_tolerance: 1e-9,
+        ..ChainOptions::default()
+    };
+    let (chain, report) = urdf.chain(&loose).expect("chain");
+    assert_eq!(
+        chain.joints[0].parent_to_joint.rotation,
+        EXACT_JOINT_ROTATION
+    );
+    assert_eq!(chain.tip.rotation, EXACT_TIP_ROTATION);
     assert!(report.snapped.max_change > 1e-10 && report.snapped.max_change < 1e-9);
-    // Tolerance 0 disables snapping: the rounded angle leaves inexact entries.
+    // Tolerance 0 disables snapping altogether.
     let exact = ChainOptions {
         snap_tolerance: 0.0,
         ..ChainOptions::default()
     };
-    let (chain, report) = urdf.chain(&exact).expect("chain");
+    let (_, report) = urdf.chain(&exact).expect("chain");
     assert_eq!(report.snapped.count, 0);
-    assert_ne!(chain.joints[0].parent_to_joint.rotation[0][0], 0.0);
-    assert_eq!(chain.joints[0].parent_to_joint.translation[0], 1e-12);
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! The project's models and the third-party robots from `example-robot-data` parse and
 //! give the expected chains (the latter found via `EXAMPLE_ROBOT_DATA_DIR`, the
-//! package's `robots/` directory; skipped with a message when unset).
+//! package's `robots/` directory). Without it the third-party tests fail, unless
+//! `ALLOW_MISSING_EXAMPLE_ROBOT_DATA=1` opts out explicitly (docs/validation.md).
 
 use std::path::{Path, PathBuf};
 
@@ -124,13 +125,27 @@ fn arm7_model_uses_defaults_and_lumps_the_hand() {
     assert_eq!(r, [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]]);
 }
 
+/// Opt-out of the third-party robots: `ALLOW_MISSING_EXAMPLE_ROBOT_DATA=1`.
+const OPT_OUT: &str = "ALLOW_MISSING_EXAMPLE_ROBOT_DATA";
+
+/// example-robot-data's `robots/` directory; `None` only when explicitly opted out.
+/// Panics (fails the test) when the data is missing and not opted out.
 fn robot_data_dir() -> Option<PathBuf> {
-    match std::env::var_os("EXAMPLE_ROBOT_DATA_DIR") {
-        Some(dir) => Some(PathBuf::from(dir)),
-        None => {
-            println!("EXAMPLE_ROBOT_DATA_DIR unset: skipping the example-robot-data robots");
+    let opted_out = std::env::var(OPT_OUT).is_ok_and(|v| v == "1");
+    match std::env::var_os("EXAMPLE_ROBOT_DATA_DIR").map(PathBuf::from) {
+        Some(dir) if dir.is_dir() => Some(dir),
+        _ if opted_out => {
+            println!("{OPT_OUT}=1: the example-robot-data robots are not checked");
             None
         }
+        Some(dir) => panic!(
+            "EXAMPLE_ROBOT_DATA_DIR={} is not a directory (set {OPT_OUT}=1 to opt out)",
+            dir.display()
+        ),
+        None => panic!(
+            "EXAMPLE_ROBOT_DATA_DIR is unset: point it at example-robot-data's robots/ \
+             (`.venv/bin/python tests/repo_paths.py` prints it), or set {OPT_OUT}=1 to opt out"
+        ),
     }
 }
 
@@ -169,12 +184,24 @@ fn ur_robots_parse() {
         let urdf = load(&dir.join("ur_description/urdf").join(file));
         check_chain(&urdf, None, Some("tool0"), 6, &joints);
         let (chain, report) = urdf.chain(&options(None, Some("tool0"))).expect("chain");
-        // rpy = 1.57079632679 (π/2 rounded) is snapped to an exact permutation matrix.
+        // rpy = 1.57079632679 (π/2 rounded, 4.9e-12 off) is taken as written by default,
+        // as Pinocchio does; an explicit 1e-9 tolerance snaps it to a permutation matrix.
+        assert!(report.snapped.max_change <= urdf_model::DEFAULT_SNAP_TOLERANCE);
+        let permutation = [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]];
+        let rotation = chain.joints[1].parent_to_joint.rotation;
+        assert_ne!(rotation, permutation);
+        for (row, exact) in rotation.iter().zip(&permutation) {
+            for (value, exact) in row.iter().zip(exact) {
+                assert!((value - exact).abs() < 1e-11, "{rotation:?}");
+            }
+        }
+        let loose = ChainOptions {
+            snap_tolerance: 1e-9,
+            ..options(None, Some("tool0"))
+        };
+        let (chain, report) = urdf.chain(&loose).expect("chain");
         assert!(report.snapped.count > 0 && report.snapped.max_change < 1e-9);
-        assert_eq!(
-            chain.joints[1].parent_to_joint.rotation,
-            [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]]
-        );
+        assert_eq!(chain.joints[1].parent_to_joint.rotation, permutation);
         match urdf.chain(&ChainOptions::default()) {
             Err(UrdfError::AmbiguousTip { leaves, .. }) => {
                 assert!(leaves.iter().any(|l| l == "tool0"), "{leaves:?}")
