@@ -20,12 +20,16 @@ fn allocations_on_this_thread() -> usize {
     ALLOCATIONS.with(|count| count.get())
 }
 
+// SAFETY: forwards every request unchanged to the system allocator, which upholds the
+// GlobalAlloc contract; counting touches only a thread-local Cell.
 unsafe impl GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         ALLOCATIONS.with(|count| count.set(count.get() + 1));
+        // SAFETY: the caller's GlobalAlloc::alloc contract (non-zero size) is passed on.
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout (via `alloc` above).
         unsafe { System.dealloc(ptr, layout) }
     }
 }

@@ -50,11 +50,18 @@ impl LogSink {
     }
 }
 
+/// The string at `ptr`, or `<NULL>`.
+///
+/// # Safety
+/// A non-NULL `ptr` must point to a NUL-terminated string.
 unsafe fn lossy(ptr: *const c_char) -> String {
     if ptr.is_null() {
         String::from("<NULL>")
     } else {
-        CStr::from_ptr(ptr).to_string_lossy().into_owned()
+        // SAFETY: non-NULL and NUL-terminated by this function's contract.
+        unsafe { CStr::from_ptr(ptr) }
+            .to_string_lossy()
+            .into_owned()
     }
 }
 
@@ -66,17 +73,27 @@ unsafe extern "C" fn record_log(
     format: Fmi2String,
     argument: Fmi2String,
 ) {
-    let sink = &*environment.cast::<LogSink>();
-    let format_text = lossy(format);
+    // SAFETY: the environment is the `LogSink` this harness passed to fmi2Instantiate,
+    // which outlives the instance; the strings are NULL or NUL-terminated (FMI logger
+    // contract).
+    let (sink, format_text, instance, category) = unsafe {
+        (
+            &*environment.cast::<LogSink>(),
+            lossy(format),
+            lossy(instance),
+            lossy(category),
+        )
+    };
     let message = if format_text == "%s" {
-        lossy(argument)
+        // SAFETY: with format "%s" the first variadic argument is a string.
+        unsafe { lossy(argument) }
     } else {
         format_text.clone()
     };
     let record = LogRecord {
-        instance: lossy(instance),
+        instance,
         status,
-        category: lossy(category),
+        category,
         format: format_text,
         message,
     };
@@ -348,6 +365,7 @@ impl<'lib> TestInstance<'lib> {
     pub fn initialize(&self, parameters: &[(u32, f64)]) -> Result<(), String> {
         expect_ok(
             "fmi2SetupExperiment",
+            // SAFETY: live component (as for every call through `self.api` below).
             unsafe {
                 (self.api.setup_experiment)(self.component, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0)
             },
@@ -355,6 +373,7 @@ impl<'lib> TestInstance<'lib> {
         )?;
         expect_ok(
             "fmi2EnterInitializationMode",
+            // SAFETY: live component.
             unsafe { (self.api.enter_initialization_mode)(self.component) },
             self,
         )?;
@@ -363,6 +382,7 @@ impl<'lib> TestInstance<'lib> {
         }
         expect_ok(
             "fmi2ExitInitializationMode",
+            // SAFETY: live component.
             unsafe { (self.api.exit_initialization_mode)(self.component) },
             self,
         )
@@ -855,9 +875,9 @@ pub fn check_reset_rerun(
     let inst = TestInstance::new(library, "reset", guid)?;
     inst.initialize(parameters)?;
     let first = inst.run(0.0, 0.001, 100, inputs, observed)?;
-    // SAFETY: live component.
     expect_ok(
         "fmi2Reset",
+        // SAFETY: live component.
         unsafe { (inst.api.reset)(inst.component) },
         &inst,
     )?;
@@ -867,6 +887,7 @@ pub fn check_reset_rerun(
         "the run after fmi2Reset differs from the first".to_owned()
     })?;
     // Reset must restore start values: a run without the parameters equals a fresh instance's.
+    // SAFETY: live component.
     unsafe { (inst.api.reset)(inst.component) };
     inst.initialize(&[])?;
     let after_reset = inst.run(0.0, 0.001, 20, inputs, observed)?;

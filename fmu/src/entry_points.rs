@@ -2,25 +2,63 @@
 //! pointer and length checks, panic catching, then dispatch to [`Instance`].
 //! [`crate::export_fmi2!`] exports them under their standard names.
 //!
-//! # Safety
-//! Every function here has the contract of the same-named FMI 2.0 function: pointers
-//! are NULL or valid for the stated number of elements, and `c` is NULL or a component
-//! returned by [`instantiate`] that has not been freed. (That shared contract is why the
-//! functions carry no individual `# Safety` sections.)
-#![allow(clippy::missing_safety_doc)]
+//! Component and FMU-state handles are never read through: every `fmi2Component` and
+//! `fmi2FMUstate` is looked up in a process-wide registry of the live instances and
+//! states this library created (address and model type, guarded by a mutex), so a NULL,
+//! foreign, freed or other-model pointer gets `fmi2Error` (NULL from `fmi2FreeInstance`'s
+//! point of view: ignored) instead of undefined behaviour. The remaining contract is the
+//! FMI standard's: array arguments are NULL or valid for the stated number of elements,
+//! strings are NULL or NUL-terminated, and one instance is not called from two threads
+//! at once. Each function's `# Safety` section says which of its pointers that covers.
 
 use crate::fmi2_types::*;
-use crate::instance::{FmiValue, Instance, SavedState, INSTANCE_MAGIC, SAVED_STATE_MAGIC};
+use crate::instance::{FmiValue, Instance, SavedState};
 use crate::logger::{
     send, to_c_string, Logger, LOG_FMI_CALLS, LOG_STATUS_ERROR, LOG_STATUS_WARNING,
 };
 use crate::model::FmuModel;
 use crate::resource_uri::parse_resource_location;
 use crate::state_machine::Call;
-use std::any::Any;
+use std::any::{Any, TypeId};
+use std::collections::BTreeSet;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr::null_mut;
+use std::sync::{Mutex, MutexGuard};
+
+/// A handle this library gave out: its address and the model type it belongs to.
+type Handle = (usize, TypeId);
+
+/// The live instances and FMU states of this process, created by [`instantiate`] /
+/// [`get_fmu_state`] / [`deserialize_fmu_state`] and removed when freed.
+struct Registry {
+    instances: BTreeSet<Handle>,
+    states: BTreeSet<Handle>,
+}
+
+static REGISTRY: Mutex<Registry> = Mutex::new(Registry {
+    instances: BTreeSet::new(),
+    states: BTreeSet::new(),
+});
+
+/// The registry, also after a panic elsewhere poisoned the lock (its sets stay consistent:
+/// every update is a single insert or remove).
+fn registry() -> MutexGuard<'static, Registry> {
+    REGISTRY
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+fn handle<M: FmuModel, T>(ptr: *const T) -> Handle {
+    (ptr as usize, TypeId::of::<M>())
+}
+
+/// Number of live instances and FMU states of model `M` (for leak checks in tests).
+pub fn live_handles<M: FmuModel>() -> (usize, usize) {
+    let registry = registry();
+    let of_m = |set: &BTreeSet<Handle>| set.iter().filter(|h| h.1 == TypeId::of::<M>()).count();
+    (of_m(&registry.instances), of_m(&registry.states))
+}
 
 fn panic_text(payload: &(dyn Any + Send)) -> &str {
     payload
@@ -30,17 +68,19 @@ fn panic_text(payload: &(dyn Any + Send)) -> &str {
         .unwrap_or("unknown panic")
 }
 
-/// The instance behind `c`, if `c` is a live instance of this library.
-unsafe fn instance_ptr<M: FmuModel>(c: Fmi2Component) -> Option<*mut Instance<M>> {
+/// The instance behind `c`, if `c` is a live instance of model `M` of this library
+/// (looked up in the registry, never read through).
+fn instance_ptr<M: FmuModel>(c: Fmi2Component) -> Option<*mut Instance<M>> {
     let ptr = c.cast::<Instance<M>>();
-    if ptr.is_null() || (*ptr).magic != INSTANCE_MAGIC {
-        return None;
-    }
-    Some(ptr)
+    registry()
+        .instances
+        .contains(&handle::<M, _>(ptr))
+        .then_some(ptr)
 }
 
-/// Runs `body` on the instance `c` with panics caught (a panic becomes a logged `fmi2Error`).
-unsafe fn with_instance<M: FmuModel>(
+/// Runs `body` on the instance `c` with panics caught (a panic becomes a logged `fmi2Error`);
+/// `fmi2Error` without touching `c` if it is not a live instance of `M`.
+fn with_instance<M: FmuModel>(
     c: Fmi2Component,
     function: &str,
     body: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
@@ -49,7 +89,10 @@ unsafe fn with_instance<M: FmuModel>(
         return Fmi2Status::Error;
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let instance = &mut *ptr;
+        // SAFETY: `ptr` is in the registry, so it came from `Box::into_raw` in
+        // `instantiate` and has not been freed; FMI forbids concurrent calls on one
+        // instance, so this is the only reference for the duration of the call.
+        let instance = unsafe { &mut *ptr };
         if instance.logger.is_enabled(LOG_FMI_CALLS) {
             instance.logger.log(LOG_FMI_CALLS, Fmi2Status::Ok, function);
         }
@@ -62,39 +105,64 @@ unsafe fn with_instance<M: FmuModel>(
                 "{function}: internal error: {}",
                 panic_text(payload.as_ref())
             );
-            let _ = catch_unwind(AssertUnwindSafe(|| (*ptr).fail(&message)));
+            // SAFETY: as above; the panicking body's borrow has ended with the unwind.
+            let _ = catch_unwind(AssertUnwindSafe(|| unsafe { (*ptr).fail(&message) }));
             Fmi2Status::Error
         }
     }
 }
 
-/// A slice from a C array, or None if `ptr` is NULL while `len > 0` or `len` is absurd.
+/// Whether a C array of `len` elements at `ptr` can be a Rust slice: non-NULL, aligned,
+/// and not larger than `isize::MAX` bytes.
+fn plausible_array<T>(ptr: *const T, len: usize) -> bool {
+    !ptr.is_null()
+        && ptr.is_aligned()
+        && len <= isize::MAX as usize / std::mem::size_of::<T>().max(1)
+}
+
+/// A slice from a C array, or None if `ptr` is NULL (or misaligned) while `len > 0`, or
+/// `len` is absurd.
+///
+/// # Safety
+/// A non-NULL `ptr` must be valid for reads of `len` elements for `'a`.
 unsafe fn slice<'a, T>(ptr: *const T, len: usize) -> Option<&'a [T]> {
     if len == 0 {
         return Some(&[]);
     }
-    if ptr.is_null() || len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+    if !plausible_array(ptr, len) {
         return None;
     }
-    Some(std::slice::from_raw_parts(ptr, len))
+    // SAFETY: non-NULL, aligned, size bounded (checked above); valid for `len` reads by
+    // this function's contract (the FMI caller's).
+    Some(unsafe { std::slice::from_raw_parts(ptr, len) })
 }
 
 /// A mutable slice from a C array (same rules as [`slice`]).
+///
+/// # Safety
+/// A non-NULL `ptr` must be valid for reads and writes of `len` elements for `'a`, and
+/// not aliased by another live reference.
 unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize) -> Option<&'a mut [T]> {
     if len == 0 {
         return Some(&mut []);
     }
-    if ptr.is_null() || len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+    if !plausible_array(ptr, len) {
         return None;
     }
-    Some(std::slice::from_raw_parts_mut(ptr, len))
+    // SAFETY: as in `slice`, plus exclusive access by this function's contract.
+    Some(unsafe { std::slice::from_raw_parts_mut(ptr, len) })
 }
 
+/// The string at `ptr` (lossily UTF-8), or None for NULL.
+///
+/// # Safety
+/// A non-NULL `ptr` must point to a NUL-terminated string valid for `'a`.
 unsafe fn c_str<'a>(ptr: *const c_char) -> Option<std::borrow::Cow<'a, str>> {
     if ptr.is_null() {
         None
     } else {
-        Some(CStr::from_ptr(ptr).to_string_lossy())
+        // SAFETY: non-NULL and NUL-terminated by this function's contract.
+        Some(unsafe { CStr::from_ptr(ptr) }.to_string_lossy())
     }
 }
 
@@ -110,6 +178,10 @@ pub fn get_version() -> *const c_char {
 
 /// `fmi2Instantiate`: a new instance, or NULL (after logging) for a wrong GUID, a wrong
 /// `fmuType`, missing callbacks or a missing instance name.
+///
+/// # Safety
+/// `functions` is NULL or points to a valid `fmi2CallbackFunctions`; the strings are NULL
+/// or NUL-terminated.
 pub unsafe fn instantiate<M: FmuModel>(
     instance_name: Fmi2String,
     fmu_type: Fmi2Type,
@@ -120,15 +192,17 @@ pub unsafe fn instantiate<M: FmuModel>(
     logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
-        if functions.is_null() {
+        if functions.is_null() || !functions.is_aligned() {
             return null_mut();
         }
-        let callbacks = *functions;
+        // SAFETY: non-NULL and aligned; valid by this function's contract.
+        let callbacks = unsafe { *functions };
         if callbacks.logger.is_none() {
             return null_mut();
         }
         let environment = callbacks.component_environment;
-        let name = c_str(instance_name)
+        // SAFETY: NULL or NUL-terminated by the contract (so are the two below).
+        let name = unsafe { c_str(instance_name) }
             .map(|n| n.into_owned())
             .unwrap_or_default();
         let reject = |message: &str| {
@@ -149,7 +223,8 @@ pub unsafe fn instantiate<M: FmuModel>(
             return reject(&format!("fmi2Instantiate: fmuType {fmu_type} requested, this FMU supports only Co-Simulation ({FMI2_CO_SIMULATION})"));
         }
         let expected = &M::info().guid;
-        match c_str(fmu_guid) {
+        // SAFETY: see above.
+        match unsafe { c_str(fmu_guid) } {
             Some(given) if given == expected.as_str() => {}
             Some(given) => {
                 return reject(&format!(
@@ -164,7 +239,8 @@ pub unsafe fn instantiate<M: FmuModel>(
             &name,
             logging_on != FMI2_FALSE,
         );
-        let resource_dir = match c_str(fmu_resource_location) {
+        // SAFETY: see above.
+        let resource_dir = match unsafe { c_str(fmu_resource_location) } {
             None => None,
             Some(uri) => match parse_resource_location(&uri) {
                 Ok(dir) => Some(dir),
@@ -178,22 +254,31 @@ pub unsafe fn instantiate<M: FmuModel>(
                 }
             },
         };
-        Box::into_raw(Box::new(Instance::<M>::new(logger, resource_dir))).cast()
+        let ptr = Box::into_raw(Box::new(Instance::<M>::new(logger, resource_dir)));
+        registry().instances.insert(handle::<M, _>(ptr));
+        ptr.cast()
     }));
     result.unwrap_or(null_mut())
 }
 
-/// `fmi2FreeInstance`: releases `c` (NULL or foreign pointers are ignored).
-pub unsafe fn free_instance<M: FmuModel>(c: Fmi2Component) {
-    if let Some(ptr) = instance_ptr::<M>(c) {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            (*ptr).magic = 0;
-            drop(Box::from_raw(ptr));
-        }));
+/// `fmi2FreeInstance`: releases `c`; NULL, foreign, freed or other-model pointers are
+/// ignored (they are not in the registry).
+pub fn free_instance<M: FmuModel>(c: Fmi2Component) {
+    let ptr = c.cast::<Instance<M>>();
+    if !registry().instances.remove(&handle::<M, _>(ptr)) {
+        return;
     }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `ptr` was in the registry (so it came from `Box::into_raw` in
+        // `instantiate` and was not freed), and removing it makes this the only release.
+        drop(unsafe { Box::from_raw(ptr) });
+    }));
 }
 
 /// `fmi2SetDebugLogging`: all categories when `nCategories == 0`, else the listed ones.
+///
+/// # Safety
+/// `categories` is NULL or valid for `n_categories` reads of NULL or NUL-terminated strings.
 pub unsafe fn set_debug_logging<M: FmuModel>(
     c: Fmi2Component,
     logging_on: Fmi2Boolean,
@@ -206,13 +291,15 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
             inst.logger.set_all(on);
             return Fmi2Status::Ok;
         }
-        let Some(names) = slice(categories, n_categories) else {
+        // SAFETY: NULL or valid for `n_categories` reads by the contract.
+        let Some(names) = (unsafe { slice(categories, n_categories) }) else {
             inst.logger.error("fmi2SetDebugLogging: categories is NULL");
             return Fmi2Status::Error;
         };
         let mut status = Fmi2Status::Ok;
         for &name in names {
-            match c_str(name) {
+            // SAFETY: each entry is NULL or NUL-terminated by the contract.
+            match unsafe { c_str(name) } {
                 Some(n) if inst.logger.set_category(&n, on) => {}
                 Some(n) => {
                     inst.logger
@@ -230,7 +317,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
 }
 
 /// `fmi2SetupExperiment`.
-pub unsafe fn setup_experiment<M: FmuModel>(
+pub fn setup_experiment<M: FmuModel>(
     c: Fmi2Component,
     _tolerance_defined: Fmi2Boolean,
     _tolerance: Fmi2Real,
@@ -247,29 +334,31 @@ pub unsafe fn setup_experiment<M: FmuModel>(
 }
 
 /// `fmi2EnterInitializationMode`.
-pub unsafe fn enter_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+pub fn enter_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2EnterInitializationMode", |inst| {
         inst.enter_initialization_mode()
     })
 }
 
 /// `fmi2ExitInitializationMode`.
-pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+pub fn exit_initialization_mode<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2ExitInitializationMode", |inst| {
         inst.exit_initialization_mode()
     })
 }
 
 /// `fmi2Terminate`.
-pub unsafe fn terminate<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+pub fn terminate<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2Terminate", |inst| inst.terminate())
 }
 
 /// `fmi2Reset`.
-pub unsafe fn reset<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+pub fn reset<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2Reset", |inst| inst.reset())
 }
 
+/// # Safety
+/// `vr` is NULL or valid for `nvr` reads, `value` NULL or valid for `nvr` writes.
 unsafe fn get_typed<M: FmuModel, T: FmiValue>(
     function: &str,
     c: Fmi2Component,
@@ -278,13 +367,16 @@ unsafe fn get_typed<M: FmuModel, T: FmiValue>(
     value: *mut T,
 ) -> Fmi2Status {
     with_instance::<M>(c, function, |inst| {
-        match (slice(vr, nvr), slice_mut(value, nvr)) {
+        // SAFETY: this function's contract.
+        match unsafe { (slice(vr, nvr), slice_mut(value, nvr)) } {
             (Some(vrs), Some(out)) => inst.get_values(function, vrs, |i, v| out[i] = v),
             _ => inst.fail(&format!("{function}: NULL array with nvr = {nvr}")),
         }
     })
 }
 
+/// # Safety
+/// `vr` and `value` are NULL or valid for `nvr` reads.
 unsafe fn set_typed<M: FmuModel, T: FmiValue>(
     function: &str,
     c: Fmi2Component,
@@ -293,7 +385,8 @@ unsafe fn set_typed<M: FmuModel, T: FmiValue>(
     value: *const T,
 ) -> Fmi2Status {
     with_instance::<M>(c, function, |inst| {
-        match (slice(vr, nvr), slice(value, nvr)) {
+        // SAFETY: this function's contract.
+        match unsafe { (slice(vr, nvr), slice(value, nvr)) } {
             (Some(vrs), Some(values)) => inst.set_values(function, vrs, |i| values[i]),
             _ => inst.fail(&format!("{function}: NULL array with nvr = {nvr}")),
         }
@@ -301,26 +394,37 @@ unsafe fn set_typed<M: FmuModel, T: FmiValue>(
 }
 
 /// `fmi2GetReal`.
+///
+/// # Safety
+/// `vr` is NULL or valid for `nvr` reads, `value` NULL or valid for `nvr` writes.
 pub unsafe fn get_real<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
-    get_typed::<M, f64>("fmi2GetReal", c, vr, nvr, value)
+    // SAFETY: the same contract.
+    unsafe { get_typed::<M, f64>("fmi2GetReal", c, vr, nvr, value) }
 }
 
 /// `fmi2GetInteger`.
+///
+/// # Safety
+/// `vr` is NULL or valid for `nvr` reads, `value` NULL or valid for `nvr` writes.
 pub unsafe fn get_integer<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *mut Fmi2Integer,
 ) -> Fmi2Status {
-    get_typed::<M, i32>("fmi2GetInteger", c, vr, nvr, value)
+    // SAFETY: the same contract.
+    unsafe { get_typed::<M, i32>("fmi2GetInteger", c, vr, nvr, value) }
 }
 
 /// `fmi2GetBoolean` (values 0/1 as `int`).
+///
+/// # Safety
+/// `vr` is NULL or valid for `nvr` reads, `value` NULL or valid for `nvr` writes.
 pub unsafe fn get_boolean<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -328,7 +432,8 @@ pub unsafe fn get_boolean<M: FmuModel>(
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetBoolean", |inst| {
-        match (slice(vr, nvr), slice_mut(value, nvr)) {
+        // SAFETY: this function's contract.
+        match unsafe { (slice(vr, nvr), slice_mut(value, nvr)) } {
             (Some(vrs), Some(out)) => inst.get_values("fmi2GetBoolean", vrs, |i, v: bool| {
                 out[i] = Fmi2Boolean::from(v)
             }),
@@ -338,6 +443,9 @@ pub unsafe fn get_boolean<M: FmuModel>(
 }
 
 /// `fmi2GetString`: this layer declares no String variables, so every reference is unknown.
+///
+/// # Safety
+/// `vr` is NULL or valid for `nvr` reads, `value` NULL or valid for `nvr` writes.
 pub unsafe fn get_string<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -348,7 +456,8 @@ pub unsafe fn get_string<M: FmuModel>(
         if let Err(s) = inst.check_state(Call::GetValues, "fmi2GetString") {
             return s;
         }
-        match (slice(vr, nvr), slice_mut(value, nvr)) {
+        // SAFETY: this function's contract.
+        match unsafe { (slice(vr, nvr), slice_mut(value, nvr)) } {
             (Some([]), _) => Fmi2Status::Ok,
             (Some([first, ..]), Some(_)) => {
                 inst.fail(&format!("fmi2GetString: unknown value reference {first}"))
@@ -359,26 +468,37 @@ pub unsafe fn get_string<M: FmuModel>(
 }
 
 /// `fmi2SetReal`.
+///
+/// # Safety
+/// `vr` and `value` are NULL or valid for `nvr` reads.
 pub unsafe fn set_real<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const Fmi2Real,
 ) -> Fmi2Status {
-    set_typed::<M, f64>("fmi2SetReal", c, vr, nvr, value)
+    // SAFETY: the same contract.
+    unsafe { set_typed::<M, f64>("fmi2SetReal", c, vr, nvr, value) }
 }
 
 /// `fmi2SetInteger`.
+///
+/// # Safety
+/// `vr` and `value` are NULL or valid for `nvr` reads.
 pub unsafe fn set_integer<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
-    set_typed::<M, i32>("fmi2SetInteger", c, vr, nvr, value)
+    // SAFETY: the same contract.
+    unsafe { set_typed::<M, i32>("fmi2SetInteger", c, vr, nvr, value) }
 }
 
 /// `fmi2SetBoolean` (any non-zero `int` is true).
+///
+/// # Safety
+/// `vr` and `value` are NULL or valid for `nvr` reads.
 pub unsafe fn set_boolean<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -386,7 +506,8 @@ pub unsafe fn set_boolean<M: FmuModel>(
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SetBoolean", |inst| {
-        match (slice(vr, nvr), slice(value, nvr)) {
+        // SAFETY: this function's contract.
+        match unsafe { (slice(vr, nvr), slice(value, nvr)) } {
             (Some(vrs), Some(values)) => {
                 inst.set_values("fmi2SetBoolean", vrs, |i| values[i] != FMI2_FALSE)
             }
@@ -396,6 +517,9 @@ pub unsafe fn set_boolean<M: FmuModel>(
 }
 
 /// `fmi2SetString`: no String variables, so every reference is unknown.
+///
+/// # Safety
+/// `vr` and `value` are NULL or valid for `nvr` reads.
 pub unsafe fn set_string<M: FmuModel>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -406,7 +530,8 @@ pub unsafe fn set_string<M: FmuModel>(
         if let Err(s) = inst.check_state(Call::SetValues, "fmi2SetString") {
             return s;
         }
-        match (slice(vr, nvr), slice(value, nvr)) {
+        // SAFETY: this function's contract.
+        match unsafe { (slice(vr, nvr), slice(value, nvr)) } {
             (Some([]), _) => Fmi2Status::Ok,
             (Some([first, ..]), Some(_)) => {
                 inst.fail(&format!("fmi2SetString: unknown value reference {first}"))
@@ -416,39 +541,76 @@ pub unsafe fn set_string<M: FmuModel>(
     })
 }
 
-unsafe fn saved_state<'a, M: FmuModel>(state: Fmi2FmuState) -> Option<&'a mut SavedState<M>> {
+/// The saved state behind `state`, if it is a live FMU state of model `M` (looked up in
+/// the registry, never read through).
+fn saved_state_ptr<M: FmuModel>(state: Fmi2FmuState) -> Option<*mut SavedState<M>> {
     let ptr = state.cast::<SavedState<M>>();
-    if ptr.is_null() || (*ptr).magic != SAVED_STATE_MAGIC {
-        return None;
-    }
-    Some(&mut *ptr)
+    registry()
+        .states
+        .contains(&handle::<M, _>(ptr))
+        .then_some(ptr)
 }
 
+/// The saved state behind `state`, borrowed for one call.
+///
+/// # Safety
+/// No other reference to that state may be live (FMI: no concurrent calls on it).
+unsafe fn saved_state<'a, M: FmuModel>(state: Fmi2FmuState) -> Option<&'a mut SavedState<M>> {
+    // SAFETY: a registered pointer came from `Box::into_raw` and has not been freed;
+    // exclusive by this function's contract.
+    saved_state_ptr::<M>(state).map(|ptr| unsafe { &mut *ptr })
+}
+
+/// Writes `saved` into `*slot`: over the state it holds if that is a live state of `M`,
+/// else into a new, registered one.
+///
+/// # Safety
+/// `slot` is non-NULL, aligned and valid for reads and writes of one pointer.
 unsafe fn store_state<M: FmuModel>(slot: *mut Fmi2FmuState, saved: SavedState<M>) {
-    match saved_state::<M>(*slot) {
-        Some(existing) => *existing = saved,
-        None => *slot = Box::into_raw(Box::new(saved)).cast(),
+    // SAFETY: `slot` is valid by this function's contract; the state it names is only
+    // used if registered (see `saved_state`).
+    unsafe {
+        match saved_state::<M>(*slot) {
+            Some(existing) => *existing = saved,
+            None => {
+                let ptr = Box::into_raw(Box::new(saved));
+                registry().states.insert(handle::<M, _>(ptr));
+                *slot = ptr.cast();
+            }
+        }
     }
+}
+
+/// Whether `slot` can be written as an `fmi2FMUstate*`: non-NULL and aligned.
+fn usable_slot(slot: *mut Fmi2FmuState) -> bool {
+    !slot.is_null() && slot.is_aligned()
 }
 
 /// `fmi2GetFMUstate`: saves the instance into `*fmu_state` (reused when it holds a state).
+///
+/// # Safety
+/// `fmu_state` is NULL or valid for reads and writes of one `fmi2FMUstate`.
 pub unsafe fn get_fmu_state<M: FmuModel>(
     c: Fmi2Component,
     fmu_state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetFMUstate", |inst| {
-        if fmu_state.is_null() {
+        if !usable_slot(fmu_state) {
             return inst.fail("fmi2GetFMUstate: FMUstate is NULL");
         }
-        store_state(fmu_state, inst.save_state());
+        // SAFETY: checked non-NULL and aligned; valid by the contract.
+        unsafe { store_state(fmu_state, inst.save_state()) };
         Fmi2Status::Ok
     })
 }
 
 /// `fmi2SetFMUstate`: continues from a state saved by this library.
-pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: Fmi2FmuState) -> Fmi2Status {
+// `fmu_state` is only dereferenced once found in the registry of live states.
+#[allow(clippy::not_unsafe_ptr_arg_deref)]
+pub fn set_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: Fmi2FmuState) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SetFMUstate", |inst| {
-        match saved_state::<M>(fmu_state) {
+        // SAFETY: registered states are only borrowed for the duration of one call.
+        match unsafe { saved_state::<M>(fmu_state) } {
             Some(saved) => {
                 inst.restore_state(saved);
                 Fmi2Status::Ok
@@ -459,39 +621,52 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, fmu_state: Fmi2FmuSta
 }
 
 /// `fmi2FreeFMUstate`: releases `*fmu_state` and sets it to NULL.
+///
+/// # Safety
+/// `fmu_state` is NULL or valid for reads and writes of one `fmi2FMUstate`.
 pub unsafe fn free_fmu_state<M: FmuModel>(
     c: Fmi2Component,
     fmu_state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2FreeFMUstate", |inst| {
-        if fmu_state.is_null() {
+        if !usable_slot(fmu_state) {
             return inst.fail("fmi2FreeFMUstate: FMUstate is NULL");
         }
-        if (*fmu_state).is_null() {
+        // SAFETY: checked non-NULL and aligned; valid by the contract.
+        let state = unsafe { *fmu_state };
+        if state.is_null() {
             return Fmi2Status::Ok;
         }
-        match saved_state::<M>(*fmu_state) {
-            Some(saved) => {
-                saved.magic = 0;
-                drop(Box::from_raw(saved as *mut SavedState<M>));
-                *fmu_state = null_mut();
-                Fmi2Status::Ok
-            }
-            None => inst.fail("fmi2FreeFMUstate: not an FMU state of this FMU"),
+        let ptr = state.cast::<SavedState<M>>();
+        if !registry().states.remove(&handle::<M, _>(ptr)) {
+            return inst.fail("fmi2FreeFMUstate: not an FMU state of this FMU");
         }
+        // SAFETY: it was registered (from `Box::into_raw`, not freed) and removing it
+        // makes this the only release; `fmu_state` is valid for a write (see above).
+        unsafe {
+            drop(Box::from_raw(ptr));
+            *fmu_state = null_mut();
+        }
+        Fmi2Status::Ok
     })
 }
 
 /// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// `size` is NULL or valid for one write.
 pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     c: Fmi2Component,
     fmu_state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SerializedFMUstateSize", |inst| {
-        match (saved_state::<M>(fmu_state), size.is_null()) {
+        // SAFETY: registered states are only borrowed for the duration of one call.
+        let saved = unsafe { saved_state::<M>(fmu_state) };
+        match (saved, size.is_null() || !size.is_aligned()) {
             (Some(saved), false) => {
-                *size = Instance::<M>::serialize(saved).len();
+                // SAFETY: checked non-NULL and aligned; valid by the contract.
+                unsafe { *size = Instance::<M>::serialize(saved).len() };
                 Fmi2Status::Ok
             }
             _ => inst.fail("fmi2SerializedFMUstateSize: invalid FMUstate or NULL size"),
@@ -500,6 +675,9 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
 }
 
 /// `fmi2SerializeFMUstate`: writes the versioned byte form into `serialized_state[..size]`.
+///
+/// # Safety
+/// `serialized_state` is NULL or valid for `size` writes.
 pub unsafe fn serialize_fmu_state<M: FmuModel>(
     c: Fmi2Component,
     fmu_state: Fmi2FmuState,
@@ -507,11 +685,13 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     size: usize,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SerializeFMUstate", |inst| {
-        let Some(saved) = saved_state::<M>(fmu_state) else {
+        // SAFETY: registered states are only borrowed for the duration of one call.
+        let Some(saved) = (unsafe { saved_state::<M>(fmu_state) }) else {
             return inst.fail("fmi2SerializeFMUstate: not an FMU state of this FMU");
         };
         let bytes = Instance::<M>::serialize(saved);
-        match slice_mut(serialized_state.cast::<u8>(), size) {
+        // SAFETY: NULL or valid for `size` writes by the contract.
+        match unsafe { slice_mut(serialized_state.cast::<u8>(), size) } {
             Some(out) if out.len() >= bytes.len() => {
                 out[..bytes.len()].copy_from_slice(&bytes);
                 Fmi2Status::Ok
@@ -525,6 +705,10 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
 }
 
 /// `fmi2DeSerializeFMUstate`: parses a serialized state into `*fmu_state`.
+///
+/// # Safety
+/// `serialized_state` is NULL or valid for `size` reads; `fmu_state` NULL or valid for
+/// reads and writes of one `fmi2FMUstate`.
 pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     c: Fmi2Component,
     serialized_state: *const Fmi2Byte,
@@ -532,15 +716,17 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     fmu_state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2DeSerializeFMUstate", |inst| {
-        let Some(bytes) = slice(serialized_state.cast::<u8>(), size) else {
+        // SAFETY: NULL or valid for `size` reads by the contract.
+        let Some(bytes) = (unsafe { slice(serialized_state.cast::<u8>(), size) }) else {
             return inst.fail("fmi2DeSerializeFMUstate: serializedState is NULL");
         };
-        if fmu_state.is_null() {
+        if !usable_slot(fmu_state) {
             return inst.fail("fmi2DeSerializeFMUstate: FMUstate is NULL");
         }
         match inst.deserialize(bytes) {
             Ok(saved) => {
-                store_state(fmu_state, saved);
+                // SAFETY: checked non-NULL and aligned; valid by the contract.
+                unsafe { store_state(fmu_state, saved) };
                 Fmi2Status::Ok
             }
             Err(e) => inst.fail(&format!("fmi2DeSerializeFMUstate: {e}")),
@@ -549,28 +735,28 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
 }
 
 /// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative="false"`).
-pub unsafe fn get_directional_derivative<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+pub fn get_directional_derivative<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetDirectionalDerivative", |inst| {
         inst.unsupported("fmi2GetDirectionalDerivative")
     })
 }
 
 /// `fmi2SetRealInputDerivatives`: not provided (`canInterpolateInputs="false"`).
-pub unsafe fn set_real_input_derivatives<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+pub fn set_real_input_derivatives<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2SetRealInputDerivatives", |inst| {
         inst.unsupported("fmi2SetRealInputDerivatives")
     })
 }
 
 /// `fmi2GetRealOutputDerivatives`: not provided (`maxOutputDerivativeOrder="0"`).
-pub unsafe fn get_real_output_derivatives<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+pub fn get_real_output_derivatives<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetRealOutputDerivatives", |inst| {
         inst.unsupported("fmi2GetRealOutputDerivatives")
     })
 }
 
 /// `fmi2DoStep`.
-pub unsafe fn do_step<M: FmuModel>(
+pub fn do_step<M: FmuModel>(
     c: Fmi2Component,
     current_communication_point: Fmi2Real,
     communication_step_size: Fmi2Real,
@@ -582,14 +768,14 @@ pub unsafe fn do_step<M: FmuModel>(
 }
 
 /// `fmi2CancelStep`: steps are synchronous, so there is never a step to cancel.
-pub unsafe fn cancel_step<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
+pub fn cancel_step<M: FmuModel>(c: Fmi2Component) -> Fmi2Status {
     with_instance::<M>(c, "fmi2CancelStep", |inst| {
         inst.unsupported("fmi2CancelStep (steps are synchronous)")
     })
 }
 
 /// `fmi2GetStatus`: only meaningful after `fmi2Pending`, which this FMU never returns.
-pub unsafe fn get_status<M: FmuModel>(
+pub fn get_status<M: FmuModel>(
     c: Fmi2Component,
     _kind: Fmi2StatusKind,
     _value: *mut Fmi2Status,
@@ -600,18 +786,22 @@ pub unsafe fn get_status<M: FmuModel>(
 }
 
 /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
+///
+/// # Safety
+/// `value` is NULL or valid for one write.
 pub unsafe fn get_real_status<M: FmuModel>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetRealStatus", |inst| {
-        if kind != FMI2_LAST_SUCCESSFUL_TIME || value.is_null() {
+        if kind != FMI2_LAST_SUCCESSFUL_TIME || value.is_null() || !value.is_aligned() {
             return inst.unsupported(&format!("fmi2GetRealStatus with kind {kind} or NULL value"));
         }
         match inst.last_successful_time() {
             Ok(t) => {
-                *value = t;
+                // SAFETY: checked non-NULL and aligned; valid by the contract.
+                unsafe { *value = t };
                 Fmi2Status::Ok
             }
             Err(s) => s,
@@ -620,7 +810,7 @@ pub unsafe fn get_real_status<M: FmuModel>(
 }
 
 /// `fmi2GetIntegerStatus`: no Integer status kind exists in FMI 2.0.
-pub unsafe fn get_integer_status<M: FmuModel>(
+pub fn get_integer_status<M: FmuModel>(
     c: Fmi2Component,
     _kind: Fmi2StatusKind,
     _value: *mut Fmi2Integer,
@@ -631,20 +821,24 @@ pub unsafe fn get_integer_status<M: FmuModel>(
 }
 
 /// `fmi2GetBooleanStatus(fmi2Terminated)`: always false.
+///
+/// # Safety
+/// `value` is NULL or valid for one write.
 pub unsafe fn get_boolean_status<M: FmuModel>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     with_instance::<M>(c, "fmi2GetBooleanStatus", |inst| {
-        if kind != FMI2_TERMINATED || value.is_null() {
+        if kind != FMI2_TERMINATED || value.is_null() || !value.is_aligned() {
             return inst.unsupported(&format!(
                 "fmi2GetBooleanStatus with kind {kind} or NULL value"
             ));
         }
         match inst.terminated_status() {
             Ok(t) => {
-                *value = Fmi2Boolean::from(t);
+                // SAFETY: checked non-NULL and aligned; valid by the contract.
+                unsafe { *value = Fmi2Boolean::from(t) };
                 Fmi2Status::Ok
             }
             Err(s) => s,
@@ -653,7 +847,7 @@ pub unsafe fn get_boolean_status<M: FmuModel>(
 }
 
 /// `fmi2GetStringStatus(fmi2PendingStatus)`: there is never a pending step.
-pub unsafe fn get_string_status<M: FmuModel>(
+pub fn get_string_status<M: FmuModel>(
     c: Fmi2Component,
     _kind: Fmi2StatusKind,
     _value: *mut Fmi2String,

@@ -6,7 +6,7 @@
 macro_rules! export_fmi2 {
     ($model:ty) => {
         mod fmi2_exports {
-            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            #![allow(non_snake_case)]
             use super::*;
             use $crate::entry_points as ep;
             use $crate::fmi2_types::*;
@@ -23,6 +23,9 @@ macro_rules! export_fmi2 {
                 ep::get_version()
             }
             /// FMI 2.0 `fmi2SetDebugLogging`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2SetDebugLogging`, as documented on [`ep::set_debug_logging`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetDebugLogging(
                 c: Fmi2Component,
@@ -30,9 +33,13 @@ macro_rules! export_fmi2 {
                 n_categories: usize,
                 categories: *const Fmi2String,
             ) -> Fmi2Status {
-                ep::set_debug_logging::<M>(c, logging_on, n_categories, categories)
+                // SAFETY: the caller upholds `fmi2SetDebugLogging`'s FMI contract, which is `ep::set_debug_logging`'s.
+                unsafe { ep::set_debug_logging::<M>(c, logging_on, n_categories, categories) }
             }
             /// FMI 2.0 `fmi2Instantiate`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2Instantiate`, as documented on [`ep::instantiate`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
                 instance_name: Fmi2String,
@@ -43,24 +50,27 @@ macro_rules! export_fmi2 {
                 visible: Fmi2Boolean,
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
-                ep::instantiate::<M>(
-                    instance_name,
-                    fmu_type,
-                    fmu_guid,
-                    fmu_resource_location,
-                    functions,
-                    visible,
-                    logging_on,
-                )
+                // SAFETY: the caller upholds `fmi2Instantiate`'s FMI contract, which is `ep::instantiate`'s.
+                unsafe {
+                    ep::instantiate::<M>(
+                        instance_name,
+                        fmu_type,
+                        fmu_guid,
+                        fmu_resource_location,
+                        functions,
+                        visible,
+                        logging_on,
+                    )
+                }
             }
             /// FMI 2.0 `fmi2FreeInstance`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+            pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
                 ep::free_instance::<M>(c)
             }
             /// FMI 2.0 `fmi2SetupExperiment`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
+            pub extern "C" fn fmi2SetupExperiment(
                 c: Fmi2Component,
                 tolerance_defined: Fmi2Boolean,
                 tolerance: Fmi2Real,
@@ -79,25 +89,28 @@ macro_rules! export_fmi2 {
             }
             /// FMI 2.0 `fmi2EnterInitializationMode`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+            pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
                 ep::enter_initialization_mode::<M>(c)
             }
             /// FMI 2.0 `fmi2ExitInitializationMode`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+            pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
                 ep::exit_initialization_mode::<M>(c)
             }
             /// FMI 2.0 `fmi2Terminate`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+            pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
                 ep::terminate::<M>(c)
             }
             /// FMI 2.0 `fmi2Reset`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+            pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
                 ep::reset::<M>(c)
             }
             /// FMI 2.0 `fmi2GetReal`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2GetReal`, as documented on [`ep::get_real`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(
                 c: Fmi2Component,
@@ -105,9 +118,13 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2Real,
             ) -> Fmi2Status {
-                ep::get_real::<M>(c, vr, nvr, value)
+                // SAFETY: the caller upholds `fmi2GetReal`'s FMI contract, which is `ep::get_real`'s.
+                unsafe { ep::get_real::<M>(c, vr, nvr, value) }
             }
             /// FMI 2.0 `fmi2GetInteger`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2GetInteger`, as documented on [`ep::get_integer`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(
                 c: Fmi2Component,
@@ -115,9 +132,13 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2Integer,
             ) -> Fmi2Status {
-                ep::get_integer::<M>(c, vr, nvr, value)
+                // SAFETY: the caller upholds `fmi2GetInteger`'s FMI contract, which is `ep::get_integer`'s.
+                unsafe { ep::get_integer::<M>(c, vr, nvr, value) }
             }
             /// FMI 2.0 `fmi2GetBoolean`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2GetBoolean`, as documented on [`ep::get_boolean`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(
                 c: Fmi2Component,
@@ -125,9 +146,13 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                ep::get_boolean::<M>(c, vr, nvr, value)
+                // SAFETY: the caller upholds `fmi2GetBoolean`'s FMI contract, which is `ep::get_boolean`'s.
+                unsafe { ep::get_boolean::<M>(c, vr, nvr, value) }
             }
             /// FMI 2.0 `fmi2GetString`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2GetString`, as documented on [`ep::get_string`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(
                 c: Fmi2Component,
@@ -135,9 +160,13 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut Fmi2String,
             ) -> Fmi2Status {
-                ep::get_string::<M>(c, vr, nvr, value)
+                // SAFETY: the caller upholds `fmi2GetString`'s FMI contract, which is `ep::get_string`'s.
+                unsafe { ep::get_string::<M>(c, vr, nvr, value) }
             }
             /// FMI 2.0 `fmi2SetReal`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2SetReal`, as documented on [`ep::set_real`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
                 c: Fmi2Component,
@@ -145,9 +174,13 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2Real,
             ) -> Fmi2Status {
-                ep::set_real::<M>(c, vr, nvr, value)
+                // SAFETY: the caller upholds `fmi2SetReal`'s FMI contract, which is `ep::set_real`'s.
+                unsafe { ep::set_real::<M>(c, vr, nvr, value) }
             }
             /// FMI 2.0 `fmi2SetInteger`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2SetInteger`, as documented on [`ep::set_integer`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(
                 c: Fmi2Component,
@@ -155,9 +188,13 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2Integer,
             ) -> Fmi2Status {
-                ep::set_integer::<M>(c, vr, nvr, value)
+                // SAFETY: the caller upholds `fmi2SetInteger`'s FMI contract, which is `ep::set_integer`'s.
+                unsafe { ep::set_integer::<M>(c, vr, nvr, value) }
             }
             /// FMI 2.0 `fmi2SetBoolean`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2SetBoolean`, as documented on [`ep::set_boolean`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(
                 c: Fmi2Component,
@@ -165,9 +202,13 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2Boolean,
             ) -> Fmi2Status {
-                ep::set_boolean::<M>(c, vr, nvr, value)
+                // SAFETY: the caller upholds `fmi2SetBoolean`'s FMI contract, which is `ep::set_boolean`'s.
+                unsafe { ep::set_boolean::<M>(c, vr, nvr, value) }
             }
             /// FMI 2.0 `fmi2SetString`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2SetString`, as documented on [`ep::set_string`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(
                 c: Fmi2Component,
@@ -175,42 +216,58 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const Fmi2String,
             ) -> Fmi2Status {
-                ep::set_string::<M>(c, vr, nvr, value)
+                // SAFETY: the caller upholds `fmi2SetString`'s FMI contract, which is `ep::set_string`'s.
+                unsafe { ep::set_string::<M>(c, vr, nvr, value) }
             }
             /// FMI 2.0 `fmi2GetFMUstate`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2GetFMUstate`, as documented on [`ep::get_fmu_state`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(
                 c: Fmi2Component,
                 fmu_state: *mut Fmi2FmuState,
             ) -> Fmi2Status {
-                ep::get_fmu_state::<M>(c, fmu_state)
+                // SAFETY: the caller upholds `fmi2GetFMUstate`'s FMI contract, which is `ep::get_fmu_state`'s.
+                unsafe { ep::get_fmu_state::<M>(c, fmu_state) }
             }
             /// FMI 2.0 `fmi2SetFMUstate`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
+            pub extern "C" fn fmi2SetFMUstate(
                 c: Fmi2Component,
                 fmu_state: Fmi2FmuState,
             ) -> Fmi2Status {
                 ep::set_fmu_state::<M>(c, fmu_state)
             }
             /// FMI 2.0 `fmi2FreeFMUstate`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2FreeFMUstate`, as documented on [`ep::free_fmu_state`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
                 c: Fmi2Component,
                 fmu_state: *mut Fmi2FmuState,
             ) -> Fmi2Status {
-                ep::free_fmu_state::<M>(c, fmu_state)
+                // SAFETY: the caller upholds `fmi2FreeFMUstate`'s FMI contract, which is `ep::free_fmu_state`'s.
+                unsafe { ep::free_fmu_state::<M>(c, fmu_state) }
             }
             /// FMI 2.0 `fmi2SerializedFMUstateSize`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2SerializedFMUstateSize`, as documented on [`ep::serialized_fmu_state_size`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: Fmi2Component,
                 fmu_state: Fmi2FmuState,
                 size: *mut usize,
             ) -> Fmi2Status {
-                ep::serialized_fmu_state_size::<M>(c, fmu_state, size)
+                // SAFETY: the caller upholds `fmi2SerializedFMUstateSize`'s FMI contract, which is `ep::serialized_fmu_state_size`'s.
+                unsafe { ep::serialized_fmu_state_size::<M>(c, fmu_state, size) }
             }
             /// FMI 2.0 `fmi2SerializeFMUstate`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2SerializeFMUstate`, as documented on [`ep::serialize_fmu_state`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: Fmi2Component,
@@ -218,9 +275,13 @@ macro_rules! export_fmi2 {
                 serialized_state: *mut Fmi2Byte,
                 size: usize,
             ) -> Fmi2Status {
-                ep::serialize_fmu_state::<M>(c, fmu_state, serialized_state, size)
+                // SAFETY: the caller upholds `fmi2SerializeFMUstate`'s FMI contract, which is `ep::serialize_fmu_state`'s.
+                unsafe { ep::serialize_fmu_state::<M>(c, fmu_state, serialized_state, size) }
             }
             /// FMI 2.0 `fmi2DeSerializeFMUstate`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2DeSerializeFMUstate`, as documented on [`ep::deserialize_fmu_state`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: Fmi2Component,
@@ -228,11 +289,12 @@ macro_rules! export_fmi2 {
                 size: usize,
                 fmu_state: *mut Fmi2FmuState,
             ) -> Fmi2Status {
-                ep::deserialize_fmu_state::<M>(c, serialized_state, size, fmu_state)
+                // SAFETY: the caller upholds `fmi2DeSerializeFMUstate`'s FMI contract, which is `ep::deserialize_fmu_state`'s.
+                unsafe { ep::deserialize_fmu_state::<M>(c, serialized_state, size, fmu_state) }
             }
             /// FMI 2.0 `fmi2GetDirectionalDerivative`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+            pub extern "C" fn fmi2GetDirectionalDerivative(
                 c: Fmi2Component,
                 _v_unknown_ref: *const Fmi2ValueReference,
                 _n_unknown: usize,
@@ -245,7 +307,7 @@ macro_rules! export_fmi2 {
             }
             /// FMI 2.0 `fmi2SetRealInputDerivatives`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+            pub extern "C" fn fmi2SetRealInputDerivatives(
                 c: Fmi2Component,
                 _vr: *const Fmi2ValueReference,
                 _nvr: usize,
@@ -256,7 +318,7 @@ macro_rules! export_fmi2 {
             }
             /// FMI 2.0 `fmi2GetRealOutputDerivatives`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+            pub extern "C" fn fmi2GetRealOutputDerivatives(
                 c: Fmi2Component,
                 _vr: *const Fmi2ValueReference,
                 _nvr: usize,
@@ -267,7 +329,7 @@ macro_rules! export_fmi2 {
             }
             /// FMI 2.0 `fmi2DoStep`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(
+            pub extern "C" fn fmi2DoStep(
                 c: Fmi2Component,
                 current_communication_point: Fmi2Real,
                 communication_step_size: Fmi2Real,
@@ -282,12 +344,12 @@ macro_rules! export_fmi2 {
             }
             /// FMI 2.0 `fmi2CancelStep`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+            pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
                 ep::cancel_step::<M>(c)
             }
             /// FMI 2.0 `fmi2GetStatus`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
+            pub extern "C" fn fmi2GetStatus(
                 c: Fmi2Component,
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2Status,
@@ -295,17 +357,21 @@ macro_rules! export_fmi2 {
                 ep::get_status::<M>(c, kind, value)
             }
             /// FMI 2.0 `fmi2GetRealStatus`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2GetRealStatus`, as documented on [`ep::get_real_status`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
                 c: Fmi2Component,
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2Real,
             ) -> Fmi2Status {
-                ep::get_real_status::<M>(c, kind, value)
+                // SAFETY: the caller upholds `fmi2GetRealStatus`'s FMI contract, which is `ep::get_real_status`'s.
+                unsafe { ep::get_real_status::<M>(c, kind, value) }
             }
             /// FMI 2.0 `fmi2GetIntegerStatus`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+            pub extern "C" fn fmi2GetIntegerStatus(
                 c: Fmi2Component,
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2Integer,
@@ -313,17 +379,21 @@ macro_rules! export_fmi2 {
                 ep::get_integer_status::<M>(c, kind, value)
             }
             /// FMI 2.0 `fmi2GetBooleanStatus`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of `fmi2GetBooleanStatus`, as documented on [`ep::get_boolean_status`].
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
                 c: Fmi2Component,
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                ep::get_boolean_status::<M>(c, kind, value)
+                // SAFETY: the caller upholds `fmi2GetBooleanStatus`'s FMI contract, which is `ep::get_boolean_status`'s.
+                unsafe { ep::get_boolean_status::<M>(c, kind, value) }
             }
             /// FMI 2.0 `fmi2GetStringStatus`.
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
+            pub extern "C" fn fmi2GetStringStatus(
                 c: Fmi2Component,
                 kind: Fmi2StatusKind,
                 value: *mut Fmi2String,

@@ -11,11 +11,6 @@ use crate::variable::{
 };
 use std::path::PathBuf;
 
-/// Tag at the start of every live instance, checked on each call.
-pub const INSTANCE_MAGIC: u64 = 0x5254_5343_464d_5549;
-/// Tag at the start of every saved FMU state.
-pub const SAVED_STATE_MAGIC: u64 = 0x5254_5343_464d_5553;
-
 /// A value of one base type passed to `set_values`.
 pub trait FmiValue: Copy {
     /// The base type.
@@ -94,9 +89,7 @@ impl FmiValue for bool {
 
 /// What `fmi2GetFMUstate` saves: everything needed to continue exactly from this point.
 #[derive(Clone, Debug)]
-#[repr(C)]
 pub struct SavedState<M: FmuModel> {
-    pub(crate) magic: u64,
     time: f64,
     machine_state: MachineState,
     outputs_stale: bool,
@@ -104,10 +97,9 @@ pub struct SavedState<M: FmuModel> {
     model: M,
 }
 
-/// A live FMU instance (what an `fmi2Component` points to).
-#[repr(C)]
+/// A live FMU instance (what an `fmi2Component` points to; entry points find it in the
+/// registry of live instances, never by reading through the pointer).
 pub struct Instance<M: FmuModel> {
-    pub(crate) magic: u64,
     /// The importer's logger.
     pub logger: Logger,
     state: MachineState,
@@ -149,7 +141,6 @@ impl<M: FmuModel> Instance<M> {
     /// A new instance with start values, in state Instantiated.
     pub fn new(logger: Logger, resource_dir: Option<PathBuf>) -> Self {
         Instance {
-            magic: INSTANCE_MAGIC,
             logger,
             state: MachineState::Instantiated,
             model: M::new(),
@@ -428,7 +419,6 @@ impl<M: FmuModel> Instance<M> {
     /// `fmi2GetFMUstate`: a copy of everything that determines the continuation.
     pub fn save_state(&self) -> SavedState<M> {
         SavedState {
-            magic: SAVED_STATE_MAGIC,
             time: self.time,
             machine_state: self.state,
             outputs_stale: self.outputs_stale,
@@ -469,7 +459,6 @@ impl<M: FmuModel> Instance<M> {
             .read_state(&snapshot.model_state)
             .map_err(|e| e.to_string())?;
         Ok(SavedState {
-            magic: SAVED_STATE_MAGIC,
             time: snapshot.time,
             machine_state: snapshot.machine_state,
             outputs_stale: snapshot.outputs_stale,

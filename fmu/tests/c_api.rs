@@ -89,8 +89,8 @@ fn step_integrates_exactly_and_counts() {
         trace[9][0]
     );
     let mut steps = 0;
-    // SAFETY: one-element arrays on a live instance.
     assert_eq!(
+        // SAFETY: one-element arrays on a live instance.
         unsafe { (inst.api.get_integer)(inst.component, &STEPS, 1, &mut steps) },
         Fmi2Status::Ok
     );
@@ -133,8 +133,8 @@ fn disabled_boolean_parameter_freezes_the_output() {
     let inst = TestInstance::new(&library, "bool", &guid()).unwrap();
     inst.initialize(&[]).unwrap();
     let off: Fmi2Boolean = FMI2_FALSE;
-    // SAFETY: one-element arrays on a live instance.
     assert_eq!(
+        // SAFETY: one-element arrays on a live instance.
         unsafe { (inst.api.set_boolean)(inst.component, &ENABLED, 1, &off) },
         Fmi2Status::Ok,
         "{:?}",
@@ -165,4 +165,95 @@ fn a_panic_in_the_model_becomes_a_logged_error() {
         inst.run(0.0, 0.001, 3, &[(U, 1.0)], &[Y]).map(|t| t.len()),
         Ok(3)
     );
+}
+
+/// Every function taking an `fmi2Component` on `c`, with valid other arguments: all must
+/// return fmi2Error (or, for fmi2FreeInstance, do nothing) without touching `c`.
+fn assert_handle_rejected(
+    api: &conformance::Fmi2Api,
+    c: fmu::fmi2_types::Fmi2Component,
+    what: &str,
+) {
+    use fmu::fmi2_types::Fmi2FmuState;
+    let vr = [U];
+    let mut real = [0.0];
+    let mut integer = [0];
+    let mut boolean: [Fmi2Boolean; 1] = [0];
+    let mut state: Fmi2FmuState = std::ptr::null_mut();
+    let mut size = 0usize;
+    let mut bytes = [0u8; 16];
+    // SAFETY: every array argument is valid for the length passed; `c` itself is never
+    // dereferenced by the layer (registry lookup), which is what this checks.
+    let statuses = unsafe {
+        [
+            (api.setup_experiment)(c, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0),
+            (api.enter_initialization_mode)(c),
+            (api.exit_initialization_mode)(c),
+            (api.terminate)(c),
+            (api.reset)(c),
+            (api.get_real)(c, vr.as_ptr(), 1, real.as_mut_ptr()),
+            (api.set_real)(c, vr.as_ptr(), 1, real.as_ptr()),
+            (api.get_integer)(c, vr.as_ptr(), 1, integer.as_mut_ptr()),
+            (api.get_boolean)(c, vr.as_ptr(), 1, boolean.as_mut_ptr()),
+            (api.set_boolean)(c, vr.as_ptr(), 1, boolean.as_ptr()),
+            (api.do_step)(c, 0.0, 0.001, 1),
+            (api.set_debug_logging)(c, 1, 0, std::ptr::null()),
+            (api.get_fmu_state)(c, &mut state),
+            (api.set_fmu_state)(c, state),
+            (api.free_fmu_state)(c, &mut state),
+            (api.serialized_fmu_state_size)(c, state, &mut size),
+            (api.serialize_fmu_state)(c, state, bytes.as_mut_ptr().cast(), bytes.len()),
+            (api.deserialize_fmu_state)(c, bytes.as_ptr().cast(), bytes.len(), &mut state),
+        ]
+    };
+    for (i, status) in statuses.iter().enumerate() {
+        assert_eq!(
+            *status,
+            Fmi2Status::Error,
+            "{what}: call {i} returned {status:?}"
+        );
+    }
+    assert!(state.is_null(), "{what}: an FMU state was created");
+    // SAFETY: as above; a handle not in the registry is ignored.
+    unsafe { (api.free_instance)(c) };
+}
+
+#[test]
+fn foreign_and_freed_handles_are_rejected_without_being_read() {
+    let library = library();
+    // A foreign block that starts with the tag the layer used to trust (0x5254_5343_464d_5549,
+    // the former INSTANCE_MAGIC) followed by garbage: reading it as an instance is UB.
+    let mut foreign = vec![0xA5u64; 64];
+    foreign[0] = 0x5254_5343_464d_5549;
+    assert_handle_rejected(&library.api, foreign.as_mut_ptr().cast(), "foreign pointer");
+    assert!(
+        foreign[1..].iter().all(|w| *w == 0xA5),
+        "the foreign block was written"
+    );
+    // A pointer into a live instance (not its start) is not an instance either.
+    let live = TestInstance::new(&library, "live", &guid()).unwrap();
+    let inside = live.component.cast::<u8>().wrapping_add(8).cast();
+    assert_handle_rejected(&library.api, inside, "interior pointer");
+    // A freed instance, and its double free.
+    let (_sink, callbacks) = conformance::callbacks_with_sink();
+    let guid = std::ffi::CString::new(guid()).unwrap();
+    // SAFETY: valid strings and callbacks that outlive the instance.
+    let freed = unsafe {
+        (library.api.instantiate)(
+            c"freed".as_ptr(),
+            fmu::fmi2_types::FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &*callbacks,
+            FMI2_FALSE,
+            FMI2_FALSE,
+        )
+    };
+    assert!(!freed.is_null());
+    // SAFETY: a live instance, freed once here.
+    unsafe { (library.api.free_instance)(freed) };
+    assert_handle_rejected(&library.api, freed, "freed pointer");
+    // The live instance is unaffected by all of this.
+    live.initialize(&[]).unwrap();
+    assert_eq!(live.do_step(0.0, 0.001), Fmi2Status::Ok);
 }

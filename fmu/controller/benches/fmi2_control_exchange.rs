@@ -55,13 +55,15 @@ fn communication_point(c: &mut Criterion) {
     let step = 1e-3;
     let api = instance.api;
     let component = instance.component;
-    // SAFETY (all three): live component, arrays of the stated lengths.
+    // SAFETY: live component, arrays of the stated lengths (also for `get` and `do_step`).
     let set = |values: &[f64]| unsafe {
         (api.set_real)(component, inputs.as_ptr(), inputs.len(), values.as_ptr())
     };
+    // SAFETY: live component, `outputs` and `out` of the same length.
     let get = |out: &mut [f64]| unsafe {
         (api.get_real)(component, outputs.as_ptr(), outputs.len(), out.as_mut_ptr())
     };
+    // SAFETY: live component.
     let do_step = |time: f64| unsafe { (api.do_step)(component, time, step, 1) };
     c.bench_function("fmi2_set_inputs_get_outputs_do_step_default_robot", |b| {
         b.iter(|| {
