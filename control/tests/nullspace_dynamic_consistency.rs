@@ -135,7 +135,8 @@ fn posture_moves_while_end_effector_holds_on_4r() {
         3.0,
     );
     println!("4R posture: end-effector drift {drift:.3e} m, posture moved {moved:.3} rad");
-    assert!(drift <= 1e-4);
+    // docs/control.md: 4.9e-11 m.
+    assert!(drift <= 4e-10);
     assert!(moved > 0.05);
 }
 
@@ -169,6 +170,7 @@ fn posture_moves_while_end_effector_holds_on_arm7() {
         3.0,
     );
     println!("arm7 posture: end-effector drift {drift:.3e} m, posture moved {moved:.3} rad");
-    assert!(drift <= 1e-4);
+    // docs/control.md: 1.2e-13 m.
+    assert!(drift <= 1e-12);
     assert!(moved > 0.05);
 }

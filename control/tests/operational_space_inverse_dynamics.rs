@@ -117,7 +117,9 @@ fn two_link_position_error_follows_linear_dynamics() {
         "2R OSID: max deviation from analytic response {:.3e} (every stage), {:.3e} (1 kHz ZOH) of e0",
         every_stage.position_deviation, held.position_deviation
     );
-    assert!(every_stage.position_deviation <= 5e-3);
+    // docs/control.md: 9.7e-11 (every stage), 2.0e-3 (1 kHz zero-order hold).
+    assert!(every_stage.position_deviation <= 5e-10);
+    assert!(held.position_deviation <= 4e-3);
 }
 
 #[test]
@@ -146,7 +148,9 @@ fn redundant_planar_pose_error_follows_linear_dynamics() {
         "4R OSID: max deviation {:.3e} (every stage), {:.3e} (1 kHz ZOH) of e0",
         every_stage.position_deviation, held.position_deviation
     );
-    assert!(every_stage.position_deviation <= 5e-3);
+    // docs/control.md: 3.8e-10 (every stage), 1.8e-3 (1 kHz zero-order hold).
+    assert!(every_stage.position_deviation <= 2e-9);
+    assert!(held.position_deviation <= 4e-3);
     assert!(every_stage.orientation_monotone);
     assert!(every_stage.final_orientation_error < 1e-3 * 0.5);
 }
@@ -183,9 +187,11 @@ fn arm7_pose_error_follows_linear_dynamics() {
         "arm7 OSID: max deviation {:.3e} (every stage), {:.3e} (1 kHz ZOH) of e0; final orientation error {:.2e} rad",
         every_stage.position_deviation, held.position_deviation, every_stage.final_orientation_error
     );
-    assert!(every_stage.position_deviation <= 5e-3);
+    // docs/control.md: 8.2e-11 (every stage), 2.0e-3 (1 kHz zero-order hold), 1.3e-6 rad.
+    assert!(every_stage.position_deviation <= 5e-10);
+    assert!(held.position_deviation <= 4e-3);
     assert!(every_stage.orientation_monotone);
-    assert!(every_stage.final_orientation_error < 1e-3 * dphi.norm());
+    assert!(every_stage.final_orientation_error < 1e-5);
 }
 
 #[test]
@@ -210,8 +216,9 @@ fn generated_planar_models_follow_linear_dynamics() {
         "generated two_link / planar_4dof OSID: max deviation {:.3e} / {:.3e} of e0",
         two.position_deviation, four.position_deviation
     );
-    assert!(two.position_deviation <= 5e-3);
-    assert!(four.position_deviation <= 5e-3);
+    // docs/control.md: 9.7e-11 / 3.1e-9.
+    assert!(two.position_deviation <= 5e-10);
+    assert!(four.position_deviation <= 2e-8);
     assert!(four.orientation_monotone);
 }
 
@@ -234,7 +241,8 @@ fn arm7_resolved_acceleration_gives_the_same_linear_error_dynamics() {
         "arm7 resolved acceleration: max deviation {:.3e} of e0",
         outcome.position_deviation
     );
-    assert!(outcome.position_deviation <= 5e-3);
+    // docs/control.md: 1.0e-10.
+    assert!(outcome.position_deviation <= 5e-10);
     assert!(outcome.orientation_monotone);
 }
 

@@ -87,7 +87,8 @@ fn stretching_through_elbow_singularity_keeps_torque_bounded_and_recovers() {
     assert!(min_sigma < 0.02, "the path must reach the singularity");
     // Gravity alone needs up to (1.5·1 + 1·1.8)·9.81 ≈ 32 N·m at full stretch.
     assert!(max_torque < 100.0);
-    assert!(settled < 1e-4);
+    // docs/control.md: 5.7e-11 m.
+    assert!(settled < 5e-10);
 }
 
 /// The undamped OSID law written out independently: Λ by explicit inversion.
@@ -261,7 +262,8 @@ fn arm7_stretching_through_elbow_singularity_keeps_torque_bounded_and_recovers()
     );
     assert!(min_sigma < 0.05, "the path must approach the singularity");
     assert!(max_torque < 150.0);
-    assert!(settled < 1e-3);
+    // docs/control.md: 6.7e-15 m.
+    assert!(settled < 6e-14);
 }
 
 /// The undamped full-pose OSID law for the 7-DOF arm, written out independently.

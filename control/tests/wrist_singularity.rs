@@ -171,7 +171,8 @@ fn arm7_path_through_wrist_singularity_keeps_torque_bounded_and_recovers() {
     assert!(damped.min_sigma < 0.01, "σ_min must be reported small");
     assert!(damped.worst_sigma_ratio < 1.01);
     assert!(damped.max_torque < 100.0);
-    assert!(damped.settled < 1e-4);
+    // docs/control.md: 8.3e-13 after recovery.
+    assert!(damped.settled < 5e-12);
     // The damping is engaged: it trades tracking accuracy near the singularity.
     assert!(damped.max_error_in_damped_region > 2.0 * undamped.max_error_in_damped_region);
 }
