@@ -7,7 +7,7 @@ implementation of the law reaches. The law (lecture notes, operational space inv
 dynamics):
     a* = a_d + K_D (v_d − J q̇) + K_P e − J̇q̇,   Λ = (J M⁻¹ Jᵀ)⁻¹,
     τ = Jᵀ Λ a* + (I − Jᵀ J̄ᵀ) τ₀ + c + g,  J̄ = M⁻¹ Jᵀ Λ,  τ₀ = K_q (q₀ − q) − K_q̇ q̇,
-with e = (p_d − p, 2·sgn(η)·vec(quat_d ⊗ quat⁻¹)).
+with e = (p_d − p, log(R_d Rᵀ)) (the rotation vector of the error rotation).
 """
 
 from __future__ import annotations
@@ -19,7 +19,6 @@ import pinocchio as pin
 
 from pinocchio_oracle import PinocchioChain
 from references import TaskReference
-from rotations import quaternion_multiply
 
 
 def quaternion_of(rotation: np.ndarray) -> np.ndarray:
@@ -29,15 +28,25 @@ def quaternion_of(rotation: np.ndarray) -> np.ndarray:
 
 
 def pose_error(reference: TaskReference, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
-    """e = (p_d − p, 2·sgn(η)·vec(quat_d ⊗ quat⁻¹)), the error in the base frame."""
-    quaternion = quaternion_of(rotation)
-    relative = quaternion_multiply(reference.quaternion, np.array([quaternion[0], *(-quaternion[1:])]))
-    return np.concatenate([reference.position - position, 2.0 * np.sign(relative[0] or 1.0) * relative[1:]])
+    """e = (p_d − p, log(R_d Rᵀ)), the error in the base frame: the orientation part is the
+    rotation vector θk of the error rotation (docs/control.md, the controller's law), by
+    Pinocchio's log3."""
+    w, x, y, z = np.asarray(reference.quaternion, float) / np.linalg.norm(reference.quaternion)
+    desired_rotation = pin.Quaternion(w, x, y, z).toRotationMatrix()
+    return np.concatenate([reference.position - position, pin.log3(desired_rotation @ rotation.T)])
 
 
-def osid_torque(oracle: PinocchioChain, q, dq, reference: TaskReference, kp: float, kd: float,
-                posture: np.ndarray, kp_null: float = 10.0, kd_null: float = 5.0) -> np.ndarray:
-    """τ of operational-space inverse dynamics with a dynamically consistent posture task."""
+def osid_torque(oracle: PinocchioChain, q, dq, reference: TaskReference, kp, kd,
+                posture: np.ndarray, kp_null: float = 10.0, kd_null: float = 5.0,
+                coriolis_in_task_space: bool = False) -> np.ndarray:
+    """τ of operational-space inverse dynamics with a dynamically consistent posture task.
+
+    `kp`, `kd`: scalars or per-axis 6-vectors. With `coriolis_in_task_space` the law is the
+    controller's law 4 as docs/control.md writes it (Khatib's form): F = Λ a* + μ with
+    μ = Λ(J M⁻¹ c − J̇q̇), τ = Jᵀ F + (I − Jᵀ J̄ᵀ) τ₀ + g — c enters only through μ;
+    otherwise c is compensated in full, τ = Jᵀ Λ (a* − J̇q̇) + (I − Jᵀ J̄ᵀ) τ₀ + c + g. The two
+    differ by the nullspace component of c only, so the task-space error dynamics agree.
+    """
     terms = oracle.terms(q, dq)
     jacobian, mass = terms.jacobian, terms.mass_matrix
     error = pose_error(reference, terms.position, terms.rotation)
@@ -47,12 +56,25 @@ def osid_torque(oracle: PinocchioChain, q, dq, reference: TaskReference, kp: flo
     consistent_inverse = mass_inverse @ jacobian.T @ task_inertia
     projector = np.eye(oracle.dof) - jacobian.T @ consistent_inverse.T
     posture_torque = kp_null * (posture - q) - kd_null * dq
+    if coriolis_in_task_space:
+        mu = task_inertia @ (jacobian @ mass_inverse @ terms.coriolis)
+        return jacobian.T @ (task_inertia @ command + mu) + projector @ posture_torque + terms.gravity
     return jacobian.T @ task_inertia @ command + projector @ posture_torque + terms.coriolis + terms.gravity
 
 
+# A controller of the loop: (t, q, q̇, reference at t) → τ, held over the step.
+Controller = Callable[[float, np.ndarray, np.ndarray, TaskReference], np.ndarray]
+
+
 def simulate_reference(oracle: PinocchioChain, reference: Callable[[float], TaskReference], q0, duration: float,
-                       step: float = 1e-3, integrator_step: float = 1e-4, kp: float = 400.0):
-    """Closed-loop samples: time, q, tip position and quaternion, reference position and quaternion, τ."""
+                       step: float = 1e-3, integrator_step: float = 1e-4, kp: float = 400.0,
+                       controller: Controller | None = None):
+    """Closed-loop samples: time, q, tip position and quaternion, reference position and quaternion, τ.
+
+    The plant is Pinocchio's `aba` on the URDF, integrated by RK4 at `integrator_step`
+    under a zero-order hold of τ; the controller is this module's OSID unless
+    `controller` is given (e.g. the controller FMU through FMPy: test_independent_plant.py).
+    """
     kd = 2.0 * np.sqrt(kp)
     q, dq = np.array(q0, float), np.zeros(len(q0))
     substeps = int(round(step / integrator_step))
@@ -66,7 +88,10 @@ def simulate_reference(oracle: PinocchioChain, reference: Callable[[float], Task
     for k in range(int(round(duration / step)) + 1):
         t = k * step
         wanted = reference(t)
-        tau = osid_torque(oracle, q, dq, wanted, kp, kd, np.asarray(q0))
+        if controller is None:
+            tau = osid_torque(oracle, q, dq, wanted, kp, kd, np.asarray(q0))
+        else:
+            tau = np.asarray(controller(t, q, dq, wanted), float)
         terms = oracle.terms(q, dq)
         for key, value in [("time", t), ("q", q), ("position", terms.position),
                            ("quaternion", quaternion_of(terms.rotation)), ("desired_position", wanted.position),
