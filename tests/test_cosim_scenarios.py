@@ -89,16 +89,25 @@ def test_figure_eight_with_orientation_change(robot_name):
     assert figures.max_orientation <= MAX_ORIENTATION
 
 
+# Measured maximum position error [m] of the circle with the other laws (docs/validation.md §4).
+DOCUMENTED_OTHER_LAW_MAX = {
+    ("arm7", LAW_CARTESIAN_PD): 14.3e-3, ("panda", LAW_CARTESIAN_PD): 15.3e-3,
+    ("arm7", LAW_CARTESIAN_PD_JOINT_DAMPING): 21.2e-3, ("panda", LAW_CARTESIAN_PD_JOINT_DAMPING): 22.4e-3,
+    ("arm7", LAW_RESOLVED_ACCELERATION): 5.76e-6, ("panda", LAW_RESOLVED_ACCELERATION): 5.67e-6,
+}
+
+
 @pytest.mark.parametrize("law", [LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_RESOLVED_ACCELERATION])
 @pytest.mark.parametrize("robot_name", ["arm7", "panda"])
 def test_circle_tracking_with_the_other_laws(robot_name, law):
-    """The same circle with the other task-space laws: finite, within the radius (0.1 m), figures reported."""
+    """The same circle with the other task-space laws: finite, max error within 2× of the documented figure."""
     robot = ROBOTS[robot_name]
     result = osid_circle(robot, law=law, controller_parameters=gains_for(law, len(robot.home)))
     assert_finite(result)
     figures = tracking_figures(result, start=SETTLING)
     report("circle other law", robot_name, law=LAW_NAMES[law], **figures_dict(figures))
-    assert figures.max_position <= 0.1
+    # Within 2× of the maximum docs/validation.md §4 reports for this robot and law.
+    assert figures.max_position <= 2.0 * DOCUMENTED_OTHER_LAW_MAX[(robot_name, law)]
     if law == LAW_RESOLVED_ACCELERATION:  # model-based with feed-forward, like OSID
         assert figures.max_position <= MAX_POSITION
 

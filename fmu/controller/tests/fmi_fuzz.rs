@@ -1256,7 +1256,10 @@ fn random_calls_follow_the_fmi_state_machine_and_leak_nothing() {
     fuzzer.free_everything();
     let tally = std::mem::take(&mut fuzzer.tally);
     drop(fuzzer);
-    println!(
+    // Measured before anything is printed (the test harness captures output on the heap);
+    // the tally's own heap is subtracted.
+    let held = LIVE_BYTES.load(Ordering::Relaxed) - baseline;
+    let summary = format!(
         "{} calls ({} Ok, {} controller errors, {} successful steps, {} log messages) over {} functions: {:?}",
         tally.calls,
         tally.ok,
@@ -1269,12 +1272,12 @@ fn random_calls_follow_the_fmi_state_machine_and_leak_nothing() {
     let functions_called = tally.by_function.len();
     let least_called = tally.by_function.values().copied().min().unwrap_or(0);
     let (successful_steps, model_errors) = (tally.successful_steps, tally.model_errors);
+    let live_handles = ep::live_handles::<M>();
+    let before = LIVE_BYTES.load(Ordering::Relaxed);
     drop(tally);
-    let leaked = LIVE_BYTES.load(Ordering::Relaxed) - baseline;
-    println!(
-        "leaked {leaked} bytes; live handles {:?}",
-        ep::live_handles::<M>()
-    );
+    let leaked = held - (before - LIVE_BYTES.load(Ordering::Relaxed));
+    println!("{summary}");
+    println!("leaked {leaked} bytes; live handles {live_handles:?}");
     assert_eq!(
         functions_called, FUNCTIONS,
         "not every FMI function was called"
@@ -1291,10 +1294,6 @@ fn random_calls_follow_the_fmi_state_machine_and_leak_nothing() {
         model_errors * 20 < successful_steps,
         "{model_errors} controller errors"
     );
-    assert_eq!(
-        ep::live_handles::<M>(),
-        (0, 0),
-        "handles left in the registry"
-    );
+    assert_eq!(live_handles, (0, 0), "handles left in the registry");
     assert_eq!(leaked, 0, "{leaked} bytes leaked");
 }
