@@ -326,6 +326,8 @@ fn default_snapping_makes_full_precision_right_angles_exact() {
 }
 
 #[test]
+// The rounded π/2 literal is the subject of the test, not an approximation of FRAC_PI_2.
+#[allow(clippy::approx_constant)]
 fn default_snapping_keeps_rounded_literals_as_written() {
     // UR5's `1.57079632679` (4.9e-12 off π/2), Kinova's `3.14159265359` (2.1e-13 off π),
     // `1.570796327` (2.1e-10 off) and a 1e-12 offset: Pinocchio uses them as written, so
