@@ -60,7 +60,8 @@ unsafe impl GlobalAlloc for CountingAllocator {
 #[global_allocator]
 static ALLOCATOR: CountingAllocator = CountingAllocator;
 
-/// SplitMix64: a small, seeded, portable generator (the run is deterministic).
+/// SplitMix64: a small, seeded, portable generator. (Which handle a call picks also
+/// depends on heap addresses, so counts vary slightly between environments.)
 struct Rng(u64);
 
 impl Rng {
