@@ -4,7 +4,7 @@
    Pinocchio's `aba` on the same URDF (RK4 at 1e-4 s, τ held over each 1 ms step;
    `reference_osid.simulate_reference`), on the issue-5 circle: RMS position error
    ≤ 20 µm after the 1 s settling window (and ≤ 10× the measured figure of
-   docs/validation.md §6).
+   docs/validation.md §8).
 2. Full OSID torque: at random states (non-zero pose error, q̇, reference twist and
    acceleration, posture error in the nullspace, random per-axis gains) the FMU's τ
    equals `reference_osid.osid_torque` in the form docs/control.md gives law 4 (c through
@@ -32,7 +32,7 @@ CHAINS = {
     "ur5": (lambda: example_robot_data_dir() / "ur_description/urdf/ur5_robot.urdf", "world", "tool0",
             ROBOTS["ur5"].home),
 }
-# Measured (docs/validation.md §6): circle RMS 3.5 µm (arm7), 8.9 µm (ur5).
+# Measured (docs/validation.md §8): circle RMS 3.5 µm (arm7), 8.9 µm (ur5).
 MAX_RMS_POSITION = {"arm7": 20e-6, "ur5": 20e-6}
 NO_LIMIT = 1.7976931348623157e308
 # Largest tip-path difference between the FMU loop and the plain-law loop [m] (set after measuring).
