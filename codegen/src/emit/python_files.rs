@@ -865,7 +865,7 @@ pub fn emit_python_project(
     module: &EmittedModule,
     meta: &ModuleMeta,
 ) -> Result<(), EmitError> {
-    if !super::module_text::is_identifier(&meta.module_name) {
+    if !super::functions::is_identifier(&meta.module_name) {
         return Err(EmitError::InvalidModuleName(meta.module_name.clone()));
     }
     if meta.joint_names.is_empty() {
