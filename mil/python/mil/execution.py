@@ -10,19 +10,39 @@ times); results are stored as they arrive, keyed, so none is lost or kept twice.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import socket
 import sys
+import threading
 import time
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 from mil.runs import RunContext, execute_run
 
 
 class SchedulerUnreachable(RuntimeError):
     pass
+
+
+@contextlib.contextmanager
+def sigint_deferred() -> Iterator[None]:
+    """Hold a Ctrl-C (SIGINT) back until the block is done, then raise it as
+    KeyboardInterrupt: storing a result and counting it happen together or not at all, so
+    the execution summary always counts exactly the runs that were stored."""
+    if threading.current_thread() is not threading.main_thread():
+        yield  # signal handlers can only be set (and only run) in the main thread
+        return
+    received: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, _frame: received.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if received and previous is not signal.SIG_IGN:
+        raise KeyboardInterrupt
 
 
 def check_reachable(address: str, timeout: float = 3.0) -> None:
@@ -128,10 +148,11 @@ def run_on_dask(context: RunContext, todo: list[tuple[int, str, dict[str, Any]]]
                             not_executed.append(f"{future.key}: {type(error).__name__}: {error}")
                             future.release()
                             continue
-                        if on_result(record):
-                            computed += 1
-                        else:
-                            duplicates += 1
+                        with sigint_deferred():
+                            if on_result(record):
+                                computed += 1
+                            else:
+                                duplicates += 1
                         if progress:
                             progress.update(progress.already + computed, passed_so_far())
                         future.release()
