@@ -2,10 +2,10 @@
 
 1. one arm7 co-simulation at 1 kHz (circle, OSID, 5 s): native Rust loop vs the FMPy master,
    side by side in this process: wall and CPU time, × real time;
-2. campaign throughput: docs/examples/arm7_payload_friction.toml (24 runs × 2 s) on a
-   LocalCluster of 1 and of 2 workers.
+2. campaign throughput: docs/examples/arm7_payload_friction.toml (24 runs, each of
+   --duration simulated seconds, 2 s in the file) on a LocalCluster of 1 and of 2 workers.
 
-    .venv/bin/python tests/bench_mil.py [--repeat N]
+    .venv/bin/python tests/bench_mil.py [--repeat N] [--duration S]
 """
 
 from __future__ import annotations
@@ -51,12 +51,20 @@ def cosim_speed(repeat: int) -> None:
                   f"{best_wall / steps * 1e6:.1f} µs per step; load {load()}")
 
 
-def throughput() -> None:
+def throughput(duration: float) -> None:
     example = REPO_ROOT / "docs" / "examples" / "arm7_payload_friction.toml"
+    text = example.read_text()
+    if "duration = 2.0" not in text:
+        raise SystemExit(f"{example}: no `duration = 2.0` to replace")
     for workers in (1, 2):
-        with tempfile.TemporaryDirectory() as out:
+        with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as copy_dir:
+            campaign = Path(copy_dir) / example.name
+            # The file's FMU paths are relative to its own folder: make them absolute in the copy.
+            copied = text.replace("duration = 2.0", f"duration = {duration!r}")
+            copied = copied.replace('"../../build/', f'"{REPO_ROOT}/build/')
+            campaign.write_text(copied)
             started = time.perf_counter()
-            done = subprocess.run([str(Path(sys.executable).parent / "mil"), "campaign", "run", str(example),
+            done = subprocess.run([str(Path(sys.executable).parent / "mil"), "campaign", "run", str(campaign),
                                    "--workers", str(workers), "--out", out, "--no-report"],
                                   capture_output=True, text=True)
             wall = time.perf_counter() - started
@@ -66,15 +74,17 @@ def throughput() -> None:
 
             runs = pq.read_table(Path(out) / "runs.parquet")
             compute = sum(runs["wall_time"].to_pylist())
-            print(f"{workers} worker(s): {runs.num_rows} runs × 2 s simulated in {wall:.1f} s wall including "
-                  f"cluster start-up ({runs.num_rows / wall:.2f} runs/s, {runs.num_rows * 2 / wall:.1f} simulated s "
-                  f"per s); summed run time {compute:.1f} s; load {load()}")
+            print(f"{workers} worker(s): {runs.num_rows} runs × {duration:g} s simulated in {wall:.1f} s wall "
+                  f"including cluster start-up ({runs.num_rows / wall:.2f} runs/s, "
+                  f"{runs.num_rows * duration / wall:.1f} simulated s per s); summed run time {compute:.1f} s; "
+                  f"load {load()}")
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--duration", type=float, default=2.0, help="simulated seconds per campaign run")
     arguments = parser.parse_args()
     print(f"cpus {os.cpu_count()}, load {load()}")
     cosim_speed(arguments.repeat)
-    throughput()
+    throughput(arguments.duration)
