@@ -103,13 +103,13 @@ def test_rotation_is_orthonormal(pair):
 
 def test_inverse_and_forward_dynamics_agree_with_rnea_and_aba(pair):
     """ID vs pin.rnea (elementwise) and FD vs pin.aba on every chain, 100 states,
-    q̈ ∈ [−5, 5], τ = rnea(q, q̇, q̈′). FD is checked by its residual in Pinocchio's
-    equation of motion, max|rnea(q, q̇, FD(τ)) − τ| ≤ 1e-9·max(1, max|τ|), and its
-    distance to aba, norm-wise, is reported: these crates are generated with the default
-    snapping (URDF constants moved by up to 1e-9), and with light wrists cond(M) reaches
-    1e6 (UR, Kinova), so q̈ itself moves by up to ~1.5e-9 relative (Kinova) between the
-    snapped and the unsnapped robot. The whole-tree test compares with aba directly on
-    unsnapped crates."""
+    q̈ ∈ [−5, 5], τ = rnea(q, q̇, q̈′). FD is compared with aba norm-wise,
+    max|FD(τ) − aba(τ)| ≤ 1e-9·max(1, max|aba(τ)|) (two exact algorithms differ by about
+    cond(M)·ε in the smallest entries of q̈; cond(M) reaches 1e6 on the UR and Kinova
+    wrists), and by its residual in Pinocchio's equation of motion,
+    max|rnea(q, q̇, FD(τ)) − τ| ≤ 1e-9·max(1, max|τ|). Since constants are snapped only
+    within 1e-13 (the default), the generated robot is Pinocchio's robot and the direct
+    comparison holds: worst 1.3e-13 (Kinova), docs/codegen.md."""
     rng = np.random.default_rng(zlib.crc32(pair.name.encode()) + 1)
     worst = {"inverse_dynamics": 0.0, "forward_dynamics (norm-wise)": 0.0}
     for q, dq in pair.states:
@@ -124,7 +124,11 @@ def test_inverse_and_forward_dynamics_agree_with_rnea_and_aba(pair):
         residual = pair.oracle.inverse_dynamics(q, dq, ours) - tau
         backward = float(np.max(np.abs(residual)) / max(1.0, np.max(np.abs(tau))))
         assert backward <= RTOL, f"rnea(FD(τ)) − τ: {backward:.3g} at q={q}"
+        assert error <= RTOL, f"FD(τ) − aba(τ): {error:.3g} at q={q}"
         worst["forward_dynamics (norm-wise)"] = max(worst["forward_dynamics (norm-wise)"], error)
         worst["forward_dynamics residual"] = max(worst.get("forward_dynamics residual", 0.0), backward)
     for quantity, value in worst.items():
         report("pinocchio agreement", pair.name, quantity=quantity, worst_scaled_error=value, states=len(pair.states))
+    for quantity, value in worst.items():
+        # As for the kinematic terms: ≥ MARGIN inside the tolerance (docs/codegen.md: ≤ 1.3e-13).
+        assert value <= RTOL / MARGIN, f"{quantity}: worst scaled error {value:.2e} is not {MARGIN:g}× inside {RTOL:g}"
