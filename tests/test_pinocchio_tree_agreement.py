@@ -31,6 +31,17 @@ from tracking_metrics import report
 
 STATES = 100
 RTOL, ATOL = 1e-9, 1e-10
+# Worst figures docs/codegen.md quotes for the trees (every robot, 100 states): forward
+# dynamics vs aba 1.6e-11 (TIAGo, iCub: cond(M) ~ 5e6), every other term 3.5e-13 (TIAGo's
+# c). Each is asserted within 10× of its documented value.
+DOCUMENTED_WORST = {"forward_dynamics (norm-wise)": 1.6e-11}
+DOCUMENTED_WORST_OTHER_TERMS = 3.5e-13
+
+
+def assert_within_documented(quantity: str, value: float) -> None:
+    documented = DOCUMENTED_WORST.get(quantity, DOCUMENTED_WORST_OTHER_TERMS)
+    assert value <= 10.0 * documented, (
+        f"{quantity}: worst scaled error {value:.2e} is more than 10× the documented {documented:.1e}")
 
 
 class TreePair:
@@ -88,6 +99,8 @@ def test_every_frame_agrees_with_pinocchio(tree):
     for quantity, value in worst.items():
         report("pinocchio tree agreement", tree.name, quantity=quantity, worst_scaled_error=value,
                states=len(tree.states))
+    for quantity, value in worst.items():
+        assert_within_documented(quantity, value)
 
 
 def test_dynamics_agree_with_pinocchio(tree):
@@ -111,6 +124,8 @@ def test_dynamics_agree_with_pinocchio(tree):
     for quantity, value in worst.items():
         report("pinocchio tree agreement", tree.name, quantity=quantity, worst_scaled_error=value,
                states=len(tree.states))
+    for quantity, value in worst.items():
+        assert_within_documented(quantity, value)
 
 
 def test_mass_matrix_has_structural_zeros_between_branches(tree):
