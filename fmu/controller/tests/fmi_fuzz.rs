@@ -21,41 +21,16 @@ use fmu::entry_points as ep;
 use fmu::fmi2_types::*;
 use fmu::{BaseType, Causality, FmuModel, Initial, Variability, VariableTable};
 use fmu_controller::ControllerModel;
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::collections::BTreeMap;
 use std::ffi::{c_char, CString};
 use std::ptr::{null, null_mut};
-use std::sync::atomic::{AtomicIsize, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 type M = ControllerModel;
 
-struct CountingAllocator;
-
-/// Live heap bytes of the process (allocations minus deallocations).
-static LIVE_BYTES: AtomicIsize = AtomicIsize::new(0);
-
-// SAFETY: forwards every request unchanged to the system allocator; the counter is an
-// atomic and allocates nothing.
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        LIVE_BYTES.fetch_add(layout.size() as isize, Ordering::Relaxed);
-        // SAFETY: the caller's GlobalAlloc::alloc contract is passed on unchanged.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        LIVE_BYTES.fetch_sub(layout.size() as isize, Ordering::Relaxed);
-        // SAFETY: `ptr` came from `System` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        LIVE_BYTES.fetch_add(
-            new_size as isize - layout.size() as isize,
-            Ordering::Relaxed,
-        );
-        // SAFETY: the caller's GlobalAlloc::realloc contract is passed on unchanged.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+#[path = "common/live_bytes_allocator.rs"]
+mod live_bytes_allocator;
+use live_bytes_allocator::{live_bytes, CountingAllocator};
 
 #[global_allocator]
 static ALLOCATOR: CountingAllocator = CountingAllocator;
@@ -1248,7 +1223,7 @@ fn random_calls_follow_the_fmi_state_machine_and_leak_nothing() {
         (0, 0),
         "handles outlived the warm-up"
     );
-    let baseline = LIVE_BYTES.load(Ordering::Relaxed);
+    let baseline = live_bytes();
 
     let mut fuzzer = Fuzzer::new(0x1405_2026);
     while fuzzer.tally.calls < calls {
@@ -1259,7 +1234,7 @@ fn random_calls_follow_the_fmi_state_machine_and_leak_nothing() {
     drop(fuzzer);
     // Measured before anything is printed (the test harness captures output on the heap);
     // the tally's own heap is subtracted.
-    let held = LIVE_BYTES.load(Ordering::Relaxed) - baseline;
+    let held = live_bytes() - baseline;
     let summary = format!(
         "{} calls ({} Ok, {} controller errors, {} successful steps, {} log messages) over {} functions: {:?}",
         tally.calls,
@@ -1274,9 +1249,9 @@ fn random_calls_follow_the_fmi_state_machine_and_leak_nothing() {
     let least_called = tally.by_function.values().copied().min().unwrap_or(0);
     let (successful_steps, model_errors) = (tally.successful_steps, tally.model_errors);
     let live_handles = ep::live_handles::<M>();
-    let before = LIVE_BYTES.load(Ordering::Relaxed);
+    let before = live_bytes();
     drop(tally);
-    let leaked = held - (before - LIVE_BYTES.load(Ordering::Relaxed));
+    let leaked = held - (before - live_bytes());
     println!("{summary}");
     println!("leaked {leaked} bytes; live handles {live_handles:?}");
     assert_eq!(

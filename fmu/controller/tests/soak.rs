@@ -10,40 +10,14 @@ use fmu::entry_points as ep;
 use fmu::fmi2_types::*;
 use fmu::FmuModel;
 use fmu_controller::ControllerModel;
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::ptr::null;
-use std::sync::atomic::{AtomicIsize, Ordering};
 use std::time::Instant;
 
 type M = ControllerModel;
 
-struct CountingAllocator;
-
-/// Live heap bytes of the process (allocations minus deallocations).
-static LIVE_BYTES: AtomicIsize = AtomicIsize::new(0);
-
-// SAFETY: forwards every request unchanged to the system allocator; the counter is an
-// atomic and allocates nothing.
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        LIVE_BYTES.fetch_add(layout.size() as isize, Ordering::Relaxed);
-        // SAFETY: the caller's GlobalAlloc::alloc contract is passed on unchanged.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        LIVE_BYTES.fetch_sub(layout.size() as isize, Ordering::Relaxed);
-        // SAFETY: `ptr` came from `System` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        LIVE_BYTES.fetch_add(
-            new_size as isize - layout.size() as isize,
-            Ordering::Relaxed,
-        );
-        // SAFETY: the caller's GlobalAlloc::realloc contract is passed on unchanged.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+#[path = "common/live_bytes_allocator.rs"]
+mod live_bytes_allocator;
+use live_bytes_allocator::{live_bytes, CountingAllocator};
 
 #[global_allocator]
 static ALLOCATOR: CountingAllocator = CountingAllocator;
@@ -189,7 +163,7 @@ fn ten_million_control_steps_keep_memory_flat() {
             assert!(tau.iter().all(|t| t.is_finite()), "step {k}: {tau:?}");
         }
         if k + 1 == WARM_UP {
-            live_after_warm_up = LIVE_BYTES.load(Ordering::Relaxed);
+            live_after_warm_up = live_bytes();
             resident.push(resident_kb());
         } else if k + 1 > WARM_UP && (k + 1) % SAMPLE_EVERY == 0 {
             resident.push(resident_kb());
@@ -197,7 +171,7 @@ fn ten_million_control_steps_keep_memory_flat() {
     }
     let elapsed = started.elapsed();
     resident.push(resident_kb());
-    let live_growth = LIVE_BYTES.load(Ordering::Relaxed) - live_after_warm_up;
+    let live_growth = live_bytes() - live_after_warm_up;
     ep::free_instance::<M>(c);
     let (low, high) = (
         resident.iter().copied().min().unwrap_or(0),
