@@ -112,7 +112,9 @@ def test_killed_worker_loses_and_duplicates_nothing(dask_cluster, tmp_path):
 
     def on_result(record):
         received.append(record)
-        if len(received) == 4 and not killed:
+        # Kill once both workers have delivered results (with runs this short, one worker can
+        # finish the first four alone while the other is still loading its FMUs).
+        if not killed and len(received) >= 4 and len({r["worker"] for r in received}) == 2:
             busy = [w for w, keys in monitor.processing().items() if keys]
             victim = busy[0] if busy else next(iter(pids))
             os.kill(pids[victim], signal.SIGKILL)
