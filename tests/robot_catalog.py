@@ -123,5 +123,9 @@ TREES = [
              ("gripper_left_base_link", "gripper_right_base_link", "left_sole_link", "right_sole_link")),
     TreeCase("tiago_tree", _robot_data("tiago_description/robots/tiago_no_hand.urdf"),
              ("arm_tool_link", "xtion_optical_frame", "wheel_left_link")),
+    # Accepted with triangle-inequality warnings (4 finger links by up to 20 %): not
+    # realisable bodies, but M stays symmetric positive definite (docs/codegen.md).
+    TreeCase("allegro_tree", _robot_data("allegro_hand_description/urdf/allegro_left_hand.urdf"),
+             ("link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip")),
     TreeCase("spatial_tree", _spatial_tree(2, 3, 4), ("tip_1", "tip_2", "tip_3")),
 ]

@@ -9,12 +9,10 @@ q̈ ∈ [−5, 5]: torques sized for every joint), elementwise
 |ours − pinocchio| ≤ 1e-10 + 1e-9·|pinocchio|; forward dynamics norm-wise,
 max|ours − aba| ≤ 1e-9·max(1, max|aba|).
 
-The crates are generated with `--snap-tolerance 0`, i.e. exactly the URDF's numbers as
-Pinocchio reads them: the mass matrices of these robots are ill-conditioned (cond(M) up
-to 5e6 for iCub, light finger and wrist bodies), so the ~1e-9 changes of snapping move
-q̈ by up to 1e-4 there — a property of the robot, not of either algorithm. For the same
-reason FD is compared norm-wise: two exact algorithms differ by about cond(M)·ε in the
-smallest entries of q̈.
+The crates are generated with the default snapping (only literals within 1e-13 of an
+exact constant snap). The mass matrices of these robots are ill-conditioned (cond(M) up
+to 5e6 for iCub, light finger and wrist bodies), so FD is compared norm-wise: two exact
+algorithms differ by about cond(M)·ε in the smallest entries of q̈.
 """
 
 from __future__ import annotations
@@ -48,7 +46,7 @@ class TreePair:
     def __init__(self, case):
         self.name = case.name
         urdf = case.urdf()
-        crate_dir = generate_crate(urdf, case.name, case.base, None, case.frames, ["--snap-tolerance", "0"])
+        crate_dir = generate_crate(urdf, case.name, case.base, None, case.frames)
         names = joint_names_of_crate(crate_dir)
         self.ours = GeneratedModel(build_crate(crate_dir), names, case.name)
         self.oracle = PinocchioTree(urdf, case.resolved_base(), list(case.frames), names)
@@ -139,3 +137,14 @@ def test_mass_matrix_has_structural_zeros_between_branches(tree):
         mass = tree.ours.mass_matrix(q)
         assert np.all(mass[unrelated] == 0.0)
         assert np.all(np.diag(mass) > 0.0)
+
+
+def test_mass_matrix_is_symmetric_positive_definite(tree):
+    """M = Mᵀ exactly and its smallest eigenvalue > 0 on every state (the allegro hand too,
+    whose finger links break the triangle inequality: docs/codegen.md)."""
+    for q, _ in tree.states:
+        mass = tree.ours.mass_matrix(q)
+        assert np.array_equal(mass, mass.T)
+        smallest = np.linalg.eigvalsh(mass)[0]
+        assert smallest > 1e-12 * np.max(np.abs(mass)), f"{tree.name}: λmin(M) = {smallest:.3g}"
+        np.linalg.cholesky(mass)

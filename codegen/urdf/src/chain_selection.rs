@@ -10,16 +10,12 @@ use crate::chain::{
 };
 use crate::chain_report::{tree_text, ChainReport, LumpedBody, SnapReport};
 use crate::error::UrdfError;
-use crate::inertia_validation::{principal_moments, validate_inertial};
+use crate::inertia_validation::{principal_moments, validate_inertial, INERTIA_NEGATIVE_WARNING};
 use crate::lumping::{combine_inertias, inertial_in_body_frame};
 use crate::model::{JointType, Urdf};
 use crate::rpy_rotation::origin_transform;
 use crate::snapping::Snapper;
 use crate::transform_algebra::{compose, from_parts};
-
-/// A link whose principal moments break the triangle inequality by at most this fraction
-/// of the largest principal moment of the (lumped) body it belongs to is a warning.
-pub const TRIANGLE_WARNING_RELATIVE: f64 = 1e-6;
 
 /// Default snapping tolerance of [`ChainOptions`]: only literals within 1e-13 of an exact
 /// constant snap (full-precision π/2 = `1.5707963267948966`), so a URDF rounded to 11–12
@@ -315,7 +311,6 @@ impl Urdf {
         let mut parts: Vec<Vec<RigidInertia>> = vec![Vec::new(); movable.len()];
         let mut lumped: Vec<Vec<String>> = vec![Vec::new(); movable.len()];
         let mut ignored_links = Vec::new();
-        let mut triangle_violations: Vec<(usize, f64, UrdfError)> = Vec::new();
         for (l, link) in self.links.iter().enumerate() {
             let below_base = l == base || self.is_below(l, base);
             match owners[l] {
@@ -323,14 +318,7 @@ impl Urdf {
                     lumped[k].push(link.name.clone());
                     if let Some(inertial) = &link.inertial {
                         // Only inertias that enter the model are validated.
-                        match validate_inertial(&link.name, link.line, inertial) {
-                            Ok(warning) => warnings.extend(warning),
-                            Err(error @ UrdfError::InertiaTriangleInequality { moments, .. }) => {
-                                let excess = moments[2] - moments[0] - moments[1];
-                                triangle_violations.push((k, excess, error));
-                            }
-                            Err(error) => return Err(error),
-                        }
+                        warnings.extend(validate_inertial(&link.name, link.line, inertial)?);
                         parts[k].push(inertial_in_body_frame(
                             inertial,
                             &owner_to_link[l],
@@ -344,16 +332,38 @@ impl Urdf {
         }
 
         let bodies: Vec<RigidInertia> = parts.iter().map(|p| combine_inertias(p)).collect();
-        // A link breaking the triangle inequality by at most TRIANGLE_WARNING_RELATIVE of
-        // the largest principal moment of the body it is lumped into is a warning.
-        for (k, excess, error) in triangle_violations {
-            let scale = principal_moments(&bodies[k].inertia)
-                .iter()
-                .fold(0.0_f64, |m, v| m.max(v.abs()));
-            if excess <= TRIANGLE_WARNING_RELATIVE * scale {
-                warnings.push(error);
-            } else {
-                return Err(error);
+        // The lumped body (what enters M) must itself be positive semi-definite about its
+        // centre of mass: a sum of parts that pass is, up to the warned slivers.
+        for (k, body) in bodies.iter().enumerate() {
+            let moments = principal_moments(&body.inertia);
+            if !(moments[0] >= INERTIA_NEGATIVE_WARNING) {
+                let joint = movable[k];
+                let link = self.child_link(joint);
+                return Err(UrdfError::InertiaNotPositiveDefinite {
+                    link: self.links[link].name.clone(),
+                    moments,
+                    line: self.links[link].line,
+                });
+            }
+        }
+
+        // A joint moving only massless, inertia-free bodies has a zero row and column in M
+        // (the subtree's total mass and rotational inertia, children first).
+        let mut subtree_empty: Vec<bool> = bodies
+            .iter()
+            .map(|b| b.mass <= 0.0 && b.inertia.iter().flatten().all(|&x| x == 0.0))
+            .collect();
+        for k in (0..movable.len()).rev() {
+            if let Some(p) = parents[k] {
+                subtree_empty[p] &= subtree_empty[k];
+            }
+        }
+        for (k, &j) in movable.iter().enumerate() {
+            if subtree_empty[k] && !parents[k].is_some_and(|p| subtree_empty[p]) {
+                warnings.push(UrdfError::MasslessSubtree {
+                    joint: self.joints[j].name.clone(),
+                    line: self.joints[j].line,
+                });
             }
         }
 

@@ -206,15 +206,18 @@ pub enum UrdfError {
         /// 1-based line of the link.
         line: usize,
     },
-    /// An inertia tensor whose principal moments break the triangle inequality.
+    /// An inertia tensor whose principal moments break the triangle inequality (a warning
+    /// unless `--strict`: not realisable, but positive definite).
     #[error(
-        "line {line}: link '{link}': principal moments {moments:?} break the triangle inequality"
+        "line {line}: link '{link}': principal moments {moments:?} break the triangle inequality (λ₃ − λ₁ − λ₂ = {relative_excess:.3e}·λ₃): not realisable by a mass distribution, but positive semi-definite, so it keeps M positive definite"
     )]
     InertiaTriangleInequality {
         /// Link name.
         link: String,
         /// Principal moments, ascending.
         moments: [f64; 3],
+        /// (λ₃ − λ₁ − λ₂) / λ₃.
+        relative_excess: f64,
         /// 1-based line of the link.
         line: usize,
     },
@@ -335,6 +338,15 @@ pub enum UrdfError {
         joint: String,
         /// The mimicked joint.
         mimicked: String,
+        /// 1-based line of the joint.
+        line: usize,
+    },
+    /// A movable joint whose whole subtree has neither mass nor inertia (a warning: the
+    /// kinematics are fine, but M is singular, so forward dynamics is undefined).
+    #[error("line {line}: joint '{joint}' moves only massless, inertia-free links: M is singular (forward dynamics undefined); lock it with --lock {joint} for dynamics")]
+    MasslessSubtree {
+        /// Joint name (the top-most joint of the massless subtree).
+        joint: String,
         /// 1-based line of the joint.
         line: usize,
     },

@@ -1,5 +1,6 @@
 //! Physical validity of a link inertia: m ≥ 0, principal moments λ₁ ≤ λ₂ ≤ λ₃ with
-//! λ₁ ≥ 0 (positive semi-definite) and λ₁ + λ₂ ≥ λ₃ (triangle inequality).
+//! λ₁ ≥ 0 (positive semi-definite, required: M stays positive definite) and
+//! λ₁ + λ₂ ≥ λ₃ (triangle inequality, realisability by a mass distribution: a warning).
 
 use nalgebra::Matrix3;
 
@@ -39,9 +40,14 @@ pub(crate) fn validate_mass(link: &str, line: usize, inertial: &Inertial) -> Res
     Ok(())
 }
 
-/// Checks a link's inertia that enters the model: λ₁ ≥ −ε and λ₁ + λ₂ ≥ λ₃ − ε,
-/// ε = max(ε_rel·|λ|max, ε_abs) pass silently (printed rounding); a negative λ₁ down to
-/// [`INERTIA_NEGATIVE_WARNING`] is returned as `Ok(Some(warning))`; anything else is an error.
+/// Checks a link's inertia that enters the model. λ₁ ≥ −ε and λ₁ + λ₂ ≥ λ₃ − ε,
+/// ε = max(ε_rel·|λ|max, ε_abs), pass silently (printed rounding). Warnings
+/// (`Ok(Some(warning))`): a negative λ₁ down to [`INERTIA_NEGATIVE_WARNING`], and a
+/// triangle-inequality violation of any size by moments that are all ≥ −ε. Such a body
+/// is not realisable by a mass distribution, but its rotational inertia is still
+/// positive (semi-)definite, so the kinetic energy ½ vᵀ I v stays ≥ 0 and M stays
+/// symmetric positive definite: the model is well posed. Errors: anything non-finite and
+/// a λ₁ below the warning level (it makes M indefinite).
 pub(crate) fn validate_inertial(
     link: &str,
     line: usize,
@@ -60,18 +66,20 @@ pub(crate) fn validate_inertial(
         return Err(not_positive());
     }
     if moments[0] < -tolerance {
-        // A sliver of negative inertia: warn if the tensor with λ₁ clamped to 0 is physical.
-        if moments[0] >= INERTIA_NEGATIVE_WARNING && moments[1] >= moments[2] - tolerance {
+        // A sliver of negative inertia is a warning, anything larger an error.
+        if moments[0] >= INERTIA_NEGATIVE_WARNING {
             return Ok(Some(not_positive()));
         }
         return Err(not_positive());
     }
-    if moments[0] + moments[1] < moments[2] - tolerance {
-        return Err(UrdfError::InertiaTriangleInequality {
+    let excess = moments[2] - moments[0] - moments[1];
+    if excess > tolerance {
+        return Ok(Some(UrdfError::InertiaTriangleInequality {
             link: link.to_owned(),
             moments,
+            relative_excess: excess / moments[2],
             line,
-        });
+        }));
     }
     Ok(None)
 }
@@ -106,9 +114,20 @@ mod tests {
             inertia: [[0.5, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.001]],
             ..inertial
         };
+        // Any larger violation is a warning carrying the relative excess (λ₃ − λ₁ − λ₂)/λ₃.
+        match validate_inertial("plate", 1, &broken) {
+            Ok(Some(UrdfError::InertiaTriangleInequality {
+                relative_excess, ..
+            })) => assert!((relative_excess - 0.001 / 1.001).abs() < 1e-12),
+            other => panic!("{other:?}"),
+        }
+        let rod = Inertial {
+            inertia: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 3e-6]],
+            ..inertial
+        };
         assert!(matches!(
-            validate_inertial("plate", 1, &broken),
-            Err(UrdfError::InertiaTriangleInequality { .. })
+            validate_inertial("foot", 1, &rod),
+            Ok(Some(UrdfError::InertiaTriangleInequality { .. }))
         ));
         // Round-off around a zero tensor is a point mass, not an error.
         let noise = Inertial {

@@ -471,7 +471,8 @@ const TREE: &str = r#"<robot name="tree">
   <link name="left_tip"/>
   <link name="right_link"><inertial><mass value="1"/>
     <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
-  <link name="right_finger"/>
+  <link name="right_finger"><inertial><mass value="0.1"/>
+    <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial></link>
   <joint name="j_sensor" type="fixed"><parent link="base_link"/><child link="sensor"/></joint>
   <joint name="j_left" type="revolute"><parent link="base_link"/><child link="left_link"/>
     <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
@@ -712,16 +713,69 @@ fn missing_robot_name_is_a_warning_and_strict_error() {
 
 #[test]
 fn inertia_of_a_moving_body_is_validated() {
-    // The same broken sensor inertia, now on a moving link: an error naming link and line.
-    let text = TREE.replace(
-        "<joint name=\"j_sensor\" type=\"fixed\"><parent link=\"base_link\"/>",
-        "<joint name=\"j_sensor\" type=\"fixed\"><parent link=\"left_link\"/>",
+    // The same broken sensor inertia, now on a moving link: a warning naming link, line and
+    // the relative excess (the body is not realisable, but M stays positive definite), an
+    // error under --strict (the mimic joint removed: it would be the first warning).
+    let text = TREE
+        .replace(
+            "<joint name=\"j_sensor\" type=\"fixed\"><parent link=\"base_link\"/>",
+            "<joint name=\"j_sensor\" type=\"fixed\"><parent link=\"left_link\"/>",
+        )
+        .replace("<mimic joint=\"j_right\" multiplier=\"0.5\"/>", "");
+    let expected = format!("line {}:", line_of(&text, "<link name=\"sensor\"", 0));
+    let urdf = parse_urdf(&text).expect("parses");
+    let (_, report) = urdf.tree(&ChainOptions::default()).expect("a warning only");
+    let warning = report
+        .warnings
+        .iter()
+        .find(|w| w.contains("triangle inequality"))
+        .unwrap_or_else(|| panic!("{:?}", report.warnings));
+    assert!(warning.starts_with(&expected), "{warning}");
+    assert!(
+        warning.contains("'sensor'") && warning.contains("·λ₃"),
+        "{warning}"
     );
-    let error = tree_error(&text, &ChainOptions::default());
+    let strict = ChainOptions {
+        strict: true,
+        ..ChainOptions::default()
+    };
+    let error = tree_error(&text, &strict);
     assert!(
         matches!(error, UrdfError::InertiaTriangleInequality { .. }),
         "{error:?}"
     );
-    let expected = format!("line {}:", line_of(&text, "<link name=\"sensor\"", 0));
     assert!(error.to_string().starts_with(&expected), "{error}");
+}
+
+#[test]
+fn a_joint_moving_only_massless_links_is_a_warning() {
+    // M has a zero row and column for such a joint: said once, naming joint and line;
+    // an error under --strict.
+    let text = TREE
+        .replace(
+            "<link name=\"right_finger\"><inertial><mass value=\"0.1\"/>\n    <inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial></link>",
+            "<link name=\"right_finger\"/>",
+        )
+        .replace("<mimic joint=\"j_right\" multiplier=\"0.5\"/>", "");
+    let expected = format!("line {}:", line_of(&text, "<joint name=\"j_finger\"", 0));
+    let urdf = parse_urdf(&text).expect("parses");
+    let (_, report) = urdf.tree(&ChainOptions::default()).expect("a warning only");
+    assert_eq!(report.warnings.len(), 1, "{:?}", report.warnings);
+    assert!(
+        report.warnings[0].starts_with(&expected),
+        "{:?}",
+        report.warnings
+    );
+    assert!(
+        report.warnings[0].contains("'j_finger'") && report.warnings[0].contains("M is singular")
+    );
+    let strict = ChainOptions {
+        strict: true,
+        ..ChainOptions::default()
+    };
+    let error = tree_error(&text, &strict);
+    assert!(
+        matches!(error, UrdfError::MasslessSubtree { .. }),
+        "{error:?}"
+    );
 }

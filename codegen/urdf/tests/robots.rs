@@ -228,15 +228,20 @@ fn kinova_parses() {
 
 /// The example-robot-data URDFs whose whole tree is refused, with the reason (the list
 /// docs/codegen.md gives). Everything else must be accepted.
-const REFUSED: [(&str, &str); 8] = [
+const REFUSED: [(&str, &str); 2] = [
+    ("romeo_laas_small.urdf", "LHipPitch_link"),
+    ("ur3.urdf", "has no links"),
+];
+
+/// Formerly refused whole trees, now accepted with a triangle-inequality warning naming
+/// the link (not realisable, but M stays positive definite: docs/codegen.md).
+const WARNED: [(&str, &str); 6] = [
     ("alex_psyonic_hands.urdf", "LeftPsyonicAbilityBaseLink"),
     ("allegro_left_hand.urdf", "link_11.0"),
     ("allegro_right_hand.urdf", "link_3.0"),
     ("hyq_no_sensors.urdf", "lf_foot"),
     ("pr2.urdf", "sensor_mount_link"),
-    ("romeo_laas_small.urdf", "LHipPitch_link"),
     ("romeo_small.urdf", "RShoulderYawLink"),
-    ("ur3.urdf", "has no links"),
 ];
 
 fn urdf_files(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -266,7 +271,31 @@ fn whole_trees_of_example_robot_data_are_accepted() {
         let file = path.file_name().and_then(|f| f.to_str()).unwrap_or("");
         let result = parse_urdf(&text).and_then(|urdf| urdf.tree(&ChainOptions::default()));
         match (result, REFUSED.iter().find(|(name, _)| *name == file)) {
-            (Ok(_), None) => accepted += 1,
+            (Ok((_, report)), None) => {
+                accepted += 1;
+                if file == "romeo.urdf" {
+                    // Massless, inertia-free hands and fingers: M is singular, said once per
+                    // top-most joint (each hand and its 4 finger chains).
+                    let massless: Vec<&String> = report
+                        .warnings
+                        .iter()
+                        .filter(|w| w.contains("M is singular"))
+                        .collect();
+                    assert_eq!(massless.len(), 8, "{massless:?}");
+                    assert!(massless[0].contains("'LHand'") && massless[4].contains("'RHand'"));
+                }
+                if let Some((_, link)) = WARNED.iter().find(|(name, _)| *name == file) {
+                    assert!(
+                        report
+                            .warnings
+                            .iter()
+                            .any(|w| w.contains(&format!("'{link}'"))
+                                && w.contains("triangle inequality")),
+                        "{file}: {:?}",
+                        report.warnings
+                    );
+                }
+            }
             (Err(error), Some((_, reason))) => {
                 assert!(error.to_string().contains(reason), "{file}: {error}")
             }
@@ -274,5 +303,5 @@ fn whole_trees_of_example_robot_data_are_accepted() {
             (Err(error), None) => panic!("{file} is refused: {error}"),
         }
     }
-    assert_eq!(accepted, 61);
+    assert_eq!(accepted, 67);
 }
