@@ -1,170 +1,191 @@
-// Side-by-side timing of the generated code (through its C ABI, loaded with dlopen) and
-// Pinocchio's C++ on the same random states, in one process:
-//   fd    MODEL LIB                    generated robot_forward_dynamics vs pinocchio::aba;
-//   tree  MODEL LIB                    generated robot_tree_terms vs crba + nonLinearEffects
-//                                      + computeJointJacobians + getFrameJacobian and the
-//                                      classical acceleration of every frame.
-// MODEL is Pinocchio's model as written by export_pinocchio_model.py (the PyPI package
-// has no urdfdom headers), rebuilt here joint by joint with the same joint types.
-// Prints the median time per call of each side (best of 7 rounds) and the ratio.
+// Side-by-side timing of the generated code (through its C ABI, loaded with dlopen),
+// Pinocchio's C++ and, optionally, the CasADi-generated C of Pinocchio's templates on
+// casadi::SX, on the same 64 random states, in one process:
+//   fd    MODEL LIB PREFIX             PREFIX_forward_dynamics vs pinocchio::aba;
+//   terms MODEL LIB PREFIX [CASADI]    PREFIX_terms (FK, J, J̇q̇, M, c, g of frame 0) vs
+//                                      crba + nonLinearEffects + forwardKinematics +
+//                                      computeJointJacobians + getFrameJacobian +
+//                                      getFrameClassicalAcceleration + updateFramePlacement;
+//                                      CASADI: the same Pinocchio calls on casadi::SX,
+//                                      generated to C by casadi_peer.cpp (CSE, gcc -O3);
+//   tree  MODEL LIB PREFIX             PREFIX_tree_terms vs the same Pinocchio calls with
+//                                      every frame of MODEL.
+// MODEL is Pinocchio's model as written by export_pinocchio_model.py. Before timing, the
+// generated M and FD are checked against Pinocchio's on the first states (joint order:
+// depth-first in URDF order on both sides), so the sides compute the same thing.
+// Prints per call: the best of 7 rounds of the mean over the 64 states, and the ratio.
 #include <dlfcn.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
 
+#include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
-#include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
-#include <pinocchio/algorithm/model.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
-#include <fstream>
-#include <sstream>
+
+#include "pinocchio_text_model.hpp"
 
 namespace pin = pinocchio;
 using Clock = std::chrono::steady_clock;
 
-template <class F> double median_ns(F &&call, int calls) {
+// Best of 7 rounds of `calls` calls (cycling over the states), ns per call.
+template <class F> double best_ns(F &&call, int calls) {
   std::vector<double> rounds;
   for (int round = 0; round < 7; ++round) {
     auto start = Clock::now();
     for (int k = 0; k < calls; ++k) call(k);
     rounds.push_back(std::chrono::duration<double, std::nano>(Clock::now() - start).count() / calls);
   }
-  std::sort(rounds.begin(), rounds.end());
-  return rounds.front();
+  return *std::min_element(rounds.begin(), rounds.end());
 }
 
-static void *symbol(void *lib, const char *name) {
-  void *s = dlsym(lib, name);
-  if (!s) { std::fprintf(stderr, "missing %s\n", name); std::exit(2); }
+static void *symbol(void *lib, const std::string &name) {
+  void *s = dlsym(lib, name.c_str());
+  if (!s) { std::fprintf(stderr, "missing symbol %s\n", name.c_str()); std::exit(2); }
   return s;
 }
 
-// Rebuilds the model written by export_pinocchio_model.py; returns the frame names.
-static std::vector<std::string> load_model(const char *path, pin::Model &model) {
-  std::ifstream file(path);
-  std::string line;
-  std::vector<std::string> frames;
-  auto matrix = [](std::istringstream &in, pin::SE3 &placement) {
-    Eigen::Matrix3d r;
-    Eigen::Vector3d p;
-    for (int i = 0; i < 9; ++i) in >> r(i / 3, i % 3);
-    for (int i = 0; i < 3; ++i) in >> p[i];
-    placement = pin::SE3(r, p);
-  };
-  while (std::getline(file, line)) {
-    std::istringstream in(line);
-    std::string tag;
-    in >> tag;
-    if (tag == "joint") {
-      double parent;
-      std::string kind;
-      Eigen::Vector3d axis, lever;
-      in >> parent >> kind >> axis[0] >> axis[1] >> axis[2];
-      pin::SE3 placement;
-      matrix(in, placement);
-      double mass, ixx, ixy, iyy, ixz, iyz, izz;
-      in >> mass >> lever[0] >> lever[1] >> lever[2] >> ixx >> ixy >> iyy >> ixz >> iyz >> izz;
-      pin::JointIndex id;
-      auto name = "j" + std::to_string(model.njoints);
-      auto p = (pin::JointIndex)parent;
-      if (kind == "JointModelRX") id = model.addJoint(p, pin::JointModelRX(), placement, name);
-      else if (kind == "JointModelRY") id = model.addJoint(p, pin::JointModelRY(), placement, name);
-      else if (kind == "JointModelRZ") id = model.addJoint(p, pin::JointModelRZ(), placement, name);
-      else if (kind == "JointModelPX") id = model.addJoint(p, pin::JointModelPX(), placement, name);
-      else if (kind == "JointModelPY") id = model.addJoint(p, pin::JointModelPY(), placement, name);
-      else if (kind == "JointModelPZ") id = model.addJoint(p, pin::JointModelPZ(), placement, name);
-      else if (kind == "JointModelRevoluteUnaligned")
-        id = model.addJoint(p, pin::JointModelRevoluteUnaligned(axis), placement, name);
-      else if (kind == "JointModelPrismaticUnaligned")
-        id = model.addJoint(p, pin::JointModelPrismaticUnaligned(axis), placement, name);
-      else { std::fprintf(stderr, "unsupported joint %s\n", kind.c_str()); std::exit(2); }
-      Eigen::Matrix3d rotational;
-      rotational << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
-      model.appendBodyToJoint(id, pin::Inertia(mass, lever, rotational), pin::SE3::Identity());
-    } else if (tag == "frame") {
-      std::string name;
-      double parent;
-      in >> name >> parent;
-      pin::SE3 placement;
-      matrix(in, placement);
-      model.addFrame(pin::Frame(name, (pin::JointIndex)parent, placement, pin::OP_FRAME));
-      frames.push_back(name);
-    }
-  }
-  return frames;
+static void *open_library(const char *path) {
+  void *lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+  if (!lib) { std::fprintf(stderr, "%s\n", dlerror()); std::exit(2); }
+  return lib;
 }
 
-int main(int argc, char **argv) {
-  if (argc != 4) { std::fprintf(stderr, "usage: fd|tree MODEL LIB\n"); return 2; }
-  std::string mode = argv[1];
-  pin::Model model;
-  std::vector<std::string> frames = load_model(argv[2], model);
-  void *lib = dlopen(argv[3], RTLD_NOW | RTLD_LOCAL);
-  if (!lib) { std::fprintf(stderr, "%s\n", dlerror()); return 2; }
-  auto dof = reinterpret_cast<size_t (*)()>(symbol(lib, "robot_dof"))();
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> uniform(-1.5, 1.5);
-  const int states = 64, calls = 20000;
+// Pinocchio's fused terms for the frames `ids`: M, c + g, every frame's pose, J and
+// classical acceleration (LOCAL_WORLD_ALIGNED, as the generated code).
+struct PinocchioTerms {
+  const pin::Model &model;
+  pin::Data data;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;
+  Eigen::VectorXd zero;
+  double sink = 0;
+  PinocchioTerms(const pin::Model &m) : model(m), data(m), jacobian(6, m.nv), zero(Eigen::VectorXd::Zero(m.nv)) {}
+  void operator()(const Eigen::VectorXd &q, const Eigen::VectorXd &v, const std::vector<pin::FrameIndex> &ids) {
+    pin::crba(model, data, q);
+    pin::nonLinearEffects(model, data, q, v);
+    pin::forwardKinematics(model, data, q, v, zero);
+    pin::computeJointJacobians(model, data, q);
+    for (auto id : ids) {
+      jacobian.setZero();
+      pin::getFrameJacobian(model, data, id, pin::LOCAL_WORLD_ALIGNED, jacobian);
+      sink += pin::getFrameClassicalAcceleration(model, data, id, pin::LOCAL_WORLD_ALIGNED).linear()[0];
+      sink += pin::updateFramePlacement(model, data, id).translation()[0];
+      sink += jacobian(0, 0);
+    }
+  }
+};
 
-  pin::Data data(model);
+typedef long long casadi_int;
+typedef int (*CasadiFunction)(const double **, double **, casadi_int *, double *, int);
+typedef int (*CasadiWork)(casadi_int *, casadi_int *, casadi_int *, casadi_int *);
+
+int main(int argc, char **argv) {
+  if (argc < 5) { std::fprintf(stderr, "usage: fd|terms|tree MODEL LIB PREFIX [CASADI_LIB]\n"); return 2; }
+  std::string mode = argv[1], prefix = argv[4];
+  pin::Model model;
+  std::vector<std::string> frames = load_text_model(argv[2], model);
+  void *lib = open_library(argv[3]);
+  auto dof = reinterpret_cast<size_t (*)()>(symbol(lib, prefix + "_dof"))();
   if ((size_t)model.nv != dof || model.nq != model.nv) {
-    std::fprintf(stderr, "DOF mismatch or non-trivial joints: pinocchio nv=%d nq=%d, generated %zu\n",
-                 model.nv, model.nq, dof);
+    std::fprintf(stderr, "DOF mismatch: pinocchio nv=%d nq=%d, generated %zu\n", model.nv, model.nq, dof);
     return 2;
   }
-  // Generated joint order = Pinocchio's here only if the names agree; the timing does not
-  // depend on it (random states), the values are not compared here.
+  const int states = 64, calls = 64 * 300;
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> uniform(-1.5, 1.5);
   std::vector<Eigen::VectorXd> q(states), v(states), u(states);
   for (int s = 0; s < states; ++s) {
     q[s] = Eigen::VectorXd::NullaryExpr(model.nv, [&] { return uniform(rng); });
     v[s] = Eigen::VectorXd::NullaryExpr(model.nv, [&] { return uniform(rng); });
     u[s] = Eigen::VectorXd::NullaryExpr(model.nv, [&] { return 10.0 * uniform(rng); });
   }
+  pin::Data data(model);
   std::vector<double> out(1 << 16);
-  double ours = 0, theirs = 0;
+
+  // Same model on both sides: M (and FD) agree on the first 8 states.
+  auto mass_matrix = reinterpret_cast<int (*)(const double *, double *)>(symbol(lib, prefix + "_mass_matrix"));
+  auto fd = reinterpret_cast<int (*)(const double *, const double *, const double *, double *)>(
+      symbol(lib, prefix + "_forward_dynamics"));
+  double worst_m = 0, worst_fd = 0;
+  for (int s = 0; s < 8; ++s) {
+    pin::crba(model, data, q[s]);
+    data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
+    mass_matrix(q[s].data(), out.data());
+    Eigen::Map<Eigen::MatrixXd> ours(out.data(), model.nv, model.nv);
+    worst_m = std::max(worst_m, (ours - data.M).cwiseAbs().maxCoeff() / data.M.cwiseAbs().maxCoeff());
+    pin::aba(model, data, q[s], v[s], u[s]);
+    fd(q[s].data(), v[s].data(), u[s].data(), out.data());
+    Eigen::Map<Eigen::VectorXd> ddq(out.data(), model.nv);
+    worst_fd = std::max(worst_fd, (ddq - data.ddq).cwiseAbs().maxCoeff() / std::max(1.0, data.ddq.cwiseAbs().maxCoeff()));
+  }
+  std::printf("check: generated vs pinocchio, M %.1e, FD %.1e (relative, 8 states)\n", worst_m, worst_fd);
+  if (!(worst_m < 1e-9) || !(worst_fd < 1e-9)) { std::fprintf(stderr, "the two sides disagree\n"); return 1; }
+
   if (mode == "fd") {
-    auto fd = reinterpret_cast<int (*)(const double *, const double *, const double *, double *)>(
-        symbol(lib, "robot_forward_dynamics"));
-    ours = median_ns([&](int k) { int s = k % states; fd(q[s].data(), v[s].data(), u[s].data(), out.data()); }, calls);
-    theirs = median_ns([&](int k) { int s = k % states; pin::aba(model, data, q[s], v[s], u[s]); }, calls);
+    double ours = best_ns([&](int k) { int s = k % states; fd(q[s].data(), v[s].data(), u[s].data(), out.data()); }, calls);
+    double theirs = best_ns([&](int k) { int s = k % states; pin::aba(model, data, q[s], v[s], u[s]); }, calls);
     std::printf("forward dynamics (%zu DOF): generated %.1f ns, pinocchio::aba %.1f ns, ratio %.2fx\n", dof, ours,
                 theirs, theirs / ours);
-  } else {
-    auto frames_count = reinterpret_cast<size_t (*)()>(symbol(lib, "robot_frames"))();
-    if (frames_count != frames.size()) { std::fprintf(stderr, "frame count mismatch\n"); return 2; }
-    std::vector<pin::FrameIndex> ids;
-    for (auto &f : frames) ids.push_back(model.getFrameId(f));
-    auto tree_terms = reinterpret_cast<int (*)(const double *, const double *, double *)>(
-        symbol(lib, "robot_tree_terms"));
-    Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, model.nv);
-    Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.nv);
-    double sink = 0;
-    ours = median_ns([&](int k) { int s = k % states; tree_terms(q[s].data(), v[s].data(), out.data()); }, calls / 4);
-    theirs = median_ns(
+    return 0;
+  }
+  const bool tree = mode == "tree";
+  if (!tree && mode != "terms") { std::fprintf(stderr, "unknown mode %s\n", mode.c_str()); return 2; }
+  std::vector<pin::FrameIndex> ids;
+  for (auto &f : frames) ids.push_back(model.getFrameId(f));
+  if (!tree) ids.resize(1);
+  auto frame_count = reinterpret_cast<size_t (*)()>(symbol(lib, prefix + "_frames"))();
+  if (tree && frame_count != frames.size()) { std::fprintf(stderr, "frame count mismatch\n"); return 2; }
+  auto terms = reinterpret_cast<int (*)(const double *, const double *, double *)>(
+      symbol(lib, prefix + (tree ? "_tree_terms" : "_terms")));
+  PinocchioTerms pinocchio_terms(model);
+  double ours = best_ns([&](int k) { int s = k % states; terms(q[s].data(), v[s].data(), out.data()); }, calls);
+  double theirs = best_ns([&](int k) { int s = k % states; pinocchio_terms(q[s], v[s], ids); }, calls);
+  std::printf("%s (%zu DOF, %zu frame%s): generated %.1f ns, pinocchio %.1f ns, ratio %.2fx\n",
+              tree ? "whole-tree terms" : "fused terms", dof, ids.size(), ids.size() == 1 ? "" : "s", ours, theirs,
+              theirs / ours);
+  if (argc > 5) {
+    void *casadi = open_library(argv[5]);
+    auto function = reinterpret_cast<CasadiFunction>(symbol(casadi, "casadi_terms"));
+    auto work = reinterpret_cast<CasadiWork>(symbol(casadi, "casadi_terms_work"));
+    casadi_int n_arg, n_res, n_iw, n_w;
+    work(&n_arg, &n_res, &n_iw, &n_w);
+    std::vector<casadi_int> iw(n_iw + 1);
+    std::vector<double> w(n_w + 1);
+    // Outputs: M, c + g, position, rotation, J, classical acceleration (casadi_peer.cpp).
+    std::vector<std::vector<double>> results = {std::vector<double>(dof * dof), std::vector<double>(dof),
+                                                std::vector<double>(3), std::vector<double>(9),
+                                                std::vector<double>(6 * dof), std::vector<double>(6)};
+    std::vector<double *> res;
+    for (auto &r : results) res.push_back(r.data());
+    res.resize(std::max<casadi_int>(n_res, res.size()), nullptr);
+    std::vector<const double *> arg(std::max<casadi_int>(n_arg, 2), nullptr);
+    // Same model: CasADi's M equals Pinocchio's on state 0.
+    arg[0] = q[0].data(), arg[1] = v[0].data();
+    function(arg.data(), res.data(), iw.data(), w.data(), 0);
+    pin::crba(model, data, q[0]);
+    data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
+    double worst = (Eigen::Map<Eigen::MatrixXd>(results[0].data(), dof, dof) - data.M).cwiseAbs().maxCoeff();
+    std::printf("check: casadi vs pinocchio M %.1e\n", worst);
+    if (!(worst < 1e-9)) { std::fprintf(stderr, "the CasADi code disagrees\n"); return 1; }
+    double generated = best_ns(
         [&](int k) {
           int s = k % states;
-          pin::crba(model, data, q[s]);
-          pin::nonLinearEffects(model, data, q[s], v[s]);
-          pin::forwardKinematics(model, data, q[s], v[s], zero);
-          pin::computeJointJacobians(model, data, q[s]);
-          for (auto id : ids) {
-            jacobian.setZero();
-            pin::getFrameJacobian(model, data, id, pin::LOCAL_WORLD_ALIGNED, jacobian);
-            sink += pin::getFrameClassicalAcceleration(model, data, id, pin::LOCAL_WORLD_ALIGNED).linear()[0];
-            sink += jacobian(0, 0);
-          }
+          arg[0] = q[s].data(), arg[1] = v[s].data();
+          function(arg.data(), res.data(), iw.data(), w.data(), 0);
         },
-        calls / 4);
-    std::printf("whole-tree terms (%zu DOF, %zu frames): generated %.1f ns, pinocchio %.1f ns, ratio %.2fx (%g)\n",
-                dof, frames.size(), ours, theirs, theirs / ours, sink * 0.0);
+        calls);
+    std::printf("fused terms (%zu DOF): generated %.1f ns, casadi-generated C %.1f ns, ratio %.2fx\n", dof, ours,
+                generated, generated / ours);
   }
+  if (pinocchio_terms.sink == 12345.678) std::printf(" ");
   return 0;
 }

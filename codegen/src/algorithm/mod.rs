@@ -5,6 +5,7 @@
 //! Start from [`ChainModel::new`] (the chain's constants as scalars) and
 //! [`Configuration::new`] (the joint transforms at q); every algorithm takes these.
 
+pub mod aba;
 pub mod body_accelerations;
 pub mod chain_model;
 pub mod crba;
@@ -17,6 +18,7 @@ pub mod joint_transform;
 pub mod rnea;
 pub mod spatial;
 
+pub use aba::{articulated_body_forward_dynamics, ArticulatedInertia};
 pub use chain_model::{ChainModel, Configuration, FrameModel, JointModel};
 pub use crba::mass_matrix;
 pub use forward_dynamics::{forward_dynamics, solve_mass_matrix};

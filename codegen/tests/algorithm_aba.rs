@@ -1,0 +1,193 @@
+//! The articulated-body algorithm (algorithm/aba.rs) against the CRBA + tree-sparse LᵀDL
+//! forward dynamics (algorithm/forward_dynamics.rs, itself checked against Pinocchio's
+//! `aba` by tests/test_pinocchio_*agreement.py) on random chains and random trees, in
+//! f64 and through the symbolic graph; and the operation counts of both on real robots
+//! (the figures docs/codegen.md quotes for the choice of FD algorithm).
+
+mod algorithm_support;
+
+use algorithm_support::*;
+use codegen::algorithm::{
+    articulated_body_forward_dynamics, forward_dynamics, inverse_dynamics, ChainModel,
+    Configuration,
+};
+use symbolic::{with_graph, Expr, Graph, OpCount};
+use urdf_model::{parse_urdf, Chain, ChainOptions, FrameOption};
+
+/// A random tree: the random chain's joints re-parented to a random earlier joint (or
+/// the base), so branches start anywhere.
+fn random_tree(rng: &mut Rng, dof: usize) -> Chain {
+    let mut chain = random_chain(rng, dof);
+    for i in 0..dof {
+        let choice = rng.below(i + 1);
+        chain.joints[i].parent = if choice == i { None } else { Some(choice) };
+    }
+    chain
+}
+
+fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+#[test]
+fn aba_equals_the_mass_matrix_factorisation_on_random_chains_and_trees() {
+    let mut rng = Rng::new(0xABA);
+    let mut worst = 0.0_f64;
+    for case in 0..60 {
+        let dof = 1 + case % 12;
+        let chain = if case % 2 == 0 {
+            random_chain(&mut rng, dof)
+        } else {
+            random_tree(&mut rng, dof)
+        };
+        let model = ChainModel::<f64>::new(&chain);
+        for _ in 0..5 {
+            let q = rng.vec(dof, -3.0, 3.0);
+            let dq = rng.vec(dof, -2.0, 2.0);
+            let tau = rng.vec(dof, -20.0, 20.0);
+            let gravity = [rng.range(-10.0, 10.0), 0.0, rng.range(-10.0, 10.0)];
+            let config = Configuration::new(&model, &q).expect("lengths");
+            let aba = articulated_body_forward_dynamics(&config, &dq, &tau, gravity)
+                .expect("lengths");
+            let ltdl = forward_dynamics(&config, &dq, &tau, gravity).expect("lengths");
+            worst = worst.max(relative_difference(&aba, &ltdl));
+            // And the equation of motion: ID(q, q̇, ABA(q, q̇, τ)) = τ.
+            let tau_back = inverse_dynamics(&config, &dq, &aba, gravity).expect("lengths");
+            assert!(
+                relative_difference(&tau_back, &tau) < 1e-10,
+                "ID∘ABA ≠ id on {dof} DOF"
+            );
+        }
+    }
+    println!("ABA vs LᵀDL, 300 random states: worst relative difference {worst:.2e}");
+    assert!(worst < 1e-10, "ABA vs LᵀDL: {worst:.2e}");
+}
+
+#[test]
+fn symbolic_aba_evaluates_to_the_numeric_one() {
+    let mut rng = Rng::new(7);
+    let chain = random_tree(&mut rng, 6);
+    let mut graph = Graph::new();
+    let q: Vec<Expr> = (0..6).map(|i| graph.variable(&format!("q{i}"))).collect();
+    let dq: Vec<Expr> = (0..6).map(|i| graph.variable(&format!("dq{i}"))).collect();
+    let tau: Vec<Expr> = (0..6).map(|i| graph.variable(&format!("tau{i}"))).collect();
+    let gravity = [0.0, 0.0, -9.81];
+    let symbolic = with_graph(&mut graph, || {
+        let model = ChainModel::<Expr>::new(&chain);
+        let config = Configuration::new(&model, &q).expect("lengths");
+        articulated_body_forward_dynamics(&config, &dq, &tau, gravity).expect("lengths")
+    });
+    let (qv, dqv, tauv) = (
+        rng.vec(6, -3.0, 3.0),
+        rng.vec(6, -2.0, 2.0),
+        rng.vec(6, -9.0, 9.0),
+    );
+    let values: Vec<(Expr, f64)> = q
+        .iter()
+        .zip(&qv)
+        .chain(dq.iter().zip(&dqv))
+        .chain(tau.iter().zip(&tauv))
+        .map(|(&e, &v)| (e, v))
+        .collect();
+    let evaluated = graph.eval(&symbolic, &values).expect("bound");
+    let model = ChainModel::<f64>::new(&chain);
+    let config = Configuration::new(&model, &qv).expect("lengths");
+    let numeric = articulated_body_forward_dynamics(&config, &dqv, &tauv, gravity).expect("lengths");
+    assert!(relative_difference(&evaluated, &numeric) < 1e-12);
+}
+
+/// Operation counts of FD by LᵀDL and by ABA, scheduled in one graph each (shared
+/// sin/cos, dead code removed) as the emitter schedules a function.
+fn forward_dynamics_op_counts(chain: &Chain) -> (OpCount, OpCount) {
+    let n = chain.dof();
+    let count = |use_aba: bool| {
+        let mut graph = Graph::new();
+        let mut variables = |name: &str| -> Vec<Expr> {
+            (0..n)
+                .map(|i| graph.variable(&format!("{name}[{i}]")))
+                .collect()
+        };
+        let (q, dq, tau) = (variables("q"), variables("dq"), variables("tau"));
+        let outputs = with_graph(&mut graph, || {
+            let model = ChainModel::<Expr>::new(chain);
+            let config = Configuration::new(&model, &q).expect("lengths");
+            let gravity = [0.0, 0.0, -9.81];
+            if use_aba {
+                articulated_body_forward_dynamics(&config, &dq, &tau, gravity).expect("lengths")
+            } else {
+                forward_dynamics(&config, &dq, &tau, gravity).expect("lengths")
+            }
+        });
+        graph.schedule(&outputs).op_count()
+    };
+    (count(false), count(true))
+}
+
+fn robot_chain(path: &str, tip: Option<&str>, frames: &[&str]) -> Option<Chain> {
+    let dir = match std::env::var_os("EXAMPLE_ROBOT_DATA_DIR") {
+        Some(dir) => std::path::PathBuf::from(dir),
+        None if std::env::var("ALLOW_MISSING_EXAMPLE_ROBOT_DATA").is_ok_and(|v| v == "1") => {
+            return None
+        }
+        None => panic!("EXAMPLE_ROBOT_DATA_DIR is unset (or ALLOW_MISSING_EXAMPLE_ROBOT_DATA=1)"),
+    };
+    let text = std::fs::read_to_string(dir.join(path)).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let options = ChainOptions {
+        tip: tip.map(str::to_owned),
+        frames: frames
+            .iter()
+            .map(|f| FrameOption {
+                link: (*f).to_owned(),
+                tool: None,
+            })
+            .collect(),
+        ..ChainOptions::default()
+    };
+    let urdf = parse_urdf(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
+    Some(urdf.tree(&options).unwrap_or_else(|e| panic!("{path}: {e}")).0)
+}
+
+#[test]
+fn forward_dynamics_operation_counts_on_real_robots() {
+    let robots = [
+        (
+            "panda",
+            "panda_description/urdf/panda.urdf",
+            Some("panda_link8"),
+            &[][..],
+        ),
+        (
+            "icub",
+            "icub_description/robots/icub_reduced.urdf",
+            None,
+            &["l_hand_dh_frame"][..],
+        ),
+        (
+            "talos",
+            "talos_data/robots/talos_full_v2.urdf",
+            None,
+            &["gripper_left_base_link"][..],
+        ),
+    ];
+    for (name, path, tip, frames) in robots {
+        let Some(chain) = robot_chain(path, tip, frames) else {
+            return;
+        };
+        let (ltdl, aba) = forward_dynamics_op_counts(&chain);
+        println!(
+            "{name} ({} DOF): FD by CRBA + LTDL {} ops ({} div), by ABA {} ops ({} div)",
+            chain.dof(),
+            ltdl.total,
+            ltdl.div,
+            aba.total,
+            aba.div
+        );
+        // Both are O(n)–O(n²) recursions; neither may blow up.
+        assert!(ltdl.total > 0 && aba.total > 0);
+        assert!(aba.total < 200 * chain.dof() * chain.dof().max(10));
+    }
+}
