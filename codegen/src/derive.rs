@@ -6,8 +6,9 @@ use crate::algorithm::jacobian_derivative::{
 };
 use crate::algorithm::rnea::newton_euler;
 use crate::algorithm::{
-    check_length, forward_kinematics, gravity as gravity_torques, jacobian, jacobian_derivative,
-    mass_matrix, solve_mass_matrix, AlgorithmError, ChainModel, Configuration,
+    articulated_body_forward_dynamics, check_length, forward_dynamics, forward_kinematics,
+    gravity as gravity_torques, jacobian, jacobian_derivative, mass_matrix, solve_mass_matrix,
+    AlgorithmError, ChainModel, Configuration,
 };
 use crate::{FrameExprs, ModelExprs, Scalar};
 use symbolic::{with_graph, Expr, Graph};
@@ -57,10 +58,52 @@ pub fn derive_symbolic(chain: &Chain, gravity: [f64; 3]) -> (Graph, ModelExprs<E
     let dq = variables("dq");
     let ddq = variables("ddq");
     let tau = variables("tau");
-    let exprs = with_graph(&mut graph, || {
+    let mut exprs = with_graph(&mut graph, || {
         derive_with_checked_lengths(chain, &q, &dq, &ddq, &tau, gravity)
     });
+    // FD by whichever algorithm costs fewer operations for this robot (docs/codegen.md):
+    // CRBA + LᵀDL (built above) or ABA, both in the same graph (shared sin/cos).
+    let aba = with_graph(&mut graph, || {
+        let model = ChainModel::new(chain);
+        let config = Configuration::with_checked_length(&model, &q);
+        articulated_body_forward_dynamics(&config, &dq, &tau, gravity)
+    });
+    if let Ok(aba) = aba {
+        let cost = |outputs: &[Expr]| graph.schedule(outputs).op_count().total;
+        if cost(&aba) < cost(&exprs.forward_dynamics) {
+            exprs.forward_dynamics = aba;
+        }
+    }
     (graph, exprs)
+}
+
+/// Which algorithm [`derive_symbolic`] chose for forward dynamics, with both operation
+/// counts: (`"aba"` or `"crba+ltdl"`, LᵀDL ops, ABA ops).
+pub fn forward_dynamics_choice(chain: &Chain, gravity: [f64; 3]) -> (&'static str, usize, usize) {
+    let n = chain.dof();
+    let mut graph = Graph::new();
+    let mut variables = |name: &str| -> Vec<Expr> {
+        (0..n)
+            .map(|i| graph.variable(&format!("{name}[{i}]")))
+            .collect()
+    };
+    let (q, dq, tau) = (variables("q"), variables("dq"), variables("tau"));
+    let (ltdl, aba) = with_graph(&mut graph, || {
+        let model = ChainModel::new(chain);
+        let config = Configuration::with_checked_length(&model, &q);
+        (
+            forward_dynamics(&config, &dq, &tau, gravity),
+            articulated_body_forward_dynamics(&config, &dq, &tau, gravity),
+        )
+    });
+    let cost = |outputs: &[Expr]| graph.schedule(outputs).op_count().total;
+    match (ltdl, aba) {
+        (Ok(ltdl), Ok(aba)) => {
+            let (l, a) = (cost(&ltdl), cost(&aba));
+            (if a < l { "aba" } else { "crba+ltdl" }, l, a)
+        }
+        _ => ("crba+ltdl", 0, 0),
+    }
 }
 
 /// [`derive_dynamics`] for inputs of the chain's length.

@@ -11,7 +11,8 @@ use codegen::algorithm::{
     articulated_body_forward_dynamics, forward_dynamics, inverse_dynamics, ChainModel,
     Configuration,
 };
-use symbolic::{with_graph, Expr, Graph, OpCount};
+use codegen::derive::{derive_symbolic, forward_dynamics_choice};
+use symbolic::{with_graph, Expr, Graph};
 use urdf_model::{parse_urdf, Chain, ChainOptions, FrameOption};
 
 /// A random tree: the random chain's joints re-parented to a random earlier joint (or
@@ -51,8 +52,8 @@ fn aba_equals_the_mass_matrix_factorisation_on_random_chains_and_trees() {
             let tau = rng.vec(dof, -20.0, 20.0);
             let gravity = [rng.range(-10.0, 10.0), 0.0, rng.range(-10.0, 10.0)];
             let config = Configuration::new(&model, &q).expect("lengths");
-            let aba = articulated_body_forward_dynamics(&config, &dq, &tau, gravity)
-                .expect("lengths");
+            let aba =
+                articulated_body_forward_dynamics(&config, &dq, &tau, gravity).expect("lengths");
             let ltdl = forward_dynamics(&config, &dq, &tau, gravity).expect("lengths");
             worst = worst.max(relative_difference(&aba, &ltdl));
             // And the equation of motion: ID(q, q̇, ABA(q, q̇, τ)) = τ.
@@ -96,35 +97,9 @@ fn symbolic_aba_evaluates_to_the_numeric_one() {
     let evaluated = graph.eval(&symbolic, &values).expect("bound");
     let model = ChainModel::<f64>::new(&chain);
     let config = Configuration::new(&model, &qv).expect("lengths");
-    let numeric = articulated_body_forward_dynamics(&config, &dqv, &tauv, gravity).expect("lengths");
+    let numeric =
+        articulated_body_forward_dynamics(&config, &dqv, &tauv, gravity).expect("lengths");
     assert!(relative_difference(&evaluated, &numeric) < 1e-12);
-}
-
-/// Operation counts of FD by LᵀDL and by ABA, scheduled in one graph each (shared
-/// sin/cos, dead code removed) as the emitter schedules a function.
-fn forward_dynamics_op_counts(chain: &Chain) -> (OpCount, OpCount) {
-    let n = chain.dof();
-    let count = |use_aba: bool| {
-        let mut graph = Graph::new();
-        let mut variables = |name: &str| -> Vec<Expr> {
-            (0..n)
-                .map(|i| graph.variable(&format!("{name}[{i}]")))
-                .collect()
-        };
-        let (q, dq, tau) = (variables("q"), variables("dq"), variables("tau"));
-        let outputs = with_graph(&mut graph, || {
-            let model = ChainModel::<Expr>::new(chain);
-            let config = Configuration::new(&model, &q).expect("lengths");
-            let gravity = [0.0, 0.0, -9.81];
-            if use_aba {
-                articulated_body_forward_dynamics(&config, &dq, &tau, gravity).expect("lengths")
-            } else {
-                forward_dynamics(&config, &dq, &tau, gravity).expect("lengths")
-            }
-        });
-        graph.schedule(&outputs).op_count()
-    };
-    (count(false), count(true))
 }
 
 fn robot_chain(path: &str, tip: Option<&str>, frames: &[&str]) -> Option<Chain> {
@@ -148,46 +123,84 @@ fn robot_chain(path: &str, tip: Option<&str>, frames: &[&str]) -> Option<Chain> 
         ..ChainOptions::default()
     };
     let urdf = parse_urdf(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
-    Some(urdf.tree(&options).unwrap_or_else(|e| panic!("{path}: {e}")).0)
+    Some(
+        urdf.tree(&options)
+            .unwrap_or_else(|e| panic!("{path}: {e}"))
+            .0,
+    )
 }
 
 #[test]
-fn forward_dynamics_operation_counts_on_real_robots() {
+fn forward_dynamics_takes_the_cheaper_algorithm_on_real_robots() {
     let robots = [
         (
             "panda",
             "panda_description/urdf/panda.urdf",
             Some("panda_link8"),
-            &[][..],
+            "panda_link8",
+        ),
+        (
+            "baxter",
+            "baxter_description/urdf/baxter.urdf",
+            None,
+            "left_gripper",
+        ),
+        (
+            "tiago",
+            "tiago_description/robots/tiago_no_hand.urdf",
+            None,
+            "arm_tool_link",
         ),
         (
             "icub",
             "icub_description/robots/icub_reduced.urdf",
             None,
-            &["l_hand_dh_frame"][..],
+            "l_hand_dh_frame",
         ),
         (
-            "talos",
+            "talos_reduced",
+            "talos_data/robots/talos_reduced.urdf",
+            None,
+            "left_sole_link",
+        ),
+        (
+            "talos_full",
             "talos_data/robots/talos_full_v2.urdf",
             None,
-            &["gripper_left_base_link"][..],
+            "left_sole_link",
         ),
     ];
-    for (name, path, tip, frames) in robots {
+    for (name, path, tip, frame) in robots {
+        let frames: &[&str] = if tip.is_some() { &[] } else { &[frame] };
         let Some(chain) = robot_chain(path, tip, frames) else {
             return;
         };
-        let (ltdl, aba) = forward_dynamics_op_counts(&chain);
+        let (choice, ltdl, aba) = forward_dynamics_choice(&chain, [0.0, 0.0, -9.81]);
         println!(
-            "{name} ({} DOF): FD by CRBA + LTDL {} ops ({} div), by ABA {} ops ({} div)",
-            chain.dof(),
-            ltdl.total,
-            ltdl.div,
-            aba.total,
-            aba.div
+            "{name} ({} DOF): FD by CRBA + LTDL {ltdl} ops, by ABA {aba} ops: {choice}",
+            chain.dof()
         );
-        // Both are O(n)–O(n²) recursions; neither may blow up.
-        assert!(ltdl.total > 0 && aba.total > 0);
-        assert!(aba.total < 200 * chain.dof() * chain.dof().max(10));
+        assert!(ltdl > 0 && aba > 0);
+        assert_eq!(choice, if aba < ltdl { "aba" } else { "crba+ltdl" });
+        // The emitted FD is the chosen one: its graph schedules to min(ltdl, aba).
+        let (graph, exprs) = derive_symbolic(&chain, [0.0, 0.0, -9.81]);
+        let emitted = graph.schedule(&exprs.forward_dynamics).op_count().total;
+        assert_eq!(emitted, ltdl.min(aba), "{name}");
+    }
+}
+
+#[test]
+fn long_chains_take_aba() {
+    // LᵀDL needs M, O(n²) entries on a serial chain; ABA is O(n): from some length on,
+    // ABA is emitted (chain12 is compared with Pinocchio's aba by
+    // tests/test_pinocchio_agreement.py).
+    for n in [6usize, 12, 20, 30] {
+        let urdf = parse_urdf(&urdf_model::spatial_chain_urdf(n)).expect("parses");
+        let chain = urdf.tree(&ChainOptions::default()).expect("chain").0;
+        let (choice, ltdl, aba) = forward_dynamics_choice(&chain, [0.0, 0.0, -9.81]);
+        println!("spatial chain {n} DOF: FD by CRBA + LTDL {ltdl} ops, by ABA {aba} ops: {choice}");
+        if n == 30 {
+            assert_eq!(choice, "aba", "{ltdl} vs {aba}");
+        }
     }
 }

@@ -65,27 +65,42 @@ impl<S: Scalar> ArticulatedInertia<S> {
     /// A_p = A' − B'P − (B'P)ᵀ − P C' P, B_p = B' + P C', C_p = C'.
     pub fn to_parent(&self, x: &Transform<S>) -> Self {
         let r = &x.rotation;
-        let angular = self.angular.rotate(r);
-        let linear = self.linear.rotate(r);
-        let coupling = r.mul_mat(&self.coupling).mul_mat(&r.transpose());
-        let [px, py, pz] = x.translation.0;
+        self.rotated(r, self.angular.rotate(r), self.linear.rotate(r))
+            .shifted(x.translation)
+    }
+
+    /// The rotated inertia given R A Rᵀ and R C Rᵀ (when a cheaper formula computed them).
+    fn rotated(&self, r: &Mat3<S>, angular: SymMat3<S>, linear: SymMat3<S>) -> Self {
+        ArticulatedInertia {
+            angular,
+            coupling: r.mul_mat(&self.coupling).mul_mat(&r.transpose()),
+            linear,
+        }
+    }
+
+    /// The inertia seen from a frame whose origin is at −p (the shift part of to_parent).
+    fn shifted(&self, p: Vec3<S>) -> Self {
+        let [px, py, pz] = p.0;
         let z = S::zero();
         let skew = Mat3([[z, -pz, py], [pz, z, -px], [-py, px, z]]);
-        let linear_full = Mat3(std::array::from_fn(|i| std::array::from_fn(|j| linear.get(i, j))));
+        let linear = &self.linear;
+        let linear_full = Mat3(std::array::from_fn(|i| {
+            std::array::from_fn(|j| linear.get(i, j))
+        }));
         let shifted_linear = skew.mul_mat(&linear_full);
-        let coupling_skew = coupling.mul_mat(&skew);
+        let coupling_skew = self.coupling.mul_mat(&skew);
         let skew_linear_skew = shifted_linear.mul_mat(&skew);
         ArticulatedInertia {
             angular: SymMat3::from_upper(|i, j| {
-                angular.get(i, j)
+                self.angular.get(i, j)
                     - coupling_skew.0[i][j]
                     - coupling_skew.0[j][i]
                     - skew_linear_skew.0[i][j]
             }),
             coupling: Mat3(std::array::from_fn(|i| {
-                std::array::from_fn(|j| coupling.0[i][j] + shifted_linear.0[i][j])
+                std::array::from_fn(|j| self.coupling.0[i][j] + shifted_linear.0[i][j])
             })),
-            linear,
+            linear: *linear,
         }
     }
 
@@ -152,7 +167,10 @@ pub fn articulated_body_forward_dynamics<S: Scalar>(
         let (velocity, product) = match joint.parent {
             Some(p) => {
                 let carried = transform.motion_to_child(velocities[p]);
-                (carried + joint_velocity, carried.cross_motion(joint_velocity))
+                (
+                    carried + joint_velocity,
+                    carried.cross_motion(joint_velocity),
+                )
             }
             None => (joint_velocity, Motion::zero()),
         };
@@ -182,7 +200,11 @@ pub fn articulated_body_forward_dynamics<S: Scalar>(
         let Some(p) = joint.parent else { continue };
         let mut articulated = inertias[i].minus_outer(u, inverse);
         if let Some((k, _)) = coordinate_axis(joint.axis_value) {
-            let k = if joint.kind == ChainJointKind::Prismatic { k + 3 } else { k };
+            let k = if joint.kind == ChainJointKind::Prismatic {
+                k + 3
+            } else {
+                k
+            };
             articulated = articulated.with_zero_direction(k);
         }
         let bias = biases[i]
@@ -191,7 +213,8 @@ pub fn articulated_body_forward_dynamics<S: Scalar>(
                 moment: u.moment.scale(torque * inverse),
                 force: u.force.scale(torque * inverse),
             };
-        let (inertia_in_parent, bias_in_parent) = to_parent(joint, transform, config.q()[i], articulated, bias);
+        let (inertia_in_parent, bias_in_parent) =
+            to_parent(joint, transform, config.q()[i], articulated, bias);
         inertias[p] = inertias[p] + inertia_in_parent;
         biases[p] = biases[p] + bias_in_parent;
     }
@@ -226,16 +249,33 @@ fn to_parent<S: Scalar>(
 ) -> (ArticulatedInertia<S>, Force<S>) {
     match joint.kind {
         ChainJointKind::Revolute => {
+            let (sin, cos) = (q.sin(), q.cos());
             let motion = Transform {
-                rotation: axis_rotation(joint.axis_value, q.sin(), q.cos()),
+                rotation: axis_rotation(joint.axis_value, sin, cos),
                 translation: Vec3::zero(),
+            };
+            // Across the joint rotation: the planar congruence for ±x/±y/±z, no shift.
+            let rotated = match coordinate_axis(joint.axis_value) {
+                Some((k, positive)) => inertia.rotated(
+                    &motion.rotation,
+                    inertia
+                        .angular
+                        .rotate_about_coordinate_axis(k, positive, sin, cos),
+                    inertia
+                        .linear
+                        .rotate_about_coordinate_axis(k, positive, sin, cos),
+                ),
+                None => inertia.to_parent(&motion),
             };
             let fixed = &joint.parent_to_joint;
             (
-                inertia.to_parent(&motion).to_parent(fixed),
+                rotated.to_parent(fixed),
                 fixed.force_to_parent(motion.force_to_parent(bias)),
             )
         }
-        ChainJointKind::Prismatic => (inertia.to_parent(transform), transform.force_to_parent(bias)),
+        ChainJointKind::Prismatic => (
+            inertia.to_parent(transform),
+            transform.force_to_parent(bias),
+        ),
     }
 }
