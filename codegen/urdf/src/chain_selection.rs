@@ -336,7 +336,7 @@ impl Urdf {
         // centre of mass: a sum of parts that pass is, up to the warned slivers.
         for (k, body) in bodies.iter().enumerate() {
             let moments = principal_moments(&body.inertia);
-            if !(moments[0] >= INERTIA_NEGATIVE_WARNING) {
+            if moments[0].is_nan() || moments[0] < INERTIA_NEGATIVE_WARNING {
                 let joint = movable[k];
                 let link = self.child_link(joint);
                 return Err(UrdfError::InertiaNotPositiveDefinite {
