@@ -189,8 +189,80 @@ fn malformed_frame_and_lock_arguments() {
 
 #[test]
 fn kinematic_loop_and_two_roots() {
-    refused("cycle", &malformed("cycle"), &[], &["line"]);
-    refused("two_roots", &malformed("two_roots"), &[], &["line"]);
+    refused(
+        "cycle",
+        &malformed("cycle"),
+        &[],
+        &["line 33", "cycle", "link_b", "j3", "j2"],
+    );
+    refused(
+        "two_roots",
+        &malformed("two_roots"),
+        &[],
+        &["line 11", "root", "base_link", "orphan"],
+    );
+}
+
+#[test]
+fn strict_refuses_a_triangle_inequality_violation() {
+    // Without --strict a warning (generated, M stays SPD); with it, an error naming the
+    // link, its line and the relative excess.
+    refused(
+        "strict_triangle",
+        &malformed("triangle_inequality"),
+        &["--strict"],
+        &["line 4", "thin_link", "triangle inequality", "6.000e-1"],
+    );
+}
+
+#[test]
+fn strict_refuses_a_joint_moving_only_massless_links() {
+    // j_finger moves the link `finger`, which has no inertial: M is singular.
+    let text = TREE.replace("<mimic joint=\"j_right\"/>", "");
+    let path = scratch("massless_urdf").join("tree.urdf");
+    std::fs::write(&path, text).expect("write URDF");
+    refused(
+        "strict_massless",
+        &path,
+        &["--frame", "finger", "--strict"],
+        &[
+            &line_of("<joint name=\"j_finger\""),
+            "j_finger",
+            "M is singular",
+        ],
+    );
+}
+
+#[test]
+fn unknown_base_and_tip_not_below_base() {
+    refused(
+        "unknown_base",
+        &tree_urdf("unknown_base"),
+        &["--base", "nowhere", "--frame", "finger"],
+        &["base link 'nowhere'", "does not exist"],
+    );
+    refused(
+        "tip_not_below_base",
+        &tree_urdf("tip_not_below_base"),
+        &["--base", "left_link", "--tip", "finger"],
+        &["tip link 'finger'", "left_link"],
+    );
+}
+
+#[test]
+fn tool_offset_without_a_tip_and_a_tip_repeated_as_frame() {
+    refused(
+        "tool_without_tip",
+        &tree_urdf("tool_without_tip"),
+        &["--frame", "finger", "--tool-xyz", "0,0,1"],
+        &["tool offset", "--tip"],
+    );
+    refused(
+        "tip_twice",
+        &tree_urdf("tip_twice"),
+        &["--tip", "finger", "--frame", "finger"],
+        &["task frame 'finger'", "twice"],
+    );
 }
 
 #[test]
