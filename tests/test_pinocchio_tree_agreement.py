@@ -29,10 +29,10 @@ from tracking_metrics import report
 
 STATES = 100
 RTOL, ATOL = 1e-9, 1e-10
-# Worst figures docs/codegen.md quotes for the trees (every robot, 100 states): forward
-# dynamics vs aba 1.6e-11 (TIAGo, iCub: cond(M) ~ 5e6), every other term 3.5e-13 (TIAGo's
-# c). Each is asserted within 10× of its documented value.
-DOCUMENTED_WORST = {"forward_dynamics (norm-wise)": 1.6e-11}
+# Worst figures docs/codegen.md quotes for the trees (every robot, 100 states, default
+# snapping): forward dynamics vs aba 5.0e-11 (iCub; TIAGo 1.6e-11: cond(M) ~ 5e6), every
+# other term 3.5e-13 (TIAGo's c). Each is asserted within 10× of its documented value.
+DOCUMENTED_WORST = {"forward_dynamics (norm-wise)": 5.0e-11}
 DOCUMENTED_WORST_OTHER_TERMS = 3.5e-13
 
 

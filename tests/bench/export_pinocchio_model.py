@@ -5,11 +5,17 @@ URDFs itself: this builds the model with Pinocchio's own parser (the chain BASE 
 with the other joints locked, or the whole tree) and writes every joint (parent, type,
 axis, placement, inertia) and the requested frames, which the C++ side rebuilds exactly.
 
-    python export_pinocchio_model.py URDF OUT chain TIP
-    python export_pinocchio_model.py URDF OUT tree FRAME...
+    python export_pinocchio_model.py URDF OUT chain TIP [--crate DIR]
+    python export_pinocchio_model.py URDF OUT tree FRAME... [--crate DIR]
+
+With --crate, the generated crate's JOINT_NAMES give an `order` line: for each generated
+joint, the index of the same-named joint in Pinocchio's velocity vector (the timing
+program compares the two sides on the same states through it).
 """
 
+import re
 import sys
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -17,6 +23,11 @@ import pinocchio as pin
 
 def main() -> None:
     urdf, out, mode, *names = sys.argv[1:]
+    crate = None
+    if "--crate" in names:
+        at = names.index("--crate")
+        crate = Path(names[at + 1])
+        del names[at:at + 2]
     model = pin.buildModelFromUrdf(urdf)
     frames = names
     if mode == "chain":
@@ -28,7 +39,8 @@ def main() -> None:
     for j in range(1, model.njoints):
         joint = model.joints[j]
         kind = joint.shortname()
-        axis = getattr(joint, "axis", np.zeros(3)) if "Unaligned" in kind else np.zeros(3)
+        # The generic JointModel has no `axis`: the concrete joint (extract()) has.
+        axis = joint.extract().axis if "Unaligned" in kind else np.zeros(3)
         placement = model.jointPlacements[j]
         inertia = model.inertias[j]
         moments = inertia.inertia
@@ -39,8 +51,14 @@ def main() -> None:
     for name in frames:
         frame = model.frames[model.getFrameId(name, pin.FrameType.BODY)]
         lines.append(" ".join(["frame", name, str(frame.parentJoint),
-                               *map(repr, frame.placement.rotation.flatten()),
-                               *map(repr, frame.placement.translation)]))
+                               *(repr(float(v)) for v in frame.placement.rotation.flatten()),
+                               *(repr(float(v)) for v in frame.placement.translation)]))
+    if crate is not None:
+        source = "\n".join(p.read_text() for p in sorted((crate / "src").glob("*.rs")))
+        listed = re.search(r"JOINT_NAMES\s*:\s*\[&(?:'static\s+)?str;\s*\w+\]\s*=\s*\[(.*?)\]", source, re.S)
+        generated = re.findall(r'"((?:[^"\\]|\\.)*)"', listed.group(1))
+        index = {model.names[j]: model.idx_vs[j] for j in range(1, model.njoints)}
+        lines.append("order " + " ".join(str(index[name]) for name in generated))
     with open(out, "w") as file:
         file.write("\n".join(lines) + "\n")
 

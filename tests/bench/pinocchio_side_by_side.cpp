@@ -92,7 +92,8 @@ int main(int argc, char **argv) {
   if (argc < 5) { std::fprintf(stderr, "usage: fd|terms|tree MODEL LIB PREFIX [CASADI_LIB]\n"); return 2; }
   std::string mode = argv[1], prefix = argv[4];
   pin::Model model;
-  std::vector<std::string> frames = load_text_model(argv[2], model);
+  std::vector<int> order;
+  std::vector<std::string> frames = load_text_model(argv[2], model, &order);
   void *lib = open_library(argv[3]);
   auto dof = reinterpret_cast<size_t (*)()>(symbol(lib, prefix + "_dof"))();
   if ((size_t)model.nv != dof || model.nq != model.nv) {
@@ -102,11 +103,18 @@ int main(int argc, char **argv) {
   const int states = 64, calls = 64 * 300;
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> uniform(-1.5, 1.5);
-  std::vector<Eigen::VectorXd> q(states), v(states), u(states);
+  if (order.empty())
+    for (int i = 0; i < model.nv; ++i) order.push_back(i);
+  if ((int)order.size() != model.nv) { std::fprintf(stderr, "order line has the wrong length\n"); return 2; }
+  // The states in the generated joint order (q, v, u) and the same states in Pinocchio's
+  // (pq, pv, pu): generated joint i is Pinocchio's velocity index order[i].
+  std::vector<Eigen::VectorXd> q(states), v(states), u(states), pq(states), pv(states), pu(states);
   for (int s = 0; s < states; ++s) {
     q[s] = Eigen::VectorXd::NullaryExpr(model.nv, [&] { return uniform(rng); });
     v[s] = Eigen::VectorXd::NullaryExpr(model.nv, [&] { return uniform(rng); });
     u[s] = Eigen::VectorXd::NullaryExpr(model.nv, [&] { return 10.0 * uniform(rng); });
+    pq[s] = pv[s] = pu[s] = Eigen::VectorXd::Zero(model.nv);
+    for (int i = 0; i < model.nv; ++i) pq[s][order[i]] = q[s][i], pv[s][order[i]] = v[s][i], pu[s][order[i]] = u[s][i];
   }
   pin::Data data(model);
   std::vector<double> out(1 << 16);
@@ -117,22 +125,26 @@ int main(int argc, char **argv) {
       symbol(lib, prefix + "_forward_dynamics"));
   double worst_m = 0, worst_fd = 0;
   for (int s = 0; s < 8; ++s) {
-    pin::crba(model, data, q[s]);
+    pin::crba(model, data, pq[s]);
     data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
     mass_matrix(q[s].data(), out.data());
-    Eigen::Map<Eigen::MatrixXd> ours(out.data(), model.nv, model.nv);
-    worst_m = std::max(worst_m, (ours - data.M).cwiseAbs().maxCoeff() / data.M.cwiseAbs().maxCoeff());
-    pin::aba(model, data, q[s], v[s], u[s]);
+    double scale = data.M.cwiseAbs().maxCoeff();
+    for (int i = 0; i < model.nv; ++i)
+      for (int j = 0; j < model.nv; ++j)
+        worst_m = std::max(worst_m, std::abs(out[j * model.nv + i] - data.M(order[i], order[j])) / scale);
+    pin::aba(model, data, pq[s], pv[s], pu[s]);
     fd(q[s].data(), v[s].data(), u[s].data(), out.data());
-    Eigen::Map<Eigen::VectorXd> ddq(out.data(), model.nv);
-    worst_fd = std::max(worst_fd, (ddq - data.ddq).cwiseAbs().maxCoeff() / std::max(1.0, data.ddq.cwiseAbs().maxCoeff()));
+    double fd_scale = std::max(1.0, data.ddq.cwiseAbs().maxCoeff());
+    for (int i = 0; i < model.nv; ++i)
+      worst_fd = std::max(worst_fd, std::abs(out[i] - data.ddq[order[i]]) / fd_scale);
   }
   std::printf("check: generated vs pinocchio, M %.1e, FD %.1e (relative, 8 states)\n", worst_m, worst_fd);
+  // Written as !(x < bound) so that NaN fails too.
   if (!(worst_m < 1e-9) || !(worst_fd < 1e-9)) { std::fprintf(stderr, "the two sides disagree\n"); return 1; }
 
   if (mode == "fd") {
     double ours = best_ns([&](int k) { int s = k % states; fd(q[s].data(), v[s].data(), u[s].data(), out.data()); }, calls);
-    double theirs = best_ns([&](int k) { int s = k % states; pin::aba(model, data, q[s], v[s], u[s]); }, calls);
+    double theirs = best_ns([&](int k) { int s = k % states; pin::aba(model, data, pq[s], pv[s], pu[s]); }, calls);
     std::printf("forward dynamics (%zu DOF): generated %.1f ns, pinocchio::aba %.1f ns, ratio %.2fx\n", dof, ours,
                 theirs, theirs / ours);
     return 0;
@@ -148,7 +160,7 @@ int main(int argc, char **argv) {
       symbol(lib, prefix + (tree ? "_tree_terms" : "_terms")));
   PinocchioTerms pinocchio_terms(model);
   double ours = best_ns([&](int k) { int s = k % states; terms(q[s].data(), v[s].data(), out.data()); }, calls);
-  double theirs = best_ns([&](int k) { int s = k % states; pinocchio_terms(q[s], v[s], ids); }, calls);
+  double theirs = best_ns([&](int k) { int s = k % states; pinocchio_terms(pq[s], pv[s], ids); }, calls);
   std::printf("%s (%zu DOF, %zu frame%s): generated %.1f ns, pinocchio %.1f ns, ratio %.2fx\n",
               tree ? "whole-tree terms" : "fused terms", dof, ids.size(), ids.size() == 1 ? "" : "s", ours, theirs,
               theirs / ours);
@@ -169,9 +181,9 @@ int main(int argc, char **argv) {
     res.resize(std::max<casadi_int>(n_res, res.size()), nullptr);
     std::vector<const double *> arg(std::max<casadi_int>(n_arg, 2), nullptr);
     // Same model: CasADi's M equals Pinocchio's on state 0.
-    arg[0] = q[0].data(), arg[1] = v[0].data();
+    arg[0] = pq[0].data(), arg[1] = pv[0].data();
     function(arg.data(), res.data(), iw.data(), w.data(), 0);
-    pin::crba(model, data, q[0]);
+    pin::crba(model, data, pq[0]);
     data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
     double worst = (Eigen::Map<Eigen::MatrixXd>(results[0].data(), dof, dof) - data.M).cwiseAbs().maxCoeff();
     std::printf("check: casadi vs pinocchio M %.1e\n", worst);
@@ -179,7 +191,7 @@ int main(int argc, char **argv) {
     double generated = best_ns(
         [&](int k) {
           int s = k % states;
-          arg[0] = q[s].data(), arg[1] = v[s].data();
+          arg[0] = pq[s].data(), arg[1] = pv[s].data();
           function(arg.data(), res.data(), iw.data(), w.data(), 0);
         },
         calls);

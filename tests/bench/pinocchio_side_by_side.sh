@@ -31,7 +31,7 @@ gen() { # name urdf args...: generate and build a crate, print its cdylib
   local name=$1 urdf=$2; shift 2
   ./target/release/codegen generate "$urdf" "$@" --name "$name" --crate "$out/$name" -q
   (cd "$out/$name" && CARGO_TARGET_DIR="$PWD/../target" cargo build --quiet --release)
-  echo "$PWD/$out/target/release/lib${name}_model.so"
+  echo "$PWD/$out/target/release/lib${name}_model.so"  # (stdout: the library's path)
 }
 panda_urdf="$robots/panda_description/urdf/panda.urdf"
 icub_urdf="$robots/icub_description/robots/icub_reduced.urdf"
@@ -39,8 +39,8 @@ icub_frames=(l_hand_dh_frame r_hand_dh_frame l_sole r_sole imu_frame)
 icub_args=(); for f in "${icub_frames[@]}"; do icub_args+=(--frame "$f"); done
 panda_lib=$(gen panda "$panda_urdf" --base panda_link0 --tip panda_link8)
 icub_lib=$(gen icub "$icub_urdf" "${icub_args[@]}")
-$python tests/bench/export_pinocchio_model.py "$panda_urdf" "$out/panda.txt" chain panda_link8
-$python tests/bench/export_pinocchio_model.py "$icub_urdf" "$out/icub.txt" tree "${icub_frames[@]}"
+$python tests/bench/export_pinocchio_model.py "$panda_urdf" "$out/panda.txt" chain panda_link8 --crate "$out/panda"
+$python tests/bench/export_pinocchio_model.py "$icub_urdf" "$out/icub.txt" tree "${icub_frames[@]}" --crate "$out/icub"
 
 pinocchio_flags=(-std=c++17 -O3 -DNDEBUG -I"$prefix/include" -I"$prefix/include/pinocchio/deprecated" -I"$eigen"
   -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS

@@ -13,8 +13,10 @@
 
 #include <pinocchio/multibody.hpp>
 
-// Returns the frame names, in the file's order; exits with 2 on a malformed file.
-inline std::vector<std::string> load_text_model(const char *path, pinocchio::Model &model) {
+// Returns the frame names, in the file's order; exits with 2 on a malformed file. `order`
+// (if given) receives the `order` line: Pinocchio's velocity index of each generated joint.
+inline std::vector<std::string> load_text_model(const char *path, pinocchio::Model &model,
+                                                std::vector<int> *order = nullptr) {
   namespace pin = pinocchio;
   std::ifstream file(path);
   if (!file) { std::fprintf(stderr, "cannot read %s\n", path); std::exit(2); }
@@ -57,6 +59,9 @@ inline std::vector<std::string> load_text_model(const char *path, pinocchio::Mod
       Eigen::Matrix3d rotational;
       rotational << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
       model.appendBodyToJoint(id, pin::Inertia(mass, lever, rotational), pin::SE3::Identity());
+    } else if (tag == "order" && order) {
+      int index;
+      while (in >> index) order->push_back(index);
     } else if (tag == "frame") {
       std::string name;
       double parent;

@@ -125,25 +125,26 @@ pub fn run(build: &FmuBuild<'_>) {
 pub fn chain_bodies_source(chain: &urdf_model::Chain, gravity: [f64; 3]) -> String {
     use std::fmt::Write;
     let mut out = String::from(
-        "/// Joint frames, axes and lumped body inertias of the chain, base → tip (from the URDF,\n\
+        "/// Parents, joint frames, axes and lumped body inertias of the tree, depth-first (from the URDF,\n\
          /// after lumping, snapping and axis canonicalisation: the data the generated code was derived from).\n\
          pub const BODIES: [crate::body_parameters::ChainBody; DOF] = [\n",
     );
-    // The primary frame's offset from its body (the last joint's, for a serial chain;
-    // the numeric mismatch path assumes a serial chain).
-    let tip = chain
-        .tip()
-        .map_or(urdf_model::Transform::IDENTITY, |frame| frame.offset);
+    // The primary frame: the body carrying it (a tip payload is lumped into that body)
+    // and its offset on it.
+    let (tip_body, tip) = chain.tip().map_or((None, urdf_model::Transform::IDENTITY), |frame| {
+        (frame.body, frame.offset)
+    });
     for joint in &chain.joints {
         let body = &joint.body;
         let _ = writeln!(
             out,
             "    // {name} moves {link}\n    crate::body_parameters::ChainBody {{\n        \
-             rotation: {rotation:?},\n        translation: {translation:?},\n        \
+             parent: {parent:?},\n        rotation: {rotation:?},\n        translation: {translation:?},\n        \
              axis: {axis:?},\n        prismatic: {prismatic},\n        mass: {mass:?},\n        \
              com: {com:?},\n        inertia: {inertia:?},\n    }},",
             name = joint.name,
             link = joint.child_link,
+            parent = joint.parent,
             rotation = joint.parent_to_joint.rotation,
             translation = joint.parent_to_joint.translation,
             axis = joint.axis,
@@ -155,8 +156,8 @@ pub fn chain_bodies_source(chain: &urdf_model::Chain, gravity: [f64; 3]) -> Stri
     }
     let _ = writeln!(
         out,
-        "];\n/// Last joint frame → tip frame: (rotation row-major, translation).\n\
-         pub const TIP: ([[f64; 3]; 3], [f64; 3]) = ({:?}, {:?});\n\
+        "];\n/// The primary (tip) frame: its body and offset on it (rotation row-major, translation).\n\
+         pub const TIP: crate::body_parameters::TipFrame = ({tip_body:?}, {:?}, {:?});\n\
          /// Gravity the model was generated with, base frame [m/s²].\n\
          pub const CHAIN_GRAVITY: [f64; 3] = {gravity:?};",
         tip.rotation, tip.translation

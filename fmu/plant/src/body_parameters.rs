@@ -1,12 +1,16 @@
-//! The chain's numeric body description (joint frames, axes, lumped inertias, written by
-//! build.rs from the same chain the generated code was derived from) and its scaling by
-//! the model-mismatch parameters `mass_scale[k]`, `inertia_scale[k]` and the tip payload.
+//! The tree's numeric body description (parents, joint frames, axes, lumped inertias,
+//! written by build.rs from the same model the generated code was derived from) and its
+//! scaling by the model-mismatch parameters `mass_scale[k]`, `inertia_scale[k]` and the
+//! tip payload.
 
 use crate::forward_dynamics::Payload;
 
 /// One movable joint and the lumped body it moves, as in `urdf_model::ChainJoint`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ChainBody {
+    /// The parent joint's body (`None`: mounted on the base); smaller than this index
+    /// (depth-first order), so a serial chain has parent k − 1.
+    pub parent: Option<usize>,
     /// Rotation from this joint's frame to the previous body frame at q = 0, row-major.
     pub rotation: [[f64; 3]; 3],
     /// Origin of this joint's frame in the previous body frame at q = 0 [m].
@@ -64,12 +68,16 @@ impl OriginInertia {
     }
 }
 
+/// The primary (tip) frame: the body carrying it (`None`: the base) and its offset on
+/// that body (rotation row-major, translation).
+pub type TipFrame = (Option<usize>, [[f64; 3]; 3], [f64; 3]);
+
 /// The bodies of the plant: body k with m_k → `mass_scale[k]`·m_k (centre of mass kept),
 /// I_c,k → `inertia_scale[k]`·I_c,k (rotational inertia about the centre of mass), and the
-/// point payload added to the last body at its centre of mass `tip` · c_payload.
+/// point payload added to the body carrying the tip frame, at `tip` · c_payload.
 pub fn scaled_bodies<const N: usize>(
     bodies: &[ChainBody; N],
-    tip: &([[f64; 3]; 3], [f64; 3]),
+    tip: &TipFrame,
     mass_scale: &[f64; N],
     inertia_scale: &[f64; N],
     payload: &Payload,
@@ -79,8 +87,7 @@ pub fn scaled_bodies<const N: usize>(
         let inertia = body.inertia.map(|row| row.map(|x| inertia_scale[k] * x));
         OriginInertia::from_com(mass_scale[k] * body.mass, body.com, &inertia)
     });
-    if payload.mass != 0.0 && N > 0 {
-        let (rotation, translation) = tip;
+    if let (true, (Some(body), rotation, translation)) = (payload.mass != 0.0, tip) {
         let c = std::array::from_fn(|row| {
             translation[row]
                 + (0..3)
@@ -88,7 +95,9 @@ pub fn scaled_bodies<const N: usize>(
                     .sum::<f64>()
         });
         let point = OriginInertia::from_com(payload.mass, c, &[[0.0; 3]; 3]);
-        out[N - 1] = out[N - 1].plus(&point);
+        if let Some(carrier) = out.get_mut(*body) {
+            *carrier = carrier.plus(&point);
+        }
     }
     out
 }
