@@ -131,9 +131,11 @@ pub fn chain_bodies_source(chain: &urdf_model::Chain, gravity: [f64; 3]) -> Stri
     );
     // The primary frame: the body carrying it (a tip payload is lumped into that body)
     // and its offset on it.
-    let (tip_body, tip) = chain.tip().map_or((None, urdf_model::Transform::IDENTITY), |frame| {
-        (frame.body, frame.offset)
-    });
+    let (tip_body, tip) = chain
+        .tip()
+        .map_or((None, urdf_model::Transform::IDENTITY), |frame| {
+            (frame.body, frame.offset)
+        });
     for joint in &chain.joints {
         let body = &joint.body;
         let _ = writeln!(

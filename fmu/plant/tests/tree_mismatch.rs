@@ -45,7 +45,11 @@ fn scaled_tree_mass_matrix_and_bias_equal_the_generator_algorithms() {
     });
     let mass_scale: [f64; N] = std::array::from_fn(|k| 0.6 + 0.07 * k as f64);
     let inertia_scale: [f64; N] = std::array::from_fn(|k| 1.5 - 0.05 * k as f64);
-    let tip = (None, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [0.0; 3]);
+    let tip = (
+        None,
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        [0.0; 3],
+    );
     let inertias = scaled_bodies(
         &bodies,
         &tip,
@@ -56,7 +60,10 @@ fn scaled_tree_mass_matrix_and_bias_equal_the_generator_algorithms() {
     // The same scaling applied to the tree the generator's algorithms run on.
     for (k, joint) in tree.joints.iter_mut().enumerate() {
         joint.body.mass *= mass_scale[k];
-        joint.body.inertia = joint.body.inertia.map(|row| row.map(|x| x * inertia_scale[k]));
+        joint.body.inertia = joint
+            .body
+            .inertia
+            .map(|row| row.map(|x| x * inertia_scale[k]));
     }
     let model = ChainModel::<f64>::new(&tree);
     let gravity = [0.3, -0.2, -9.81];
@@ -76,7 +83,8 @@ fn scaled_tree_mass_matrix_and_bias_equal_the_generator_algorithms() {
             for j in 0..N {
                 worst = worst.max((m[(i, j)] - m_ref[j][i]).abs() / scale);
             }
-            worst = worst.max((b[i] - b_ref[i]).abs() / b_ref.iter().fold(1.0, |a, v| a.max(v.abs())));
+            worst = worst
+                .max((b[i] - b_ref[i]).abs() / b_ref.iter().fold(1.0_f64, |a, v| a.max(v.abs())));
         }
         // The scaling matters: the unscaled bodies give a different M.
         let nominal = scaled_bodies(&bodies, &tip, &[1.0; N], &[1.0; N], &Payload::default());
