@@ -13,7 +13,7 @@
 // MODEL is Pinocchio's model as written by export_pinocchio_model.py. Before timing, the
 // generated M and FD are checked against Pinocchio's on the first states (joint order:
 // depth-first in URDF order on both sides), so the sides compute the same thing.
-// Prints per call: the best of 7 rounds of the mean over the 64 states, and the ratio.
+// Prints per call: the minimum over 2000 rounds of the mean over the 64 states, and the ratio.
 #include <dlfcn.h>
 
 #include <algorithm>
@@ -37,15 +37,17 @@
 namespace pin = pinocchio;
 using Clock = std::chrono::steady_clock;
 
-// Best of 7 rounds of `calls` calls (cycling over the states), ns per call.
+// ns per call: the minimum over 2000 rounds of one pass over the 64 states (a round lasts
+// 10–100 µs, shorter than a scheduler time slice, so on a loaded machine the minimum is a
+// round that nobody interrupted; both sides are measured the same way).
 template <class F> double best_ns(F &&call, int calls) {
-  std::vector<double> rounds;
-  for (int round = 0; round < 7; ++round) {
+  double best = 1e300;
+  for (int round = 0; round < 2000; ++round) {
     auto start = Clock::now();
     for (int k = 0; k < calls; ++k) call(k);
-    rounds.push_back(std::chrono::duration<double, std::nano>(Clock::now() - start).count() / calls);
+    best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - start).count() / calls);
   }
-  return *std::min_element(rounds.begin(), rounds.end());
+  return best;
 }
 
 static void *symbol(void *lib, const std::string &name) {
@@ -100,7 +102,7 @@ int main(int argc, char **argv) {
     std::fprintf(stderr, "DOF mismatch: pinocchio nv=%d nq=%d, generated %zu\n", model.nv, model.nq, dof);
     return 2;
   }
-  const int states = 64, calls = 64 * 300;
+  const int states = 64, calls = states;
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> uniform(-1.5, 1.5);
   if (order.empty())

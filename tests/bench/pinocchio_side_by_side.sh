@@ -2,7 +2,9 @@
 # Side-by-side speed of the generated code, Pinocchio's C++ (PyPI `pin` headers and
 # libraries from .venv) and the CasADi-generated C of Pinocchio's templates on casadi::SX
 # (PyPI `casadi`), on the same 64 random states, same machine, one run. Not part of CI.
-#   bash tests/bench/pinocchio_side_by_side.sh        (about 10 min, mostly C++ compiles)
+#   bash tests/bench/pinocchio_side_by_side.sh
+# Takes ~6 CPU-minutes, almost all of it the two C++ compiles (8 min wall each at load 12);
+# the timing itself 7 s. Results and their reading: docs/benchmarks.md.
 # Needs: .venv (bash tests/setup_venv.sh; tests/bench/requirements.txt is installed into
 # it here), g++ and gcc, Eigen 3 headers (EIGEN_INCLUDE, default /usr/include/eigen3).
 #
