@@ -155,9 +155,87 @@ impl<const D: usize> CholeskyFactor<D> {
         w
     }
 
+    /// x ← L⁻¹ x in place for one column held in a slice of length D (forward substitution).
+    #[inline]
+    pub fn forward_in_place(&self, x: &mut [f64]) {
+        for i in 0..D {
+            let mut value = x[i];
+            for k in 0..i {
+                value -= self.u[i][k] * x[k];
+            }
+            x[i] = value;
+        }
+        for i in 0..D {
+            x[i] *= self.inverse_diagonal[i];
+        }
+    }
+
+    /// L x = U (E^{1/2} x), the factor times a vector (x = L⁻¹ b back to b).
+    #[inline]
+    pub fn factor_times(&self, x: &SVector<f64, D>) -> SVector<f64, D> {
+        let scaled: [f64; D] = std::array::from_fn(|i| x[i] / self.inverse_diagonal[i]);
+        SVector::from_fn(|i, _| {
+            let mut value = scaled[i];
+            for k in 0..i {
+                value += self.u[i][k] * scaled[k];
+            }
+            value
+        })
+    }
+
     /// A⁻¹ (for telemetry and tests; prefer `solve`).
     pub fn inverse(&self) -> SMatrix<f64, D, D> {
         self.solve_columns(&SMatrix::<f64, D, D>::identity())
+    }
+}
+
+/// A = L Lᵀ in place for a runtime size m (column-major `a[col * m + row]`, lower triangle
+/// read and overwritten with L; the upper triangle is left alone): the same factorisation
+/// for the per-level matrices of the task hierarchy, whose sizes are known only at run
+/// time. False unless A is positive definite (zero, negative or NaN pivot).
+pub fn factor_in_place(a: &mut [f64], m: usize) -> bool {
+    for j in 0..m {
+        let mut pivot = a[j * m + j];
+        for k in 0..j {
+            pivot -= a[k * m + j] * a[k * m + j];
+        }
+        if pivot.is_nan() || pivot <= 0.0 || pivot.is_infinite() {
+            return false;
+        }
+        let diagonal = pivot.sqrt();
+        a[j * m + j] = diagonal;
+        let inverse = 1.0 / diagonal;
+        for i in (j + 1)..m {
+            let mut value = a[j * m + i];
+            for k in 0..j {
+                value -= a[k * m + i] * a[k * m + j];
+            }
+            a[j * m + i] = value * inverse;
+        }
+    }
+    true
+}
+
+/// x ← L⁻¹ x with L from [`factor_in_place`] (forward substitution).
+pub fn forward_substitute(l: &[f64], m: usize, x: &mut [f64]) {
+    for i in 0..m {
+        let mut value = x[i];
+        for k in 0..i {
+            value -= l[k * m + i] * x[k];
+        }
+        x[i] = value / l[i * m + i];
+    }
+}
+
+/// x ← A⁻¹ x = L⁻ᵀ L⁻¹ x with L from [`factor_in_place`].
+pub fn solve_in_place(l: &[f64], m: usize, x: &mut [f64]) {
+    forward_substitute(l, m, x);
+    for i in (0..m).rev() {
+        let mut value = x[i];
+        for k in (i + 1)..m {
+            value -= l[i * m + k] * x[k];
+        }
+        x[i] = value / l[i * m + i];
     }
 }
 
@@ -193,6 +271,24 @@ mod tests {
         assert!((w.transpose() * w - a.try_inverse().expect("regular")).norm() < 1e-10);
         let inverse = CholeskyFactor::new(&a).expect("SPD").inverse();
         assert!((a * inverse - Matrix6::identity()).norm() < 1e-12);
+        let mut column = rhs.column(0).into_owned();
+        factor.forward_in_place(column.as_mut_slice());
+        assert!((column - whitened.column(0)).norm() <= 1e-12 * rhs.norm());
+        assert!((factor.factor_times(&column) - rhs.column(0)).norm() <= 1e-12 * rhs.norm());
+    }
+
+    #[test]
+    fn runtime_size_factor_solves() {
+        let a = spd();
+        let mut factor: Vec<f64> = a.as_slice().to_vec();
+        assert!(factor_in_place(&mut factor, 6));
+        let b = Vector6::new(1.0, -2.0, 0.5, 3.0, -1.0, 0.25);
+        let mut x = b;
+        solve_in_place(&factor, 6, x.as_mut_slice());
+        assert!((a * x - b).norm() <= 1e-12 * b.norm());
+        let mut indefinite: Vec<f64> = a.as_slice().to_vec();
+        indefinite[3 * 6 + 3] = -1.0;
+        assert!(!factor_in_place(&mut indefinite, 6));
     }
 
     #[test]

@@ -8,7 +8,8 @@
 //! overview is `docs/control.md`.
 //!
 //! The entry point is [`Controller`]: parameters [`Params`], signals [`Inputs`] /
-//! [`Outputs`], one allocation-free [`Controller::step`] per sample.
+//! [`Outputs`], one allocation-free [`Controller::step`] per sample. Several tasks in a
+//! strict priority order (a task hierarchy on a whole tree): [`MultiTaskController`].
 
 pub mod cholesky;
 pub mod damped_least_squares;
@@ -17,18 +18,29 @@ pub mod error;
 pub mod gram_matrix;
 pub mod ik;
 pub mod io;
+pub mod jacobi_eigen;
 pub mod laws;
 pub mod limits;
+pub mod multi_task_controller;
 pub mod nullspace_projection;
 pub mod operational_space_inertia;
 pub mod orientation_error;
 pub mod params;
+pub mod prioritized_operational_space;
 pub mod quaternion;
 pub mod reference;
+pub mod single_frame_tree;
+pub mod task_hierarchy;
 
 mod controller;
 
 pub use controller::{Controller, ControllerState};
 pub use error::ControlError;
 pub use io::{Inputs, Outputs};
+pub use multi_task_controller::{
+    MultiTaskController, MultiTaskOutputs, MultiTaskParams, TaskError, TaskReference,
+};
 pub use params::{Law, NullProjector, Params, ReferenceKind, TaskKind};
+pub use prioritized_operational_space::{LevelDamping, LevelReport, PrioritizedOperationalSpace};
+pub use single_frame_tree::SingleFrameTree;
+pub use task_hierarchy::{HierarchyError, HierarchySpec, TaskGains, TaskSpace, TaskSpec};
