@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Build the controller and plant FMUs of the robots the Python tests co-simulate:
-# arm7 (the default robot), Panda (panda_link0 → panda_hand_tcp) and UR5 (→ tool0).
-# Usage: tests/fmu_builds.sh [robot...]   (default: all three; panda and ur5 need the venv of
+# arm7 (the default robot), Panda (panda_link0 → panda_hand_tcp) and UR5 (→ tool0), and
+# `baxter`: Baxter's whole-tree plant with the multi-task controllers of tests/tasks/.
+# Usage: tests/fmu_builds.sh [robot...]   (default: arm7 panda ur5; panda, ur5, baxter need the venv of
 # tests/setup_venv.sh or EXAMPLE_ROBOT_DATA_DIR)
 # The binaries are linked for glibc 2.17 with cargo-zigbuild and PyPI's zig, which
 # tests/setup_venv.sh installs into .venv (build-fmus finds them there).
@@ -22,6 +23,29 @@ robots=("$@")
 [ ${#robots[@]} -eq 0 ] && robots=(arm7 panda ur5)
 
 for robot in "${robots[@]}"; do
+    if [ "$robot" = baxter ]; then
+        # Baxter's whole tree (15 DOF): the plant and the multi-task controller FMUs of
+        # issue 9, one per task file tests/tasks/baxter_<hierarchy>.json, each in
+        # build/fmus/baxter_<hierarchy>/ (same model name, so one cargo target dir).
+        urdf="$(robot_data)/baxter_description/urdf/baxter.urdf"
+        echo "== building FMUs for baxter (plant + task hierarchies)"
+        cargo run --release -p fmu --bin build-fmus -- --urdf "$urdf" --frame left_gripper \
+            --name baxter --only plant --out build/fmus/baxter
+        for tasks in tests/tasks/baxter_*.json; do
+            hierarchy="$(basename "$tasks" .json)"
+            cargo run --release -p fmu --bin build-fmus -- --urdf "$urdf" --name baxter \
+                --tasks "$tasks" --only hierarchy --out "build/fmus/$hierarchy"
+            if [ ! -f "build/fmus/$hierarchy/baxter_hierarchy.fmu" ]; then
+                echo "fmu_builds: build/fmus/$hierarchy/baxter_hierarchy.fmu was not produced" >&2
+                exit 1
+            fi
+        done
+        if [ ! -f build/fmus/baxter/baxter_plant.fmu ]; then
+            echo "fmu_builds: build/fmus/baxter/baxter_plant.fmu was not produced" >&2
+            exit 1
+        fi
+        continue
+    fi
     case "$robot" in
         arm7)
             args=(--urdf models/arm7.urdf --name arm7) ;;

@@ -32,7 +32,7 @@ cargo fmt --manifest-path mil/Cargo.toml -- --check
 cargo clippy --manifest-path mil/Cargo.toml --release --all-targets -- -D warnings
 
 stage "build FMUs"
-bash tests/fmu_builds.sh arm7 panda ur5
+bash tests/fmu_builds.sh arm7 panda ur5 baxter
 # fmu-interop-tests (cargo test) imports these fresh FMUs with the crates.io `fmi` crate.
 export FMU_DIR="$repo_root/build/fmus/arm7"
 

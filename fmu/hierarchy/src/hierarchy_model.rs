@@ -9,6 +9,7 @@
 use crate::config;
 use crate::hierarchy_variables::{describe_space, HierarchyVariables, NO_LIMIT};
 use crate::robot::{Model, DOF, FRAMES};
+use control::quaternion::{from_column_major_rotation, to_wxyz_positive_w};
 use control::{
     ControlError, LevelDamping, MultiTaskController, MultiTaskOutputs, MultiTaskParams, TaskGains,
     TaskSpace,
@@ -230,10 +231,16 @@ impl HierarchyModel {
             set(values, slots.err_pos, error.position);
             set(values, slots.err_ori, error.orientation);
             set(values, slots.err_joint, error.joints);
-            if let (Some(p), Some((frame, _))) = (slots.p, task.space.frame_axes()) {
+            if let (Some(p), Some(quat), Some((frame, _))) =
+                (slots.p, slots.quat, task.space.frame_axes())
+            {
                 values
                     .reals_mut(p)
                     .copy_from_slice(&terms.poses[frame].position);
+                let orientation = from_column_major_rotation(&terms.poses[frame].rotation);
+                values
+                    .reals_mut(quat)
+                    .copy_from_slice(&to_wxyz_positive_w(&orientation));
             }
         }
         for (k, level) in out.levels.iter().enumerate() {

@@ -44,6 +44,8 @@ pub struct TaskSlots {
     pub err_joint: Option<usize>,
     /// Output frame position `T.p[1..3]` (frame tasks).
     pub p: Option<SlotRange>,
+    /// Output frame orientation `T.quat[1..4]` (w, x, y, z; frame tasks).
+    pub quat: Option<SlotRange>,
 }
 
 /// The table and the slots of every variable.
@@ -106,6 +108,7 @@ impl TaskSlots {
             err_ori: None,
             err_joint: None,
             p: None,
+            quat: None,
         }
     }
 }
@@ -646,7 +649,12 @@ impl HierarchyVariables {
             .collect();
         let q = t.value_references(BaseType::Real, self.q);
         let with_parameters: Vec<u32> = inputs.iter().chain(&parameters).copied().collect();
-        let positions: Vec<SlotRange> = self.tasks.iter().filter_map(|s| s.p).collect();
+        let positions: Vec<SlotRange> = self
+            .tasks
+            .iter()
+            .flat_map(|s| [s.p, s.quat])
+            .flatten()
+            .collect();
         let outputs: Vec<u32> = t
             .variables()
             .iter()

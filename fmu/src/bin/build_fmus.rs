@@ -48,9 +48,14 @@ struct Args {
     /// Output directory (default build/fmus/NAME).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Build only these FMU kinds (repeatable; default: controller and plant).
-    #[arg(long = "only", value_parser = ["controller", "plant"])]
+    /// Build only these FMU kinds (repeatable; default: controller and plant, and the
+    /// multi-task controller `hierarchy` when --tasks is given).
+    #[arg(long = "only", value_parser = ["controller", "plant", "hierarchy"])]
     only: Vec<String>,
+    /// Task file (JSON) of the multi-task controller FMU `NAME_hierarchy` (crate
+    /// fmu/hierarchy): its levels, tasks, frames and gains (docs/fmu.md).
+    #[arg(long)]
+    tasks: Option<PathBuf>,
     /// Oldest glibc the FMU binaries must load on (linked with cargo-zigbuild).
     #[arg(long, default_value = "2.17", value_parser = parse_glibc, conflicts_with = "native")]
     glibc: String,
@@ -145,8 +150,8 @@ enum PackagerError {
     Toolchain(String),
 }
 
-/// The FMU kinds, in packaging order.
-const FMU_KINDS: [&str; 2] = ["controller", "plant"];
+/// The FMU kinds, in packaging order (`hierarchy` only with a task file).
+const FMU_KINDS: [&str; 3] = ["controller", "plant", "hierarchy"];
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -224,6 +229,10 @@ fn package(
             None => build.env_remove(var),
         };
     }
+    match &args.tasks {
+        Some(tasks) => build.env("FMU_TASKS", absolute(tasks)?),
+        None => build.env_remove("FMU_TASKS"),
+    };
     eprintln!(
         "build-fmus: building fmu-{kind} for {} in {}",
         urdf.display(),
@@ -248,6 +257,20 @@ fn package(
     let path = out.join(format!("{identifier}.fmu"));
     std::fs::write(&path, archive).map_err(|e| PackagerError::Io(path.clone(), e))?;
     Ok(path)
+}
+
+/// `path` made absolute against the current directory and checked to exist.
+fn absolute(path: &Path) -> Result<PathBuf, PackagerError> {
+    let joined = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map_err(|e| PackagerError::Io(".".into(), e))?
+            .join(path)
+    };
+    joined
+        .canonicalize()
+        .map_err(|e| PackagerError::Io(joined.clone(), e))
 }
 
 fn main_result(args: &Args) -> Result<(), PackagerError> {
@@ -286,8 +309,15 @@ fn main_result(args: &Args) -> Result<(), PackagerError> {
     } else {
         Toolchain::zig(&args.glibc, &root)?
     };
+    if args.only.iter().any(|o| o == "hierarchy") && args.tasks.is_none() {
+        return Err(PackagerError::Toolchain(
+            "--only hierarchy needs --tasks FILE (the multi-task controller's task file)"
+                .to_owned(),
+        ));
+    }
     for kind in FMU_KINDS
         .into_iter()
+        .filter(|k| *k != "hierarchy" || args.tasks.is_some())
         .filter(|k| args.only.is_empty() || args.only.iter().any(|o| o == k))
     {
         let path = package(kind, args, &urdf, &name, &target_dir, &toolchain, &out)?;
