@@ -88,6 +88,15 @@ fn main() {
                     "imu_frame",
                 ],
             },
+            // Baxter's whole tree (15 DOF: head pan and two 7-DOF arms) with both
+            // grippers: the task-hierarchy benchmark's tree (control/benches).
+            Robot {
+                module: "baxter",
+                urdf: dir.join("baxter_description/urdf/baxter.urdf"),
+                base: None,
+                tip: None,
+                frames: &["left_gripper", "right_gripper"],
+            },
         ];
         for robot in &external {
             generate(robot, &out);

@@ -142,7 +142,9 @@ pub struct MultiTaskOutputs<const N: usize> {
     pub levels: Vec<LevelReport>,
     /// Torque-rate limit or saturation was active.
     pub saturated: bool,
-    /// Some level was damped (rank lost: singular or conflicting with a higher level).
+    /// Some level that is not over-determined by design (its rows ≤ the joints left by
+    /// the levels above) was damped: it is singular, out of reach or conflicts with a
+    /// higher level. Per-level damping is in `levels`.
     pub damped: bool,
     /// 0 ok, else the [`ControlError::status_code`] of the failed step.
     pub status: i32,
@@ -581,7 +583,18 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         }
         out.tau = tau;
         out.levels.copy_from_slice(self.hierarchy.reports());
-        out.damped = out.levels.iter().any(|level| level.damping_squared > 0.0);
+        // A level counts as degraded when it is damped although it has no more rows than
+        // the joints its higher levels leave (a whole-body posture below two 6-D tasks is
+        // rank-deficient by design and is not reported).
+        let mut remaining = N;
+        out.damped = false;
+        for (level, report) in out.levels.iter().enumerate() {
+            let rows = self.hierarchy.level_range(level).len();
+            if report.damping_squared > 0.0 && rows <= remaining {
+                out.damped = true;
+            }
+            remaining = remaining.saturating_sub(rows);
+        }
         out.saturated = saturated || rate_limited;
         self.previous_tau = Some(tau);
         Ok(())

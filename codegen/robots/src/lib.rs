@@ -56,3 +56,11 @@ pub mod spatial_tree {
 pub mod icub {
     include!(concat!(env!("OUT_DIR"), "/icub.rs"));
 }
+
+/// Baxter from `example-robot-data` (`baxter.urdf`), the whole tree (15 DOF) with frames
+/// `left_gripper` and `right_gripper`, when `EXAMPLE_ROBOT_DATA_DIR` was set at build time.
+#[cfg(example_robot_data)]
+#[allow(clippy::approx_constant)]
+pub mod baxter {
+    include!(concat!(env!("OUT_DIR"), "/baxter.rs"));
+}

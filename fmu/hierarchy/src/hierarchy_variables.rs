@@ -592,7 +592,7 @@ impl HierarchyVariables {
             "The torque-rate limit or the torque saturation was active",
             false,
         );
-        let damped = b.boolean("damped", Output, "Some level is damped (rank lost)", false);
+        let damped = b.boolean("damped", Output, "Some level with no more rows than the joints its higher levels leave is damped: singular, out of reach or in conflict with a higher level", false);
         let status = b.table.add_integer(
             "status",
             Output,
