@@ -24,7 +24,8 @@ from repo_paths import FMU_DIR, MissingDependency
 
 H = 1e-3
 RADIUS, FREQUENCY = 0.1, 0.5
-# Baxter's arms bent in front of the body (away from singularities and limits).
+# Baxter's arms bent in front of the body (away from singularities and limits). The FMUs
+# model the whole tree, 19 DOF: head pan, two 7-DOF arms and four finger joints.
 HOME = {"left_s1": -0.55, "left_e1": 1.28, "left_w1": 0.26, "right_s1": -0.55, "right_e1": 1.28, "right_w1": 0.26}
 
 
@@ -61,7 +62,8 @@ def joint_names(controller) -> list[str]:
 
 
 def home(controller) -> np.ndarray:
-    return np.array([HOME.get(name, 0.0) for name in joint_names(controller)])
+    """HOME; the prismatic finger joints (0 … 0.0208 m) half open, every other joint at 0."""
+    return np.array([HOME.get(name, 0.01 if "finger" in name else 0.0) for name in joint_names(controller)])
 
 
 def plant_start(q0: np.ndarray) -> dict[str, float]:
@@ -145,7 +147,7 @@ def test_the_hierarchy_is_visible_in_the_model_description(two_arms):
     assert "level 3: posture" in description.description
     names = {v.name for v in description.modelVariables}
     for name in ("left.p_d[1]", "left.quat_d[4]", "right.v_d[6]", "posture.q_d[15]", "left.kp[6]",
-                 "posture.kp", "left.err_pos", "right.err_ori", "level_sigma_min[3]", "level_damped[3]",
+                 "posture.kp[1]", "left.err_pos", "right.err_ori", "level_sigma_min[3]", "level_damped[3]",
                  "damped", "saturated", "status"):
         assert name in names, name
     kp = next(v for v in description.modelVariables if v.name == "left.kp[1]")

@@ -13,6 +13,8 @@ struct Robot {
     base: Option<&'static str>,
     tip: Option<&'static str>,
     frames: &'static [&'static str],
+    /// Movable joints held at 0 (they become fixed joints).
+    locked: &'static [&'static str],
 }
 
 fn main() {
@@ -54,6 +56,7 @@ fn main() {
             base: None,
             tip: None,
             frames: &[],
+            locked: &[],
         };
         generate(&robot, &out);
     }
@@ -66,6 +69,7 @@ fn main() {
                 base: Some("panda_link0"),
                 tip: Some("panda_link8"),
                 frames: &[],
+                locked: &[],
             },
             Robot {
                 module: "ur5",
@@ -73,6 +77,7 @@ fn main() {
                 base: None,
                 tip: Some("tool0"),
                 frames: &[],
+                locked: &[],
             },
             // The whole tree of iCub (29 DOF) with 5 task frames: the tree benchmark.
             Robot {
@@ -87,15 +92,22 @@ fn main() {
                     "r_sole",
                     "imu_frame",
                 ],
+                locked: &[],
             },
-            // Baxter's whole tree (15 DOF: head pan and two 7-DOF arms) with both
-            // grippers: the task-hierarchy benchmark's tree (control/benches).
+            // Baxter's whole tree with both grippers and the four finger joints locked
+            // (15 DOF: head pan and two 7-DOF arms): the task-hierarchy benchmark's tree.
             Robot {
                 module: "baxter",
                 urdf: dir.join("baxter_description/urdf/baxter.urdf"),
                 base: None,
                 tip: None,
                 frames: &["left_gripper", "right_gripper"],
+                locked: &[
+                    "l_gripper_l_finger_joint",
+                    "l_gripper_r_finger_joint",
+                    "r_gripper_l_finger_joint",
+                    "r_gripper_r_finger_joint",
+                ],
             },
         ];
         for robot in &external {
@@ -123,6 +135,14 @@ fn generate(robot: &Robot, out: &Path) {
             .map(|&link| urdf_model::FrameOption {
                 link: link.to_owned(),
                 tool: None,
+            })
+            .collect(),
+        locked: robot
+            .locked
+            .iter()
+            .map(|&name| urdf_model::LockedJoint {
+                name: name.to_owned(),
+                value: 0.0,
             })
             .collect(),
         ..codegen::Options::default()

@@ -57,7 +57,8 @@ pub mod icub {
     include!(concat!(env!("OUT_DIR"), "/icub.rs"));
 }
 
-/// Baxter from `example-robot-data` (`baxter.urdf`), the whole tree (15 DOF) with frames
+/// Baxter from `example-robot-data` (`baxter.urdf`), the whole tree with the finger joints
+/// locked (15 DOF: head pan, two 7-DOF arms) with frames
 /// `left_gripper` and `right_gripper`, when `EXAMPLE_ROBOT_DATA_DIR` was set at build time.
 #[cfg(example_robot_data)]
 #[allow(clippy::approx_constant)]

@@ -562,6 +562,17 @@ impl HierarchyVariables {
                         |i| (format!(", axis {}", AXES[i]), Some("m")),
                         None,
                     ));
+                    slots.quat = Some(b.reals(
+                        &format!("{name}.quat"),
+                        Output,
+                        Continuous,
+                        &format!(
+                            "Measured orientation (w, x, y, z; w >= 0) of the frame of task {name}"
+                        ),
+                        &[1.0, 0.0, 0.0, 0.0],
+                        |i| (format!(", {}", ["w", "x", "y", "z"][i]), None),
+                        None,
+                    ));
                 }
                 None => {
                     slots.err_joint = Some(b.real(&format!("{name}.err"), Output, Continuous, &format!("Joint error norm of task {name} (posture) or deepest intrusion into a joint-limit margin"), None, 0.0, None));

@@ -163,6 +163,8 @@ fn the_hierarchy_outputs_are_published() {
         "posture.err",
         "level_sigma_min[1]",
         "level_sigma_min[2]",
+        "tool_position.p[3]",
+        "tool_orientation.quat[1]",
     ];
     let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
     let values = inst.run(0.0, 0.001, 5, &inputs, &vrs).unwrap();
