@@ -7,7 +7,7 @@ co-simulated with FMPy at 1 kHz against the plant FMU of the same tree.
   (posture at level 4): level 1 stays at ≤ 20 µm RMS.
 - a target out of reach: bounded torques, the `damped` status flag, no NaN.
 Errors are the controller's own outputs `<task>.err_pos` (‖p_d − FK(q)‖ of the plant's
-state at each communication point), over 1 … 3 s (after the start from rest).
+state at each communication point), over 1 … 3 s (after the smooth start from rest).
 Built by `tests/fmu_builds.sh baxter` (tests/run_all.sh does).
 """
 
@@ -26,7 +26,12 @@ H = 1e-3
 RADIUS, FREQUENCY = 0.1, 0.5
 # Baxter's arms bent in front of the body (away from singularities and limits). The FMUs
 # model the whole tree, 19 DOF: head pan, two 7-DOF arms and four finger joints.
-HOME = {"left_s1": -0.55, "left_e1": 1.28, "left_w1": 0.26, "right_s1": -0.55, "right_e1": 1.28, "right_w1": 0.26}
+# With s1 = 0.3 the shoulders hold 28 N·m against gravity of their 50 N·m effort limit,
+# which leaves room for the motion (at s1 = −0.55 gravity alone needs 48 N·m).
+HOME = {"left_s1": 0.3, "left_e1": 1.6, "left_w1": 0.5, "right_s1": 0.3, "right_e1": 1.6, "right_w1": 0.5}
+# The circles start from rest: the phase accelerates smoothly over RAMP seconds (zero
+# velocity and acceleration at t = 0, full speed with zero phase acceleration at RAMP).
+RAMP = 1.0
 
 
 def fmu(directory: str, file: str):
@@ -81,17 +86,28 @@ def initial_poses(controller, plant, q0) -> dict[str, tuple[np.ndarray, np.ndarr
     return poses
 
 
-def circle(center: np.ndarray, plane: tuple[int, int], phase: float):
+def phase(t: float) -> tuple[float, float, float]:
+    """φ, φ̇, φ̈ / ω: t³/T² − t⁴/2T³ on [0, T] (φ̇ = 0 at 0, 1 at T, φ̈ = 0 at both), then t − T/2."""
+    if t >= RAMP:
+        return t - RAMP / 2, 1.0, 0.0
+    x = t / RAMP
+    return RAMP * (x**3 - x**4 / 2), 3 * x**2 - 2 * x**3, (6 * x - 6 * x**2) / RAMP
+
+
+def circle(center: np.ndarray, plane: tuple[int, int]):
     """p, v, a of a circle of RADIUS at FREQUENCY in the plane of base axes `plane`."""
     omega = 2 * np.pi * FREQUENCY
     u, w = np.zeros(3), np.zeros(3)
     u[plane[0]], w[plane[1]] = 1.0, 1.0
 
     def sample(t: float):
-        angle = omega * t + phase
-        p = center + RADIUS * (np.cos(angle) * u + np.sin(angle) * w)
-        v = RADIUS * omega * (-np.sin(angle) * u + np.cos(angle) * w)
-        a = -RADIUS * omega**2 * (np.cos(angle) * u + np.sin(angle) * w)
+        s, ds, dds = phase(t)
+        angle, rate, acceleration = omega * s, omega * ds, omega * dds
+        radial = np.cos(angle) * u + np.sin(angle) * w
+        tangent = -np.sin(angle) * u + np.cos(angle) * w
+        p = center + RADIUS * radial
+        v = RADIUS * rate * tangent
+        a = RADIUS * acceleration * tangent - RADIUS * rate**2 * radial
         return p, v, a
 
     return sample
@@ -105,7 +121,7 @@ def pose_inputs(task: str, p, quat, v=np.zeros(3), a=np.zeros(3)) -> dict[str, f
     return inputs
 
 
-def rms_after(result, key: str, start: float = 1.0) -> float:
+def rms_after(result, key: str, start: float = RAMP) -> float:
     window = result.time >= start - 0.5 * H
     return float(np.sqrt(np.mean(result.signal(key)[window] ** 2)))
 
@@ -115,8 +131,8 @@ def two_circles(controller, plant, extra=lambda t, poses: {}):
     poses = initial_poses(controller, plant, q0)
     # Circles starting at the initial hand positions: the left one horizontal, the right
     # one vertical (x–z), so the two arms move differently.
-    left = circle(poses["left"][0] - np.array([RADIUS, 0.0, 0.0]), (0, 1), 0.0)
-    right = circle(poses["right"][0] - np.array([RADIUS, 0.0, 0.0]), (0, 2), 0.0)
+    left = circle(poses["left"][0] - np.array([RADIUS, 0.0, 0.0]), (0, 1))
+    right = circle(poses["right"][0] - np.array([RADIUS, 0.0, 0.0]), (0, 2))
 
     def inputs(t: float) -> dict[str, float]:
         values = pose_inputs("left", left(t)[0], poses["left"][1], *left(t)[1:])
