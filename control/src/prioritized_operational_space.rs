@@ -271,15 +271,20 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             if level == 0 {
                 self.projected[..N * m].copy_from_slice(&self.whitened[..N * m]);
             } else {
+                // Column by column of P (contiguous, column-major): out = Σ_j P[:, j] y_j.
+                let projector = self.projector.as_slice();
                 for column in 0..m {
                     let y = &self.whitened[column * N..(column + 1) * N];
                     let out = &mut self.projected[column * N..(column + 1) * N];
-                    for i in 0..N {
-                        let mut value = 0.0;
-                        for j in 0..N {
-                            value += self.projector[(i, j)] * y[j];
+                    out.fill(0.0);
+                    for (j, &yj) in y.iter().enumerate() {
+                        if yj == 0.0 {
+                            continue;
                         }
-                        out[i] = value;
+                        let p_column = &projector[j * N..(j + 1) * N];
+                        for (o, &p) in out.iter_mut().zip(p_column) {
+                            *o += p * yj;
+                        }
                     }
                 }
             }
@@ -484,15 +489,16 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
                 }
                 kept
             };
+            let projector = self.projector.as_mut_slice();
             for c in 0..basis_columns {
                 let z = &self.basis[c * N..(c + 1) * N];
-                for col in 0..N {
-                    let zc = z[col];
+                for (col, &zc) in z.iter().enumerate() {
                     if zc == 0.0 {
                         continue;
                     }
-                    for r in 0..N {
-                        self.projector[(r, col)] -= z[r] * zc;
+                    let p_column = &mut projector[col * N..(col + 1) * N];
+                    for (p, &zr) in p_column.iter_mut().zip(z) {
+                        *p -= zr * zc;
                     }
                 }
             }
