@@ -181,3 +181,26 @@ fn a_lower_level_conflicting_with_a_higher_one_is_damped_never_nan() {
     assert!(tau_2.norm() <= 1e-9 * tau_1.norm(), "{:e}", tau_2.norm());
     let _ = <robots::arm7::Model as RobotModel<7>>::NAME;
 }
+
+#[cfg(example_robot_data)]
+#[test]
+fn baxter_tree_levels_never_move_higher_levels() {
+    // Baxter's 15-DOF tree (fingers locked): both hands' poses, the head, the posture.
+    let (baxter, _) = worst_leak(
+        robots::baxter::Model,
+        vec![
+            vec![("left", pose(0, [true; 6]))],
+            vec![("right", pose(1, [true; 6]))],
+            vec![("head", posture(&[0]))],
+            vec![("posture", posture(&(0..15).collect::<Vec<_>>()))],
+        ],
+        200,
+        5,
+    );
+    println!(
+        "strictness, Baxter (4 levels): worst {:.2e} of ‖J_i M⁻¹‖‖τ_k‖, {:.2e} of ‖τ_k‖",
+        baxter.0, baxter.1
+    );
+    // docs/control.md: 7.6e-15 of ‖τ_k‖.
+    assert!(baxter.1 <= 7.6e-14);
+}
