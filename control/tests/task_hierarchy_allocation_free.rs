@@ -1,5 +1,6 @@
-//! The multi-task control step allocates nothing: every heap allocation of the process is
-//! counted (a test binary has one global allocator), and 1000 steps of a five-level
+//! The multi-task control step allocates nothing: every heap allocation made on the test's
+//! thread is counted (a test binary has one global allocator; the test harness's own
+//! threads may allocate meanwhile and are not counted), and 1000 steps of a five-level
 //! hierarchy on the spatial tree — regular, damped (a conflicting level) and failing
 //! (NaN input) — make none.
 
@@ -8,17 +9,29 @@ mod hierarchy_common;
 use control::{MultiTaskController, MultiTaskParams};
 use hierarchy_common::{orientation, pose, position, posture, spec};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct CountingAllocator;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Whether allocations on this thread are counted (const-initialised: no allocation).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.try_with(Cell::get).unwrap_or(false) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 // SAFETY: forwards every request unchanged to the system allocator; the counter is an
 // atomic and allocates nothing.
 unsafe impl GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: the caller's GlobalAlloc::alloc contract is passed on unchanged.
         unsafe { System.alloc(layout) }
     }
@@ -27,7 +40,7 @@ unsafe impl GlobalAlloc for CountingAllocator {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: the caller's GlobalAlloc::realloc contract is passed on unchanged.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -65,6 +78,7 @@ fn the_step_allocates_nothing_also_when_damped_or_failing() {
     // Warm up (first steps may touch lazily initialised state of the standard library).
     controller.step(1e-3, &q, &dq, &mut out).expect("step");
     let before = ALLOCATIONS.load(Ordering::Relaxed);
+    COUNTING.with(|counting| counting.set(true));
     let mut damped = 0;
     for k in 0..1000 {
         q[k % 14] += 1e-3;
@@ -74,6 +88,7 @@ fn the_step_allocates_nothing_also_when_damped_or_failing() {
         assert_eq!(result.is_err(), nan);
         damped += usize::from(out.levels[2].damping_squared > 0.0);
     }
+    COUNTING.with(|counting| counting.set(false));
     let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
     assert_eq!(allocations, 0, "{allocations} allocations in 1000 steps");
     assert!(damped > 0, "the conflicting level 3 must have been damped");
