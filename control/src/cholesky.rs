@@ -85,6 +85,43 @@ impl<const D: usize> CholeskyFactor<D> {
         SVector::from(x)
     }
 
+    /// X = A⁻¹ B for C right-hand sides at once, with the arithmetic of [`Self::solve`]
+    /// per column (U z = b, z ← E⁻¹ z, Uᵀ x = z), so each column is bit-identical to a
+    /// separate `solve` while the substitutions run over the columns together.
+    #[inline]
+    pub fn solve_many<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
+        let mut x = [[0.0; C]; D];
+        for i in 0..D {
+            let mut row = [0.0; C];
+            for c in 0..C {
+                row[c] = b[(i, c)];
+            }
+            for k in 0..i {
+                let factor = self.u[i][k];
+                for c in 0..C {
+                    row[c] -= factor * x[k][c];
+                }
+            }
+            x[i] = row;
+        }
+        for i in 0..D {
+            for c in 0..C {
+                x[i][c] *= self.inverse_pivot[i];
+            }
+        }
+        for i in (0..D).rev() {
+            let mut row = x[i];
+            for k in (i + 1)..D {
+                let factor = self.u[k][i];
+                for c in 0..C {
+                    row[c] -= factor * x[k][c];
+                }
+            }
+            x[i] = row;
+        }
+        SMatrix::<f64, D, C>::from_fn(|r, c| x[r][c])
+    }
+
     /// Y = L⁻¹ B = E^{-1/2} U⁻¹ B by forward substitution for C right-hand sides at once
     /// (the columns are independent, so the inner loop over them keeps it from being
     /// latency-bound).
@@ -191,6 +228,10 @@ mod tests {
         let w = Matrix6::from_fn(|r, c| factor.inverse_factor()[r][c]);
         assert!((w * reference_l - Matrix6::identity()).norm() < 1e-12);
         assert!((w.transpose() * w - a.try_inverse().expect("regular")).norm() < 1e-10);
+        let pair = factor.solve_many(&rhs.fixed_columns::<2>(0).into_owned());
+        for c in 0..2 {
+            assert_eq!(pair.column(c), factor.solve(&rhs.column(c).into_owned()));
+        }
         let inverse = CholeskyFactor::new(&a).expect("SPD").inverse();
         assert!((a * inverse - Matrix6::identity()).norm() < 1e-12);
     }

@@ -478,6 +478,20 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
                 ) + project(&tau0)
             }
             Law::OperationalSpaceInverseDynamics => match &inertia {
+                Some(inertia) if params.null_projector == NullProjector::DynamicallyConsistent => {
+                    // Law and projector share the factors of M and Λ⁻¹ and their substitutions.
+                    let (task, mut null) = laws::operational_space_inverse_dynamics_with_posture(
+                        &selected_jacobian,
+                        inertia,
+                        &acceleration_command,
+                        &jacobian_dot_qdot,
+                        &coriolis,
+                        &gravity,
+                        &tau0,
+                    );
+                    clamp_nullspace_torque(&mut null, params.tau_null_max);
+                    task + null
+                }
                 Some(inertia) => {
                     laws::operational_space_inverse_dynamics(
                         &selected_jacobian,

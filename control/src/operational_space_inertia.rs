@@ -57,6 +57,26 @@ impl<'m, const N: usize> OperationalSpaceInertia<'m, N> {
         self.whitened_jacobian_t.transpose() * whitened
     }
 
+    /// J_s M⁻¹ X = Yᵀ(L⁻¹X) for C joint torques at once: one forward substitution through
+    /// the shared factor of M for all of them (each column as [`Self::task_mobility`]).
+    #[inline]
+    pub fn task_mobility_columns<const C: usize>(
+        &self,
+        x: &SMatrix<f64, N, C>,
+    ) -> SMatrix<f64, 6, C> {
+        let whitened = self.mass_cholesky.forward_columns(x);
+        self.whitened_jacobian_t.transpose() * whitened
+    }
+
+    /// Λ Y for C task vectors at once (each column as [`Self::apply_lambda`]).
+    #[inline]
+    pub fn apply_lambda_columns<const C: usize>(
+        &self,
+        y: &SMatrix<f64, 6, C>,
+    ) -> SMatrix<f64, 6, C> {
+        self.mobility_cholesky.solve_many(y)
+    }
+
     /// M⁻¹J_sᵀ = L⁻ᵀY (for telemetry and tests; the control step uses `task_mobility`).
     pub fn inverse_mass_jacobian_t(&self) -> SMatrix<f64, N, 6> {
         self.mass_cholesky

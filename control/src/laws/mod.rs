@@ -13,7 +13,9 @@ pub use cartesian_pd_gravity::cartesian_pd_gravity;
 pub use cartesian_pd_joint_damping::cartesian_pd_joint_damping;
 pub use joint_computed_torque::joint_computed_torque;
 pub use joint_pd_gravity::joint_pd_gravity;
-pub use operational_space_inverse_dynamics::operational_space_inverse_dynamics;
+pub use operational_space_inverse_dynamics::{
+    operational_space_inverse_dynamics, operational_space_inverse_dynamics_with_posture,
+};
 pub use resolved_acceleration::resolved_acceleration;
 
 use nalgebra::Vector6;

@@ -77,6 +77,71 @@ pub struct ControllerModel {
     time_known: bool,
     /// Size of the last communication step (the rate limit's dt) [s].
     last_step: f64,
+    /// The parameter values `controller` was configured from: an evaluation with the same
+    /// values neither reads nor validates them again (they change rarely, inputs every step).
+    configured_from: Option<ParameterValues>,
+}
+
+/// The stored values a parameter can live in: the Real parameter slots, and every Integer
+/// and Boolean slot (a changed Integer or Boolean output only costs a re-read).
+#[derive(Clone, Debug, PartialEq)]
+struct ParameterValues {
+    real: Vec<f64>,
+    integer: Vec<i32>,
+    boolean: Vec<bool>,
+}
+
+impl ParameterValues {
+    /// Whether `values` holds exactly these parameter values.
+    fn matches(&self, values: &Values) -> bool {
+        values.real.get(parameter_real_slots()) == Some(&self.real[..])
+            && values.integer == self.integer
+            && values.boolean == self.boolean
+    }
+
+    /// Copies the parameter values out of `values` (no allocation once sized).
+    fn store(cache: &mut Option<ParameterValues>, values: &Values) {
+        let real = values.real.get(parameter_real_slots()).unwrap_or(&[]);
+        match cache {
+            Some(cached)
+                if cached.real.len() == real.len()
+                    && cached.integer.len() == values.integer.len()
+                    && cached.boolean.len() == values.boolean.len() =>
+            {
+                cached.real.copy_from_slice(real);
+                cached.integer.copy_from_slice(&values.integer);
+                cached.boolean.copy_from_slice(&values.boolean);
+            }
+            _ => {
+                *cache = Some(ParameterValues {
+                    real: real.to_vec(),
+                    integer: values.integer.clone(),
+                    boolean: values.boolean.clone(),
+                })
+            }
+        }
+    }
+}
+
+/// The Real slots from the first to the last Real parameter of the table.
+fn parameter_real_slots() -> std::ops::Range<usize> {
+    static SLOTS: LazyLock<std::ops::Range<usize>> = LazyLock::new(|| {
+        let slots = controller_variables()
+            .table
+            .variables()
+            .iter()
+            .filter(|v| {
+                v.causality == fmu::Causality::Parameter && v.base_type() == fmu::BaseType::Real
+            })
+            .map(|v| v.slot);
+        let (first, last) = slots.fold((usize::MAX, 0), |(lo, hi), s| (lo.min(s), hi.max(s)));
+        if first > last {
+            0..0
+        } else {
+            first..last + 1
+        }
+    });
+    SLOTS.clone()
 }
 
 /// A control error as the layer's error type (allocates only on this error path).
@@ -110,13 +175,20 @@ impl ControllerModel {
     /// current parameters (also after deserialization into a fresh controller).
     fn evaluate(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let v = controller_variables();
-        let params = read_params(v, values)?;
-        let inputs = read_inputs(v, values);
         self.evaluated = false;
-        // The controller holds validated parameters only: unchanged ones need no check.
-        if params != *self.controller.params() {
-            self.controller.set_params(params).map_err(model_error)?;
+        if !self
+            .configured_from
+            .as_ref()
+            .is_some_and(|cached| cached.matches(values))
+        {
+            let params = read_params(v, values)?;
+            // The controller holds validated parameters only: unchanged ones need no check.
+            if params != *self.controller.params() {
+                self.controller.set_params(params).map_err(model_error)?;
+            }
+            ParameterValues::store(&mut self.configured_from, values);
         }
+        let inputs = read_inputs(v, values);
         self.controller.restore(&self.committed);
         LAW_EVALUATIONS.with(|count| count.set(count.get() + 1));
         let result = self
@@ -151,6 +223,7 @@ impl FmuModel for ControllerModel {
             time: 0.0,
             time_known: false,
             last_step: DEFAULT_STEP_SIZE,
+            configured_from: None,
         }
     }
 

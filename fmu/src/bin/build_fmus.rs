@@ -12,6 +12,12 @@
 //! toolchain come from PyPI (`cargo-zigbuild`, `ziglang`), which `tests/setup_venv.sh`
 //! installs into `.venv`. `--glibc X.Y` picks another floor, `--native` links against
 //! the build machine's glibc with plain `cargo build`.
+//!
+//! The code is compiled for the portable x86-64 baseline by default. `--target-cpu
+//! x86-64-v3` (opt-in) compiles it for AVX2 + FMA CPUs (`-C target-cpu=x86-64-v3`), in its
+//! own target directory (target/fmu-<name>-x86-64-v3) and by default into
+//! build/fmus/<name>-x86-64-v3; such binaries do not load on older CPUs, and the build
+//! machine must have those features itself (the description binary runs here).
 
 use clap::Parser;
 use fmu::fmu_archive::{write_fmu_archive, ArchiveError};
@@ -57,6 +63,57 @@ struct Args {
     /// Link against this machine's glibc with plain `cargo build` (no cargo-zigbuild).
     #[arg(long)]
     native: bool,
+    /// Compile for this CPU level instead of the portable x86-64 baseline (opt-in):
+    /// x86-64-v2, x86-64-v3 (AVX2, FMA) or x86-64-v4 (AVX-512).
+    #[arg(long, value_parser = parse_target_cpu)]
+    target_cpu: Option<String>,
+}
+
+/// The CPU levels `--target-cpu` accepts, with the features the build machine needs to
+/// run the binaries it builds (the description binary runs during packaging).
+const TARGET_CPUS: [(&str, &[&str]); 3] = [
+    ("x86-64-v2", &["sse4.2", "popcnt"]),
+    ("x86-64-v3", &["avx2", "fma", "bmi2"]),
+    ("x86-64-v4", &["avx512f", "avx512bw", "avx512vl"]),
+];
+
+/// One of [`TARGET_CPUS`] (an x86-64 microarchitecture level).
+fn parse_target_cpu(text: &str) -> Result<String, String> {
+    if TARGET_CPUS.iter().any(|(name, _)| *name == text) {
+        Ok(text.to_owned())
+    } else {
+        let names: Vec<&str> = TARGET_CPUS.iter().map(|(name, _)| *name).collect();
+        Err(format!("`{text}`: expected one of {}", names.join(", ")))
+    }
+}
+
+/// `-C target-cpu=CPU` appended to the caller's RUSTFLAGS (cargo-zigbuild and cargo pass
+/// RUSTFLAGS to the target's crates; with `--target` build scripts keep the host's flags).
+fn rustflags_with_target_cpu(existing: Option<&str>, cpu: &str) -> String {
+    let flag = format!("-C target-cpu={cpu}");
+    match existing.map(str::trim) {
+        Some(flags) if !flags.is_empty() => format!("{flags} {flag}"),
+        _ => flag,
+    }
+}
+
+/// The features of `cpu` this machine lacks (none: it can run what it builds).
+fn missing_host_features(cpu: &str) -> Vec<&'static str> {
+    let Some((_, features)) = TARGET_CPUS.iter().find(|(name, _)| *name == cpu) else {
+        return Vec::new();
+    };
+    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let flags: Vec<&str> = cpuinfo
+        .lines()
+        .find(|line| line.starts_with("flags"))
+        .and_then(|line| line.split_once(':'))
+        .map(|(_, flags)| flags.split_whitespace().collect())
+        .unwrap_or_default();
+    features
+        .iter()
+        .copied()
+        .filter(|feature| !flags.contains(&feature.replace('.', "_").as_str()))
+        .collect()
 }
 
 /// `X.Y` with numeric X and Y (a glibc version as cargo-zigbuild's target suffix).
@@ -186,6 +243,13 @@ fn package(
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
     let mut build = Command::new(&cargo);
     build.current_dir(&root);
+    if let Some(cpu) = &args.target_cpu {
+        let existing = std::env::var("RUSTFLAGS").ok();
+        build.env(
+            "RUSTFLAGS",
+            rustflags_with_target_cpu(existing.as_deref(), cpu),
+        );
+    }
     match toolchain {
         Toolchain::Native => {
             build.arg("build");
@@ -275,12 +339,28 @@ fn main_result(args: &Args) -> Result<(), PackagerError> {
     {
         return Err(PackagerError::BadName(name));
     }
+    if let Some(cpu) = &args.target_cpu {
+        let missing = missing_host_features(cpu);
+        if !missing.is_empty() {
+            return Err(PackagerError::Toolchain(format!(
+                "--target-cpu {cpu}: this machine lacks {} and could not run the \
+                 description binary it builds",
+                missing.join(", ")
+            )));
+        }
+    }
+    // A CPU level gets its own target and output directories: the portable build's
+    // artifacts are neither overwritten nor rebuilt by switching back and forth.
+    let variant = match &args.target_cpu {
+        Some(cpu) => format!("{name}-{cpu}"),
+        None => name.clone(),
+    };
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| root.join("build/fmus").join(&name));
+        .unwrap_or_else(|| root.join("build/fmus").join(&variant));
     std::fs::create_dir_all(&out).map_err(|e| PackagerError::Io(out.clone(), e))?;
-    let target_dir = root.join("target").join(format!("fmu-{name}"));
+    let target_dir = root.join("target").join(format!("fmu-{variant}"));
     let toolchain = if args.native {
         Toolchain::Native
     } else {
@@ -304,5 +384,43 @@ fn main() -> ExitCode {
             eprintln!("build-fmus: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn target_cpu_is_one_of_the_x86_64_levels() {
+        assert_eq!(parse_target_cpu("x86-64-v3"), Ok("x86-64-v3".to_owned()));
+        let error = parse_target_cpu("haswell").expect_err("not a level");
+        assert!(error.contains("x86-64-v3"), "{error}");
+        assert!(parse_target_cpu("").is_err());
+    }
+
+    #[test]
+    fn target_cpu_flag_is_appended_to_the_callers_rustflags() {
+        assert_eq!(
+            rustflags_with_target_cpu(None, "x86-64-v3"),
+            "-C target-cpu=x86-64-v3"
+        );
+        assert_eq!(
+            rustflags_with_target_cpu(Some("  "), "x86-64-v3"),
+            "-C target-cpu=x86-64-v3"
+        );
+        assert_eq!(
+            rustflags_with_target_cpu(Some("-C debuginfo=1"), "x86-64-v3"),
+            "-C debuginfo=1 -C target-cpu=x86-64-v3"
+        );
+    }
+
+    #[test]
+    fn portable_build_is_the_default() {
+        let args = Args::parse_from(["build-fmus"]);
+        assert_eq!(args.target_cpu, None);
+        let args = Args::parse_from(["build-fmus", "--target-cpu", "x86-64-v3"]);
+        assert_eq!(args.target_cpu.as_deref(), Some("x86-64-v3"));
+        assert!(Args::try_parse_from(["build-fmus", "--target-cpu", "znver4"]).is_err());
     }
 }

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Instruction counts per control step and per FMU exchange (docs/benchmarks.md), measured
+# with valgrind's callgrind: unlike times they do not move with the load of a shared
+# machine. Per-step count = (Ir(11000 steps) − Ir(1000 steps)) / 10000, so start-up and
+# loading cancel. Not part of the test suite. Usage: bash tests/bench_instructions.sh
+set -euo pipefail
+repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo_root"
+command -v valgrind >/dev/null || { echo "bench_instructions: valgrind is not installed" >&2; exit 2; }
+cargo build --release -q -p control --example step_instructions
+cargo build --release -q -p fmu-controller --lib --example exchange_instructions
+
+instructions() {
+    valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 \
+        | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
+}
+per_step() {
+    local short long
+    short=$(instructions "$@" 1000)
+    long=$(instructions "$@" 11000)
+    echo $(( (long - short) / 10000 ))
+}
+for law in osid resolved_acceleration cartesian_pd joint_computed_torque; do
+    echo "control step arm7 $law: $(per_step target/release/examples/step_instructions "$law") instructions"
+done
+echo "controller FMU set -> get -> doStep arm7: $(per_step target/release/examples/exchange_instructions) instructions"
