@@ -35,7 +35,7 @@ for robot in "${robots[@]}"; do
             echo "fmu_builds: unknown robot '$robot'" >&2; exit 2 ;;
     esac
     echo "== building FMUs for $robot"
-    cargo run --release -p fmu --bin build-fmus -- "${args[@]}" --out "build/fmus/$robot"
+    cargo run --release -p fmu-packaging --bin build-fmus -- "${args[@]}" --out "build/fmus/$robot"
     for role in controller plant; do
         # build-fmus skips FMU crates that are not ready: that must not pass silently.
         if [ ! -f "build/fmus/$robot/${robot}_$role.fmu" ]; then

@@ -58,7 +58,7 @@ fn bench_step(c: &mut Criterion) {
         .map(PathBuf::from)
         .unwrap_or_else(|_| root.join("build/fmus/arm7/arm7_plant.fmu"));
     let Ok(file) = std::fs::File::open(&fmu_path) else {
-        eprintln!("fmi2_do_step: {} not found; build it with `cargo run --release -p fmu --bin build-fmus`", fmu_path.display());
+        eprintln!("fmi2_do_step: {} not found; build it with `cargo run --release -p fmu-packaging --bin build-fmus`", fmu_path.display());
         return;
     };
     let mut archive = zip::ZipArchive::new(file).expect("an FMU is a zip archive");

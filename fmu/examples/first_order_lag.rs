@@ -108,10 +108,14 @@ static TABLE: LazyLock<(VariableTable, Slots)> = LazyLock::new(|| {
     )
 });
 
+/// The example's fixed GUID (the robot FMUs hash their sources with
+/// `fmu_packaging::guid::content_guid`; the runtime itself links no hash function).
+pub const GUID: &str = "{5f1c0a3e-9b7d-4e21-8c64-f1a2b3c4d5e6}";
+
 static INFO: LazyLock<ModelInfo> = LazyLock::new(|| ModelInfo {
     model_name: "first_order_lag".to_owned(),
     model_identifier: "first_order_lag".to_owned(),
-    guid: fmu::guid::content_guid(&[b"first_order_lag", env!("CARGO_PKG_VERSION").as_bytes()]),
+    guid: GUID.to_owned(),
     description: "First-order lag (fmu layer example)".to_owned(),
     generation_tool: "fmu example".to_owned(),
     default_step_size: 0.001,

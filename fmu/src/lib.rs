@@ -4,17 +4,16 @@
 //! variables) and exports the 34 standard C functions with [`export_fmi2!`]. The layer
 //! does the rest: the state machine, argument and value-reference checks, panic catching,
 //! logging through `"%s"`, FMU state save/restore/serialization, and — from the same
-//! table — modelDescription.xml and documentation/index.html. [`fmu_archive`] zips an
-//! `.fmu`; the `build-fmus` binary builds and packages the FMUs of a URDF.
+//! table — modelDescription.xml and documentation/index.html. This is what an FMU links;
+//! the packaging tools (archive writer, content GUID, `build-fmus`) are the crate
+//! `fmu-packaging` (fmu/packaging).
 
 pub mod description_tool;
 pub mod documentation;
 pub mod entry_points;
 pub mod export_macro;
 pub mod fmi2_types;
-pub mod fmu_archive;
 pub mod fmu_state_serialization;
-pub mod guid;
 pub mod instance;
 pub mod logger;
 pub mod model;

@@ -8,10 +8,8 @@ use fmu::conformance::{self, FmuLibrary, TestInstance};
 use fmu::fmi2_types::{Fmi2Boolean, Fmi2Status, FMI2_FALSE};
 use std::path::PathBuf;
 
-const GUID_PARTS: [&[u8]; 2] = [b"first_order_lag", env!("CARGO_PKG_VERSION").as_bytes()];
-
 fn guid() -> String {
-    fmu::guid::content_guid(&GUID_PARTS)
+    common::EXAMPLE_GUID.to_owned()
 }
 
 fn library_path() -> PathBuf {

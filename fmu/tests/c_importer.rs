@@ -17,7 +17,7 @@ fn profile_dir() -> PathBuf {
 }
 
 fn guid() -> String {
-    fmu::guid::content_guid(&[b"first_order_lag", env!("CARGO_PKG_VERSION").as_bytes()])
+    common::EXAMPLE_GUID.to_owned()
 }
 
 #[test]

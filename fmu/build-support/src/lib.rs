@@ -100,7 +100,7 @@ pub fn run(build: &FmuBuild<'_>) {
         generated.code.as_bytes(),
     ];
     parts.extend(sources.iter().map(Vec::as_slice));
-    let guid = fmu::guid::content_guid(&parts);
+    let guid = fmu_packaging::guid::content_guid(&parts);
 
     write(&out_dir.join("robot.rs"), &generated.code);
     if build.chain_bodies {

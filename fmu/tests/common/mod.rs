@@ -2,6 +2,9 @@
 
 use std::path::PathBuf;
 
+/// The GUID of `examples/first_order_lag.rs` (its `GUID`).
+pub const EXAMPLE_GUID: &str = "{5f1c0a3e-9b7d-4e21-8c64-f1a2b3c4d5e6}";
+
 /// Cargo builds examples for `cargo test -p fmu` but not for `--test NAME` alone: refuse to
 /// test a binary older than the example's source.
 pub fn assert_example_is_fresh(binary: &std::path::Path) {

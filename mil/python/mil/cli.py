@@ -52,7 +52,7 @@ def _find_build_fmus(*starts: Path) -> list[str] | None:
     for directory in [d for start in starts for d in (start, *start.parents)]:
         if (directory / "fmu" / "Cargo.toml").is_file() and shutil.which("cargo"):
             return ["cargo", "run", "--quiet", "--release", "--manifest-path", str(directory / "Cargo.toml"),
-                    "-p", "fmu", "--bin", "build-fmus", "--"]
+                    "-p", "fmu-packaging", "--bin", "build-fmus", "--"]
     return None
 
 

@@ -20,7 +20,7 @@
 //! machine must have those features itself (the description binary runs here).
 
 use clap::Parser;
-use fmu::fmu_archive::{write_fmu_archive, ArchiveError};
+use fmu_packaging::fmu_archive::{write_fmu_archive, ArchiveError};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use thiserror::Error;
@@ -205,9 +205,11 @@ enum PackagerError {
 /// The FMU kinds, in packaging order.
 const FMU_KINDS: [&str; 2] = ["controller", "plant"];
 
+/// The workspace root: this crate lives in `fmu/packaging`.
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
+        .ancestors()
+        .nth(2)
         .map(Path::to_path_buf)
         .unwrap_or_default()
 }
