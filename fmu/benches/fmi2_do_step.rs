@@ -3,53 +3,26 @@
 //!
 //! The FMU is `FMU_BENCH_FMU` (default build/fmus/arm7/arm7_plant.fmu; point it at
 //! `arm7_controller.fmu` for the controller figure). Run:
-//! `cargo bench -p fmu --features conformance --bench fmi2_do_step`.
+//! `cargo bench -p fmu --bench fmi2_do_step`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmu::conformance::{FmuLibrary, TestInstance};
 use fmu::fmi2_types::{Fmi2Status, FMI2_TRUE};
-use quick_xml::events::Event;
+use fmu_conformance::{parse_model_description, FmuLibrary, TestInstance};
 use std::io::Read;
 use std::path::PathBuf;
 
-/// GUID, Real input and Real output value references from modelDescription.xml.
-fn parse_model_description(xml: &str) -> (String, Vec<u32>, Vec<u32>) {
-    let mut reader = quick_xml::Reader::from_str(xml);
-    let (mut guid, mut inputs, mut outputs) = (String::new(), Vec::new(), Vec::new());
-    let mut current: Option<(u32, String)> = None;
-    loop {
-        match reader.read_event() {
-            Ok(Event::Start(e)) | Ok(Event::Empty(e)) => {
-                let attr = |name: &[u8]| {
-                    e.attributes()
-                        .flatten()
-                        .find(|a| a.key.as_ref() == name)
-                        .map(|a| String::from_utf8_lossy(&a.value).into_owned())
-                };
-                match e.name().as_ref() {
-                    b"fmiModelDescription" => guid = attr(b"guid").unwrap_or_default(),
-                    b"ScalarVariable" => {
-                        current = attr(b"valueReference")
-                            .and_then(|v| v.parse().ok())
-                            .map(|vr| (vr, attr(b"causality").unwrap_or_default()))
-                    }
-                    b"Real" => match current.take() {
-                        Some((vr, c)) if c == "input" => inputs.push(vr),
-                        Some((vr, c)) if c == "output" => outputs.push(vr),
-                        _ => {}
-                    },
-                    _ => {
-                        current = current.filter(|_| {
-                            e.name().as_ref() != b"Integer" && e.name().as_ref() != b"Boolean"
-                        })
-                    }
-                }
-            }
-            Ok(Event::Eof) | Err(_) => break,
-            _ => {}
-        }
-    }
-    (guid, inputs, outputs)
+/// GUID, Real input and Real output value references from modelDescription.xml (the one
+/// reader of the tests, `fmu_conformance::parse_model_description`).
+fn guid_and_real_io(xml: &str) -> (String, Vec<u32>, Vec<u32>) {
+    let (guid, variables) = parse_model_description(xml).expect("a valid modelDescription.xml");
+    let real_vrs = |causality: &str| -> Vec<u32> {
+        variables
+            .iter()
+            .filter(|v| v.type_name == "Real" && v.causality == causality)
+            .map(|v| v.value_reference)
+            .collect()
+    };
+    (guid, real_vrs("input"), real_vrs("output"))
 }
 
 fn bench_step(c: &mut Criterion) {
@@ -68,7 +41,7 @@ fn bench_step(c: &mut Criterion) {
         .expect("modelDescription.xml")
         .read_to_string(&mut xml)
         .expect("UTF-8 XML");
-    let (guid, inputs, outputs) = parse_model_description(&xml);
+    let (guid, inputs, outputs) = guid_and_real_io(&xml);
     let binary = (0..archive.len())
         .find_map(|i| {
             archive

@@ -22,9 +22,6 @@ pub mod resource_uri;
 pub mod state_machine;
 pub mod variable;
 
-#[cfg(feature = "conformance")]
-pub mod conformance;
-
 pub use export_macro::FMI2_CS_FUNCTIONS;
 pub use model::{read_real_array, write_real_array, FmuModel, ModelError, ModelInfo};
 pub use variable::{

@@ -4,8 +4,8 @@
 mod common;
 use common::assert_example_is_fresh;
 
-use fmu::conformance::{self, FmuLibrary, TestInstance};
 use fmu::fmi2_types::{Fmi2Boolean, Fmi2Status, FMI2_FALSE};
+use fmu_conformance::{self as conformance, FmuLibrary, TestInstance};
 use std::path::PathBuf;
 
 fn guid() -> String {

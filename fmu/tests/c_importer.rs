@@ -4,7 +4,7 @@
 
 mod common;
 
-use fmu::conformance::{FmuLibrary, TestInstance};
+use fmu_conformance::{FmuLibrary, TestInstance};
 use std::path::PathBuf;
 use std::process::Command;
 

@@ -5,9 +5,9 @@
 //! set before committing, the get evaluates the held inputs at t + h), and one
 //! evaluation alone (set + get, no step).
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmu::conformance::{real_vrs, FmuLibrary, TestInstance};
 use fmu::fmi2_types::Fmi2Status;
 use fmu::{Causality, FmuModel};
+use fmu_conformance::{real_vrs, FmuLibrary, TestInstance};
 use fmu_controller::ControllerModel;
 use std::hint::black_box;
 

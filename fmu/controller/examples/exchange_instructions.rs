@@ -6,9 +6,9 @@
 //! `target/release/examples/exchange_instructions STEPS` (the cdylib must be built:
 //! `cargo build --release -p fmu-controller`).
 
-use fmu::conformance::{real_vrs, FmuLibrary, TestInstance};
 use fmu::fmi2_types::Fmi2Status;
 use fmu::{Causality, FmuModel};
+use fmu_conformance::{real_vrs, FmuLibrary, TestInstance};
 use fmu_controller::ControllerModel;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -5,9 +5,9 @@
 mod common;
 
 use common::*;
-use fmu::conformance::{self, real_vrs, TestInstance};
 use fmu::fmi2_types::Fmi2Status;
 use fmu::Causality;
+use fmu_conformance::{self as conformance, real_vrs, TestInstance};
 use fmu_controller::controller_variables::{
     law_index, limit_to_fmu, null_projector_index, reference_index, start_params, task_index,
 };
@@ -211,7 +211,7 @@ fn restore_serialized(inst: &TestInstance, bytes: &[u8]) {
 /// matters), an active rate limit (the previous torque matters) and, if `damped`, a DLS
 /// threshold above σ_min at the home posture (the σ_min tracker's state shows in τ).
 fn stateful_instance<'lib>(
-    library: &'lib fmu::conformance::FmuLibrary,
+    library: &'lib fmu_conformance::FmuLibrary,
     damped: bool,
 ) -> TestInstance<'lib> {
     let inst = TestInstance::new(library, "state", guid()).unwrap();

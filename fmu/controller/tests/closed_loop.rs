@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use fmu::conformance::TestInstance;
+use fmu_conformance::TestInstance;
 use fmu::fmi2_types::Fmi2Status;
 use fmu_controller::robot::{Model, DOF};
 use nalgebra::{SMatrix, SVector};

@@ -108,7 +108,7 @@ fn set(instance: &mut Instance<ControllerModel>, inputs: &control::Inputs<DOF>) 
 
 /// Every Real output, in value-reference order.
 fn get(instance: &mut Instance<ControllerModel>) -> Vec<f64> {
-    let outputs = fmu::conformance::real_vrs(ControllerModel::variables(), Causality::Output);
+    let outputs = fmu_conformance::real_vrs(ControllerModel::variables(), Causality::Output);
     let mut got = vec![f64::NAN; outputs.len()];
     assert_eq!(
         instance.get_values("fmi2GetReal", &outputs, |i, v: f64| got[i] = v),
@@ -119,7 +119,7 @@ fn get(instance: &mut Instance<ControllerModel>) -> Vec<f64> {
 
 /// τ and σ_min as `get` orders them.
 fn tau_and_sigma(outputs: &[f64]) -> (Vec<f64>, f64) {
-    let all = fmu::conformance::real_vrs(ControllerModel::variables(), Causality::Output);
+    let all = fmu_conformance::real_vrs(ControllerModel::variables(), Causality::Output);
     let at = |vr: u32| outputs[all.iter().position(|&o| o == vr).expect("an output")];
     (
         vrs("tau", DOF).into_iter().map(at).collect(),

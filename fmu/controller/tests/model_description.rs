@@ -5,8 +5,8 @@
 mod common;
 
 use common::*;
-use fmu::conformance::TestInstance;
 use fmu::fmi2_types::Fmi2Status;
+use fmu_conformance::TestInstance;
 use fmu_controller::robot::DOF;
 use std::process::Command;
 

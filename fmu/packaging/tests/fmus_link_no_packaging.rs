@@ -35,7 +35,16 @@ fn fmu_crates_link_neither_clap_nor_zip_nor_sha2() {
         assert!(tree.contains("fmu v"), "{package}: no runtime in\n{tree}");
         for line in tree.lines() {
             let name = line.split_whitespace().next().unwrap_or_default();
-            if ["clap", "zip", "sha2", "fmu-packaging"].contains(&name) {
+            if [
+                "clap",
+                "zip",
+                "sha2",
+                "fmu-packaging",
+                "fmu-conformance",
+                "libloading",
+            ]
+            .contains(&name)
+            {
                 linked.push(format!("{package} links {line}"));
             }
         }

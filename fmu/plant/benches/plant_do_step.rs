@@ -5,11 +5,11 @@
 //! `cargo bench -p fmu-plant --bench plant_do_step`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmu::conformance::callbacks_with_sink;
 use fmu::fmi2_types::Fmi2Status;
 use fmu::instance::Instance;
 use fmu::logger::Logger;
 use fmu::{Causality, FmuModel};
+use fmu_conformance::callbacks_with_sink;
 use fmu_plant::robot::{Model, DOF, JOINT_LIMITS};
 use fmu_plant::PlantModel;
 use robot_model::RobotModel;
@@ -36,8 +36,8 @@ fn vr(name: &str) -> u32 {
 
 fn bench(c: &mut Criterion) {
     let table = PlantModel::variables();
-    let inputs = fmu::conformance::real_vrs(table, Causality::Input);
-    let outputs = fmu::conformance::real_vrs(table, Causality::Output);
+    let inputs = fmu_conformance::real_vrs(table, Causality::Input);
+    let outputs = fmu_conformance::real_vrs(table, Causality::Output);
     let q0 = mid_range();
     let mut g = [0.0; DOF];
     Model.gravity(&q0, &mut g);

@@ -4,11 +4,11 @@
 //! mismatch, and all on. Run:
 //! `cargo run --release -p fmu-plant --example step_timing`.
 
-use fmu::conformance::callbacks_with_sink;
 use fmu::fmi2_types::Fmi2Status;
 use fmu::instance::Instance;
 use fmu::logger::Logger;
 use fmu::{Causality, FmuModel};
+use fmu_conformance::callbacks_with_sink;
 use fmu_plant::body_parameters::scaled_bodies;
 use fmu_plant::forward_dynamics::Payload;
 use fmu_plant::joint_transform::joint_transforms;
@@ -163,8 +163,8 @@ fn main() {
         })
     );
     let table = PlantModel::variables();
-    let inputs = fmu::conformance::real_vrs(table, Causality::Input);
-    let outputs = fmu::conformance::real_vrs(table, Causality::Output);
+    let inputs = fmu_conformance::real_vrs(table, Causality::Input);
+    let outputs = fmu_conformance::real_vrs(table, Causality::Output);
     Model.gravity(&q, &mut g);
     for (label, all_on, mismatch, h) in [
         (

@@ -1,7 +1,7 @@
-//! The plant FMU binary through its C ABI, loaded with libloading (fmu::conformance).
+//! The plant FMU binary through its C ABI, loaded with libloading (fmu_conformance).
 
-use fmu::conformance::{self, real_vrs, FmuLibrary};
 use fmu::{Causality, FmuModel};
+use fmu_conformance::{self as conformance, real_vrs, FmuLibrary};
 use fmu_plant::PlantModel;
 use std::path::PathBuf;
 

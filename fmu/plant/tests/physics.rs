@@ -1,8 +1,8 @@
 //! Physics of the plant: energy conservation of the RK4-integrated dynamics (with and
 //! without payload), dissipation by friction, and gravity-compensated hold through the C ABI.
 
-use fmu::conformance::{FmuLibrary, TestInstance};
 use fmu::FmuModel;
+use fmu_conformance::{FmuLibrary, TestInstance};
 use fmu_plant::dormand_prince::dormand_prince_step;
 use fmu_plant::forward_dynamics::{
     forward_dynamics, mass_matrix_and_forces, DynamicsParameters, Payload,

@@ -3,11 +3,11 @@
 //! hard stops, FMU-state round trips and rejection of bad parameter values, through the
 //! in-process FMI instance (the same code the C ABI calls).
 
-use fmu::conformance::{callbacks_with_sink, LogSink};
 use fmu::fmi2_types::{Fmi2CallbackFunctions, Fmi2Status};
 use fmu::instance::Instance;
 use fmu::logger::Logger;
 use fmu::FmuModel;
+use fmu_conformance::{callbacks_with_sink, LogSink};
 use fmu_plant::body_parameters::scaled_bodies;
 use fmu_plant::forward_dynamics::{mass_matrix_and_forces, Payload};
 use fmu_plant::joint_transform::joint_transforms;

@@ -3,9 +3,9 @@
 
 #![allow(dead_code)]
 
-use fmu::conformance::{FmuLibrary, GetBooleanFn, SetBooleanFn, SetIntegerFn, TestInstance};
 use fmu::fmi2_types::{Fmi2Boolean, Fmi2Status};
 use fmu::{FmuModel, VariableTable};
+use fmu_conformance::{FmuLibrary, GetBooleanFn, SetBooleanFn, SetIntegerFn, TestInstance};
 use fmu_controller::ControllerModel;
 use std::path::PathBuf;
 

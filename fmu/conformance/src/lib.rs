@@ -1,4 +1,6 @@
-//! C-ABI conformance checks of a built FMU binary (feature `conformance`): loads the
+//! Test support of the FMU crates (a dev-dependency only, never linked into an FMU).
+//!
+//! C-ABI conformance checks of a built FMU binary: loads the
 //! shared library with libloading and drives it exactly like an importer would. Each
 //! `check_*` returns `Err(description)` on the first violation, so an FMU crate's tests are
 //! one line per check (see fmu/plant/tests/c_api.rs).
@@ -7,9 +9,8 @@
 //! `fmi2CallbackLogger` type: this is ABI-compatible for pointer arguments on the x86-64 and
 //! AArch64 System V ABIs (Linux), and the FMU always passes exactly `"%s", message`.
 
-use crate::fmi2_types::*;
-use crate::variable::{BaseType, Causality, VariableTable};
-use crate::FMI2_CS_FUNCTIONS;
+use fmu::fmi2_types::*;
+use fmu::{BaseType, Causality, VariableTable, FMI2_CS_FUNCTIONS};
 use libloading::Library;
 use std::ffi::{c_char, CStr, CString};
 use std::path::Path;
