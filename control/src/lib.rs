@@ -16,6 +16,7 @@ pub mod damped_pseudo_inverse;
 pub mod error;
 pub mod gram_matrix;
 pub mod ik;
+pub mod integrators;
 pub mod io;
 pub mod laws;
 pub mod limits;

@@ -38,6 +38,12 @@ pub fn from_column_major_rotation(rotation: &[[f64; 3]; 3]) -> UnitQuaternion<f6
     UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m))
 }
 
+/// (w, x, y, z), w ≥ 0, of a column-major rotation matrix `rotation[col][row]` (the FMUs'
+/// `quat` outputs): nalgebra's `UnitQuaternion::from_rotation_matrix`, the one conversion.
+pub fn wxyz_of_column_major_rotation(rotation: &[[f64; 3]; 3]) -> [f64; 4] {
+    to_wxyz_positive_w(&from_column_major_rotation(rotation))
+}
+
 /// Rotation vector φ = θk of a unit quaternion in the hemisphere w ≥ 0, θ = 2·atan2(‖v‖, w) ∈ [0, π].
 ///
 /// The double cover q ≡ −q is resolved by flipping to w ≥ 0 first, so the result is
@@ -95,6 +101,29 @@ mod tests {
         let q = from_rotation_vector(&Vector3::new(0.1, 0.2, -0.4));
         let minus_q = UnitQuaternion::new_unchecked(-q.into_inner());
         assert!((rotation_vector(&q) - rotation_vector(&minus_q)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn rotation_matrix_conversion_inverts_in_every_branch() {
+        // One quaternion per branch of the conversion (largest of w, x, y, z), and w = 0.
+        for wxyz in [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.1, 0.9, 0.3, -0.2],
+            [0.05, -0.2, 0.95, 0.1],
+            [0.0, 0.1, -0.3, 0.95],
+            [0.7, 0.1, 0.5, -0.4],
+        ] {
+            let unit = normalized_from_wxyz(&wxyz, "q").expect("non-zero");
+            let matrix = unit.to_rotation_matrix().into_inner();
+            let columns: [[f64; 3]; 3] =
+                std::array::from_fn(|col| std::array::from_fn(|row| matrix[(row, col)]));
+            let back = wxyz_of_column_major_rotation(&columns);
+            let expected = to_wxyz_positive_w(&unit);
+            for (a, b) in back.iter().zip(expected) {
+                assert!((a - b).abs() < 1e-14, "{back:?} vs {expected:?}");
+            }
+            assert!(back[0] >= 0.0);
+        }
     }
 
     #[test]

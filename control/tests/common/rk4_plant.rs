@@ -30,11 +30,8 @@ pub fn forward_dynamics<R: RobotModel<N>, const N: usize>(
     ddq.into()
 }
 
-fn add_scaled<const N: usize>(x: &[f64; N], k: &[f64; N], h: f64) -> [f64; N] {
-    std::array::from_fn(|i| x[i] + h * k[i])
-}
-
-/// One RK4 step of length h; `torque(t, state)` is evaluated at each of the four stages.
+/// One RK4 step of length h (`control::integrators::rk4_step_in_time`); `torque(t, state)`
+/// is evaluated at each of the four stages.
 pub fn rk4_step<R: RobotModel<N>, const N: usize>(
     model: &R,
     t: f64,
@@ -42,32 +39,12 @@ pub fn rk4_step<R: RobotModel<N>, const N: usize>(
     state: &State<N>,
     mut torque: impl FnMut(f64, &State<N>) -> [f64; N],
 ) -> State<N> {
-    let derivative = |t: f64, s: &State<N>, torque: &mut dyn FnMut(f64, &State<N>) -> [f64; N]| {
-        let tau = torque(t, s);
-        (s.dq, forward_dynamics(model, &s.q, &s.dq, &tau))
-    };
-    let (k1q, k1v) = derivative(t, state, &mut torque);
-    let s2 = State {
-        q: add_scaled(&state.q, &k1q, 0.5 * h),
-        dq: add_scaled(&state.dq, &k1v, 0.5 * h),
-    };
-    let (k2q, k2v) = derivative(t + 0.5 * h, &s2, &mut torque);
-    let s3 = State {
-        q: add_scaled(&state.q, &k2q, 0.5 * h),
-        dq: add_scaled(&state.dq, &k2v, 0.5 * h),
-    };
-    let (k3q, k3v) = derivative(t + 0.5 * h, &s3, &mut torque);
-    let s4 = State {
-        q: add_scaled(&state.q, &k3q, h),
-        dq: add_scaled(&state.dq, &k3v, h),
-    };
-    let (k4q, k4v) = derivative(t + h, &s4, &mut torque);
-    State {
-        q: std::array::from_fn(|i| {
-            state.q[i] + h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i])
-        }),
-        dq: std::array::from_fn(|i| {
-            state.dq[i] + h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i])
-        }),
-    }
+    let mut next = *state;
+    control::integrators::rk4_step_in_time(t, &mut next.q, &mut next.dq, h, |t, q, dq, ddq| {
+        let tau = torque(t, &State { q: *q, dq: *dq });
+        *ddq = forward_dynamics(model, q, dq, &tau);
+        Ok::<(), ()>(())
+    })
+    .expect("infallible");
+    next
 }

@@ -5,8 +5,9 @@
 mod common;
 
 use common::*;
-use fmu_conformance::TestInstance;
+use control::integrators::rk4_step;
 use fmu::fmi2_types::Fmi2Status;
+use fmu_conformance::TestInstance;
 use fmu_controller::robot::{Model, DOF};
 use nalgebra::{SMatrix, SVector};
 use robot_model::{Pose, RobotModel, Terms};
@@ -24,30 +25,9 @@ fn acceleration(q: &[f64; DOF], dq: &[f64; DOF], tau: &[f64; DOF]) -> [f64; DOF]
     std::array::from_fn(|i| qdd[i])
 }
 
-/// One classical RK4 step of (q, q̇)' = (q̇, q̈(q, q̇, τ)) over `h`.
-fn rk4_step(q: &mut [f64; DOF], dq: &mut [f64; DOF], tau: &[f64; DOF], h: f64) {
-    let add = |x: &[f64; DOF], k: &[f64; DOF], s: f64| -> [f64; DOF] {
-        std::array::from_fn(|i| x[i] + s * k[i])
-    };
-    let k1q = *dq;
-    let k1v = acceleration(q, dq, tau);
-    let k2q = add(dq, &k1v, h / 2.0);
-    let k2v = acceleration(&add(q, &k1q, h / 2.0), &k2q, tau);
-    let k3q = add(dq, &k2v, h / 2.0);
-    let k3v = acceleration(&add(q, &k2q, h / 2.0), &k3q, tau);
-    let k4q = add(dq, &k3v, h);
-    let k4v = acceleration(&add(q, &k3q, h), &k4q, tau);
-    for i in 0..DOF {
-        q[i] += h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
-        dq[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
-    }
-}
-
-/// Rotation (column-major) to a unit quaternion (w, x, y, z) through nalgebra.
+/// The tip orientation (w, x, y, z), w ≥ 0: the conversion the plant FMU uses.
 fn quaternion(pose: &Pose) -> [f64; 4] {
-    let r = nalgebra::Matrix3::from_fn(|row, col| pose.rotation[col][row]);
-    let q = nalgebra::UnitQuaternion::from_matrix(&r);
-    [q.w, q.i, q.j, q.k]
+    control::quaternion::wxyz_of_column_major_rotation(&pose.rotation)
 }
 
 struct LoopResult {
@@ -96,7 +76,11 @@ fn regulate(law: i32, gains: &[(u32, f64)], offset: [f64; 3], seconds: f64) -> L
         let tau: [f64; DOF] = std::array::from_fn(|i| tau_values[i]);
         assert_eq!(inst.do_step(k as f64 * h, h), Fmi2Status::Ok);
         for _ in 0..sub_steps {
-            rk4_step(&mut q, &mut dq, &tau, h / sub_steps as f64);
+            rk4_step(&mut q, &mut dq, h / sub_steps as f64, |q, dq, ddq| {
+                *ddq = acceleration(q, dq, &tau);
+                Ok::<(), ()>(())
+            })
+            .expect("infallible");
         }
         assert!(
             q.iter().chain(&dq).all(|x| x.is_finite()),

@@ -8,14 +8,11 @@ pub mod body_parameters;
 pub mod coulomb_friction;
 pub mod crba;
 pub mod delay_line;
-pub mod dormand_prince;
 pub mod forward_dynamics;
 pub mod joint_transform;
 pub mod plant_model;
 pub mod plant_variables;
-pub mod rk4;
 pub mod rnea;
-pub mod rotation_to_quaternion;
 pub mod sensor_noise;
 
 /// The generated robot module (`DOF`, `Model: RobotModel<DOF>`, …).

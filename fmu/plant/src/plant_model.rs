@@ -7,12 +7,11 @@ use crate::body_parameters::{scaled_bodies, OriginInertia};
 use crate::config;
 use crate::coulomb_friction::{release_stuck_joints, stop_at_velocity_reversal, SlipModes};
 use crate::delay_line::DelayLine;
-use crate::dormand_prince::dormand_prince_step;
 use crate::forward_dynamics::{forward_dynamics, DynamicsParameters, Payload};
 use crate::plant_variables::PlantVariables;
 use crate::robot::{Model, DOF, JOINT_LIMITS};
-use crate::rotation_to_quaternion::rotation_to_quaternion;
 use crate::sensor_noise::NoiseGenerator;
+use control::integrators::dormand_prince_step;
 use fmu::{
     read_real_array, write_real_array, FmuModel, ModelError, ModelInfo, Values, VariableTable,
 };
@@ -208,7 +207,7 @@ fn write_tip_pose(values: &mut Values, q: &[f64; DOF]) -> Result<(), ModelError>
     let v = plant_variables();
     let mut pose = Pose::default();
     Model.forward_kinematics(q, &mut pose);
-    let quat = rotation_to_quaternion(&pose.rotation);
+    let quat = control::quaternion::wxyz_of_column_major_rotation(&pose.rotation);
     if !(pose.position.iter().chain(&quat).all(|x| x.is_finite())) {
         return Err(ModelError::NonFinite {
             quantity: "tip pose",

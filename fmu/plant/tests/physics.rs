@@ -1,13 +1,13 @@
 //! Physics of the plant: energy conservation of the RK4-integrated dynamics (with and
 //! without payload), dissipation by friction, and gravity-compensated hold through the C ABI.
 
+use control::integrators::dormand_prince_step;
+use control::integrators::rk4_step;
 use fmu::FmuModel;
 use fmu_conformance::{FmuLibrary, TestInstance};
-use fmu_plant::dormand_prince::dormand_prince_step;
 use fmu_plant::forward_dynamics::{
     forward_dynamics, mass_matrix_and_forces, DynamicsParameters, Payload,
 };
-use fmu_plant::rk4::rk4_step;
 
 /// Which Runge–Kutta method integrates.
 #[derive(Clone, Copy, Debug)]

@@ -3,17 +3,15 @@
 //! 8× better at 1 ms (4.0e-10 J drift over 0.5 s) than RK4 at 0.25 ms (3.2e-9 J), with
 //! 6 instead of 16 model evaluations per millisecond (docs/benchmarks.md).
 
-use fmu::ModelError;
-
 /// One step of the 5th-order Dormand–Prince solution for the second-order system
 /// q̈ = a(q, q̇) over `h` (Butcher tableau of DOPRI5(4), nodes 0, ⅕, 3⁄10, ⅘, 8⁄9, 1; the 4th-order
 /// embedded estimate and the FSAL stage are not needed at a fixed step, so 6 evaluations).
-pub fn dormand_prince_step<const N: usize>(
+pub fn dormand_prince_step<const N: usize, E>(
     q: &mut [f64; N],
     dq: &mut [f64; N],
     h: f64,
-    mut acceleration: impl FnMut(&[f64; N], &[f64; N], &mut [f64; N]) -> Result<(), ModelError>,
-) -> Result<(), ModelError> {
+    mut acceleration: impl FnMut(&[f64; N], &[f64; N], &mut [f64; N]) -> Result<(), E>,
+) -> Result<(), E> {
     const A: [[f64; 5]; 6] = [
         [0.0; 5],
         [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0],
@@ -76,9 +74,9 @@ mod tests {
             for _ in 0..steps {
                 dormand_prince_step(&mut q, &mut dq, h, |q, _, a| {
                     a[0] = -q[0];
-                    Ok(())
+                    Ok::<(), ()>(())
                 })
-                .unwrap();
+                .expect("infallible");
             }
             (q[0] - 1.0f64.cos()).abs()
         };
