@@ -28,109 +28,66 @@ pub const MAX_DAMPING: f64 = 1e6;
 /// Largest damping ratio accepted by the table.
 pub const MAX_DAMPING_RATIO: f64 = 100.0;
 
-/// The table and where each variable lives in the storage (Real slots unless noted).
-#[derive(Debug)]
-pub struct ControllerVariables {
-    /// The variable table.
-    pub table: VariableTable,
-    /// Input joint positions.
-    pub q: SlotRange,
-    /// Input joint velocities.
-    pub dq: SlotRange,
-    /// Input desired position.
-    pub p_d: SlotRange,
-    /// Input desired orientation (w, x, y, z).
-    pub quat_d: SlotRange,
-    /// Input desired twist (linear, angular).
-    pub v_d: SlotRange,
-    /// Input desired acceleration (linear, angular).
-    pub a_d: SlotRange,
-    /// Input posture target.
-    pub q_null: SlotRange,
-    /// Integer slot of `law`.
-    pub law: usize,
-    /// Integer slot of `task`.
-    pub task: usize,
-    /// Integer slot of `reference`.
-    pub reference: usize,
-    /// Boolean slots of `axis_mask[1..6]`.
-    pub axis_mask: SlotRange,
-    /// Minimum-jerk target position.
-    pub ref_p: SlotRange,
-    /// Internal reference orientation.
-    pub ref_quat: SlotRange,
-    /// Minimum-jerk duration.
-    pub ref_duration: usize,
-    /// Circle / figure-eight centre.
-    pub ref_center: SlotRange,
-    /// Circle radius / figure-eight half-width.
-    pub ref_radius: usize,
-    /// Circle / figure-eight frequency.
-    pub ref_frequency: usize,
-    /// Figure-eight orientation amplitude.
-    pub ref_ori_amplitude: usize,
-    /// Task stiffness.
-    pub kp: SlotRange,
-    /// Task damping.
-    pub kd: SlotRange,
-    /// Task damping ratio.
-    pub zeta: SlotRange,
-    /// Boolean slot of `use_damping_ratio`.
-    pub use_damping_ratio: usize,
-    /// Joint stiffness.
-    pub kp_joint: SlotRange,
-    /// Joint damping.
-    pub kd_joint: SlotRange,
-    /// Posture stiffness.
-    pub kp_null: usize,
-    /// Posture damping.
-    pub kd_null: usize,
-    /// Integer slot of `null_projector`.
-    pub null_projector: usize,
-    /// Nullspace torque clamp.
-    pub tau_null_max: usize,
-    /// DLS threshold.
-    pub dls_sigma_threshold: usize,
-    /// DLS maximum damping.
-    pub dls_lambda_max: usize,
-    /// Torque saturation.
-    pub tau_max: SlotRange,
-    /// Torque-rate limit.
-    pub tau_rate_max: SlotRange,
-    /// Position error clip.
-    pub err_clip_pos: usize,
-    /// Orientation error clip.
-    pub err_clip_ori: usize,
-    /// Boolean slot of `gravity_comp`.
-    pub gravity_comp: usize,
-    /// Boolean slot of `coriolis_comp`.
-    pub coriolis_comp: usize,
-    /// Joint-limit repulsion stiffness.
-    pub joint_limit_gain: usize,
-    /// Joint-limit repulsion margin.
-    pub joint_limit_margin: usize,
-    /// Boolean slot of `use_q_null_input`.
-    pub use_q_null_input: usize,
-    /// Output joint torques.
-    pub tau: SlotRange,
-    /// Output tip position.
-    pub p: SlotRange,
-    /// Output tip orientation.
-    pub quat: SlotRange,
-    /// Output reference position.
-    pub p_ref: SlotRange,
-    /// Output reference orientation.
-    pub quat_ref: SlotRange,
-    /// Output position error.
-    pub err_pos: usize,
-    /// Output orientation error.
-    pub err_ori: usize,
-    /// Output smallest singular value.
-    pub sigma_min: usize,
-    /// Boolean slot of the output `saturated`.
-    pub saturated: usize,
-    /// Integer slot of the output `status`.
-    pub status: usize,
+/// `Option<f64>` lower bound of the non-negative parameters.
+const NON_NEGATIVE: Option<f64> = Some(0.0);
+
+/// The slot type of a row kind: arrays hold a [`SlotRange`], scalars one slot.
+macro_rules! slot_type {
+    (real_array) => {
+        SlotRange
+    };
+    (boolean_array) => {
+        SlotRange
+    };
+    (real_scalar) => {
+        usize
+    };
+    (integer) => {
+        usize
+    };
+    (boolean) => {
+        usize
+    };
+}
+
+/// The table, declared once: each row `field: kind(arguments);` is a field of
+/// [`ControllerVariables`] (its slot, `slot_type!(kind)`) and one call of the
+/// [`TableBuilder`] method `kind` with the variable name `stringify!(field)` and the
+/// arguments, in row order (the value-reference order). Start values come from the
+/// identifiers bound by `with (params, inputs, outputs)`: `start_params()`,
+/// `Inputs::default()` and `Outputs::default()`.
+macro_rules! variable_table {
+    (
+        with ($params:ident, $inputs:ident, $outputs:ident);
+        $( $(#[$doc:meta])* $field:ident: $kind:ident($($arg:expr),* $(,)?); )*
+    ) => {
+        /// The table and where each variable lives in the storage (Real slots unless noted).
+        #[derive(Debug)]
+        pub struct ControllerVariables {
+            /// The variable table.
+            pub table: VariableTable,
+            $( $(#[$doc])* pub $field: slot_type!($kind), )*
+        }
+
+        impl ControllerVariables {
+            /// Builds the table: inputs, parameters, outputs, then the ModelStructure dependencies.
+            pub fn new() -> Self {
+                let $params = start_params();
+                let $inputs = Inputs::<DOF>::default();
+                let $outputs = Outputs::<DOF>::default();
+                let mut builder = TableBuilder {
+                    table: VariableTable::new(),
+                };
+                $( let $field = builder.$kind(stringify!($field), $($arg),*); )*
+                let mut variables = ControllerVariables {
+                    table: builder.table,
+                    $( $field, )*
+                };
+                declare_dependencies(&mut variables);
+                variables
+            }
+        }
+    };
 }
 
 /// Units of joint `i`: (position, velocity, acceleration, effort, effort rate, damping).
@@ -307,6 +264,30 @@ impl TableBuilder {
         )
     }
 
+    /// `name[1..=starts.len()]` with per-element description suffix.
+    fn boolean_array(
+        &mut self,
+        name: &str,
+        role: Role,
+        description: &str,
+        starts: &[bool],
+        suffix: impl Fn(usize) -> String,
+    ) -> SlotRange {
+        let first = self.table.slot_counts().2;
+        for (i, &start) in starts.iter().enumerate() {
+            self.boolean(
+                &format!("{name}[{}]", i + 1),
+                role,
+                &format!("{description}{}", suffix(i)),
+                start,
+            );
+        }
+        SlotRange {
+            start: first,
+            len: starts.len(),
+        }
+    }
+
     fn boolean(&mut self, name: &str, role: Role, description: &str, start: bool) -> usize {
         self.table.add_boolean(
             name,
@@ -378,524 +359,108 @@ pub fn start_params() -> Params<DOF> {
     Params::with_effort_limits(&JOINT_LIMITS)
 }
 
-impl ControllerVariables {
-    /// Builds the table: inputs, parameters, outputs, then the ModelStructure dependencies.
-    pub fn new() -> Self {
-        let params = start_params();
-        let inputs = Inputs::<DOF>::default();
-        let outputs = Outputs::<DOF>::default();
-        let mut b = TableBuilder {
-            table: VariableTable::new(),
-        };
-        let non_negative = Some(0.0);
-
-        // Inputs.
-        let q = b.real_array(
-            "q",
-            Role::Input,
-            "Measured joint position",
-            &inputs.q,
-            |i| (joint_suffix(i), joint_units(i)[POSITION]),
-            None,
-            None,
-        );
-        let dq = b.real_array(
-            "dq",
-            Role::Input,
-            "Measured joint velocity",
-            &inputs.dq,
-            |i| (joint_suffix(i), joint_units(i)[VELOCITY]),
-            None,
-            None,
-        );
-        let p_d = b.real_array(
-            "p_d",
-            Role::Input,
-            "Desired tip position in the base frame (reference = 0)",
-            &inputs.p_d,
-            |i| (axis_suffix(i), Some("m")),
-            None,
-            None,
-        );
-        let quat_d = b.real_array(
-            "quat_d",
-            Role::Input,
-            "Desired tip orientation quaternion (w, x, y, z), normalised internally (reference = 0)",
-            &inputs.quat_d,
-            |_| (String::new(), None),
-            None,
-            None,
-        );
-        let v_d = b.real_array(
-            "v_d",
-            Role::Input,
-            "Desired tip twist, feed-forward (reference = 0)",
-            &inputs.v_d,
-            |i| (axis_suffix(i), task_unit(i, "m/s", "rad/s")),
-            None,
-            None,
-        );
-        let a_d = b.real_array(
-            "a_d",
-            Role::Input,
-            "Desired tip acceleration, feed-forward (reference = 0)",
-            &inputs.a_d,
-            |i| (axis_suffix(i), task_unit(i, "m/s2", "rad/s2")),
-            None,
-            None,
-        );
-        let q_null = b.real_array(
-            "q_null",
-            Role::Input,
-            "Posture target of the nullspace task (when use_q_null_input)",
-            &inputs.q_null,
-            |i| (joint_suffix(i), joint_units(i)[POSITION]),
-            None,
-            None,
-        );
-
-        // Structural parameters.
-        let law = b.integer(
-            "law",
-            Role::Structural,
-            "Control law: 0 joint PD + g, 1 joint computed torque, 2 Cartesian PD + g, \
-             3 Cartesian PD + g with joint damping, 4 operational-space inverse dynamics, \
-             5 resolved acceleration",
-            law_index(params.law),
-            Some((0, 5)),
-        );
-        let task = b.integer(
-            "task",
-            Role::Structural,
-            "Controlled task coordinates: 0 pose (6-D), 1 position (3-D)",
-            task_index(params.task),
-            Some((0, 1)),
-        );
-        let reference = b.integer(
-            "reference",
-            Role::Structural,
-            "Reference source: 0 external inputs, 1 minimum-jerk to ref_p/ref_quat over \
-             ref_duration, 2 circle about ref_center, 3 figure-eight about ref_center",
-            reference_index(params.reference),
-            Some((0, 3)),
-        );
-        let first_mask = b.table.slot_counts().2;
-        for (i, &start) in params.axis_mask.iter().enumerate() {
-            b.boolean(
-                &format!("axis_mask[{}]", i + 1),
-                Role::Structural,
-                &format!("Task axis selected (on top of task){}", axis_suffix(i)),
-                start,
-            );
-        }
-        let axis_mask = SlotRange {
-            start: first_mask,
-            len: 6,
-        };
-        let ref_p = b.real_array(
-            "ref_p",
-            Role::Structural,
-            "Minimum-jerk target position (reference = 1)",
-            &params.ref_p,
-            |i| (axis_suffix(i), Some("m")),
-            None,
-            None,
-        );
-        let ref_quat = b.real_array(
-            "ref_quat",
-            Role::Structural,
-            "Orientation (w, x, y, z) of the internal references (reference = 1, 2, 3)",
-            &params.ref_quat,
-            |_| (String::new(), None),
-            None,
-            None,
-        );
-        let ref_duration = b.real_scalar(
-            "ref_duration",
-            Role::Structural,
-            "Minimum-jerk duration (reference = 1)",
-            Some("s"),
-            params.ref_duration,
-            non_negative,
-            None,
-        );
-        let ref_center = b.real_array(
-            "ref_center",
-            Role::Structural,
-            "Circle / figure-eight centre (reference = 2, 3)",
-            &params.ref_center,
-            |i| (axis_suffix(i), Some("m")),
-            None,
-            None,
-        );
-        let ref_radius = b.real_scalar(
-            "ref_radius",
-            Role::Structural,
-            "Circle radius / figure-eight half-width (reference = 2, 3)",
-            Some("m"),
-            params.ref_radius,
-            non_negative,
-            None,
-        );
-        let ref_frequency = b.real_scalar(
-            "ref_frequency",
-            Role::Structural,
-            "Circle / figure-eight frequency (reference = 2, 3)",
-            Some("Hz"),
-            params.ref_frequency,
-            non_negative,
-            None,
-        );
-        let ref_ori_amplitude = b.real_scalar(
-            "ref_ori_amplitude",
-            Role::Structural,
-            "Figure-eight orientation oscillation amplitude about the tool z axis (reference = 3)",
-            Some("rad"),
-            params.ref_ori_amplitude,
-            None,
-            None,
-        );
-
-        // Tunable parameters.
-        let kp = b.real_array(
-            "kp",
-            Role::Tunable,
-            "Task stiffness K_P (1/s2 for laws 4, 5; N/m or N.m/rad for laws 2, 3)",
-            &params.kp,
-            |i| (axis_suffix(i), None),
-            non_negative,
-            Some(MAX_STIFFNESS),
-        );
-        let kd = b.real_array(
-            "kd",
-            Role::Tunable,
-            "Task damping K_D, used when use_damping_ratio is false (1/s for laws 4, 5)",
-            &params.kd,
-            |i| (axis_suffix(i), None),
-            non_negative,
-            Some(MAX_DAMPING),
-        );
-        let zeta = b.real_array(
-            "zeta",
-            Role::Tunable,
-            "Task damping ratio: K_D = 2 zeta sqrt(K_P) when use_damping_ratio",
-            &params.zeta,
-            |i| (axis_suffix(i), None),
-            non_negative,
-            Some(MAX_DAMPING_RATIO),
-        );
-        let use_damping_ratio = b.boolean(
-            "use_damping_ratio",
-            Role::Tunable,
-            "K_D = 2 zeta sqrt(K_P) (true) or kd (false)",
-            params.use_damping_ratio,
-        );
-        let kp_joint = b.real_array(
-            "kp_joint",
-            Role::Tunable,
-            "Joint stiffness of the joint-space laws 0, 1 (N.m/rad for law 0, 1/s2 for law 1)",
-            &params.kp_joint,
-            |i| (joint_suffix(i), None),
-            non_negative,
-            Some(MAX_STIFFNESS),
-        );
-        let kd_joint = b.real_array(
-            "kd_joint",
-            Role::Tunable,
-            "Joint damping of the joint-space laws 0, 1 and of law 3",
-            &params.kd_joint,
-            |i| (joint_suffix(i), None),
-            non_negative,
-            Some(MAX_DAMPING),
-        );
-        let kp_null = b.real_scalar(
-            "kp_null",
-            Role::Tunable,
-            "Posture stiffness of the nullspace task",
-            None,
-            params.kp_null,
-            non_negative,
-            Some(MAX_STIFFNESS),
-        );
-        let kd_null = b.real_scalar(
-            "kd_null",
-            Role::Tunable,
-            "Posture damping of the nullspace task",
-            None,
-            params.kd_null,
-            non_negative,
-            Some(MAX_DAMPING),
-        );
-        let null_projector = b.integer(
-            "null_projector",
-            Role::Tunable,
-            "Nullspace projector: 0 dynamically consistent, 1 kinematic",
-            null_projector_index(params.null_projector),
-            Some((0, 1)),
-        );
-        let tau_null_max = b.real_scalar(
-            "tau_null_max",
-            Role::Tunable,
-            "Largest component of the projected nullspace torque (1.7976931348623157e308: no clamp)",
-            Some("N.m"),
-            limit_to_fmu(params.tau_null_max),
-            non_negative,
-            None,
-        );
-        let dls_sigma_threshold = b.real_scalar(
-            "dls_sigma_threshold",
-            Role::Tunable,
-            "Smallest singular value of the task Jacobian below which damped least squares damps",
-            None,
-            limit_to_fmu(params.dls_sigma_threshold),
-            non_negative,
-            None,
-        );
-        let dls_lambda_max = b.real_scalar(
-            "dls_lambda_max",
-            Role::Tunable,
-            "Damped-least-squares damping at sigma_min = 0",
-            None,
-            params.dls_lambda_max,
-            non_negative,
-            None,
-        );
-        let tau_max = b.real_array(
-            "tau_max",
-            Role::Tunable,
-            "Torque saturation (default: URDF effort limit; 1.7976931348623157e308: none)",
-            &params.tau_max.map(limit_to_fmu),
-            |i| (joint_suffix(i), joint_units(i)[EFFORT]),
-            non_negative,
-            None,
-        );
-        let tau_rate_max = b.real_array(
-            "tau_rate_max",
-            Role::Tunable,
-            "Torque-rate limit (1.7976931348623157e308: none)",
-            &params.tau_rate_max.map(limit_to_fmu),
-            |i| (joint_suffix(i), joint_units(i)[EFFORT_RATE]),
-            non_negative,
-            None,
-        );
-        let err_clip_pos = b.real_scalar(
-            "err_clip_pos",
-            Role::Tunable,
-            "Largest position error fed to the law",
-            Some("m"),
-            limit_to_fmu(params.err_clip_pos),
-            non_negative,
-            None,
-        );
-        let err_clip_ori = b.real_scalar(
-            "err_clip_ori",
-            Role::Tunable,
-            "Largest orientation error fed to the law",
-            Some("rad"),
-            limit_to_fmu(params.err_clip_ori),
-            non_negative,
-            None,
-        );
-        let gravity_comp = b.boolean(
-            "gravity_comp",
-            Role::Tunable,
-            "Add the gravity compensation g(q)",
-            params.gravity_comp,
-        );
-        let coriolis_comp = b.boolean(
-            "coriolis_comp",
-            Role::Tunable,
-            "Add the Coriolis/centrifugal compensation c(q, dq)",
-            params.coriolis_comp,
-        );
-        let joint_limit_gain = b.real_scalar(
-            "joint_limit_gain",
-            Role::Tunable,
-            "Stiffness of the repulsion near joint position limits (0: off)",
-            Some("N.m/rad"),
-            params.joint_limit_gain,
-            non_negative,
-            Some(MAX_STIFFNESS),
-        );
-        let joint_limit_margin = b.real_scalar(
-            "joint_limit_margin",
-            Role::Tunable,
-            "Distance from a joint limit where the repulsion starts",
-            Some("rad"),
-            params.joint_limit_margin,
-            non_negative,
-            None,
-        );
-        let use_q_null_input = b.boolean(
-            "use_q_null_input",
-            Role::Tunable,
-            "Posture target from the q_null inputs (true) or q at the first step (false)",
-            params.use_q_null_input,
-        );
-
-        // Outputs.
-        let tau = b.real_array(
-            "tau",
-            Role::Output,
-            "Joint torque command",
-            &outputs.tau,
-            |i| (joint_suffix(i), joint_units(i)[EFFORT]),
-            None,
-            None,
-        );
-        let p = b.real_array(
-            "p",
-            Role::Output,
-            "Measured tip position p(q) in the base frame",
-            &outputs.p,
-            |i| (axis_suffix(i), Some("m")),
-            None,
-            None,
-        );
-        let quat = b.real_array(
-            "quat",
-            Role::Output,
-            "Measured tip orientation quaternion (w, x, y, z), w >= 0",
-            &outputs.quat,
-            |_| (String::new(), None),
-            None,
-            None,
-        );
-        let p_ref = b.real_array(
-            "p_ref",
-            Role::Output,
-            "Reference position used at this communication point",
-            &outputs.p_ref,
-            |i| (axis_suffix(i), Some("m")),
-            None,
-            None,
-        );
-        let quat_ref = b.real_array(
-            "quat_ref",
-            Role::Output,
-            "Reference orientation (w, x, y, z) used at this communication point, w >= 0",
-            &outputs.quat_ref,
-            |_| (String::new(), None),
-            None,
-            None,
-        );
-        let err_pos = b.real_scalar(
-            "err_pos",
-            Role::Output,
-            "Position error |p_ref - p| before clipping",
-            Some("m"),
-            outputs.err_pos,
-            None,
-            None,
-        );
-        let err_ori = b.real_scalar(
-            "err_ori",
-            Role::Output,
-            "Rotation angle between reference and measured orientation, before clipping",
-            Some("rad"),
-            outputs.err_ori,
-            None,
-            None,
-        );
-        let sigma_min = b.real_scalar(
-            "sigma_min",
-            Role::Output,
-            "Smallest singular value of the selected task Jacobian",
-            None,
-            outputs.sigma_min,
-            None,
-            None,
-        );
-        let saturated = b.boolean(
-            "saturated",
-            Role::Output,
-            "Torque saturation or the torque-rate limit was active",
-            outputs.saturated,
-        );
-        let status = b.integer(
-            "status",
-            Role::Output,
-            "0 ok; 1 non-finite input, 2 zero quaternion, 3 invalid parameter, 4 mass matrix \
-             not positive definite, 5 task inertia singular, 6 bad time step, 7 non-finite model term \
-             (tau then holds the last good torque)",
-            outputs.status,
-            None,
-        );
-
-        let mut t = b.table;
-        declare_dependencies(
-            &mut t,
-            &DependencySlots {
-                q,
-                dq,
-                p_d,
-                quat_d,
-                v_d,
-                a_d,
-                q_null,
-                tau,
-                p,
-                quat,
-                p_ref,
-                quat_ref,
-                scalar_outputs: [err_pos, err_ori, sigma_min],
-                saturated,
-                status,
-            },
-        );
-        ControllerVariables {
-            table: t,
-            q,
-            dq,
-            p_d,
-            quat_d,
-            v_d,
-            a_d,
-            q_null,
-            law,
-            task,
-            reference,
-            axis_mask,
-            ref_p,
-            ref_quat,
-            ref_duration,
-            ref_center,
-            ref_radius,
-            ref_frequency,
-            ref_ori_amplitude,
-            kp,
-            kd,
-            zeta,
-            use_damping_ratio,
-            kp_joint,
-            kd_joint,
-            kp_null,
-            kd_null,
-            null_projector,
-            tau_null_max,
-            dls_sigma_threshold,
-            dls_lambda_max,
-            tau_max,
-            tau_rate_max,
-            err_clip_pos,
-            err_clip_ori,
-            gravity_comp,
-            coriolis_comp,
-            joint_limit_gain,
-            joint_limit_margin,
-            use_q_null_input,
-            tau,
-            p,
-            quat,
-            p_ref,
-            quat_ref,
-            err_pos,
-            err_ori,
-            sigma_min,
-            saturated,
-            status,
-        }
-    }
+// The rows: inputs, structural parameters, tunable parameters, outputs (docs/fmu.md,
+// "Controller variables").
+variable_table! {
+    with (params, inputs, outputs);
+    /// Input joint positions.
+    q: real_array(Role::Input, "Measured joint position", &inputs.q, |i| (joint_suffix(i), joint_units(i)[POSITION]), None, None);
+    /// Input joint velocities.
+    dq: real_array(Role::Input, "Measured joint velocity", &inputs.dq, |i| (joint_suffix(i), joint_units(i)[VELOCITY]), None, None);
+    /// Input desired position.
+    p_d: real_array(Role::Input, "Desired tip position in the base frame (reference = 0)", &inputs.p_d, |i| (axis_suffix(i), Some("m")), None, None);
+    /// Input desired orientation (w, x, y, z).
+    quat_d: real_array(Role::Input, "Desired tip orientation quaternion (w, x, y, z), normalised internally (reference = 0)", &inputs.quat_d, |_| (String::new(), None), None, None);
+    /// Input desired twist (linear, angular).
+    v_d: real_array(Role::Input, "Desired tip twist, feed-forward (reference = 0)", &inputs.v_d, |i| (axis_suffix(i), task_unit(i, "m/s", "rad/s")), None, None);
+    /// Input desired acceleration (linear, angular).
+    a_d: real_array(Role::Input, "Desired tip acceleration, feed-forward (reference = 0)", &inputs.a_d, |i| (axis_suffix(i), task_unit(i, "m/s2", "rad/s2")), None, None);
+    /// Input posture target.
+    q_null: real_array(Role::Input, "Posture target of the nullspace task (when use_q_null_input)", &inputs.q_null, |i| (joint_suffix(i), joint_units(i)[POSITION]), None, None);
+    /// Integer slot of `law`.
+    law: integer(Role::Structural, "Control law: 0 joint PD + g, 1 joint computed torque, 2 Cartesian PD + g, 3 Cartesian PD + g with joint damping, 4 operational-space inverse dynamics, 5 resolved acceleration", law_index(params.law), Some((0, 5)));
+    /// Integer slot of `task`.
+    task: integer(Role::Structural, "Controlled task coordinates: 0 pose (6-D), 1 position (3-D)", task_index(params.task), Some((0, 1)));
+    /// Integer slot of `reference`.
+    reference: integer(Role::Structural, "Reference source: 0 external inputs, 1 minimum-jerk to ref_p/ref_quat over ref_duration, 2 circle about ref_center, 3 figure-eight about ref_center", reference_index(params.reference), Some((0, 3)));
+    /// Boolean slots of `axis_mask[1..6]`.
+    axis_mask: boolean_array(Role::Structural, "Task axis selected (on top of task)", &params.axis_mask, axis_suffix);
+    /// Minimum-jerk target position.
+    ref_p: real_array(Role::Structural, "Minimum-jerk target position (reference = 1)", &params.ref_p, |i| (axis_suffix(i), Some("m")), None, None);
+    /// Internal reference orientation.
+    ref_quat: real_array(Role::Structural, "Orientation (w, x, y, z) of the internal references (reference = 1, 2, 3)", &params.ref_quat, |_| (String::new(), None), None, None);
+    /// Minimum-jerk duration.
+    ref_duration: real_scalar(Role::Structural, "Minimum-jerk duration (reference = 1)", Some("s"), params.ref_duration, NON_NEGATIVE, None);
+    /// Circle / figure-eight centre.
+    ref_center: real_array(Role::Structural, "Circle / figure-eight centre (reference = 2, 3)", &params.ref_center, |i| (axis_suffix(i), Some("m")), None, None);
+    /// Circle radius / figure-eight half-width.
+    ref_radius: real_scalar(Role::Structural, "Circle radius / figure-eight half-width (reference = 2, 3)", Some("m"), params.ref_radius, NON_NEGATIVE, None);
+    /// Circle / figure-eight frequency.
+    ref_frequency: real_scalar(Role::Structural, "Circle / figure-eight frequency (reference = 2, 3)", Some("Hz"), params.ref_frequency, NON_NEGATIVE, None);
+    /// Figure-eight orientation amplitude.
+    ref_ori_amplitude: real_scalar(Role::Structural, "Figure-eight orientation oscillation amplitude about the tool z axis (reference = 3)", Some("rad"), params.ref_ori_amplitude, None, None);
+    /// Task stiffness.
+    kp: real_array(Role::Tunable, "Task stiffness K_P (1/s2 for laws 4, 5; N/m or N.m/rad for laws 2, 3)", &params.kp, |i| (axis_suffix(i), None), NON_NEGATIVE, Some(MAX_STIFFNESS));
+    /// Task damping.
+    kd: real_array(Role::Tunable, "Task damping K_D, used when use_damping_ratio is false (1/s for laws 4, 5)", &params.kd, |i| (axis_suffix(i), None), NON_NEGATIVE, Some(MAX_DAMPING));
+    /// Task damping ratio.
+    zeta: real_array(Role::Tunable, "Task damping ratio: K_D = 2 zeta sqrt(K_P) when use_damping_ratio", &params.zeta, |i| (axis_suffix(i), None), NON_NEGATIVE, Some(MAX_DAMPING_RATIO));
+    /// Boolean slot of `use_damping_ratio`.
+    use_damping_ratio: boolean(Role::Tunable, "K_D = 2 zeta sqrt(K_P) (true) or kd (false)", params.use_damping_ratio);
+    /// Joint stiffness.
+    kp_joint: real_array(Role::Tunable, "Joint stiffness of the joint-space laws 0, 1 (N.m/rad for law 0, 1/s2 for law 1)", &params.kp_joint, |i| (joint_suffix(i), None), NON_NEGATIVE, Some(MAX_STIFFNESS));
+    /// Joint damping.
+    kd_joint: real_array(Role::Tunable, "Joint damping of the joint-space laws 0, 1 and of law 3", &params.kd_joint, |i| (joint_suffix(i), None), NON_NEGATIVE, Some(MAX_DAMPING));
+    /// Posture stiffness.
+    kp_null: real_scalar(Role::Tunable, "Posture stiffness of the nullspace task", None, params.kp_null, NON_NEGATIVE, Some(MAX_STIFFNESS));
+    /// Posture damping.
+    kd_null: real_scalar(Role::Tunable, "Posture damping of the nullspace task", None, params.kd_null, NON_NEGATIVE, Some(MAX_DAMPING));
+    /// Integer slot of `null_projector`.
+    null_projector: integer(Role::Tunable, "Nullspace projector: 0 dynamically consistent, 1 kinematic", null_projector_index(params.null_projector), Some((0, 1)));
+    /// Nullspace torque clamp.
+    tau_null_max: real_scalar(Role::Tunable, "Largest component of the projected nullspace torque (1.7976931348623157e308: no clamp)", Some("N.m"), limit_to_fmu(params.tau_null_max), NON_NEGATIVE, None);
+    /// DLS threshold.
+    dls_sigma_threshold: real_scalar(Role::Tunable, "Smallest singular value of the task Jacobian below which damped least squares damps", None, limit_to_fmu(params.dls_sigma_threshold), NON_NEGATIVE, None);
+    /// DLS maximum damping.
+    dls_lambda_max: real_scalar(Role::Tunable, "Damped-least-squares damping at sigma_min = 0", None, params.dls_lambda_max, NON_NEGATIVE, None);
+    /// Torque saturation.
+    tau_max: real_array(Role::Tunable, "Torque saturation (default: URDF effort limit; 1.7976931348623157e308: none)", &params.tau_max.map(limit_to_fmu), |i| (joint_suffix(i), joint_units(i)[EFFORT]), NON_NEGATIVE, None);
+    /// Torque-rate limit.
+    tau_rate_max: real_array(Role::Tunable, "Torque-rate limit (1.7976931348623157e308: none)", &params.tau_rate_max.map(limit_to_fmu), |i| (joint_suffix(i), joint_units(i)[EFFORT_RATE]), NON_NEGATIVE, None);
+    /// Position error clip.
+    err_clip_pos: real_scalar(Role::Tunable, "Largest position error fed to the law", Some("m"), limit_to_fmu(params.err_clip_pos), NON_NEGATIVE, None);
+    /// Orientation error clip.
+    err_clip_ori: real_scalar(Role::Tunable, "Largest orientation error fed to the law", Some("rad"), limit_to_fmu(params.err_clip_ori), NON_NEGATIVE, None);
+    /// Boolean slot of `gravity_comp`.
+    gravity_comp: boolean(Role::Tunable, "Add the gravity compensation g(q)", params.gravity_comp);
+    /// Boolean slot of `coriolis_comp`.
+    coriolis_comp: boolean(Role::Tunable, "Add the Coriolis/centrifugal compensation c(q, dq)", params.coriolis_comp);
+    /// Joint-limit repulsion stiffness.
+    joint_limit_gain: real_scalar(Role::Tunable, "Stiffness of the repulsion near joint position limits (0: off)", Some("N.m/rad"), params.joint_limit_gain, NON_NEGATIVE, Some(MAX_STIFFNESS));
+    /// Joint-limit repulsion margin.
+    joint_limit_margin: real_scalar(Role::Tunable, "Distance from a joint limit where the repulsion starts", Some("rad"), params.joint_limit_margin, NON_NEGATIVE, None);
+    /// Boolean slot of `use_q_null_input`.
+    use_q_null_input: boolean(Role::Tunable, "Posture target from the q_null inputs (true) or q at the first step (false)", params.use_q_null_input);
+    /// Output joint torques.
+    tau: real_array(Role::Output, "Joint torque command", &outputs.tau, |i| (joint_suffix(i), joint_units(i)[EFFORT]), None, None);
+    /// Output tip position.
+    p: real_array(Role::Output, "Measured tip position p(q) in the base frame", &outputs.p, |i| (axis_suffix(i), Some("m")), None, None);
+    /// Output tip orientation.
+    quat: real_array(Role::Output, "Measured tip orientation quaternion (w, x, y, z), w >= 0", &outputs.quat, |_| (String::new(), None), None, None);
+    /// Output reference position.
+    p_ref: real_array(Role::Output, "Reference position used at this communication point", &outputs.p_ref, |i| (axis_suffix(i), Some("m")), None, None);
+    /// Output reference orientation.
+    quat_ref: real_array(Role::Output, "Reference orientation (w, x, y, z) used at this communication point, w >= 0", &outputs.quat_ref, |_| (String::new(), None), None, None);
+    /// Output position error.
+    err_pos: real_scalar(Role::Output, "Position error |p_ref - p| before clipping", Some("m"), outputs.err_pos, None, None);
+    /// Output orientation error.
+    err_ori: real_scalar(Role::Output, "Rotation angle between reference and measured orientation, before clipping", Some("rad"), outputs.err_ori, None, None);
+    /// Output smallest singular value.
+    sigma_min: real_scalar(Role::Output, "Smallest singular value of the selected task Jacobian", None, outputs.sigma_min, None, None);
+    /// Boolean slot of the output `saturated`.
+    saturated: boolean(Role::Output, "Torque saturation or the torque-rate limit was active", outputs.saturated);
+    /// Integer slot of the output `status`.
+    status: integer(Role::Output, "0 ok; 1 non-finite input, 2 zero quaternion, 3 invalid parameter, 4 mass matrix not positive definite, 5 task inertia singular, 6 bad time step, 7 non-finite model term (tau then holds the last good torque)", outputs.status, None);
 }
 
 impl Default for ControllerVariables {
@@ -904,29 +469,11 @@ impl Default for ControllerVariables {
     }
 }
 
-/// The slots `declare_dependencies` needs.
-struct DependencySlots {
-    q: SlotRange,
-    dq: SlotRange,
-    p_d: SlotRange,
-    quat_d: SlotRange,
-    v_d: SlotRange,
-    a_d: SlotRange,
-    q_null: SlotRange,
-    tau: SlotRange,
-    p: SlotRange,
-    quat: SlotRange,
-    p_ref: SlotRange,
-    quat_ref: SlotRange,
-    scalar_outputs: [usize; 3],
-    saturated: usize,
-    status: usize,
-}
-
 /// ModelStructure: every output is direct feedthrough of the inputs it is computed from
 /// (conservatively over all structural settings); during initialization the outputs
 /// other than the measured pose also depend on every parameter.
-fn declare_dependencies(t: &mut VariableTable, s: &DependencySlots) {
+fn declare_dependencies(s: &mut ControllerVariables) {
+    let t = &mut s.table;
     let vrs = |t: &VariableTable, slots: SlotRange| t.value_references(BaseType::Real, slots);
     let q = vrs(t, s.q);
     let all_inputs: Vec<u32> = [s.q, s.dq, s.p_d, s.quat_d, s.v_d, s.a_d, s.q_null]
@@ -974,7 +521,7 @@ fn declare_dependencies(t: &mut VariableTable, s: &DependencySlots) {
         &all_inputs,
         &with_parameters(&all_inputs),
     );
-    let [err_pos, err_ori, sigma_min] = s.scalar_outputs;
+    let [err_pos, err_ori, sigma_min] = [s.err_pos, s.err_ori, s.sigma_min];
     let real_vr = |t: &VariableTable, slot: usize| {
         vrs(
             t,
