@@ -7,7 +7,7 @@ set -euo pipefail
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo_root"
 command -v valgrind >/dev/null || { echo "bench_instructions: valgrind is not installed" >&2; exit 2; }
-cargo build --release -q -p control --example step_instructions
+cargo build --release -q -p control --example step_timing
 cargo build --release -q -p fmu-controller --lib --example exchange_instructions
 
 instructions() {
@@ -21,6 +21,6 @@ per_step() {
     echo $(( (long - short) / 10000 ))
 }
 for law in osid resolved_acceleration cartesian_pd joint_computed_torque; do
-    echo "control step arm7 $law: $(per_step target/release/examples/step_instructions "$law") instructions"
+    echo "control step arm7 $law: $(per_step target/release/examples/step_timing "$law") instructions"
 done
 echo "controller FMU set -> get -> doStep arm7: $(per_step target/release/examples/exchange_instructions) instructions"

@@ -3,6 +3,11 @@
 //! minimum is the figure least disturbed by other processes.
 //!
 //! `cargo run --release -p control --example step_timing`
+//!
+//! `step_timing LAW STEPS` (LAW: osid, resolved_acceleration, cartesian_pd,
+//! joint_computed_torque) runs STEPS steps of one law without timing, for instruction
+//! counts that do not depend on the load (`bash tests/bench_instructions.sh`: valgrind's
+//! callgrind, difference of two STEPS).
 
 use control::{Controller, Inputs, Law, Outputs, Params};
 use robot_model::RobotModel;
@@ -12,41 +17,72 @@ use std::time::Instant;
 const HOME: [f64; 7] = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
 const BATCHES: usize = 400;
 const STEPS_PER_BATCH: usize = 2000;
+const LAWS: [(&str, Law); 4] = [
+    ("osid", Law::OperationalSpaceInverseDynamics),
+    ("resolved_acceleration", Law::ResolvedAcceleration),
+    ("cartesian_pd", Law::CartesianPdGravity),
+    ("joint_computed_torque", Law::JointComputedTorque),
+];
 
-fn main() -> Result<(), control::ControlError> {
-    for (name, law) in [
-        ("osid", Law::OperationalSpaceInverseDynamics),
-        ("resolved_acceleration", Law::ResolvedAcceleration),
-        ("cartesian_pd", Law::CartesianPdGravity),
-    ] {
-        let params = Params {
-            law,
-            tau_rate_max: [1000.0; 7],
-            joint_limit_gain: 50.0,
-            ..Params::with_effort_limits(&<Model as RobotModel<7>>::JOINT_LIMITS)
-        };
-        let mut controller = Controller::new(Model, params)?;
-        let input = Inputs {
-            q: HOME,
-            dq: [0.1, -0.2, 0.1, 0.3, -0.1, 0.2, 0.1],
-            p_d: [0.35, 0.05, 0.45],
-            quat_d: [0.0, 1.0, 0.0, 0.0],
-            ..Inputs::default()
-        };
+/// The bench's controller for `law` and its input.
+fn configuration(law: Law) -> Result<(Controller<Model, 7>, Inputs<7>), control::ControlError> {
+    let params = Params {
+        law,
+        tau_rate_max: [1000.0; 7],
+        joint_limit_gain: 50.0,
+        ..Params::with_effort_limits(&<Model as RobotModel<7>>::JOINT_LIMITS)
+    };
+    let input = Inputs {
+        q: HOME,
+        dq: [0.1, -0.2, 0.1, 0.3, -0.1, 0.2, 0.1],
+        p_d: [0.35, 0.05, 0.45],
+        quat_d: [0.0, 1.0, 0.0, 0.0],
+        ..Inputs::default()
+    };
+    Ok((Controller::new(Model, params)?, input))
+}
+
+/// `steps` steps from time `t`; returns the time reached.
+fn run(
+    controller: &mut Controller<Model, 7>,
+    input: &Inputs<7>,
+    out: &mut Outputs<7>,
+    mut t: f64,
+    steps: usize,
+) -> Result<f64, control::ControlError> {
+    for _ in 0..steps {
+        t += 1e-3;
+        controller.step(
+            t,
+            1e-3,
+            std::hint::black_box(input),
+            std::hint::black_box(&mut *out),
+        )?;
+    }
+    Ok(t)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let [law, steps] = args.as_slice() {
+        let (_, law) = LAWS
+            .iter()
+            .find(|(name, _)| name == law)
+            .ok_or("usage: step_timing [LAW STEPS]")?;
+        let (mut controller, input) = configuration(*law)?;
+        let mut out = Outputs::default();
+        run(&mut controller, &input, &mut out, 0.0, steps.parse()?)?;
+        std::hint::black_box(&out);
+        return Ok(());
+    }
+    for (name, law) in &LAWS[..3] {
+        let (mut controller, input) = configuration(*law)?;
         let mut out = Outputs::default();
         let mut t = 0.0;
         let mut per_step = Vec::with_capacity(BATCHES);
         for _ in 0..BATCHES {
             let start = Instant::now();
-            for _ in 0..STEPS_PER_BATCH {
-                t += 1e-3;
-                controller.step(
-                    t,
-                    1e-3,
-                    std::hint::black_box(&input),
-                    std::hint::black_box(&mut out),
-                )?;
-            }
+            t = run(&mut controller, &input, &mut out, t, STEPS_PER_BATCH)?;
             per_step.push(start.elapsed().as_secs_f64() / STEPS_PER_BATCH as f64);
         }
         per_step.sort_by(f64::total_cmp);

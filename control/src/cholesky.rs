@@ -85,12 +85,12 @@ impl<const D: usize> CholeskyFactor<D> {
         SVector::from(x)
     }
 
-    /// X = A⁻¹ B for C right-hand sides at once, with the arithmetic of [`Self::solve`]
-    /// per column (U z = b, z ← E⁻¹ z, Uᵀ x = z), so each column is bit-identical to a
-    /// separate `solve` while the substitutions run over the columns together.
+    /// Z = U⁻¹ B by forward substitution (U unit lower triangular) for C right-hand sides at
+    /// once: the step every solve shares (the columns are independent, so the inner loop
+    /// over them keeps it from being latency-bound).
     #[inline]
-    pub fn solve_many<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
-        let mut x = [[0.0; C]; D];
+    fn unit_forward<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> [[f64; C]; D] {
+        let mut z = [[0.0; C]; D];
         for i in 0..D {
             let mut row = [0.0; C];
             for c in 0..C {
@@ -99,11 +99,20 @@ impl<const D: usize> CholeskyFactor<D> {
             for k in 0..i {
                 let factor = self.u[i][k];
                 for c in 0..C {
-                    row[c] -= factor * x[k][c];
+                    row[c] -= factor * z[k][c];
                 }
             }
-            x[i] = row;
+            z[i] = row;
         }
+        z
+    }
+
+    /// X = A⁻¹ B for C right-hand sides at once, with the arithmetic of [`Self::solve`]
+    /// per column (U z = b, z ← E⁻¹ z, Uᵀ x = z), so each column is bit-identical to a
+    /// separate `solve` while the substitutions run over the columns together.
+    #[inline]
+    pub fn solve_many<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
+        let mut x = self.unit_forward(b);
         for i in 0..D {
             for c in 0..C {
                 x[i][c] *= self.inverse_pivot[i];
@@ -122,25 +131,10 @@ impl<const D: usize> CholeskyFactor<D> {
         SMatrix::<f64, D, C>::from_fn(|r, c| x[r][c])
     }
 
-    /// Y = L⁻¹ B = E^{-1/2} U⁻¹ B by forward substitution for C right-hand sides at once
-    /// (the columns are independent, so the inner loop over them keeps it from being
-    /// latency-bound).
+    /// Y = L⁻¹ B = E^{-1/2} U⁻¹ B by forward substitution for C right-hand sides at once.
     #[inline]
     pub fn forward_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
-        let mut y = [[0.0; C]; D];
-        for i in 0..D {
-            let mut row = [0.0; C];
-            for c in 0..C {
-                row[c] = b[(i, c)];
-            }
-            for k in 0..i {
-                let factor = self.u[i][k];
-                for c in 0..C {
-                    row[c] -= factor * y[k][c];
-                }
-            }
-            y[i] = row;
-        }
+        let y = self.unit_forward(b);
         SMatrix::<f64, D, C>::from_fn(|r, c| y[r][c] * self.inverse_diagonal[r])
     }
 
