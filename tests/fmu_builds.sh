@@ -29,11 +29,11 @@ for robot in "${robots[@]}"; do
         # build/fmus/baxter_<hierarchy>/ (same model name, so one cargo target dir).
         urdf="$(robot_data)/baxter_description/urdf/baxter.urdf"
         echo "== building FMUs for baxter (plant + task hierarchies)"
-        cargo run --release -p fmu --bin build-fmus -- --urdf "$urdf" --frame left_gripper \
+        cargo run --release -p fmu-packaging --bin build-fmus -- --urdf "$urdf" --frame left_gripper \
             --name baxter --only plant --out build/fmus/baxter
         for tasks in tests/tasks/baxter_*.json; do
             hierarchy="$(basename "$tasks" .json)"
-            cargo run --release -p fmu --bin build-fmus -- --urdf "$urdf" --name baxter \
+            cargo run --release -p fmu-packaging --bin build-fmus -- --urdf "$urdf" --name baxter \
                 --tasks "$tasks" --only hierarchy --out "build/fmus/$hierarchy"
             if [ ! -f "build/fmus/$hierarchy/baxter_hierarchy.fmu" ]; then
                 echo "fmu_builds: build/fmus/$hierarchy/baxter_hierarchy.fmu was not produced" >&2
@@ -59,7 +59,7 @@ for robot in "${robots[@]}"; do
             echo "fmu_builds: unknown robot '$robot'" >&2; exit 2 ;;
     esac
     echo "== building FMUs for $robot"
-    cargo run --release -p fmu --bin build-fmus -- "${args[@]}" --out "build/fmus/$robot"
+    cargo run --release -p fmu-packaging --bin build-fmus -- "${args[@]}" --out "build/fmus/$robot"
     for role in controller plant; do
         # build-fmus skips FMU crates that are not ready: that must not pass silently.
         if [ ! -f "build/fmus/$robot/${robot}_$role.fmu" ]; then

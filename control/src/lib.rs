@@ -17,6 +17,7 @@ pub mod damped_pseudo_inverse;
 pub mod error;
 pub mod gram_matrix;
 pub mod ik;
+pub mod integrators;
 pub mod io;
 pub mod jacobi_eigen;
 pub mod laws;

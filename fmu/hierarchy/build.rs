@@ -90,7 +90,7 @@ fn main() {
         collect_files(&dir, &mut parts);
     }
     let slices: Vec<&[u8]> = parts.iter().map(Vec::as_slice).collect();
-    let guid = fmu::guid::content_guid(&slices);
+    let guid = fmu_packaging::guid::content_guid(&slices);
     let source = format!(
         "generated from {} with the tasks of {}",
         file_name(&urdf_path),

@@ -4,14 +4,12 @@
 mod common;
 use common::assert_example_is_fresh;
 
-use fmu::conformance::{self, FmuLibrary, TestInstance};
 use fmu::fmi2_types::{Fmi2Boolean, Fmi2Status, FMI2_FALSE};
+use fmu_conformance::{self as conformance, FmuLibrary, TestInstance};
 use std::path::PathBuf;
 
-const GUID_PARTS: [&[u8]; 2] = [b"first_order_lag", env!("CARGO_PKG_VERSION").as_bytes()];
-
 fn guid() -> String {
-    fmu::guid::content_guid(&GUID_PARTS)
+    common::EXAMPLE_GUID.to_owned()
 }
 
 fn library_path() -> PathBuf {
