@@ -2,8 +2,8 @@
 //! through its C ABI: the fmu layer's whole conformance and misuse suite (as the
 //! single-task controller's), then the hierarchy's own outputs.
 
-use fmu_conformance::{self as conformance, real_vrs, FmuLibrary, TestInstance};
 use fmu::{Causality, FmuModel, VariableTable};
+use fmu_conformance::{self as conformance, real_vrs, FmuLibrary, TestInstance};
 use fmu_hierarchy::robot::DOF;
 use fmu_hierarchy::HierarchyModel;
 use std::path::PathBuf;
