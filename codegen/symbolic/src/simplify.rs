@@ -52,14 +52,17 @@ impl Graph {
             let two = self.constant(2.0);
             return self.mul(two, a);
         }
-        let (lo, hi) = canonical_pair(self, a, b);
-        if let (Some(c1), Node::Add(inner_lo, inner_hi)) = (self.constant_value(lo), self.node(hi))
-        {
-            if let Some(c2) = self.constant_value(inner_lo) {
-                let sum = self.constant(c1 + c2);
-                return self.add(sum, inner_hi);
-            }
+        if let Some(sum) = self.add_reassociating_constants(a, b) {
+            return sum;
         }
+        if let Some(sum) = self.add_cancelling(a, b) {
+            return sum;
+        }
+        if let Some((c, x, y)) = self.common_constant_factor(a, b) {
+            let sum = self.add(x, y);
+            return self.mul(c, sum);
+        }
+        let (lo, hi) = canonical_pair(self, a, b);
         self.intern(Node::Add(lo, hi))
     }
 
@@ -84,6 +87,23 @@ impl Graph {
         if let Node::Neg(x) = self.node(a) {
             let sum = self.add(x, b);
             return self.neg(sum);
+        }
+        if let Some(difference) = self.sub_reassociating_constants(a, b) {
+            return difference;
+        }
+        if let Some(difference) = self.sub_cancelling(a, b) {
+            return difference;
+        }
+        if let Some((c, x, y)) = self.common_constant_factor(a, b) {
+            let difference = self.sub(x, y);
+            return self.mul(c, difference);
+        }
+        if let Some(existing) = self.find(Node::Sub(a, b)) {
+            return existing;
+        }
+        if let Some(reversed) = self.find(Node::Sub(b, a)) {
+            // Shared negation: y − x already exists, so x − y is its negation (exact).
+            return self.intern(Node::Neg(reversed));
         }
         self.intern(Node::Sub(a, b))
     }
@@ -114,6 +134,25 @@ impl Graph {
             if let Some(c2) = self.constant_value(inner_lo) {
                 let product = self.constant(c1 * c2);
                 return self.mul(product, inner_hi);
+            }
+        }
+        if self.constant_value(lo).is_none() {
+            // Constant hoisting: x·(c·y) = c·(x·y), so that sums of products can factor c.
+            for (x, other) in [(lo, hi), (hi, lo)] {
+                if let Node::Mul(c, y) = self.node(other) {
+                    if self.constant_value(c).is_some() {
+                        let product = self.mul(x, y);
+                        return self.mul(c, product);
+                    }
+                }
+            }
+        }
+        if let Some(c) = self.constant_value(lo) {
+            if c < 0.0 {
+                // (−c)·x = −(c·x): c·x and −c·x share one product (exact).
+                let positive = self.constant(-c);
+                let product = self.mul(positive, hi);
+                return self.intern(Node::Neg(product));
             }
         }
         self.intern(Node::Mul(lo, hi))
@@ -152,14 +191,13 @@ impl Graph {
         match self.node(a) {
             Node::Constant(bits) => self.constant(-f64::from_bits(bits)),
             Node::Neg(x) => x,
-            Node::Sub(x, y) => self.sub(y, x),
-            Node::Mul(lo, hi) => match self.constant_value(lo) {
-                Some(c) => {
-                    let negated = self.constant(-c);
-                    self.mul(negated, hi)
-                }
+            // −(x − y) is y − x if that exists, else the negation of x − y (which exists):
+            // one node per difference and its opposite, built either way round.
+            Node::Sub(x, y) => match self.find(Node::Sub(y, x)) {
+                Some(reversed) => reversed,
                 None => self.intern(Node::Neg(a)),
             },
+
             _ => self.intern(Node::Neg(a)),
         }
     }
@@ -182,6 +220,134 @@ impl Graph {
             Node::Constant(bits) => self.constant(f64::from_bits(bits).cos()),
             Node::Neg(x) => self.cos(x),
             _ => self.intern(Node::Cos(a)),
+        }
+    }
+}
+
+/// The constant part of a sum: `e = rest + offset` for `c + x`, `x − c` (and `rest = e`,
+/// offset 0 otherwise). `c − x` has no such form without a negation and is not split.
+#[derive(Clone, Copy)]
+struct Offset {
+    rest: Expr,
+    offset: f64,
+}
+
+impl Graph {
+    /// `e` as rest + constant offset (see [`Offset`]).
+    fn split_offset(&self, e: Expr) -> Option<Offset> {
+        match self.node(e) {
+            Node::Add(lo, hi) => self
+                .constant_value(lo)
+                .map(|c| Offset { rest: hi, offset: c }),
+            Node::Sub(x, y) => self
+                .constant_value(y)
+                .filter(|_| self.constant_value(x).is_none())
+                .map(|c| Offset { rest: x, offset: -c }),
+            _ => None,
+        }
+    }
+
+    /// `rest + offset` with the offset folded into one constant operand.
+    fn with_offset(&mut self, rest: Expr, offset: f64) -> Expr {
+        let constant = self.constant(offset);
+        self.add(constant, rest)
+    }
+
+    /// Constant re-association in a sum: c₁ + (x − c₂) = (c₁ − c₂) + x, c₁ + (c₂ − x) =
+    /// (c₁ + c₂) − x, c₁ + (c₂ + x) = (c₁ + c₂) + x. The folded constant is rounded once,
+    /// so the result can differ from the written order by one rounding of the constants.
+    fn add_reassociating_constants(&mut self, a: Expr, b: Expr) -> Option<Expr> {
+        let (c1, other) = match (self.constant_value(a), self.constant_value(b)) {
+            (Some(c), None) => (c, b),
+            (None, Some(c)) => (c, a),
+            _ => return None,
+        };
+        if let Some(Offset { rest, offset }) = self.split_offset(other) {
+            return Some(self.with_offset(rest, c1 + offset));
+        }
+        if let Node::Sub(x, y) = self.node(other) {
+            if let Some(c2) = self.constant_value(x) {
+                let constant = self.constant(c1 + c2);
+                return Some(self.sub(constant, y));
+            }
+        }
+        None
+    }
+
+    /// Constant re-association in a difference: (x + c₁) − c₂ = x + (c₁ − c₂),
+    /// (c₁ − x) − c₂ = (c₁ − c₂) − x, c₁ − (x + c₂) = (c₁ − c₂) − x, c₁ − (c₂ − x) =
+    /// (c₁ − c₂) + x.
+    fn sub_reassociating_constants(&mut self, a: Expr, b: Expr) -> Option<Expr> {
+        match (self.constant_value(a), self.constant_value(b)) {
+            (None, Some(c2)) => {
+                if let Some(Offset { rest, offset }) = self.split_offset(a) {
+                    return Some(self.with_offset(rest, offset - c2));
+                }
+                if let Node::Sub(x, y) = self.node(a) {
+                    if let Some(c1) = self.constant_value(x) {
+                        let constant = self.constant(c1 - c2);
+                        return Some(self.sub(constant, y));
+                    }
+                }
+                None
+            }
+            (Some(c1), None) => {
+                if let Some(Offset { rest, offset }) = self.split_offset(b) {
+                    let constant = self.constant(c1 - offset);
+                    return Some(self.sub(constant, rest));
+                }
+                if let Node::Sub(x, y) = self.node(b) {
+                    if let Some(c2) = self.constant_value(x) {
+                        return Some(self.with_offset(y, c1 - c2));
+                    }
+                }
+                None
+            }
+            _ => None,
+        }
+    }
+
+    /// Cancellation in a sum: (x − y) + y = x, y + (x − y) = x.
+    fn add_cancelling(&mut self, a: Expr, b: Expr) -> Option<Expr> {
+        for (sum_side, other) in [(a, b), (b, a)] {
+            if let Node::Sub(x, y) = self.node(sum_side) {
+                if y == other {
+                    return Some(x);
+                }
+            }
+        }
+        None
+    }
+
+    /// Cancellation in a difference: (x + y) − x = y, (x − y) − x = −y, x − (x + y) = −y,
+    /// x − (x − y) = y.
+    fn sub_cancelling(&mut self, a: Expr, b: Expr) -> Option<Expr> {
+        match self.node(a) {
+            Node::Add(x, y) if x == b => return Some(y),
+            Node::Add(x, y) if y == b => return Some(x),
+            Node::Sub(x, y) if x == b => return Some(self.neg(y)),
+            _ => {}
+        }
+        match self.node(b) {
+            Node::Add(x, y) if x == a => Some(self.neg(y)),
+            Node::Add(x, y) if y == a => Some(self.neg(x)),
+            Node::Sub(x, y) if x == a => Some(y),
+            _ => None,
+        }
+    }
+}
+
+impl Graph {
+    /// `(c, x, y)` when a = c·x and b = c·y for one constant c (factoring c·x ± c·y =
+    /// c·(x ± y): one multiplication fewer; rounds differently from the two products).
+    fn common_constant_factor(&self, a: Expr, b: Expr) -> Option<(Expr, Expr, Expr)> {
+        match (self.node(a), self.node(b)) {
+            (Node::Mul(c1, x), Node::Mul(c2, y))
+                if c1 == c2 && self.constant_value(c1).is_some() =>
+            {
+                Some((c1, x, y))
+            }
+            _ => None,
         }
     }
 }

@@ -133,3 +133,161 @@ fn operators_without_a_graph_panic() {
     let (_, x, y) = setup();
     let _ = x + y;
 }
+
+#[test]
+fn sums_cancel_their_own_terms() {
+    let (mut g, x, y) = setup();
+    let sum = g.add(x, y);
+    assert_eq!(g.sub(sum, x), y, "(x + y) − x = y");
+    assert_eq!(g.sub(sum, y), x, "(x + y) − y = x");
+    let minus_y = g.neg(y);
+    assert_eq!(g.sub(x, sum), minus_y, "x − (x + y) = −y");
+    let difference = g.sub(x, y);
+    assert_eq!(g.add(difference, y), x, "(x − y) + y = x");
+    assert_eq!(g.add(y, difference), x, "y + (x − y) = x");
+    assert_eq!(g.sub(x, difference), y, "x − (x − y) = y");
+    assert_eq!(g.sub(difference, x), minus_y, "(x − y) − x = −y");
+}
+
+#[test]
+fn cancellation_does_not_fire_on_other_terms() {
+    let (mut g, x, y) = setup();
+    let z = g.variable("z");
+    let sum = g.add(x, y);
+    let kept = g.sub(sum, z);
+    assert_eq!(g.node(kept), Node::Sub(sum, z));
+    // (x·y) − x shares no additive term with x.
+    let product = g.mul(x, y);
+    let kept_product = g.sub(product, x);
+    assert_eq!(g.node(kept_product), Node::Sub(product, x));
+}
+
+#[test]
+fn opposite_differences_share_one_node() {
+    let (mut g, x, y) = setup();
+    let x_minus_y = g.sub(x, y);
+    let y_minus_x = g.sub(y, x);
+    assert_eq!(g.node(y_minus_x), Node::Neg(x_minus_y));
+    assert_eq!(g.neg(x_minus_y), y_minus_x);
+    assert_eq!(g.neg(y_minus_x), x_minus_y);
+    // The same value built again is the same handle, whichever way round.
+    assert_eq!(g.sub(y, x), y_minus_x);
+    assert_eq!(g.sub(x, y), x_minus_y);
+    // The negation is absorbed by a sum: a + (y − x) = a − (x − y).
+    let a = g.variable("a");
+    let sum = g.add(a, y_minus_x);
+    assert_eq!(g.node(sum), Node::Sub(a, x_minus_y));
+}
+
+#[test]
+fn constants_reassociate_across_sums_and_differences() {
+    let (mut g, x, _) = setup();
+    let c = |g: &mut Graph, v: f64| g.constant(v);
+    let third = c(&mut g, 0.333);
+    let offset = g.add(third, x);
+    assert_eq!(g.sub(offset, third), x, "(0.333 + x) − 0.333 = x");
+    let two = c(&mut g, 2.0);
+    let x_minus_two = g.sub(x, two);
+    let five = c(&mut g, 5.0);
+    let three = c(&mut g, 3.0);
+    assert_eq!(g.add(five, x_minus_two), g.add(three, x), "5 + (x − 2) = 3 + x");
+    assert_eq!(g.sub(x_minus_two, three), g.sub(x, five), "(x − 2) − 3 = x − 5");
+    let two_minus_x = g.sub(two, x);
+    assert_eq!(g.add(three, two_minus_x), g.sub(five, x), "3 + (2 − x) = 5 − x");
+    assert_eq!(g.sub(five, two_minus_x), g.add(three, x), "5 − (2 − x) = 3 + x");
+    assert_eq!(g.sub(five, offset), {
+        let folded = c(&mut g, 5.0 - 0.333);
+        g.sub(folded, x)
+    });
+}
+
+#[test]
+fn reassociation_leaves_residue_free_constants() {
+    // 0.1 + 0.2 − 0.3 written as a chain: the constants fold into one (its rounding
+    // residue 5.6e-17 stays, rather than a separate residue term appearing in the code).
+    let (mut g, x, _) = setup();
+    let a = g.constant(0.1);
+    let b = g.constant(0.2);
+    let s = g.add(a, x);
+    let s = g.add(s, b);
+    let e = g.constant(0.3);
+    let s = g.sub(s, e);
+    match g.node(s) {
+        Node::Add(constant, rest) => {
+            assert_eq!(rest, x);
+            assert_eq!(g.constant_value(constant), Some(0.1 + 0.2 - 0.3));
+        }
+        other => panic!("expected one constant plus x, got {other:?}"),
+    }
+}
+
+#[test]
+fn common_constant_factors_are_factored() {
+    let (mut g, x, y) = setup();
+    let c = g.constant(9.81);
+    let cx = g.mul(c, x);
+    let cy = g.mul(c, y);
+    let sum = g.add(cx, cy);
+    let x_plus_y = g.add(x, y);
+    assert_eq!(g.node(sum), Node::Mul(c, x_plus_y), "9.81x + 9.81y = 9.81(x + y)");
+    let minus = g.constant(-9.81);
+    let mx = g.mul(minus, x);
+    let my = g.mul(minus, y);
+    let negative_sum = g.add(mx, my);
+    assert_eq!(negative_sum, g.neg(sum), "−9.81x − 9.81y = −(9.81(x + y))");
+    let difference = g.sub(cx, cy);
+    let x_minus_y = g.sub(x, y);
+    assert_eq!(g.node(difference), Node::Mul(c, x_minus_y));
+}
+
+#[test]
+fn different_constants_are_not_factored() {
+    let (mut g, x, y) = setup();
+    let two = g.constant(2.0);
+    let three = g.constant(3.0);
+    let a = g.mul(two, x);
+    let b = g.mul(three, y);
+    let sum = g.add(a, b);
+    assert_eq!(g.node(sum), Node::Add(a, b));
+    // Nor is a product of two variables (x·y + x·z stays: distributing non-constant
+    // factors is not done).
+    let z = g.variable("z");
+    let xy = g.mul(x, y);
+    let xz = g.mul(x, z);
+    let kept = g.add(xy, xz);
+    assert_eq!(g.node(kept), Node::Add(xy, xz));
+}
+
+#[test]
+fn constant_factors_move_outwards_and_negative_ones_share_the_product() {
+    let (mut g, x, y) = setup();
+    let c = g.constant(0.0825);
+    let cy = g.mul(c, y);
+    let product = g.mul(x, cy);
+    let xy = g.mul(x, y);
+    assert_eq!(g.node(product), Node::Mul(c, xy), "x·(c·y) = c·(x·y)");
+    let minus_c = g.constant(-0.0825);
+    let negative = g.mul(minus_c, y);
+    assert_eq!(g.node(negative), Node::Neg(cy), "−0.0825·y = −(0.0825·y)");
+    assert_eq!(g.neg(negative), cy);
+}
+
+#[test]
+fn floating_point_unsafe_identities_are_not_applied() {
+    // x·y/y, (x/y)·y and (x + y) + (−x) in another association than the ones above
+    // are left alone, as is x + x·c (no distribution over non-constant factors).
+    let (mut g, x, y) = setup();
+    let quotient = g.div(x, y);
+    let back = g.mul(quotient, y);
+    assert_eq!(g.node(back), Node::Mul(y, quotient));
+    let xy = g.mul(x, y);
+    let over = g.div(xy, y);
+    assert_eq!(g.node(over), Node::Div(xy, y));
+    // sin²+cos² is not folded to 1.
+    let s = g.sin(x);
+    let c = g.cos(x);
+    let ss = g.mul(s, s);
+    let cc = g.mul(c, c);
+    let one = g.add(ss, cc);
+    assert_eq!(g.node(one), Node::Add(ss, cc));
+}
