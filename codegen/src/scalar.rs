@@ -30,6 +30,9 @@ pub trait Scalar:
     fn sin(self) -> Self;
     /// Cosine.
     fn cos(self) -> Self;
+    /// Names the derivation step that the following operations belong to (a comment in
+    /// generated code; nothing for numbers).
+    fn section(_label: impl FnOnce() -> String) {}
 }
 
 impl Scalar for f64 {
@@ -55,5 +58,8 @@ impl Scalar for symbolic::Expr {
     }
     fn cos(self) -> Self {
         symbolic::Expr::cos(self)
+    }
+    fn section(label: impl FnOnce() -> String) {
+        symbolic::begin_section(label);
     }
 }

@@ -69,3 +69,50 @@ fn twenty_dof_module_is_rustfmt_clean() {
     let (module, _, _) = emit_spatial(20);
     rustfmt_check(&module.code, "spatial20.rs");
 }
+
+#[test]
+fn generated_code_names_the_body_and_term_of_each_block() {
+    let chain = spatial_chain(7);
+    let (module, _, _) = emit_spatial(7);
+    // The fused function and its `#[inline(never)]` parts.
+    let terms: String = module
+        .code
+        .split("\n}\n")
+        .filter(|function| function.contains("fn terms(") || function.contains("fn terms_part"))
+        .collect::<Vec<_>>()
+        .join("\n}\n");
+    assert!(terms.contains("fn terms("), "terms emitted");
+    for (i, joint) in chain.joints.iter().enumerate() {
+        let body = &joint.child_link;
+        let mut blocks = vec![format!("// body {body}: joint transform")];
+        // The first body's pose, motion and torque are single products, inlined into
+        // their users: no statement of their own to head.
+        if i > 0 {
+            blocks.extend([
+                format!("// body {body}: base-frame pose"),
+                format!("// body {body}: RNEA forward pass (velocity, acceleration)"),
+                format!("// body {body}: RNEA body force"),
+                format!("// body {body}: RNEA backward pass"),
+            ]);
+        }
+        for block in blocks {
+            assert!(terms.contains(&block), "no `{block}` in terms:\n{terms}");
+        }
+    }
+    for block in [
+        "// M: composite inertia of body ",
+        "// M: column ",
+        "// J of frame 0: column ",
+        "// J̇q̇: task-frame classical acceleration",
+    ] {
+        assert!(terms.contains(block), "no `{block}` in terms:\n{terms}");
+    }
+    // One comment per block: never two comment lines in a row.
+    let lines: Vec<&str> = terms.lines().map(str::trim).collect();
+    assert!(
+        lines
+            .windows(2)
+            .all(|w| !(w[0].starts_with("// ") && w[1].starts_with("// "))),
+        "{terms}"
+    );
+}

@@ -85,14 +85,15 @@ fn structural_zeros_are_written_not_computed() {
 fn sine_and_cosine_of_a_variable_share_one_sin_cos() {
     let code = emitted().code;
     let fk = function_body(&code, "forward_kinematics");
-    assert_eq!(fk.matches("q[0].sin_cos()").count(), 1, "{fk}");
+    assert_eq!(fk.matches("robot_model::sin_cos(q[0]);").count(), 1, "{fk}");
     assert!(
-        !fk.contains("q[0].sin()") && !fk.contains("q[0].cos()"),
+        !fk.contains("robot_model::sin_cos(q[0]).") && !fk.contains(".sin()"),
         "{fk}"
     );
-    // gravity needs only cosines: no sin_cos there.
+    // gravity needs only cosines: one half of the pair, no `(s, c)` binding there.
     let gravity = function_body(&code, "gravity");
-    assert!(!gravity.contains("sin"), "{gravity}");
+    assert!(!gravity.contains("let (x"), "{gravity}");
+    assert!(gravity.contains(").1"), "{gravity}");
 }
 
 #[test]

@@ -17,6 +17,9 @@
 //! - `coriolis` is c(q, q̇) = C(q, q̇) q̇, and `gravity` is g(q), so that the equation of
 //!   motion reads M(q) q̈ + c(q, q̇) + g(q) = τ.
 
+mod sincos;
+pub use sincos::{sin_cos, REDUCTION_LIMIT};
+
 /// Position and velocity/effort limits of one joint, as read from the URDF `<limit>`.
 ///
 /// Continuous joints have infinite position limits; a missing limit is infinite.

@@ -48,6 +48,12 @@ pub fn body_accelerations<S: Scalar>(
             Some(parent) => *parent,
             None => base,
         };
+        S::section(|| {
+            format!(
+                "body {}: RNEA forward pass (velocity, acceleration)",
+                joint.body_name
+            )
+        });
         let r = transform.translation;
         let rotation = &transform.rotation;
         let origin_acceleration = acceleration + omega_dot.cross(r) + omega.cross(omega.cross(r));

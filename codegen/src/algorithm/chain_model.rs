@@ -9,6 +9,8 @@ use urdf_model::{Chain, ChainJointKind};
 /// One joint of the chain with its constants converted to scalars.
 #[derive(Clone, Debug)]
 pub struct JointModel<S> {
+    /// The URDF link this joint moves (names the body in generated code's comments).
+    pub body_name: String,
     /// Index of the parent joint (`None`: mounted on the base); smaller than this one's.
     pub parent: Option<usize>,
     /// Revolute or prismatic.
@@ -57,6 +59,7 @@ impl<S: Scalar> ChainModel<S> {
             .joints
             .iter()
             .map(|j| JointModel {
+                body_name: j.child_link.clone(),
                 parent: j.parent,
                 kind: j.kind,
                 parent_to_joint: Transform::constant(&j.parent_to_joint),
@@ -159,7 +162,10 @@ impl<'a, S: Scalar> Configuration<'a, S> {
             .joints
             .iter()
             .zip(q)
-            .map(|(joint, &qi)| joint_transform(joint, qi))
+            .map(|(joint, &qi)| {
+                S::section(|| format!("body {}: joint transform", joint.body_name));
+                joint_transform(joint, qi)
+            })
             .collect();
         Configuration {
             model,

@@ -31,10 +31,12 @@ pub fn mass_matrix<S: Scalar>(config: &Configuration<'_, S>) -> Vec<Vec<S>> {
     let mut composite = vec![None; n];
     for j in (0..n).rev() {
         let (joint, transform) = joints[j];
+        S::section(|| format!("M: composite inertia of body {}", joint.body_name));
         let inertia = match composite[j] {
             Some(children) => joint.inertia + children,
             None => joint.inertia,
         };
+        S::section(|| format!("M: column {j} ({})", joint.body_name));
         let subspace = motion_subspace(joint);
         let mut force: Force<S> = inertia.mul_motion(subspace);
         m[j][j] = force.dot_motion(subspace);
@@ -47,6 +49,12 @@ pub fn mass_matrix<S: Scalar>(config: &Configuration<'_, S>) -> Vec<Vec<S>> {
             child = i;
         }
         if let Some(p) = joint.parent {
+            S::section(|| {
+                format!(
+                    "M: composite inertia of body {} to its parent",
+                    joint.body_name
+                )
+            });
             let to_parent = inertia_to_parent(joint, transform, config.q()[j], &inertia);
             composite[p] = Some(match composite[p] {
                 Some(sum) => sum + to_parent,

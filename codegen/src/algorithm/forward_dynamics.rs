@@ -41,6 +41,7 @@ pub fn solve_mass_matrix<S: Scalar>(
     // The entries M[row][col] with col an ancestor of row are read as m[col][row].
     let mut inverse_diagonal = vec![S::zero(); n];
     for k in (0..n).rev() {
+        S::section(|| format!("FD: LᵀDL factorisation of M, row {k}"));
         let inverse = S::constant(1.0) / m[k][k];
         inverse_diagonal[k] = inverse;
         let mut ancestor = parent(k);
@@ -55,6 +56,7 @@ pub fn solve_mass_matrix<S: Scalar>(
             ancestor = parent(i);
         }
     }
+    S::section(|| "FD: solve Lᵀ y = τ − c − g, D z = y, L q̈ = z".to_owned());
     for k in (0..n).rev() {
         let mut ancestor = parent(k);
         while let Some(i) = ancestor {

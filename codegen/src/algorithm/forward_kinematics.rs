@@ -27,6 +27,7 @@ impl<S: Scalar> Kinematics<S> {
 pub fn forward_kinematics<S: Scalar>(config: &Configuration<'_, S>) -> Kinematics<S> {
     let mut bodies: Vec<Transform<S>> = Vec::with_capacity(config.dof());
     for (joint, local) in config.joints() {
+        S::section(|| format!("body {}: base-frame pose", joint.body_name));
         let pose = match joint.parent.and_then(|p| bodies.get(p)) {
             Some(parent) => parent.compose(local),
             None => *local,
@@ -37,6 +38,7 @@ pub fn forward_kinematics<S: Scalar>(config: &Configuration<'_, S>) -> Kinematic
         .model()
         .frames
         .iter()
+        .inspect(|_| S::section(|| "task frames: base-frame pose".to_owned()))
         .map(|frame| match frame.body.and_then(|b| bodies.get(b)) {
             Some(body) => body.compose(&frame.offset),
             None => frame.offset,

@@ -24,6 +24,7 @@ pub fn gravity<S: Scalar>(
     let mut carried: Vec<Option<(S, Vec3<S>)>> = vec![None; n];
     for i in (0..n).rev() {
         let (joint, transform) = joints[i];
+        S::section(|| format!("g: composite first moment of body {}", joint.body_name));
         let (mass, first_moment) = match carried[i] {
             Some((mass, moment)) => (
                 joint.inertia.mass + mass,

@@ -40,6 +40,7 @@ pub fn jacobian<S: Scalar>(
             if !model.supports(i, body) {
                 return [S::zero(); 6];
             }
+            S::section(|| format!("J of frame {frame}: column {i} ({})", joint.body_name));
             match joint.kind {
                 ChainJointKind::Revolute => stack(z.cross(p - pose.translation), z),
                 ChainJointKind::Prismatic => stack(z, Vec3::zero()),

@@ -57,6 +57,7 @@ pub(crate) fn velocities_with_checked_length<S: Scalar>(
         .zip(&kinematics.bodies)
         .zip(axes.iter().zip(dq))
     {
+        S::section(|| format!("body {}: base-frame velocity (J̇)", joint.body_name));
         let (omega, velocity, previous) = match joint.parent {
             Some(p) => (
                 out.angular[p],
@@ -161,6 +162,7 @@ pub(crate) fn frame_accelerations_with_checked_length<S: Scalar>(
             let Some(b) = frame.body else {
                 return [S::zero(); 6];
             };
+            S::section(|| "J̇q̇: task-frame classical acceleration".to_owned());
             let motion = &motions[b];
             let r = frame.offset.translation;
             let a = motion.acceleration

@@ -38,6 +38,7 @@ pub(crate) fn newton_euler<S: Scalar>(
         .iter()
         .zip(config.joints())
         .map(|(motion, (joint, _))| {
+            S::section(|| format!("body {}: RNEA body force", joint.body_name));
             let BodyMotion {
                 omega,
                 omega_dot,
@@ -69,6 +70,7 @@ pub(crate) fn newton_euler<S: Scalar>(
     // Force transmitted by each body's children (summed into the parent, children first).
     let mut carried: Vec<Option<Force<S>>> = vec![None; forces.len()];
     for (i, (&(joint, transform), &body_force)) in joints.iter().zip(&forces).enumerate().rev() {
+        S::section(|| format!("body {}: RNEA backward pass", joint.body_name));
         let force = match carried[i] {
             Some(children) => body_force + children,
             None => body_force,

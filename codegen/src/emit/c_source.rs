@@ -24,6 +24,65 @@ use super::straight_line::{Dialect, Statement};
 use super::{EmitError, EmitOptions, EmittedModule, FunctionOpCount, ModuleMeta};
 use crate::ModelExprs;
 
+/// `codegen_sin_cos` and its halves: the operations of `robot_model::sin_cos` in the same
+/// order (one argument reduction for both, within 1 ulp of libm; libm beyond
+/// 823549.66 rad and for NaN/±∞), so the C99 code stays bit-identical to the Rust code.
+const SIN_COS_SOURCE: &str = "\
+/* sin x and cos x from one argument reduction (x = n*pi/2 + y, y as a double-double by
+ * Cody-Waite subtraction of pi/2 in 33-bit parts; fdlibm's minimax polynomials on
+ * [-pi/4, pi/4]): the same operations, in the same order, as robot_model::sin_cos of the
+ * Rust code. Within 1 ulp of libm; libm's sin/cos beyond |x| = 2^19 pi/2 and for NaN/inf. */
+static void codegen_sin_cos(double x, double *sine, double *cosine) {
+    const double magnitude = fabs(x);
+    if (!(magnitude <= 823549.6645826427)) {
+        *sine = sin(x);
+        *cosine = cos(x);
+        return;
+    }
+    const double shifted = magnitude * 0.6366197723675814 + 6755399441055744.0;
+    const double n = shifted - 6755399441055744.0;
+    const long long quadrant = (long long)n & 3;
+    const double r = magnitude - n * 1.5707963267341256;
+    const double p2 = n * 6.077100506303966e-11;
+    const double s = r - p2;
+    const double back = s - r;
+    const double e = (r - (s - back)) - (p2 + back);
+    const double tail = (e - n * 2.0222662487111665e-21) - n * 8.4784276603689e-32;
+    const double hi = s + tail;
+    const double lo = tail - (hi - s);
+    const double z = hi * hi;
+    const double v = z * hi;
+    const double rs = 0.00833333333332249 + z * (-0.0001984126982985795 + z * (2.7557313707070068e-6 + z * (-2.5050760253406863e-8 + z * 1.58969099521155e-10)));
+    const double sy = hi - ((z * (0.5 * lo - v * rs) - lo) - v * -0.16666666666666632);
+    const double w = z * z;
+    const double rc = z * (0.0416666666666666 + z * (-0.001388888888887411 + z * 2.480158728947673e-5)) + w * w * (-2.7557314351390663e-7 + z * (2.087572321298175e-9 + z * -1.1359647557788195e-11));
+    const double hz = 0.5 * z;
+    const double one_minus = 1.0 - hz;
+    const double cy = one_minus + (((1.0 - one_minus) - hz) + (z * rc - hi * lo));
+    double sin_value, cos_value;
+    switch (quadrant) {
+    case 0: sin_value = sy; cos_value = cy; break;
+    case 1: sin_value = cy; cos_value = -sy; break;
+    case 2: sin_value = -sy; cos_value = -cy; break;
+    default: sin_value = -cy; cos_value = sy; break;
+    }
+    *sine = signbit(x) ? -sin_value : sin_value;
+    *cosine = cos_value;
+}
+
+static double codegen_sin_cos_sin(double x) {
+    double sine, cosine;
+    codegen_sin_cos(x, &sine, &cosine);
+    return sine;
+}
+
+static double codegen_sin_cos_cos(double x) {
+    double sine, cosine;
+    codegen_sin_cos(x, &sine, &cosine);
+    return cosine;
+}
+";
+
 /// The generated C99 files.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CSource {
@@ -105,6 +164,7 @@ pub fn emit_c_with(
          #define {upper}_RESTRICT restrict\n\
          #endif\n\
          \n\
+         {sin_cos}\n\
          size_t {dof_symbol}(void) {{\n    return {dof};\n}}\n\
          \n\
          size_t {frames_symbol}(void) {{\n    return {frames};\n}}\n",
@@ -113,6 +173,7 @@ pub fn emit_c_with(
         name = meta.module_name,
         dof_symbol = c_symbol(meta, "dof"),
         upper = macro_prefix(meta),
+        sin_cos = SIN_COS_SOURCE,
     );
     for function in &functions {
         source.push('\n');

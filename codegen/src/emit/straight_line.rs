@@ -16,10 +16,14 @@ use super::float_literal::{c_float_literal, float_literal};
 /// emitted line well under rustfmt's 100 columns, so rustfmt leaves it alone.
 const INLINE_LIMIT: usize = 64;
 
+/// The C99 source's static sine-cosine routine (the same operations as
+/// `robot_model::sin_cos`; `_sin`/`_cos` suffixed for one of the pair).
+pub(crate) const SIN_COS_C: &str = "codegen_sin_cos";
+
 /// The language a body is spelled in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Dialect {
-    /// Rust: `let x = …;`, `a.sin()`, `let (s, c) = a.sin_cos();`.
+    /// Rust: `let x = …;`, `robot_model::sin_cos(a).0`, `let (s, c) = robot_model::sin_cos(a);`.
     Rust,
     /// C99: `const double x = …;`, `sin(a)`, literals `NAN`/`INFINITY` of `<math.h>`.
     C,
@@ -42,6 +46,8 @@ pub(crate) enum Statement {
     Load { name: String, slot: usize },
     /// A value needed by a later part, saved in the scratch array.
     Store { name: String, slot: usize },
+    /// A comment naming the derivation step (body and term) the next statements compute.
+    Comment { text: String },
 }
 
 impl Statement {
@@ -50,7 +56,9 @@ impl Statement {
         match self {
             Statement::Let { name, .. } | Statement::Load { name, .. } => vec![name],
             Statement::SinCos { sine, cosine, .. } => vec![sine, cosine],
-            Statement::Write { .. } | Statement::Store { .. } => Vec::new(),
+            Statement::Write { .. } | Statement::Store { .. } | Statement::Comment { .. } => {
+                Vec::new()
+            }
         }
     }
 
@@ -59,7 +67,7 @@ impl Statement {
         match self {
             Statement::Let { value, .. } | Statement::Write { value, .. } => value,
             Statement::SinCos { arg, .. } => arg,
-            Statement::Load { .. } => "",
+            Statement::Load { .. } | Statement::Comment { .. } => "",
             Statement::Store { name, .. } => name,
         }
     }
@@ -72,15 +80,10 @@ impl Statement {
                 format!("const double {name} = {value};")
             }
             (Statement::SinCos { sine, cosine, arg }, Dialect::Rust) => {
-                let arg = if arg.starts_with('-') {
-                    format!("({arg})")
-                } else {
-                    arg.clone()
-                };
-                format!("let ({sine}, {cosine}) = {arg}.sin_cos();")
+                format!("let ({sine}, {cosine}) = robot_model::sin_cos({arg});")
             }
             (Statement::SinCos { sine, cosine, arg }, Dialect::C) => {
-                format!("const double {sine} = sin({arg}), {cosine} = cos({arg});")
+                format!("double {sine}, {cosine}; {SIN_COS_C}({arg}, &{sine}, &{cosine});")
             }
             (Statement::Write { target, value }, _) => format!("{target} = {value};"),
             (Statement::Load { name, slot }, Dialect::Rust) => format!("let {name} = w[{slot}];"),
@@ -88,8 +91,15 @@ impl Statement {
                 format!("const double {name} = w[{slot}];")
             }
             (Statement::Store { name, slot }, _) => format!("w[{slot}] = {name};"),
+            (Statement::Comment { text }, Dialect::Rust) => format!("// {text}"),
+            (Statement::Comment { text }, Dialect::C) => format!("/* {text} */"),
         }
     }
+}
+
+/// `label` as the text of a one-line comment in Rust and C (no line breaks, no `*/`).
+fn comment_safe(label: &str) -> String {
+    label.replace(['\n', '\r'], " ").replace("*/", "* /")
 }
 
 /// Binding strength of an expression's outermost operator (Rust precedence).
@@ -167,12 +177,15 @@ pub(crate) fn straight_line_body(
         statements: Vec::new(),
         next_name: 0,
         variables: BTreeSet::new(),
+        section: None,
+        written_section: None,
     };
     emitter.rendered.reserve(schedule.order().len());
     for &expr in schedule.order() {
         if emitter.rendered.contains_key(&expr) {
             continue; // the cosine half of an already emitted sin_cos
         }
+        emitter.section = graph.section_of(expr);
         let rendered = emitter.render(expr, &schedule);
         let rendered = if rendered.atomic {
             rendered
@@ -205,17 +218,35 @@ struct Emitter<'g> {
     statements: Vec<Statement>,
     next_name: usize,
     variables: BTreeSet<String>,
+    /// The derivation step of the node being emitted.
+    section: Option<&'g str>,
+    /// The step named by the last comment written.
+    written_section: Option<&'g str>,
 }
 
-impl Emitter<'_> {
+impl<'g> Emitter<'g> {
     fn fresh_name(&mut self) -> String {
         let name = format!("x{}", self.next_name);
         self.next_name += 1;
         name
     }
 
+    /// A [`Statement::Comment`] when the statement about to be written belongs to another
+    /// derivation step than the previous one.
+    fn note_section(&mut self) {
+        if self.section.is_some() && self.section != self.written_section {
+            self.written_section = self.section;
+            if let Some(label) = self.section {
+                self.statements.push(Statement::Comment {
+                    text: comment_safe(label),
+                });
+            }
+        }
+    }
+
     /// Emits `let xK = code;` and returns the name as the new rendering.
     fn bind(&mut self, rendered: Rendered) -> Rendered {
+        self.note_section();
         let name = self.fresh_name();
         self.statements.push(Statement::Let {
             name: name.clone(),
@@ -357,6 +388,7 @@ impl Emitter<'_> {
             .filter(|c| schedule.contains(*c));
         match (sine, cosine) {
             (Some(sine), Some(cosine)) => {
+                self.note_section();
                 let (sine_name, cosine_name) = (self.fresh_name(), self.fresh_name());
                 self.statements.push(Statement::SinCos {
                     sine: sine_name.clone(),
@@ -373,9 +405,17 @@ impl Emitter<'_> {
                 } else {
                     "cos"
                 };
+                // The lone sine or cosine comes from the same routine as the pairs, so
+                // every function of a model gives bit-identical trigonometry.
                 let code = match self.dialect {
-                    Dialect::Rust => format!("{arg_code}.{function}()"),
-                    Dialect::C => format!("{function}({arg_code})"),
+                    Dialect::Rust => {
+                        let half = if function == "sin" { 0 } else { 1 };
+                        format!(
+                            "robot_model::sin_cos({}).{half}",
+                            self.rendered_of(arg).code
+                        )
+                    }
+                    Dialect::C => format!("{SIN_COS_C}_{function}({arg_code})"),
                 };
                 Rendered {
                     code,
@@ -418,24 +458,34 @@ mod tests {
         let c = spelled(&graph, &outputs, Dialect::C);
         assert_eq!(rust.len(), c.len(), "{rust:?}\n{c:?}");
         assert!(
-            rust.iter().any(|s| s.contains("q[0].sin_cos()")),
+            rust.iter()
+                .any(|s| s.contains("robot_model::sin_cos(q[0]);")),
             "{rust:?}"
         );
         assert!(
-            c.iter()
-                .any(|s| s.contains("sin(q[0])") && s.contains("cos(q[0])")),
+            c.iter().any(|s| s.contains("codegen_sin_cos(q[0], &")),
             "{c:?}"
         );
-        assert!(rust.iter().any(|s| s.contains("q[1].sin()")), "{rust:?}");
-        assert!(c.iter().any(|s| s.contains("sin(q[1])")), "{c:?}");
+        assert!(
+            rust.iter()
+                .any(|s| s.contains("robot_model::sin_cos(q[1]).0")),
+            "{rust:?}"
+        );
+        assert!(
+            c.iter().any(|s| s.contains("codegen_sin_cos_sin(q[1])")),
+            "{c:?}"
+        );
         assert!(c.iter().all(|s| !s.contains("--")), "{c:?}");
         // The same statements (kinds, names, operand order), differing only in spelling.
         let rust_body = straight_line_body(&graph, &outputs, Dialect::Rust);
         let c_body = straight_line_body(&graph, &outputs, Dialect::C);
         let bare = |text: &str| {
-            text.replace(['(', ')', ' ', '.'], "")
-                .replace("sin", "")
-                .replace("cos", "")
+            text.replace("robot_model::sin_cos(", "trig(")
+                .replace(").0", ")")
+                .replace(").1", ")")
+                .replace("codegen_sin_cos_sin(", "trig(")
+                .replace("codegen_sin_cos_cos(", "trig(")
+                .replace(['(', ')', ' '], "")
         };
         let pairs = rust_body
             .lets

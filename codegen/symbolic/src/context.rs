@@ -55,3 +55,15 @@ pub fn with_current_graph<R>(f: impl FnOnce(&mut Graph) -> R) -> R {
         }
     })
 }
+
+/// [`Graph::begin_section`] on the graph installed by [`with_graph`]; does nothing when
+/// none is installed (numeric runs of generic code).
+pub fn begin_section(label: impl FnOnce() -> String) {
+    CURRENT.with(|current| {
+        if let Ok(mut slot) = current.try_borrow_mut() {
+            if let Some(graph) = slot.as_mut() {
+                graph.begin_section(&label());
+            }
+        }
+    });
+}

@@ -1,4 +1,5 @@
-//! Numeric evaluation of expressions in f64 (for tests and cross-checks).
+//! Numeric evaluation of expressions in f64 (for tests and cross-checks), with the
+//! generated code's `robot_model::sin_cos` for sine and cosine.
 
 use rustc_hash::FxHashMap;
 
@@ -34,8 +35,9 @@ impl Graph {
                 Node::Mul(a, b) => v(a) * v(b),
                 Node::Div(a, b) => v(a) / v(b),
                 Node::Neg(a) => -v(a),
-                Node::Sin(a) => v(a).sin(),
-                Node::Cos(a) => v(a).cos(),
+                // The generated code's routine, so that `eval` equals it bit for bit.
+                Node::Sin(a) => robot_model::sin_cos(v(a)).0,
+                Node::Cos(a) => robot_model::sin_cos(v(a)).1,
             };
         }
         Ok(outputs.iter().map(|e| value[e.id()]).collect())

@@ -69,6 +69,11 @@ pub struct Graph {
     interned: FxHashMap<Node, Expr>,
     variable_names: Vec<String>,
     variables_by_name: FxHashMap<String, Expr>,
+    /// Labels of the derivation steps (see [`Graph::begin_section`]); index 0 is "none".
+    section_labels: Vec<String>,
+    /// The section each node was created in, parallel to `nodes`.
+    node_sections: Vec<u32>,
+    current_section: u32,
 }
 
 impl Graph {
@@ -142,6 +147,34 @@ impl Graph {
         self.intern(Node::Constant(normalised.to_bits()))
     }
 
+    /// Labels the nodes built from now on as part of the derivation step `label` (e.g.
+    /// `body panda_link3: joint transform`), until the next call; the emitter writes the
+    /// label as a comment where that step's code begins. Nodes that already exist keep
+    /// the label of the step that first built them.
+    pub fn begin_section(&mut self, label: &str) {
+        if self.section_labels.is_empty() {
+            self.section_labels.push(String::new());
+        }
+        let index = match self.section_labels.iter().rposition(|l| l == label) {
+            Some(index) if index + 1 == self.section_labels.len() => index,
+            _ => {
+                self.section_labels.push(label.to_owned());
+                self.section_labels.len() - 1
+            }
+        };
+        self.current_section = u32::try_from(index).unwrap_or(0);
+    }
+
+    /// The label of the derivation step that built `expr` (`None` if it was built
+    /// outside any section or does not belong to this graph).
+    pub fn section_of(&self, expr: Expr) -> Option<&str> {
+        let index = *self.node_sections.get(expr.id())? as usize;
+        self.section_labels
+            .get(index)
+            .filter(|_| index != 0)
+            .map(String::as_str)
+    }
+
     /// The handle of `node` if it has been built.
     pub fn find(&self, node: Node) -> Option<Expr> {
         self.interned.get(&node).copied()
@@ -156,6 +189,7 @@ impl Graph {
         // and `node()` would then flag the misuse.
         let expr = Expr(u32::try_from(self.nodes.len()).unwrap_or(u32::MAX));
         self.nodes.push(node);
+        self.node_sections.push(self.current_section);
         self.interned.insert(node, expr);
         expr
     }

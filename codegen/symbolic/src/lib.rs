@@ -34,7 +34,7 @@ mod operators;
 mod schedule;
 mod simplify;
 
-pub use context::{with_current_graph, with_graph};
+pub use context::{begin_section, with_current_graph, with_graph};
 pub use error::SymbolicError;
 pub use graph::{Expr, ExprMap, Graph, Node};
 pub use schedule::{OpCount, Schedule};

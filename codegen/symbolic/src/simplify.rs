@@ -236,13 +236,17 @@ impl Graph {
     /// `e` as rest + constant offset (see [`Offset`]).
     fn split_offset(&self, e: Expr) -> Option<Offset> {
         match self.node(e) {
-            Node::Add(lo, hi) => self
-                .constant_value(lo)
-                .map(|c| Offset { rest: hi, offset: c }),
+            Node::Add(lo, hi) => self.constant_value(lo).map(|c| Offset {
+                rest: hi,
+                offset: c,
+            }),
             Node::Sub(x, y) => self
                 .constant_value(y)
                 .filter(|_| self.constant_value(x).is_none())
-                .map(|c| Offset { rest: x, offset: -c }),
+                .map(|c| Offset {
+                    rest: x,
+                    offset: -c,
+                }),
             _ => None,
         }
     }

@@ -190,11 +190,27 @@ fn constants_reassociate_across_sums_and_differences() {
     let x_minus_two = g.sub(x, two);
     let five = c(&mut g, 5.0);
     let three = c(&mut g, 3.0);
-    assert_eq!(g.add(five, x_minus_two), g.add(three, x), "5 + (x − 2) = 3 + x");
-    assert_eq!(g.sub(x_minus_two, three), g.sub(x, five), "(x − 2) − 3 = x − 5");
+    assert_eq!(
+        g.add(five, x_minus_two),
+        g.add(three, x),
+        "5 + (x − 2) = 3 + x"
+    );
+    assert_eq!(
+        g.sub(x_minus_two, three),
+        g.sub(x, five),
+        "(x − 2) − 3 = x − 5"
+    );
     let two_minus_x = g.sub(two, x);
-    assert_eq!(g.add(three, two_minus_x), g.sub(five, x), "3 + (2 − x) = 5 − x");
-    assert_eq!(g.sub(five, two_minus_x), g.add(three, x), "5 − (2 − x) = 3 + x");
+    assert_eq!(
+        g.add(three, two_minus_x),
+        g.sub(five, x),
+        "3 + (2 − x) = 5 − x"
+    );
+    assert_eq!(
+        g.sub(five, two_minus_x),
+        g.add(three, x),
+        "5 − (2 − x) = 3 + x"
+    );
     assert_eq!(g.sub(five, offset), {
         let folded = c(&mut g, 5.0 - 0.333);
         g.sub(folded, x)
@@ -229,7 +245,11 @@ fn common_constant_factors_are_factored() {
     let cy = g.mul(c, y);
     let sum = g.add(cx, cy);
     let x_plus_y = g.add(x, y);
-    assert_eq!(g.node(sum), Node::Mul(c, x_plus_y), "9.81x + 9.81y = 9.81(x + y)");
+    assert_eq!(
+        g.node(sum),
+        Node::Mul(c, x_plus_y),
+        "9.81x + 9.81y = 9.81(x + y)"
+    );
     let minus = g.constant(-9.81);
     let mx = g.mul(minus, x);
     let my = g.mul(minus, y);
