@@ -136,17 +136,6 @@ impl Graph {
                 return self.mul(product, inner_hi);
             }
         }
-        if self.constant_value(lo).is_none() {
-            // Constant hoisting: x·(c·y) = c·(x·y), so that sums of products can factor c.
-            for (x, other) in [(lo, hi), (hi, lo)] {
-                if let Node::Mul(c, y) = self.node(other) {
-                    if self.constant_value(c).is_some() {
-                        let product = self.mul(x, y);
-                        return self.mul(c, product);
-                    }
-                }
-            }
-        }
         if let Some(c) = self.constant_value(lo) {
             if c < 0.0 {
                 // (−c)·x = −(c·x): c·x and −c·x share one product (exact).
@@ -342,16 +331,53 @@ impl Graph {
 }
 
 impl Graph {
-    /// `(c, x, y)` when a = c·x and b = c·y for one constant c (factoring c·x ± c·y =
-    /// c·(x ± y): one multiplication fewer; rounds differently from the two products).
-    fn common_constant_factor(&self, a: Expr, b: Expr) -> Option<(Expr, Expr, Expr)> {
-        match (self.node(a), self.node(b)) {
-            (Node::Mul(c1, x), Node::Mul(c2, y))
-                if c1 == c2 && self.constant_value(c1).is_some() =>
-            {
-                Some((c1, x, y))
+    /// `e` as c·rest for a constant c: `c·y` itself, or `x·(c·y)` (one level down, as
+    /// products of a rotation entry and a scaled offset are built).
+    fn constant_factor(&self, e: Expr) -> Option<(Expr, Scaled)> {
+        let Node::Mul(lo, hi) = self.node(e) else {
+            return None;
+        };
+        if self.constant_value(lo).is_some() {
+            return Some((lo, Scaled::Direct(hi)));
+        }
+        for (x, other) in [(lo, hi), (hi, lo)] {
+            if let Node::Mul(c, y) = self.node(other) {
+                if self.constant_value(c).is_some() {
+                    return Some((c, Scaled::Product(x, y)));
+                }
             }
-            _ => None,
+        }
+        None
+    }
+
+    /// The cofactor of a [`Scaled`] term, built.
+    fn cofactor(&mut self, scaled: Scaled) -> Expr {
+        match scaled {
+            Scaled::Direct(y) => y,
+            Scaled::Product(x, y) => self.mul(x, y),
         }
     }
+
+    /// `(c, x, y)` when a = c·x and b = c·y for one constant c, where c may sit one
+    /// product down (x·(c·y)): factoring c·x ± c·y = c·(x ± y) saves a multiplication
+    /// (it rounds differently from the two products).
+    fn common_constant_factor(&mut self, a: Expr, b: Expr) -> Option<(Expr, Expr, Expr)> {
+        let (c1, x) = self.constant_factor(a)?;
+        let (c2, y) = self.constant_factor(b)?;
+        if c1 != c2 {
+            return None;
+        }
+        let x = self.cofactor(x);
+        let y = self.cofactor(y);
+        Some((c1, x, y))
+    }
+}
+
+/// A term c·rest as found by [`Graph::constant_factor`].
+#[derive(Clone, Copy)]
+enum Scaled {
+    /// c·y: the cofactor is y.
+    Direct(Expr),
+    /// x·(c·y): the cofactor is x·y (built only when the factoring applies).
+    Product(Expr, Expr),
 }

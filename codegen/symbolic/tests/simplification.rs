@@ -279,13 +279,20 @@ fn different_constants_are_not_factored() {
 }
 
 #[test]
-fn constant_factors_move_outwards_and_negative_ones_share_the_product() {
+fn constant_factors_one_product_down_factor_and_negative_ones_share_the_product() {
     let (mut g, x, y) = setup();
+    let z = g.variable("z");
     let c = g.constant(0.0825);
     let cy = g.mul(c, y);
     let product = g.mul(x, cy);
+    // Alone, x·(c·y) keeps sharing c·y (no hoisting: it would cost a product per user).
+    assert_eq!(g.node(product), Node::Mul(x, cy));
+    // In a sum with another multiple of c: x·(c·y) + c·z = c·(x·y + z).
+    let cz = g.mul(c, z);
+    let sum = g.add(product, cz);
     let xy = g.mul(x, y);
-    assert_eq!(g.node(product), Node::Mul(c, xy), "x·(c·y) = c·(x·y)");
+    let inner = g.add(xy, z);
+    assert_eq!(g.node(sum), Node::Mul(c, inner));
     let minus_c = g.constant(-0.0825);
     let negative = g.mul(minus_c, y);
     assert_eq!(g.node(negative), Node::Neg(cy), "−0.0825·y = −(0.0825·y)");
