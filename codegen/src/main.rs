@@ -61,6 +61,10 @@ enum Command {
         /// CPython >= 3.9, NumPy arrays) into this directory; `pip install DIR` builds it.
         #[arg(long = "python")]
         python_dir: Option<PathBuf>,
+        /// Build the crate (--crate) for this CPU and newer only, e.g. `x86-64-v3` (AVX2,
+        /// FMA) or `native`: writes DIR/.cargo/config.toml (default: portable x86-64).
+        #[arg(long, requires = "crate_dir")]
+        target_cpu: Option<String>,
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
@@ -210,6 +214,7 @@ fn run(cli: Cli) -> Result<(), String> {
             crate_dir,
             c_dir,
             python_dir,
+            target_cpu,
             quiet,
         } => {
             let text = read_urdf(&chain.urdf)?;
@@ -239,6 +244,8 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             if let Some(dir) = crate_dir {
                 emit::emit_crate(&dir, &generated.module, &generated.meta)
+                    .map_err(|e| e.to_string())?;
+                emit::write_target_cpu_config(&dir, target_cpu.as_deref())
                     .map_err(|e| e.to_string())?;
                 progress(&format!("wrote crate {}", dir.display()));
             }

@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use codegen::emit::{
-    emit_c, emit_c_with, emit_crate, emit_module, emit_module_with, write_c_files, EmitError,
-    EmitOptions,
+    emit_c, emit_c_with, emit_crate, emit_module, emit_module_with, write_c_files,
+    write_target_cpu_config, EmitError, EmitOptions,
 };
 use emit_fixture::{planar_meta, planar_two_link};
 use symbolic::Expr;
@@ -239,4 +239,41 @@ fn crate_for_an_invalid_name_is_refused() {
         Err(EmitError::InvalidModuleName(_))
     ));
     assert!(!dir.exists());
+}
+
+#[test]
+fn crate_built_for_x86_64_v3_computes_the_same_bits_and_the_opt_in_is_reversible() {
+    let (graph, exprs) = planar_two_link();
+    let meta = planar_meta();
+    let module = emit_module(&graph, &exprs, &meta).unwrap();
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("planar2-v3-model");
+    emit_crate(&dir, &module, &meta).unwrap();
+    write_target_cpu_config(&dir, Some("x86-64-v3")).unwrap();
+    let config = std::fs::read_to_string(dir.join(".cargo/config.toml")).unwrap();
+    assert!(
+        config.contains("rustflags = [\"-C\", \"target-cpu=x86-64-v3\"]"),
+        "{config}"
+    );
+    assert!(matches!(
+        write_target_cpu_config(&dir, Some("x86-64 v3\"]")),
+        Err(EmitError::InvalidTargetCpu(_))
+    ));
+    // The opt-in build runs only on a CPU that has the instructions (this machine's CI).
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        std::fs::create_dir_all(dir.join("src/bin")).unwrap();
+        std::fs::write(dir.join("src/bin/dump.rs"), DUMP_RS).unwrap();
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        run(Command::new(cargo)
+            .args(["build", "--offline", "--quiet"])
+            .current_dir(&dir)
+            .env_remove("RUSTFLAGS")
+            .env("CARGO_TARGET_DIR", dir.join("target")));
+        let args = [Q[0], Q[1], DQ[0], DQ[1]].map(|x| format!("{x:?}"));
+        let rust = run(Command::new(dir.join("target/debug/dump")).args(&args));
+        assert_eq!(parse_lines(&rust.stdout), expected_values(true));
+    }
+    // Regenerating without a target CPU removes the file again: portable by default.
+    write_target_cpu_config(&dir, None).unwrap();
+    assert!(!dir.join(".cargo/config.toml").exists());
 }

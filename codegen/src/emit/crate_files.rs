@@ -334,6 +334,50 @@ pub(super) fn write_file(path: &Path, contents: &str) -> Result<(), EmitError> {
     })
 }
 
+/// First line of the `.cargo/config.toml` that [`write_target_cpu_config`] writes (and
+/// removes again when the crate is regenerated without a target CPU).
+const TARGET_CPU_MARKER: &str = "# Written by `codegen generate --target-cpu`";
+
+/// Opts the crate in `dir` into code for one CPU: writes `dir/.cargo/config.toml` with
+/// `rustflags = ["-C", "target-cpu=CPU"]` (e.g. `x86-64-v3`: AVX2, FMA, BMI2; `native`: the
+/// building machine). With `None`, removes such a file written earlier, so the crate
+/// builds portably again (the default). Cargo reads it when it runs in `dir` (not when
+/// the crate is a dependency of another workspace; there use that workspace's
+/// config or `RUSTFLAGS`). Rust never contracts `a * b + c` into a fused multiply-add
+/// on its own, so the results are bit-identical to the portable build's.
+pub fn write_target_cpu_config(dir: &Path, cpu: Option<&str>) -> Result<(), EmitError> {
+    let path = dir.join(".cargo").join("config.toml");
+    let Some(cpu) = cpu else {
+        let ours = std::fs::read_to_string(&path)
+            .map(|text| text.starts_with(TARGET_CPU_MARKER))
+            .unwrap_or(false);
+        if ours {
+            std::fs::remove_file(&path).map_err(|source| EmitError::Io {
+                path: path.display().to_string(),
+                source,
+            })?;
+        }
+        return Ok(());
+    };
+    let valid = !cpu.is_empty()
+        && cpu
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+    if !valid {
+        return Err(EmitError::InvalidTargetCpu(cpu.to_owned()));
+    }
+    create_dir(&dir.join(".cargo"))?;
+    let text = format!(
+        "{TARGET_CPU_MARKER} {cpu}: code for this CPU and newer\n\
+         # only (x86-64-v3: AVX2, FMA, BMI2, i.e. Intel Haswell / AMD Zen and later). Delete this\n\
+         # file (or regenerate without --target-cpu) for the portable default build. Cargo\n\
+         # reads it when run in this directory; RUSTFLAGS overrides it.\n\
+         [build]\n\
+         rustflags = [\"-C\", \"target-cpu={cpu}\"]\n"
+    );
+    write_file(&path, &text)
+}
+
 fn create_dir(dir: &Path) -> Result<(), EmitError> {
     std::fs::create_dir_all(dir).map_err(|source| EmitError::Io {
         path: dir.display().to_string(),

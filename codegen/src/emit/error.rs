@@ -5,6 +5,9 @@ use thiserror::Error;
 /// Errors of [`super::emit_module`] and [`super::emit_crate`].
 #[derive(Debug, Error)]
 pub enum EmitError {
+    /// A `--target-cpu` value that is not a CPU name.
+    #[error("target CPU `{0}` is not a CPU name (letters, digits, `-`, `_`, `.`; e.g. x86-64-v3, native)")]
+    InvalidTargetCpu(String),
     /// The module name is not a Rust identifier.
     #[error("module name `{0}` is not an identifier ([A-Za-z_][A-Za-z0-9_]*, no Rust, C or C++ keyword)")]
     InvalidModuleName(String),

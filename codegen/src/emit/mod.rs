@@ -34,7 +34,7 @@ use robot_model::{JointLimit, JointType};
 use symbolic::OpCount;
 
 pub use c_source::{emit_c, emit_c_with, write_c_files, CSource};
-pub use crate_files::emit_crate;
+pub use crate_files::{emit_crate, write_target_cpu_config};
 pub use error::EmitError;
 pub use module_text::{emit_module, emit_module_with};
 pub use python_files::emit_python_project;
