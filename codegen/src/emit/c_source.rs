@@ -31,7 +31,8 @@ const SIN_COS_SOURCE: &str = "\
 /* sin x and cos x from one argument reduction (x = n*pi/2 + y, y as a double-double by
  * Cody-Waite subtraction of pi/2 in 33-bit parts; fdlibm's minimax polynomials on
  * [-pi/4, pi/4]): the same operations, in the same order, as robot_model::sin_cos of the
- * Rust code. Within 1 ulp of libm; libm's sin/cos beyond |x| = 2^19 pi/2 and for NaN/inf. */
+ * Rust code. Within 1 ulp of libm; libm's sin/cos beyond |x| = 2^19 pi/2 and for NaN/inf.
+ * Written only when used (compilers warn about unused static functions). */
 static void codegen_sin_cos(double x, double *sine, double *cosine) {
     const double magnitude = fabs(x);
     if (!(magnitude <= 823549.6645826427)) {
@@ -69,19 +70,40 @@ static void codegen_sin_cos(double x, double *sine, double *cosine) {
     *sine = signbit(x) ? -sin_value : sin_value;
     *cosine = cos_value;
 }
+";
 
+/// The sine or the cosine alone, from [`SIN_COS_SOURCE`] (each written only when used).
+const SIN_SOURCE: &str = "
 static double codegen_sin_cos_sin(double x) {
     double sine, cosine;
     codegen_sin_cos(x, &sine, &cosine);
     return sine;
 }
-
+";
+const COS_SOURCE: &str = "
 static double codegen_sin_cos_cos(double x) {
     double sine, cosine;
     codegen_sin_cos(x, &sine, &cosine);
     return cosine;
 }
 ";
+
+/// The trigonometry helpers the function bodies call, and nothing unused.
+fn trig_helpers(functions: &[String]) -> String {
+    let uses = |name: &str| functions.iter().any(|f| f.contains(name));
+    let mut text = String::new();
+    if uses("codegen_sin_cos") {
+        text.push_str(SIN_COS_SOURCE);
+        if uses("codegen_sin_cos_sin(") {
+            text.push_str(SIN_SOURCE);
+        }
+        if uses("codegen_sin_cos_cos(") {
+            text.push_str(COS_SOURCE);
+        }
+        text.push('\n');
+    }
+    text
+}
 
 /// The generated C99 files.
 #[derive(Clone, Debug, PartialEq)]
@@ -164,7 +186,7 @@ pub fn emit_c_with(
          #define {upper}_RESTRICT restrict\n\
          #endif\n\
          \n\
-         {sin_cos}\n\
+         {sin_cos}\
          size_t {dof_symbol}(void) {{\n    return {dof};\n}}\n\
          \n\
          size_t {frames_symbol}(void) {{\n    return {frames};\n}}\n",
@@ -173,7 +195,7 @@ pub fn emit_c_with(
         name = meta.module_name,
         dof_symbol = c_symbol(meta, "dof"),
         upper = macro_prefix(meta),
-        sin_cos = SIN_COS_SOURCE,
+        sin_cos = trig_helpers(&functions),
     );
     for function in &functions {
         source.push('\n');
