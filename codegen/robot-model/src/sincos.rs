@@ -59,15 +59,21 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let n = shifted - ROUNDING_SHIFT;
     let (hi, lo) = reduce(magnitude, n);
     let (sine, cosine) = (kernel_sin(hi, lo), kernel_cos(hi, lo));
-    let (sine, cosine) = match quadrant {
-        0 => (sine, cosine),
-        1 => (cosine, -sine),
-        2 => (-sine, -cosine),
-        _ => (-cosine, sine),
-    };
-    // sin is odd, cos even: apply x's sign to the sine only.
-    let sign = x.to_bits() & (1 << 63);
-    (f64::from_bits(sine.to_bits() ^ sign), cosine)
+    // Quadrant n mod 4: (s, c), (c, −s), (−s, −c), (−c, s), selected with bit masks
+    // rather than a branch (random joint angles would mispredict one).
+    let (s, c) = (sine.to_bits(), cosine.to_bits());
+    let swap = 0u64.wrapping_sub(quadrant & 1);
+    let first = (s & !swap) | (c & swap);
+    let second = (c & !swap) | (s & swap);
+    let sign_bit = 1u64 << 63;
+    let first_sign = (quadrant & 2) << 62;
+    let second_sign = ((quadrant + 1) & 2) << 62;
+    // sin is odd, cos even: x's sign applies to the sine only.
+    let x_sign = x.to_bits() & sign_bit;
+    (
+        f64::from_bits(first ^ first_sign ^ x_sign),
+        f64::from_bits(second ^ second_sign),
+    )
 }
 
 /// y = x − n·π/2 as hi + lo, for 0 ≤ x ≤ [`REDUCTION_LIMIT`] and n = round(x·2/π).
