@@ -139,6 +139,24 @@ def test_batch_equals_single_calls_bit_for_bit(robot, function):
             assert np.array_equal(stacked[b], single[key]), f"{function}[{key!r}] row {b}"
 
 
+def test_batch_rows_do_not_depend_on_their_neighbours(robot):
+    """`terms_batch` evaluates several states per kernel call (one per SIMD lane): a batch
+    whose size is no multiple of the lane count, with one joint angle beyond the range of
+    the lane sine polynomial (|q| > 1e5, evaluated by libm in that lane only), still equals
+    the single calls bit for bit, and the far angle agrees with Pinocchio."""
+    m = robot.module
+    Q, DQ = robot.Q[:7].copy(), robot.DQ[:7].copy()
+    Q[2, 0] = 3.0e5 + 0.25
+    batch = m.terms_batch(Q, DQ)
+    for b in range(len(Q)):
+        single = m.terms(Q[b], DQ[b])
+        for key, value in single.items():
+            assert np.array_equal(batch[key][b], value), f"terms[{key!r}] row {b}"
+    reference = robot.oracle.terms(Q[2], DQ[2])
+    for key, field in TERM_FIELDS.items():
+        np.testing.assert_allclose(batch[key][2], getattr(reference, field), rtol=RTOL, atol=ATOL, err_msg=key)
+
+
 def test_empty_batch_has_the_right_shapes(robot):
     n = robot.module.DOF
     empty = np.zeros((0, n))

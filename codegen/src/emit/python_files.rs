@@ -15,6 +15,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+mod lanes;
+
 use super::crate_files::{toml_string, write_file, ROBOT_MODEL_PATH};
 use super::{EmitError, EmittedModule, ModuleMeta};
 
@@ -88,6 +90,9 @@ struct Binding {
     outputs: &'static [Output],
     /// How they are returned.
     returns: Returns,
+    /// Whether the batch runs the lane kernel (`lanes::<name>`, [`lanes::LANES`] states
+    /// per call) when the module's function could be rewritten over lanes.
+    lanes: bool,
 }
 
 const POSITION: Output = Output {
@@ -152,6 +157,7 @@ const BINDINGS: &[Binding] = &[
             ROTATION,
         ],
         returns: Returns::Dict,
+        lanes: true,
     },
     Binding {
         name: "forward_kinematics",
@@ -162,6 +168,7 @@ const BINDINGS: &[Binding] = &[
         call: "model::forward_kinematics(q, &mut value)",
         outputs: &[POSITION, ROTATION],
         returns: Returns::Tuple,
+        lanes: false,
     },
     Binding {
         name: "jacobian",
@@ -172,6 +179,7 @@ const BINDINGS: &[Binding] = &[
         call: "model::jacobian(q, &mut value.jacobian)",
         outputs: &[JACOBIAN],
         returns: Returns::Array,
+        lanes: false,
     },
     Binding {
         name: "jacobian_derivative",
@@ -186,6 +194,7 @@ const BINDINGS: &[Binding] = &[
             ..JACOBIAN
         }],
         returns: Returns::Array,
+        lanes: false,
     },
     Binding {
         name: "jacobian_dot_qdot",
@@ -196,6 +205,7 @@ const BINDINGS: &[Binding] = &[
         call: "model::jacobian_dot_qdot(q, dq, &mut value.jacobian_dot_qdot)",
         outputs: &[JACOBIAN_DOT_QDOT],
         returns: Returns::Array,
+        lanes: false,
     },
     Binding {
         name: "mass_matrix",
@@ -206,6 +216,7 @@ const BINDINGS: &[Binding] = &[
         call: "model::mass_matrix(q, &mut value.mass_matrix)",
         outputs: &[MASS_MATRIX],
         returns: Returns::Array,
+        lanes: false,
     },
     Binding {
         name: "coriolis",
@@ -216,6 +227,7 @@ const BINDINGS: &[Binding] = &[
         call: "model::coriolis(q, dq, &mut value.coriolis)",
         outputs: &[CORIOLIS],
         returns: Returns::Array,
+        lanes: false,
     },
     Binding {
         name: "gravity",
@@ -226,6 +238,7 @@ const BINDINGS: &[Binding] = &[
         call: "model::gravity(q, &mut value.gravity)",
         outputs: &[GRAVITY],
         returns: Returns::Array,
+        lanes: false,
     },
 ];
 
@@ -366,26 +379,40 @@ fn state(name: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; DOF]> {
 /// A batch of joint-space vectors (`Q` or `DQ`): a float64 array of shape (B, N), finite.
 fn states(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; DOF]>> {
     let array = float64_array(name, value, 2)?;
-    let view = array.readonly();
-    let view = view.as_array();
-    if view.shape()[1] != DOF {
+    if array.shape()[1] != DOF {
         return Err(value_error(format!(
             "{name} has shape {}, expected (B, {DOF})",
-            shape_text(view.shape())
+            shape_text(array.shape())
         )));
     }
-    let mut out = Vec::with_capacity(view.shape()[0]);
-    for (b, row) in view.outer_iter().enumerate() {
-        let mut x = [0.0; DOF];
-        for (i, (slot, v)) in x.iter_mut().zip(row.iter()).enumerate() {
-            if !v.is_finite() {
+    let mut out = vec![[0.0; DOF]; array.shape()[0]];
+    // SAFETY: the GIL is held and this module never holds a Rust borrow of a caller's
+    // array, so nothing writes the data while it is copied.
+    match unsafe { array.as_slice() } {
+        Ok(data) if array.is_c_contiguous() => {
+            for (row, chunk) in out.iter_mut().zip(data.chunks_exact(DOF)) {
+                row.copy_from_slice(chunk);
+            }
+        }
+        _ => {
+            // Strided or Fortran-ordered: copy through a checked view.
+            let view = array.readonly();
+            for (row, values) in out.iter_mut().zip(view.as_array().outer_iter()) {
+                for (slot, x) in row.iter_mut().zip(values.iter()) {
+                    *slot = *x;
+                }
+            }
+        }
+    }
+    if !out.iter().flatten().all(|x| x.is_finite()) {
+        for (b, row) in out.iter().enumerate() {
+            if let Some(i) = row.iter().position(|x| !x.is_finite()) {
                 return Err(value_error(format!(
-                    "{name}[{b}, {i}] is {v}: every value must be finite"
+                    "{name}[{b}, {i}] is {}: every value must be finite",
+                    row[i]
                 )));
             }
-            *slot = *v;
         }
-        out.push(x);
     }
     Ok(out)
 }
@@ -558,24 +585,39 @@ fn return_expression(binding: &Binding, arrays: &[String]) -> String {
 }
 
 /// The kernel and the single and batch `#[pyfunction]`s of one binding.
-fn binding_rs(binding: &Binding, dof: usize) -> String {
+/// With `lanes`, the project has `src/lanes.rs` and bindings marked `lanes` use it.
+fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
     let name = binding.name;
     let mut text = String::new();
-    // The kernel: the one place the generated function is called.
-    let _ = writeln!(
-        text,
-        "/// Kernel of `{name}` and `{name}_batch`: `{call}`.\n\
+    // The kernel: the one place the generated function is called (through the lane
+    // kernel, one state in every lane, where the batch uses that).
+    if binding.lanes && lanes {
+        let _ = writeln!(
+            text,
+            "/// Kernel of `{name}`: `lanes::{name}_one`, the operations of one lane of the batch's\n\
+             /// kernel, so that a batch row equals the single call bit for bit.\n\
+             #[inline(never)]\n\
+             fn {name}_kernel(q: &[f64; DOF], dq: &[f64; DOF]) -> {ty} {{\n    \
+                 lanes::{name}_one(q, dq)\n\
+             }}\n",
+            ty = binding.value_type,
+        );
+    } else {
+        let _ = writeln!(
+            text,
+            "/// Kernel of `{name}` and `{name}_batch`: `{call}`.\n\
          #[inline(never)]\n\
          fn {name}_kernel(q: &[f64; DOF], {dq}: &[f64; DOF]) -> {ty} {{\n    \
              let mut value = {init};\n    \
              {call};\n    \
              value\n\
          }}\n",
-        call = binding.call,
-        ty = binding.value_type,
-        init = binding.value_init,
-        dq = if binding.needs_dq { "dq" } else { "_dq" },
-    );
+            call = binding.call,
+            ty = binding.value_type,
+            init = binding.value_init,
+            dq = if binding.needs_dq { "dq" } else { "_dq" },
+        );
+    }
     let (params, reads) = if binding.needs_dq {
         (
             "q: &Bound<'py, PyAny>, dq: &Bound<'py, PyAny>",
@@ -628,6 +670,7 @@ fn binding_rs(binding: &Binding, dof: usize) -> String {
     };
     let mut allocations = String::new();
     let mut stores = String::new();
+    let mut lane_stores = String::new();
     let mut arrays = Vec::new();
     for (k, output) in binding.outputs.iter().enumerate() {
         let dims: Vec<String> = output.shape.iter().map(|d| d.rust()).collect();
@@ -650,8 +693,40 @@ fn binding_rs(binding: &Binding, dof: usize) -> String {
              store({src}, {rows}, {cols}, &mut data_{k}[range]);",
             src = output.source,
         );
+        let _ = writeln!(
+            lane_stores,
+            "                let range = b * size_{k}..(b + 1) * size_{k};\n                \
+             lanes::store_lane({src}, k, {rows}, {cols}, &mut data_{k}[range]);",
+            src = output.source,
+        );
         arrays.push(format!("array_{k}"));
     }
+    let batch_loop = if binding.lanes && lanes {
+        // LANES states per kernel call; a short last chunk repeats its last state in the
+        // unused lanes, whose results are dropped.
+        format!(
+            "        for (chunk, (qs, dqs)) in q\n            \
+                 .chunks(lanes::LANES)\n            \
+                 .zip(dq.chunks(lanes::LANES))\n            \
+                 .enumerate()\n        {{\n            \
+                 let n = qs.len();\n            \
+                 let qs: [[f64; DOF]; lanes::LANES] = std::array::from_fn(|k| qs[k.min(n - 1)]);\n            \
+                 let dqs: [[f64; DOF]; lanes::LANES] = std::array::from_fn(|k| dqs[k.min(n - 1)]);\n            \
+                 let value = lanes::{name}(&qs, &dqs);\n            \
+                 for k in 0..n {{\n                \
+                     let b = chunk * lanes::LANES + k;\n\
+             {lane_stores}            \
+                 }}\n        \
+             }}\n"
+        )
+    } else {
+        format!(
+            "        for (b, (q, dq)) in q.iter().zip(dq.iter()).enumerate() {{\n            \
+                 let value = {name}_kernel(q, dq);\n\
+             {stores}        \
+             }}\n"
+        )
+    };
     let _ = writeln!(
         text,
         "{doc}#[pyfunction]\n\
@@ -659,11 +734,8 @@ fn binding_rs(binding: &Binding, dof: usize) -> String {
          fn {name}_batch<'py>(py: Python<'py>, {batch_params}) -> PyResult<Bound<'py, PyAny>> {{\n    \
              {batch_reads}\n\
          {allocations}    \
-             py.detach(|| {{\n        \
-                 for (b, (q, dq)) in q.iter().zip(dq.iter()).enumerate() {{\n            \
-                     let value = {name}_kernel(q, dq);\n\
-         {stores}        \
-                 }}\n    \
+             py.detach(|| {{\n\
+         {batch_loop}    \
              }});\n    \
              {ret}\n\
          }}\n",
@@ -673,7 +745,7 @@ fn binding_rs(binding: &Binding, dof: usize) -> String {
     text
 }
 
-fn lib_rs(meta: &ModuleMeta) -> String {
+fn lib_rs(meta: &ModuleMeta, lanes: bool) -> String {
     let dof = meta.joint_names.len();
     let module = python_module_name(meta);
     let mut text = format!(
@@ -687,9 +759,12 @@ fn lib_rs(meta: &ModuleMeta) -> String {
         version = env!("CARGO_PKG_VERSION"),
     );
     text.push_str(LIB_PRELUDE);
+    if lanes {
+        text.push_str("\n#[allow(dead_code)]\nmod lanes;\n");
+    }
     text.push('\n');
     for binding in BINDINGS {
-        text.push_str(&binding_rs(binding, dof));
+        text.push_str(&binding_rs(binding, dof, lanes));
     }
     let _ = writeln!(
         text,
@@ -878,7 +953,17 @@ pub fn emit_python_project(
     })?;
     write_file(&dir.join("pyproject.toml"), &pyproject_toml(meta))?;
     write_file(&dir.join("Cargo.toml"), &cargo_toml(meta))?;
-    write_file(&src.join("lib.rs"), &lib_rs(meta))?;
+    let lanes = lanes::lanes_rs(&module.code, env!("CARGO_PKG_VERSION"));
+    if let Some(text) = &lanes {
+        write_file(&src.join("lanes.rs"), text)?;
+    } else if src.join("lanes.rs").exists() {
+        let path = src.join("lanes.rs");
+        std::fs::remove_file(&path).map_err(|source| EmitError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+    }
+    write_file(&src.join("lib.rs"), &lib_rs(meta, lanes.is_some()))?;
     write_file(&src.join("model.rs"), &module.code)?;
     write_file(
         &dir.join(format!("{}.pyi", python_module_name(meta))),

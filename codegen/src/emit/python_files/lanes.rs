@@ -1,0 +1,481 @@
+//! The generated `terms` function rewritten to evaluate [`LANES`] states at once, one per
+//! SIMD lane, for the Python module's batch calls (`src/lanes.rs` of the project).
+//!
+//! The generated module is straight-line code over `f64`: `let` bindings of `+ - * /`,
+//! negation, literals and `q[i].sin_cos()`, then assignments to `out.<field>[..]`. The
+//! same text over a `Lanes` type (a `[f64; LANES]` with element-wise operators) computes
+//! LANES states at once. Every lane performs exactly the scalar operations in the same
+//! order (IEEE `+ - * /` are correctly rounded whatever the vector width, and Rust never
+//! contracts them into FMAs), and `sin_cos` is a polynomial made of such operations, so a
+//! lane's result depends on its own state only and is the same in every lane, with or
+//! without AVX2. The Python module's single `terms` call runs this kernel too, so a batch
+//! row equals the single call bit for bit. Compiled with AVX2 enabled (chosen at run
+//! time), four lanes are one `ymm` register.
+//!
+//! The rewrite accepts only the statements listed above; on anything else (for example
+//! a body split into parts with a scratch array) it returns `None` and the batch uses
+//! the scalar kernel.
+
+/// States per lane-kernel call.
+pub(super) const LANES: usize = 4;
+
+/// The first line of the generated `terms` function.
+const TERMS_HEADER: &str =
+    "pub fn terms(q: &[f64; DOF], dq: &[f64; DOF], out: &mut robot_model::Terms<DOF>) {";
+
+/// Identifiers the rewritten statements may contain besides `x<digits>`.
+const KNOWN_IDENTIFIERS: &[&str] = &[
+    "let",
+    "q",
+    "dq",
+    "out",
+    "sin_cos",
+    "position",
+    "rotation",
+    "jacobian",
+    "jacobian_dot_qdot",
+    "mass_matrix",
+    "coriolis",
+    "gravity",
+];
+
+/// Whether `text` consists only of tokens the `Lanes` rewrite supports.
+fn tokens_supported(text: &str) -> bool {
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        let c = bytes[i];
+        if c.is_ascii_alphabetic() || c == b'_' {
+            let start = i;
+            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
+                i += 1;
+            }
+            let word = &text[start..i];
+            let numbered = word
+                .strip_prefix('x')
+                .is_some_and(|n| !n.is_empty() && n.bytes().all(|d| d.is_ascii_digit()));
+            if !numbered && !KNOWN_IDENTIFIERS.contains(&word) {
+                return false;
+            }
+            if word == "sin_cos" && (start == 0 || bytes[start - 1] != b'.') {
+                return false;
+            }
+        } else if c.is_ascii_digit() {
+            // A literal: digits, '.', an exponent with an optional sign.
+            while i < bytes.len() {
+                let d = bytes[i];
+                let exponent_sign = (d == b'-' || d == b'+') && matches!(bytes[i - 1], b'e' | b'E');
+                if d.is_ascii_digit() || matches!(d, b'.' | b'e' | b'E') || exponent_sign {
+                    i += 1;
+                } else {
+                    break;
+                }
+            }
+        } else if c == b'.' {
+            // Only as `.sin_cos()` or in `out.<field>`.
+            if !text[i..].starts_with(".sin_cos()") && !text[..i].ends_with("out") {
+                return false;
+            }
+            i += 1;
+        } else if matches!(
+            c,
+            b' ' | b'+' | b'-' | b'*' | b'/' | b'(' | b')' | b'[' | b']' | b',' | b'=' | b';'
+        ) {
+            i += 1;
+        } else {
+            return false;
+        }
+    }
+    true
+}
+
+/// One statement of the body over `Lanes`, or `None` if it is not supported.
+fn rewrite_statement(text: &str) -> Option<String> {
+    if !tokens_supported(text) {
+        return None;
+    }
+    if text.starts_with("let ") {
+        return Some(text.to_owned());
+    }
+    let rest = text.strip_prefix("out.")?;
+    let (place, value) = rest.split_once(" = ")?;
+    let value = value.strip_suffix(';')?;
+    if place.contains('=') || place.contains(' ') {
+        return None;
+    }
+    Some(format!("out.{place} = Lanes::from({value});"))
+}
+
+/// The body of the function starting with line `header` in `code`, rewritten over
+/// `Lanes`; `None` if the function is missing or has an unsupported statement.
+fn lanes_body(code: &str, header: &str) -> Option<String> {
+    let mut lines = code.lines();
+    lines.find(|line| *line == header)?;
+    let mut body = String::new();
+    let mut statement = String::new();
+    for line in lines {
+        let trimmed = line.trim();
+        if line == "}" {
+            return statement.is_empty().then_some(body);
+        }
+        if statement.is_empty() && (trimmed.is_empty() || trimmed.starts_with("//")) {
+            body.push_str(line);
+            body.push('\n');
+            continue;
+        }
+        if !statement.is_empty() {
+            statement.push(' ');
+        }
+        statement.push_str(trimmed);
+        if trimmed.ends_with(';') {
+            let rewritten = rewrite_statement(&std::mem::take(&mut statement))?;
+            body.push_str("    ");
+            body.push_str(&rewritten);
+            body.push('\n');
+        }
+    }
+    None
+}
+
+/// The fixed part of `src/lanes.rs`: the `Lanes` type, its operators and `LaneTerms`.
+const LANES_PRELUDE: &str = r#"#![allow(clippy::all, unused_parens)]
+
+use crate::model::DOF;
+
+/// States per call of [`terms`].
+pub const LANES: usize = __LANES__;
+
+/// One `f64` per state (L states): every operator acts lane by lane.
+#[derive(Clone, Copy)]
+#[repr(transparent)]
+pub struct Lanes<const L: usize>([f64; L]);
+
+impl<const L: usize> From<f64> for Lanes<L> {
+    #[inline(always)]
+    fn from(value: f64) -> Self {
+        Lanes([value; L])
+    }
+}
+
+/// 4/π, and π/4 in three parts (Cody–Waite; y·PI_4_A is exact for the y used here).
+const FOUR_OVER_PI: f64 = 1.273_239_544_735_162_7;
+const PI_4_A: f64 = 7.853_981_256_484_985e-1;
+const PI_4_B: f64 = 3.774_894_707_930_798e-8;
+const PI_4_C: f64 = 2.695_151_429_079_06e-15;
+/// Minimax polynomials of sin and cos on [−π/4, π/4] (Cephes `sin.c`).
+const SIN_POLY: [f64; 6] = [
+    1.589_623_015_765_465_7e-10,
+    -2.505_074_776_285_780_7e-8,
+    2.755_731_362_138_572_4e-6,
+    -1.984_126_982_958_953_9e-4,
+    8.333_333_333_322_118e-3,
+    -1.666_666_666_666_663e-1,
+];
+const COS_POLY: [f64; 6] = [
+    -1.135_853_652_138_768_2e-11,
+    2.087_570_084_197_473e-9,
+    -2.755_731_417_929_674e-7,
+    2.480_158_728_885_170_4e-5,
+    -1.388_888_888_887_305_6e-3,
+    4.166_666_666_666_659e-2,
+];
+/// Beyond this |x| the lane takes the scalar `f64::sin_cos` instead.
+const SIN_COS_LIMIT: f64 = 1.0e5;
+
+#[inline(always)]
+fn horner(z: f64, coefficients: &[f64; 6]) -> f64 {
+    let mut value = coefficients[0];
+    for c in &coefficients[1..] {
+        value = value * z + c;
+    }
+    value
+}
+
+/// ⌊v⌋ for 0 ≤ v < 2⁵¹ by rounding through 2⁵² (IEEE operations only, so it vectorises
+/// without SSE4.1's `roundpd`).
+#[inline(always)]
+fn floor_non_negative(v: f64) -> f64 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let nearest = (v + TWO_52) - TWO_52;
+    if nearest > v {
+        nearest - 1.0
+    } else {
+        nearest
+    }
+}
+
+impl<const L: usize> Lanes<L> {
+    /// `(sin, cos)` of every lane: Cody–Waite reduction to an octant and the Cephes
+    /// polynomials, ≤ 2.3e-16 absolute error for |x| ≤ 1e5 (else `f64::sin_cos`). The
+    /// same IEEE operations in every lane, so every lane's result depends on its own
+    /// input only, whatever the vector width.
+    #[inline(always)]
+    fn sin_cos(self) -> (Lanes<L>, Lanes<L>) {
+        let mut sin = [0.0; L];
+        let mut cos = [0.0; L];
+        for k in 0..L {
+            let x = self.0[k];
+            let a = x.abs().min(SIN_COS_LIMIT); // lanes beyond the limit are redone below
+            // x = (π/4)·2m + z, |z| ≤ π/4: m = ⌊(4a/π + 1)/2⌋; m mod 4 picks the octant pair.
+            let m = floor_non_negative((a * FOUR_OVER_PI + 1.0) * 0.5);
+            let quadrant = m - 4.0 * floor_non_negative(m * 0.25);
+            let y = 2.0 * m;
+            let z = ((a - y * PI_4_A) - y * PI_4_B) - y * PI_4_C;
+            let zz = z * z;
+            let sin_z = z + z * zz * horner(zz, &SIN_POLY);
+            let cos_z = 1.0 - 0.5 * zz + zz * zz * horner(zz, &COS_POLY);
+            let odd = quadrant == 1.0 || quadrant == 3.0;
+            let (s, c) = if odd { (cos_z, sin_z) } else { (sin_z, cos_z) };
+            let sin_sign = if (quadrant >= 2.0) != x.is_sign_negative() { -1.0 } else { 1.0 };
+            let cos_sign = if quadrant == 1.0 || quadrant == 2.0 { -1.0 } else { 1.0 };
+            sin[k] = s * sin_sign;
+            cos[k] = c * cos_sign;
+        }
+        if self.0.iter().any(|x| x.abs() > SIN_COS_LIMIT) {
+            for k in 0..L {
+                if self.0[k].abs() > SIN_COS_LIMIT {
+                    (sin[k], cos[k]) = self.0[k].sin_cos();
+                }
+            }
+        }
+        (Lanes(sin), Lanes(cos))
+    }
+}
+
+macro_rules! lane_operator {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<const L: usize> std::ops::$trait for Lanes<L> {
+            type Output = Lanes<L>;
+            #[inline(always)]
+            fn $method(self, rhs: Lanes<L>) -> Lanes<L> {
+                let mut out = [0.0; L];
+                for k in 0..L {
+                    out[k] = self.0[k] $op rhs.0[k];
+                }
+                Lanes(out)
+            }
+        }
+        impl<const L: usize> std::ops::$trait<f64> for Lanes<L> {
+            type Output = Lanes<L>;
+            #[inline(always)]
+            fn $method(self, rhs: f64) -> Lanes<L> {
+                let mut out = [0.0; L];
+                for k in 0..L {
+                    out[k] = self.0[k] $op rhs;
+                }
+                Lanes(out)
+            }
+        }
+        impl<const L: usize> std::ops::$trait<Lanes<L>> for f64 {
+            type Output = Lanes<L>;
+            #[inline(always)]
+            fn $method(self, rhs: Lanes<L>) -> Lanes<L> {
+                let mut out = [0.0; L];
+                for k in 0..L {
+                    out[k] = self $op rhs.0[k];
+                }
+                Lanes(out)
+            }
+        }
+    };
+}
+
+lane_operator!(Add, add, +);
+lane_operator!(Sub, sub, -);
+lane_operator!(Mul, mul, *);
+lane_operator!(Div, div, /);
+
+impl<const L: usize> std::ops::Neg for Lanes<L> {
+    type Output = Lanes<L>;
+    #[inline(always)]
+    fn neg(self) -> Lanes<L> {
+        let mut out = [0.0; L];
+        for k in 0..L {
+            out[k] = -self.0[k];
+        }
+        Lanes(out)
+    }
+}
+
+/// `robot_model::Terms` with a `Lanes` per element (the same field names, so the
+/// bindings read both the same way).
+pub struct LaneTerms<const L: usize> {
+    pub position: [Lanes<L>; 3],
+    pub rotation: [[Lanes<L>; 3]; 3],
+    pub jacobian: [[Lanes<L>; 6]; DOF],
+    pub jacobian_dot_qdot: [Lanes<L>; 6],
+    pub mass_matrix: [[Lanes<L>; DOF]; DOF],
+    pub coriolis: [Lanes<L>; DOF],
+    pub gravity: [Lanes<L>; DOF],
+}
+
+/// Copies lane `k` of a column-major `rows` × `cols` matrix (`cols` = 1: a vector) to
+/// `out`, row-major.
+#[inline]
+pub fn store_lane<const L: usize>(
+    source: &[Lanes<L>],
+    k: usize,
+    rows: usize,
+    cols: usize,
+    out: &mut [f64],
+) {
+    let out = &mut out[..rows * cols];
+    let source = &source[..rows * cols];
+    for row in 0..rows {
+        for col in 0..cols {
+            out[row * cols + col] = source[col * rows + row].0[k];
+        }
+    }
+}
+
+/// `terms` of L states, lane k from `q[k]`, `dq[k]`.
+#[inline(always)]
+fn terms_lanes<const L: usize>(q: &[[f64; DOF]; L], dq: &[[f64; DOF]; L]) -> LaneTerms<L> {
+    let q: [Lanes<L>; DOF] = std::array::from_fn(|i| Lanes(std::array::from_fn(|k| q[k][i])));
+    let dq: [Lanes<L>; DOF] = std::array::from_fn(|i| Lanes(std::array::from_fn(|k| dq[k][i])));
+    let zero = Lanes::from(0.0);
+    let mut lanes = LaneTerms {
+        position: [zero; 3],
+        rotation: [[zero; 3]; 3],
+        jacobian: [[zero; 6]; DOF],
+        jacobian_dot_qdot: [zero; 6],
+        mass_matrix: [[zero; DOF]; DOF],
+        coriolis: [zero; DOF],
+        gravity: [zero; DOF],
+    };
+    terms_body(&q, &dq, &mut lanes);
+    lanes
+}
+
+/// [`terms_lanes`] of LANES states compiled with AVX2, so that four lanes are one register.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn terms_lanes_avx2(
+    q: &[[f64; DOF]; LANES],
+    dq: &[[f64; DOF]; LANES],
+) -> LaneTerms<LANES> {
+    terms_lanes(q, dq)
+}
+
+/// The terms of `q[k]`, `dq[k]` in lane k, with AVX2 if the CPU has it: the operations
+/// of `model::terms` (sin/cos by the lane polynomial); each lane depends on its state only.
+pub fn terms(q: &[[f64; DOF]; LANES], dq: &[[f64; DOF]; LANES]) -> LaneTerms<LANES> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { terms_lanes_avx2(q, dq) };
+    }
+    terms_lanes(q, dq)
+}
+
+/// The terms of one state: the same operations as every lane of [`terms`], so the
+/// result equals any lane of a [`terms`] call on that state bit for bit.
+pub fn terms_one(q: &[f64; DOF], dq: &[f64; DOF]) -> robot_model::Terms<DOF> {
+    let lanes = terms_lanes::<1>(&[*q], &[*dq]);
+    let mut value = robot_model::Terms::<DOF>::default();
+    let lane = |x: &Lanes<1>| x.0[0];
+    value.position = lanes.position.map(|x| lane(&x));
+    value.rotation = lanes.rotation.map(|c| c.map(|x| lane(&x)));
+    value.jacobian = lanes.jacobian.map(|c| c.map(|x| lane(&x)));
+    value.jacobian_dot_qdot = lanes.jacobian_dot_qdot.map(|x| lane(&x));
+    value.mass_matrix = lanes.mass_matrix.map(|c| c.map(|x| lane(&x)));
+    value.coriolis = lanes.coriolis.map(|x| lane(&x));
+    value.gravity = lanes.gravity.map(|x| lane(&x));
+    value
+}
+"#;
+
+/// The text of `src/lanes.rs` for the emitted module `code`, or `None` if its `terms`
+/// function has a statement the rewrite does not support.
+pub(super) fn lanes_rs(code: &str, version: &str) -> Option<String> {
+    let body = lanes_body(code, TERMS_HEADER)?;
+    Some(format!(
+        "//! `terms` over {LANES} states at once, one per lane (generated by codegen {version}:\n\
+         //! do not edit, regenerate instead): the operations of `model::terms` in the same\n\
+         //! order, lane by lane, with sin/cos by a polynomial; each lane depends on its state only.\n\n\
+         {prelude}\n\
+         /// The body of `model::terms` over `Lanes`.\n\
+         #[inline(always)]\n\
+         fn terms_body<const L: usize>(\n    \
+             q: &[Lanes<L>; DOF],\n    \
+             dq: &[Lanes<L>; DOF],\n    \
+             out: &mut LaneTerms<L>,\n\
+         ) {{\n\
+         {body}}}\n",
+        prelude = LANES_PRELUDE.replace("__LANES__", &LANES.to_string()),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn supported_statements_are_rewritten() {
+        assert_eq!(
+            rewrite_statement("let (x0, x1) = q[0].sin_cos();").as_deref(),
+            Some("let (x0, x1) = q[0].sin_cos();")
+        );
+        assert_eq!(
+            rewrite_statement("out.jacobian[1][2] = -(x0 * x68 + 1.5e-3 * x67);").as_deref(),
+            Some("out.jacobian[1][2] = Lanes::from(-(x0 * x68 + 1.5e-3 * x67));")
+        );
+        assert_eq!(
+            rewrite_statement("out.position[0] = 0.0;").as_deref(),
+            Some("out.position[0] = Lanes::from(0.0);")
+        );
+    }
+
+    #[test]
+    fn unsupported_statements_are_refused() {
+        for text in [
+            "let x3 = x2.sqrt();",
+            "let x3 = scratch[4];",
+            "part_1(q, dq, &mut scratch);",
+            "let x3 = f64::NAN;",
+            "out.terms = x2;",
+            "let x3 = x2.mul_add(x1, x0);",
+        ] {
+            assert!(rewrite_statement(text).is_none(), "{text}");
+        }
+    }
+
+    #[test]
+    fn multi_line_statements_and_comments_pass() {
+        let code = format!(
+            "{TERMS_HEADER}\n    // Body 1.\n    let (x0, x1) = q[0].sin_cos();\n    let x2 = x0\n        * x1;\n    out.gravity[0] = x2\n        - 1.0;\n}}\n"
+        );
+        let body = lanes_body(&code, TERMS_HEADER).expect("supported");
+        assert!(body.contains("    // Body 1.\n"), "{body}");
+        assert!(body.contains("let x2 = x0 * x1;"), "{body}");
+        assert!(
+            body.contains("out.gravity[0] = Lanes::from(x2 - 1.0);"),
+            "{body}"
+        );
+        let split = format!("{TERMS_HEADER}\n    terms_part_0(q, dq, &mut scratch);\n}}\n");
+        assert!(lanes_body(&split, TERMS_HEADER).is_none());
+    }
+
+    #[test]
+    fn the_arm7_terms_are_rewritten_over_lanes() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/arm7.urdf");
+        let text = std::fs::read_to_string(path).expect("models/arm7.urdf is readable");
+        let generated = crate::generate::generate_module(&text, &crate::Options::default())
+            .expect("arm7 generates");
+        let lanes = lanes_rs(&generated.code, "test").expect("every statement is supported");
+        let lets = generated
+            .code
+            .lines()
+            .skip_while(|line| *line != TERMS_HEADER)
+            .take_while(|line| *line != "}")
+            .filter(|line| line.trim_start().starts_with("let "))
+            .count();
+        assert!(lets > 100, "{lets}");
+        let body = lanes.split("fn terms_body").nth(1).expect("the body is there");
+        assert_eq!(body.matches("\n    let ").count(), lets);
+        assert!(lanes.contains("out.mass_matrix[6][6] = Lanes::from("));
+    }
+}
