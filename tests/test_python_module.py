@@ -157,6 +157,44 @@ def test_batch_rows_do_not_depend_on_their_neighbours(robot):
         np.testing.assert_allclose(batch[key][2], getattr(reference, field), rtol=RTOL, atol=ATOL, err_msg=key)
 
 
+def test_batch_out_arrays_are_filled_in_place(robot):
+    """`out=` a previous result: the same arrays come back, holding what a fresh call returns."""
+    m = robot.module
+    fresh = m.terms_batch(robot.Q, robot.DQ)
+    out = m.terms_batch(robot.Q[::-1].copy(), robot.DQ)
+    again = m.terms_batch(robot.Q, robot.DQ, out=out)
+    assert set(again) == set(fresh)
+    for key in fresh:
+        assert again[key] is out[key]
+        assert np.array_equal(again[key], fresh[key]), key
+    jacobians = m.jacobian_batch(robot.Q)
+    assert m.jacobian_batch(robot.Q, out=np.zeros_like(jacobians)).tobytes() == jacobians.tobytes()
+    pose = m.forward_kinematics_batch(robot.Q)
+    filled = m.forward_kinematics_batch(robot.Q, out=tuple(np.zeros_like(a) for a in pose))
+    assert all(np.array_equal(a, b) for a, b in zip(filled, pose))
+
+
+def test_bad_batch_out_raises_value_error(robot):
+    m = robot.module
+    Q = robot.Q[:5]
+    good = m.terms_batch(Q, Q)
+    cases = [
+        ([], "out must be a dict of arrays"),
+        ({k: v for k, v in good.items() if k != "M"}, "out has no key 'M'"),
+        (dict(good, M=1), r"out\['M'\] must be a float64 NumPy array, got int"),
+        (dict(good, M=good["M"].astype(np.float32)), r"out\['M'\] has dtype float32"),
+        (dict(good, M=np.zeros((4,) + good["M"].shape[1:])), r"out\['M'\] has shape \(4,"),
+        (dict(good, J=np.zeros(good["J"].shape[:1] + good["J"].shape[:0:-1]).transpose(0, 2, 1)),
+         r"out\['J'\] must be C-contiguous"),
+        (dict(good, c=good["g"]), r"out\['g'\]: .*borrowed"),
+    ]
+    for out, message in cases:
+        with pytest.raises(ValueError, match=message):
+            m.terms_batch(Q, Q, out=out)
+    with pytest.raises(ValueError, match="out must be a tuple of 2 arrays"):
+        m.forward_kinematics_batch(Q, out=good["pos"])
+
+
 def test_empty_batch_has_the_right_shapes(robot):
     n = robot.module.DOF
     empty = np.zeros((0, n))

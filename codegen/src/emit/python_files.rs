@@ -417,6 +417,62 @@ fn states(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; DOF]>> {
     Ok(out)
 }
 
+/// The name of `value`'s type, for messages.
+fn type_name(value: &Bound<'_, PyAny>) -> String {
+    value
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".to_owned())
+}
+
+/// `out[key]` of a batch call's `out` dict, else a ValueError.
+fn out_item<'py>(out: &Bound<'py, PyAny>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+    let dict = out.cast::<PyDict>().map_err(|_| {
+        value_error(format!(
+            "out must be a dict of arrays (as the function returns), got {}",
+            type_name(out)
+        ))
+    })?;
+    dict.get_item(key)?
+        .ok_or_else(|| value_error(format!("out has no key '{key}'")))
+}
+
+/// `out[index]` of a batch call's `out` tuple of `len` arrays, else a ValueError.
+fn out_index<'py>(out: &Bound<'py, PyAny>, index: usize, len: usize) -> PyResult<Bound<'py, PyAny>> {
+    let tuple = out.cast::<PyTuple>().map_err(|_| {
+        value_error(format!("out must be a tuple of {len} arrays, got {}", type_name(out)))
+    })?;
+    if tuple.len() != len {
+        return Err(value_error(format!(
+            "out has {} items, expected a tuple of {len} arrays",
+            tuple.len()
+        )));
+    }
+    tuple.get_item(index)
+}
+
+/// `item` as a C-contiguous float64 array of exactly `shape` to write a batch result
+/// into, else a ValueError naming `name`.
+fn out_array<'py>(
+    item: Bound<'py, PyAny>,
+    name: &str,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let array = float64_array(name, &item, shape.len())?.clone();
+    if array.shape() != shape {
+        return Err(value_error(format!(
+            "{name} has shape {}, expected {}",
+            shape_text(array.shape()),
+            shape_text(shape)
+        )));
+    }
+    if !array.is_c_contiguous() {
+        return Err(value_error(format!("{name} must be C-contiguous")));
+    }
+    Ok(array)
+}
+
 /// Copies a column-major `rows` × `cols` matrix (`cols` = 1: a vector) to `out`, row-major.
 #[inline]
 fn store(source: &[f64], rows: usize, cols: usize, out: &mut [f64]) {
@@ -538,6 +594,13 @@ fn docstring(binding: &Binding, dof: usize, batch: bool) -> String {
             output.key,
             shape_python(output.shape, dof, batch),
             output.doc
+        );
+    }
+    if batch {
+        text.push_str(
+            "out: optional, a result of an earlier call with the same B: its arrays are\n\
+             filled in place and returned (no new memory; do not touch them from another\n\
+             thread during the call).\n",
         );
     }
     text.push_str("Raises ValueError on a wrong shape or dtype or a non-finite value.");
@@ -671,22 +734,41 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
     let mut allocations = String::new();
     let mut stores = String::new();
     let mut lane_stores = String::new();
+    let mut drops = String::new();
     let mut arrays = Vec::new();
     for (k, output) in binding.outputs.iter().enumerate() {
         let dims: Vec<String> = output.shape.iter().map(|d| d.rust()).collect();
         let (rows, cols) = rows_cols(output.shape);
         let _ = writeln!(
             allocations,
-            "    // SAFETY: uninitialised until the batch loop writes all of its B·size_{k}\n    \
-             // elements (row b of every output for every b); not handed out before.\n    \
-             let array_{k} = unsafe {{\n        \
-                 PyArrayDyn::<f64>::new(py, numpy::ndarray::IxDyn(&[q.len(), {dims}]), false)\n    \
+            "    let array_{k} = match out {{\n        \
+                 // SAFETY: uninitialised until the batch loop writes all of its B·size_{k}\n        \
+                 // elements (row b of every output for every b); not handed out before.\n        \
+                 None => unsafe {{\n            \
+                     PyArrayDyn::<f64>::new(py, numpy::ndarray::IxDyn(&[q.len(), {dims}]), false)\n        \
+                 }},\n        \
+                 Some(out) => out_array({item}, {label:?}, &[q.len(), {dims}])?,\n    \
              }};\n    \
-             // SAFETY: created just above; handed to Python only after the batch loop.\n    \
-             let data_{k} = unsafe {{ data_of(&array_{k}) }}?;\n    \
+             let mut guard_{k} = array_{k}\n        \
+                 .try_readwrite()\n        \
+                 .map_err(|e| value_error(format!(\"{label}: {{e}}\")))?;\n    \
+             let data_{k} = guard_{k}\n        \
+                 .as_slice_mut()\n        \
+                 .map_err(|e| value_error(format!(\"{label}: {{e}}\")))?;\n    \
              let size_{k} = {rows} * {cols};",
-            dims = dims.join(", ")
+            dims = dims.join(", "),
+            item = match binding.returns {
+                Returns::Array => "out.clone()".to_owned(),
+                Returns::Tuple => format!("out_index(out, {k}, {})?", binding.outputs.len()),
+                Returns::Dict => format!("out_item(out, {:?})?", output.key),
+            },
+            label = match binding.returns {
+                Returns::Array => "out".to_owned(),
+                Returns::Tuple => format!("out[{k}]"),
+                Returns::Dict => format!("out['{}']", output.key),
+            },
         );
+        let _ = write!(drops, "drop(guard_{k});\n    ");
         let _ = writeln!(
             stores,
             "            let range = b * size_{k}..(b + 1) * size_{k};\n            \
@@ -730,17 +812,22 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
     let _ = writeln!(
         text,
         "{doc}#[pyfunction]\n\
-         #[pyo3(name = \"{name}_batch\")]\n\
-         fn {name}_batch<'py>(py: Python<'py>, {batch_params}) -> PyResult<Bound<'py, PyAny>> {{\n    \
+         #[pyo3(name = \"{name}_batch\", signature = ({signature}, out = None))]\n\
+         fn {name}_batch<'py>(\n    \
+             py: Python<'py>,\n    \
+             {batch_params},\n    \
+             out: Option<&Bound<'py, PyAny>>,\n\
+         ) -> PyResult<Bound<'py, PyAny>> {{\n    \
              {batch_reads}\n\
          {allocations}    \
              py.detach(|| {{\n\
          {batch_loop}    \
              }});\n    \
-             {ret}\n\
+             {drops}{ret}\n\
          }}\n",
         doc = rust_doc(&docstring(binding, dof, true)),
         ret = return_expression(binding, &arrays),
+        signature = if binding.needs_dq { "q, dq" } else { "q" },
     );
     text
 }
@@ -825,7 +912,7 @@ fn pyi(meta: &ModuleMeta) -> String {
         "# Generated by codegen {version}: do not edit, regenerate instead.\n\
          \"\"\"Kinematics and dynamics of robot {robot:?} ({dof} joints), generated from its URDF.\"\"\"\n\
          \n\
-         from typing import Dict, Sequence, Tuple, Union\n\
+         from typing import Dict, Optional, Sequence, Tuple, Union\n\
          \n\
          import numpy as np\n\
          import numpy.typing as npt\n\
@@ -851,6 +938,7 @@ fn pyi(meta: &ModuleMeta) -> String {
             ("q: State", "Q: Array")
         };
         let ret = stub_return(binding);
+        let batch = format!("{batch}, out: Optional[{ret}] = None");
         let _ = write!(
             text,
             "\ndef {name}({single}) -> {ret}:\n{doc}    ...\n\

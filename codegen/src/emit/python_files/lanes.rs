@@ -474,7 +474,10 @@ mod tests {
             .filter(|line| line.trim_start().starts_with("let "))
             .count();
         assert!(lets > 100, "{lets}");
-        let body = lanes.split("fn terms_body").nth(1).expect("the body is there");
+        let body = lanes
+            .split("fn terms_body")
+            .nth(1)
+            .expect("the body is there");
         assert_eq!(body.matches("\n    let ").count(), lets);
         assert!(lanes.contains("out.mass_matrix[6][6] = Lanes::from("));
     }
