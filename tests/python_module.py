@@ -33,15 +33,16 @@ def _run(command: list[str], env: dict[str, str] | None = None) -> None:
         )
 
 
-def generate_project(urdf: Path, name: str, base: str | None, tip: str | None) -> Path:
-    """`codegen generate URDF … --name NAME --python DIR`; returns DIR."""
+def generate_project(urdf: Path, name: str, base: str | None, tip: str | None,
+                     extra: tuple[str, ...] = ()) -> Path:
+    """`codegen generate URDF … --name NAME --python DIR [EXTRA…]`; returns DIR."""
     project = PROJECTS_DIR / name
     command = ["cargo", "run", "--quiet", "--release", "-p", "codegen", "--", "generate", str(urdf)]
     if base:
         command += ["--base", base]
     if tip:
         command += ["--tip", tip]
-    command += ["--name", name, "--python", str(project), "--quiet"]
+    command += ["--name", name, "--python", str(project), "--quiet", *extra]
     _run(command)
     return project
 
@@ -60,6 +61,8 @@ def install_and_import(project: Path, name: str) -> ModuleType:
     return importlib.import_module(module_name)
 
 
-def build_module(urdf: Path, name: str, base: str | None = None, tip: str | None = None) -> ModuleType:
-    """Generate, build, install and import the Python module of one chain."""
-    return install_and_import(generate_project(urdf, name, base, tip), name)
+def build_module(urdf: Path, name: str, base: str | None = None, tip: str | None = None,
+                 extra: tuple[str, ...] = ()) -> ModuleType:
+    """Generate, build, install and import the Python module of one chain (or, with no tip
+    and `--frame` options in `extra`, of a whole tree)."""
+    return install_and_import(generate_project(urdf, name, base, tip, extra), name)

@@ -19,7 +19,8 @@ import pytest
 
 from pinocchio_oracle import PinocchioChain
 from python_module import build_module
-from robot_catalog import CHAINS
+from pinocchio_oracle import PinocchioTree
+from robot_catalog import CHAINS, TREES
 from tracking_metrics import report
 
 STATES = 100
@@ -43,11 +44,39 @@ class Module:
         self.states = [self.oracle.random_state(rng) for _ in range(STATES)]
         self.Q = np.array([q for q, _ in self.states])
         self.DQ = np.array([dq for _, dq in self.states])
+        self.DDQ = rng.uniform(-5.0, 5.0, self.Q.shape)
+
+
+class TreeModule:
+    """The generated Python module of a whole tree with several task frames (snap
+    tolerance 0, as tests/test_pinocchio_tree_agreement.py), its oracle and states."""
+
+    def __init__(self, case):
+        self.name = case.name
+        urdf = case.urdf()
+        extra = ["--snap-tolerance", "0"]
+        for frame in case.frames:
+            extra += ["--frame", frame]
+        self.module = build_module(urdf, case.name, case.base, None, tuple(extra))
+        self.oracle = PinocchioTree(urdf, case.resolved_base(), list(case.frames), list(self.module.JOINT_NAMES))
+        rng = np.random.default_rng(zlib.crc32(("python" + case.name).encode()))
+        self.states = [self.oracle.random_state(rng) for _ in range(STATES)]
+        self.Q = np.array([q for q, _ in self.states])
+        self.DQ = np.array([dq for _, dq in self.states])
+        self.DDQ = rng.uniform(-5.0, 5.0, self.Q.shape)
 
 
 @pytest.fixture(scope="module", params=PYTHON_CHAINS, ids=lambda case: case.name)
 def robot(request) -> Module:
     return Module(request.param)
+
+
+PYTHON_TREES = [case for case in TREES if case.name == "tiago_tree"]
+
+
+@pytest.fixture(scope="module", params=PYTHON_TREES, ids=lambda case: case.name)
+def tree(request) -> TreeModule:
+    return TreeModule(request.param)
 
 
 def scaled_error(ours: np.ndarray, reference: np.ndarray) -> float:
@@ -112,10 +141,17 @@ def test_terms_accepts_sequences_and_strided_arrays(robot):
             np.testing.assert_array_equal(got[key], expected[key])
 
 
-def single_results(module, function: str, q, dq):
+TAKES_DQ = ("terms", "jacobian_derivative", "jacobian_dot_qdot", "coriolis", "frames_terms")
+TAKES_THREE = ("inverse_dynamics", "forward_dynamics")
+
+
+def single_results(module, function: str, q, dq, x=None):
     """One single call, normalised to a dict of arrays."""
-    takes_dq = function in ("terms", "jacobian_derivative", "jacobian_dot_qdot", "coriolis")
-    result = getattr(module, function)(q, dq) if takes_dq else getattr(module, function)(q)
+    takes_dq = function in TAKES_DQ
+    if function in TAKES_THREE:
+        result = getattr(module, function)(q, dq, x)
+    else:
+        result = getattr(module, function)(q, dq) if takes_dq else getattr(module, function)(q)
     if isinstance(result, dict):
         return result, takes_dq
     if isinstance(result, tuple):
@@ -123,20 +159,113 @@ def single_results(module, function: str, q, dq):
     return {0: result}, takes_dq
 
 
-@pytest.mark.parametrize("function", ["terms", "forward_kinematics", "jacobian", "jacobian_derivative",
-                                      "jacobian_dot_qdot", "mass_matrix", "coriolis", "gravity"])
-def test_batch_equals_single_calls_bit_for_bit(robot, function):
-    m = robot.module
-    singles = [single_results(m, function, q, dq)[0] for q, dq in robot.states]
-    _, takes_dq = single_results(m, function, *robot.states[0])
-    batch = getattr(m, f"{function}_batch")(robot.Q, robot.DQ) if takes_dq \
-        else getattr(m, f"{function}_batch")(robot.Q)
+FUNCTIONS = ["terms", "forward_kinematics", "jacobian", "jacobian_derivative", "jacobian_dot_qdot",
+             "mass_matrix", "coriolis", "gravity", "inverse_dynamics", "forward_dynamics", "frames_terms",
+             "frames_forward_kinematics", "frames_jacobian"]
+
+
+def assert_batch_equals_single_calls(m, function: str, Q, DQ, X) -> None:
+    singles = [single_results(m, function, q, dq, x)[0] for q, dq, x in zip(Q, DQ, X)]
+    if function in TAKES_THREE:
+        batch = getattr(m, f"{function}_batch")(Q, DQ, X)
+    elif function in TAKES_DQ:
+        batch = getattr(m, f"{function}_batch")(Q, DQ)
+    else:
+        batch = getattr(m, f"{function}_batch")(Q)
     batch = batch if isinstance(batch, dict) else dict(enumerate(batch)) if isinstance(batch, tuple) else {0: batch}
     assert set(batch) == set(singles[0])
     for key, stacked in batch.items():
-        assert stacked.shape == (len(robot.states),) + singles[0][key].shape
+        assert stacked.shape == (len(Q),) + singles[0][key].shape
         for b, single in enumerate(singles):
             assert np.array_equal(stacked[b], single[key]), f"{function}[{key!r}] row {b}"
+
+
+@pytest.mark.parametrize("function", FUNCTIONS)
+def test_batch_equals_single_calls_bit_for_bit(robot, function):
+    assert_batch_equals_single_calls(robot.module, function, robot.Q, robot.DQ, robot.DDQ)
+
+
+def test_dynamics_agree_with_pinocchio(robot):
+    """inverse_dynamics vs rnea elementwise; forward_dynamics vs aba norm-wise (at the τ that
+    rnea gives for q̈ ∈ [−5, 5]), max|ours − aba| ≤ 1e-9·max(1, max|aba|)."""
+    m = robot.module
+    worst = {"inverse_dynamics": 0.0, "forward_dynamics (norm-wise)": 0.0}
+    for (q, dq), ddq in zip(robot.states, robot.DDQ):
+        reference = robot.oracle.inverse_dynamics(q, dq, ddq)
+        ours = m.inverse_dynamics(q, dq, ddq)
+        np.testing.assert_allclose(ours, reference, rtol=RTOL, atol=ATOL, err_msg="inverse_dynamics")
+        worst["inverse_dynamics"] = max(worst["inverse_dynamics"], scaled_error(ours, reference))
+        ddq_fd = m.forward_dynamics(q, dq, reference)
+        expected = robot.oracle.forward_dynamics(q, dq, reference)
+        error = float(np.max(np.abs(ddq_fd - expected)) / max(1.0, np.max(np.abs(expected))))
+        assert error <= RTOL, f"forward dynamics vs aba: {error:.3g}"
+        worst["forward_dynamics (norm-wise)"] = max(worst["forward_dynamics (norm-wise)"], error)
+    for key, value in worst.items():
+        report("python module vs pinocchio", robot.name, term=key, worst_scaled_error=value,
+               states=len(robot.states))
+
+
+def test_frames_terms_of_a_chain_are_its_terms(robot):
+    """A chain's only frame is its tip: frames_terms holds terms' arrays with a frame axis."""
+    m = robot.module
+    assert m.FRAMES == 1 and len(m.FRAME_NAMES) == 1
+    q, dq = robot.states[3]
+    single, frames = m.terms(q, dq), m.frames_terms(q, dq)
+    for key in ("M", "c", "g"):
+        np.testing.assert_allclose(frames[key], single[key], rtol=1e-14, atol=1e-14)
+    for key in ("J", "jdqd", "pos", "rot"):
+        np.testing.assert_allclose(frames[key][0], single[key], rtol=1e-14, atol=1e-14)
+
+
+def test_tree_module_describes_the_tree(tree):
+    m = tree.module
+    assert m.DOF == tree.oracle.dof > 6
+    assert m.FRAMES == len(tree.oracle.frame_ids) == len(m.FRAME_NAMES) > 1
+    assert len(m.JOINT_PARENTS) == m.DOF and m.JOINT_PARENTS[0] == -1
+
+
+def test_tree_frames_agree_with_pinocchio(tree):
+    """Every frame's pose, J, J̇q̇ and M, c, g of frames_terms, the per-frame single functions,
+    inverse dynamics vs rnea and forward dynamics vs aba, on 100 random states."""
+    m = tree.module
+    worst: dict[str, float] = {}
+
+    def check(key, ours, expected):
+        assert ours.shape == expected.shape, key
+        np.testing.assert_allclose(ours, expected, rtol=RTOL, atol=ATOL, err_msg=key)
+        worst[key] = max(worst.get(key, 0.0), scaled_error(ours, expected))
+
+    for (q, dq), ddq in zip(tree.states, tree.DDQ):
+        references = tree.oracle.frame_terms(q, dq)
+        ours = m.frames_terms(q, dq)
+        positions, rotations = m.frames_forward_kinematics(q)
+        jacobians = m.frames_jacobian(q)
+        for f, reference in enumerate(references):
+            check("pos", ours["pos"][f], reference.position)
+            check("rot", ours["rot"][f], reference.rotation)
+            check("J", ours["J"][f], reference.jacobian)
+            check("jdqd", ours["jdqd"][f], reference.jacobian_dot_qdot)
+            np.testing.assert_array_equal(positions[f], ours["pos"][f])
+            np.testing.assert_array_equal(rotations[f], ours["rot"][f])
+            np.testing.assert_allclose(jacobians[f], reference.jacobian, rtol=RTOL, atol=ATOL)
+        check("M", ours["M"], references[0].mass_matrix)
+        check("c", ours["c"], references[0].coriolis)
+        check("g", ours["g"], references[0].gravity)
+        check("inverse_dynamics", m.inverse_dynamics(q, dq, ddq), tree.oracle.inverse_dynamics(q, dq, ddq))
+        tau = tree.oracle.inverse_dynamics(q, dq, ddq[::-1].copy())
+        ddq_fd, expected = m.forward_dynamics(q, dq, tau), tree.oracle.forward_dynamics(q, dq, tau)
+        error = float(np.max(np.abs(ddq_fd - expected)) / max(1.0, np.max(np.abs(expected))))
+        assert error <= RTOL, f"forward dynamics vs aba: {error:.3g}"
+        worst["forward_dynamics (norm-wise)"] = max(worst.get("forward_dynamics (norm-wise)", 0.0), error)
+    for key, value in worst.items():
+        report("python module vs pinocchio (tree)", tree.name, term=key, worst_scaled_error=value,
+               states=len(tree.states))
+
+
+@pytest.mark.parametrize("function", ["frames_terms", "frames_forward_kinematics", "frames_jacobian",
+                                      "inverse_dynamics", "forward_dynamics", "terms"])
+def test_tree_batch_equals_single_calls_bit_for_bit(tree, function):
+    assert_batch_equals_single_calls(tree.module, function, tree.Q, tree.DQ, tree.DDQ)
 
 
 def test_batch_rows_do_not_depend_on_their_neighbours(robot):

@@ -27,6 +27,8 @@ enum Dim {
     Fixed(usize),
     /// The number of joints N.
     Dof,
+    /// The number of task frames F (a leading axis: one block per frame).
+    Frames,
 }
 
 impl Dim {
@@ -35,14 +37,16 @@ impl Dim {
         match self {
             Dim::Fixed(n) => n.to_string(),
             Dim::Dof => "DOF".to_owned(),
+            Dim::Frames => "model::FRAMES".to_owned(),
         }
     }
 
     /// The size for a robot of `dof` joints.
-    fn size(self, dof: usize) -> usize {
+    fn size(self, dof: usize, frames: usize) -> usize {
         match self {
             Dim::Fixed(n) => n,
             Dim::Dof => dof,
+            Dim::Frames => frames,
         }
     }
 }
@@ -80,6 +84,9 @@ struct Binding {
     doc: &'static str,
     /// Whether it takes q̇ besides q.
     needs_dq: bool,
+    /// A third joint-space input after q and q̇ (`ddq` for inverse dynamics, `tau` for
+    /// forward dynamics), called `x` in the kernel's call.
+    third: Option<&'static str>,
     /// Rust type of the value the generated function fills.
     value_type: &'static str,
     /// Rust expression of that value before the call.
@@ -138,12 +145,50 @@ const GRAVITY: Output = Output {
     doc: "gravity torques g(q)",
 };
 
+const FRAME_POSITIONS: Output = Output {
+    key: "pos",
+    source: "value.positions.as_flattened()",
+    shape: &[Dim::Frames, Dim::Fixed(3)],
+    doc: "position of every task frame (FRAME_NAMES order) in the base frame [m]",
+};
+const FRAME_ROTATIONS: Output = Output {
+    key: "rot",
+    source: "value.rotations.as_flattened().as_flattened()",
+    shape: &[Dim::Frames, Dim::Fixed(3), Dim::Fixed(3)],
+    doc: "rotation of every task frame, frame to base",
+};
+const FRAME_JACOBIANS: Output = Output {
+    key: "J",
+    source: "value.jacobians.as_flattened().as_flattened()",
+    shape: &[Dim::Frames, Dim::Fixed(6), Dim::Dof],
+    doc: "geometric Jacobian of every task frame (zero columns off its branch)",
+};
+const FRAME_JACOBIAN_DOT_QDOT: Output = Output {
+    key: "jdqd",
+    source: "value.jacobian_dot_qdot.as_flattened()",
+    shape: &[Dim::Frames, Dim::Fixed(6)],
+    doc: "J̇q̇ of every task frame, its classical acceleration at q̈ = 0",
+};
+const TORQUES: Output = Output {
+    key: "tau",
+    source: "&value.joints",
+    shape: &[Dim::Dof],
+    doc: "joint torques τ = M(q) q̈ + c(q, q̇) + g(q)",
+};
+const ACCELERATIONS: Output = Output {
+    key: "ddq",
+    source: "&value.joints",
+    shape: &[Dim::Dof],
+    doc: "joint accelerations q̈ = M(q)⁻¹ (τ − c(q, q̇) − g(q))",
+};
+
 /// Every generated function the Python module exposes.
 const BINDINGS: &[Binding] = &[
     Binding {
         name: "terms",
         doc: "Every term at (q, q̇) in one fused call: a dict of separate arrays.",
         needs_dq: true,
+        third: None,
         value_type: "robot_model::Terms<DOF>",
         value_init: "robot_model::Terms::<DOF>::default()",
         call: "model::terms(q, dq, &mut value)",
@@ -163,6 +208,7 @@ const BINDINGS: &[Binding] = &[
         name: "forward_kinematics",
         doc: "Tip pose at q: (position, rotation).",
         needs_dq: false,
+        third: None,
         value_type: "robot_model::Pose",
         value_init: "robot_model::Pose::default()",
         call: "model::forward_kinematics(q, &mut value)",
@@ -174,6 +220,7 @@ const BINDINGS: &[Binding] = &[
         name: "jacobian",
         doc: "Geometric Jacobian J(q) (6 × N, base frame, linear rows first).",
         needs_dq: false,
+        third: None,
         value_type: "Jacobian",
         value_init: "Jacobian { jacobian: [[0.0; 6]; DOF] }",
         call: "model::jacobian(q, &mut value.jacobian)",
@@ -185,6 +232,7 @@ const BINDINGS: &[Binding] = &[
         name: "jacobian_derivative",
         doc: "Time derivative J̇(q, q̇) of the Jacobian (6 × N).",
         needs_dq: true,
+        third: None,
         value_type: "Jacobian",
         value_init: "Jacobian { jacobian: [[0.0; 6]; DOF] }",
         call: "model::jacobian_derivative(q, dq, &mut value.jacobian)",
@@ -200,6 +248,7 @@ const BINDINGS: &[Binding] = &[
         name: "jacobian_dot_qdot",
         doc: "J̇(q, q̇) q̇: the tip's classical acceleration at q̈ = 0 (6).",
         needs_dq: true,
+        third: None,
         value_type: "Twist",
         value_init: "Twist { jacobian_dot_qdot: [0.0; 6] }",
         call: "model::jacobian_dot_qdot(q, dq, &mut value.jacobian_dot_qdot)",
@@ -211,6 +260,7 @@ const BINDINGS: &[Binding] = &[
         name: "mass_matrix",
         doc: "Joint-space mass matrix M(q) (N × N).",
         needs_dq: false,
+        third: None,
         value_type: "Torques",
         value_init: "Torques::default()",
         call: "model::mass_matrix(q, &mut value.mass_matrix)",
@@ -222,6 +272,7 @@ const BINDINGS: &[Binding] = &[
         name: "coriolis",
         doc: "Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇ (N).",
         needs_dq: true,
+        third: None,
         value_type: "Torques",
         value_init: "Torques::default()",
         call: "model::coriolis(q, dq, &mut value.coriolis)",
@@ -233,10 +284,79 @@ const BINDINGS: &[Binding] = &[
         name: "gravity",
         doc: "Gravity torques g(q) (N).",
         needs_dq: false,
+        third: None,
         value_type: "Torques",
         value_init: "Torques::default()",
         call: "model::gravity(q, &mut value.gravity)",
         outputs: &[GRAVITY],
+        returns: Returns::Array,
+        lanes: false,
+    },
+    Binding {
+        name: "inverse_dynamics",
+        doc: "Inverse dynamics τ = M(q) q̈ + c(q, q̇) + g(q) (recursive Newton–Euler) (N).",
+        needs_dq: true,
+        third: Some("ddq"),
+        value_type: "Joints",
+        value_init: "Joints { joints: [0.0; DOF] }",
+        call: "model::inverse_dynamics(q, dq, x, &mut value.joints)",
+        outputs: &[TORQUES],
+        returns: Returns::Array,
+        lanes: false,
+    },
+    Binding {
+        name: "forward_dynamics",
+        doc: "Forward dynamics q̈ = M(q)⁻¹ (τ − c(q, q̇) − g(q)) (sparse factorisation along the tree) (N).",
+        needs_dq: true,
+        third: Some("tau"),
+        value_type: "Joints",
+        value_init: "Joints { joints: [0.0; DOF] }",
+        call: "model::forward_dynamics(q, dq, x, &mut value.joints)",
+        outputs: &[ACCELERATIONS],
+        returns: Returns::Array,
+        lanes: false,
+    },
+    Binding {
+        name: "frames_terms",
+        doc: "Every task frame's pose, J and J̇q̇, and M, c, g, in one fused call: a dict of separate arrays.",
+        needs_dq: true,
+        third: None,
+        value_type: "FrameTerms",
+        value_init: "FrameTerms::default()",
+        call: "value.fill_from(q, dq)",
+        outputs: &[
+            MASS_MATRIX,
+            CORIOLIS,
+            GRAVITY,
+            FRAME_JACOBIANS,
+            FRAME_JACOBIAN_DOT_QDOT,
+            FRAME_POSITIONS,
+            FRAME_ROTATIONS,
+        ],
+        returns: Returns::Dict,
+        lanes: false,
+    },
+    Binding {
+        name: "frames_forward_kinematics",
+        doc: "Pose of every task frame at q: (positions (F, 3), rotations (F, 3, 3)).",
+        needs_dq: false,
+        third: None,
+        value_type: "FrameTerms",
+        value_init: "FrameTerms::default()",
+        call: "value.fill_poses_from(q)",
+        outputs: &[FRAME_POSITIONS, FRAME_ROTATIONS],
+        returns: Returns::Tuple,
+        lanes: false,
+    },
+    Binding {
+        name: "frames_jacobian",
+        doc: "Geometric Jacobian of every task frame (F × 6 × N).",
+        needs_dq: false,
+        third: None,
+        value_type: "FrameTerms",
+        value_init: "FrameTerms::default()",
+        call: "model::frames_jacobian(q, &mut value.jacobians)",
+        outputs: &[FRAME_JACOBIANS],
         returns: Returns::Array,
         lanes: false,
     },
@@ -279,6 +399,64 @@ impl Default for Torques {
             mass_matrix: [[0.0; DOF]; DOF],
             coriolis: [0.0; DOF],
             gravity: [0.0; DOF],
+        }
+    }
+}
+
+/// Holder of a joint-space vector result (inverse or forward dynamics).
+struct Joints {
+    joints: [f64; DOF],
+}
+
+/// Every task frame's terms, each kind contiguous frame after frame.
+struct FrameTerms {
+    positions: [[f64; 3]; model::FRAMES],
+    rotations: [[[f64; 3]; 3]; model::FRAMES],
+    jacobians: [[[f64; 6]; DOF]; model::FRAMES],
+    jacobian_dot_qdot: [[f64; 6]; model::FRAMES],
+    mass_matrix: [[f64; DOF]; DOF],
+    coriolis: [f64; DOF],
+    gravity: [f64; DOF],
+}
+
+impl Default for FrameTerms {
+    fn default() -> Self {
+        FrameTerms {
+            positions: [[0.0; 3]; model::FRAMES],
+            rotations: [[[0.0; 3]; 3]; model::FRAMES],
+            jacobians: [[[0.0; 6]; DOF]; model::FRAMES],
+            jacobian_dot_qdot: [[0.0; 6]; model::FRAMES],
+            mass_matrix: [[0.0; DOF]; DOF],
+            coriolis: [0.0; DOF],
+            gravity: [0.0; DOF],
+        }
+    }
+}
+
+impl FrameTerms {
+    /// Everything, from the fused `model::tree_terms`.
+    fn fill_from(&mut self, q: &[f64; DOF], dq: &[f64; DOF]) {
+        let mut terms = robot_model::TreeTerms::<DOF, { model::FRAMES }>::default();
+        model::tree_terms(q, dq, &mut terms);
+        self.set_poses(&terms.poses);
+        self.jacobians = terms.jacobians;
+        self.jacobian_dot_qdot = terms.jacobian_dot_qdot;
+        self.mass_matrix = terms.mass_matrix;
+        self.coriolis = terms.coriolis;
+        self.gravity = terms.gravity;
+    }
+
+    /// The poses, from `model::frames_forward_kinematics`.
+    fn fill_poses_from(&mut self, q: &[f64; DOF]) {
+        let mut poses = [robot_model::Pose::default(); model::FRAMES];
+        model::frames_forward_kinematics(q, &mut poses);
+        self.set_poses(&poses);
+    }
+
+    fn set_poses(&mut self, poses: &[robot_model::Pose; model::FRAMES]) {
+        for (f, pose) in poses.iter().enumerate() {
+            self.positions[f] = pose.position;
+            self.rotations[f] = pose.rotation;
         }
     }
 }
@@ -473,12 +651,18 @@ fn out_array<'py>(
     Ok(array)
 }
 
-/// Copies a column-major `rows` × `cols` matrix (`cols` = 1: a vector) to `out`, row-major.
+/// Copies `blocks` consecutive column-major `rows` × `cols` matrices (`cols` = 1: vectors)
+/// to `out`, each row-major.
 #[inline]
-fn store(source: &[f64], rows: usize, cols: usize, out: &mut [f64]) {
-    for row in 0..rows {
-        for col in 0..cols {
-            out[row * cols + col] = source[col * rows + row];
+fn store(source: &[f64], blocks: usize, rows: usize, cols: usize, out: &mut [f64]) {
+    let size = rows * cols;
+    for block in 0..blocks {
+        let source = &source[block * size..(block + 1) * size];
+        let out = &mut out[block * size..(block + 1) * size];
+        for row in 0..rows {
+            for col in 0..cols {
+                out[row * cols + col] = source[col * rows + row];
+            }
         }
     }
 }
@@ -496,23 +680,21 @@ unsafe fn data_of<'a, D: numpy::ndarray::Dimension>(
         .map_err(|e| PyRuntimeError::new_err(format!("new array not contiguous: {e}")))
 }
 
-/// A new C-ordered float64 array of `shape`, filled from the column-major `source`.
+/// A new C-ordered float64 array of `shape`, filled from `source` (`blocks` column-major
+/// `rows` × `cols` matrices).
 fn array_of<'py, D: numpy::ndarray::Dimension>(
     py: Python<'py>,
     shape: D,
     source: &[f64],
+    (blocks, rows, cols): (usize, usize, usize),
 ) -> PyResult<Bound<'py, PyArray<f64, D>>> {
-    let (rows, cols) = match shape.slice() {
-        [n] => (*n, 1),
-        [r, c] => (*r, *c),
-        _ => (source.len(), 1),
-    };
-    debug_assert_eq!(rows * cols, source.len());
-    // SAFETY: uninitialised until `store` below writes every one of its rows·cols
-    // elements (source has exactly that many); it is not handed out before.
+    debug_assert_eq!(blocks * rows * cols, source.len());
+    debug_assert_eq!(shape.size(), source.len());
+    // SAFETY: uninitialised until `store` below writes every one of its elements
+    // (blocks·rows·cols = source.len() = the array's size); not handed out before.
     let array = unsafe { PyArray::<f64, D>::new(py, shape, false) };
     // SAFETY: the array was just created here and is not shared yet.
-    store(source, rows, cols, unsafe { data_of(&array) }?);
+    store(source, blocks, rows, cols, unsafe { data_of(&array) }?);
     Ok(array)
 }
 "#;
@@ -527,8 +709,12 @@ fn shape_rust(shape: &[Dim]) -> String {
     format!("[{}]", dims.join(", "))
 }
 
-fn shape_python(shape: &[Dim], dof: usize, batch: bool) -> String {
-    let mut dims: Vec<String> = shape.iter().map(|d| d.size(dof).to_string()).collect();
+/// The shape as Python prints it, for `sizes` = (joints, frames).
+fn shape_python(shape: &[Dim], sizes: (usize, usize), batch: bool) -> String {
+    let mut dims: Vec<String> = shape
+        .iter()
+        .map(|d| d.size(sizes.0, sizes.1).to_string())
+        .collect();
     if batch {
         dims.insert(0, "B".to_owned());
     }
@@ -538,16 +724,25 @@ fn shape_python(shape: &[Dim], dof: usize, batch: bool) -> String {
     }
 }
 
-fn rows_cols(shape: &[Dim]) -> (String, String) {
-    match shape {
+/// (blocks, rows, cols) of an output: a leading `Frames` axis makes one block per
+/// frame, each a column-major `rows` × `cols` matrix (`cols` = 1: a vector).
+fn blocks_rows_cols(shape: &[Dim]) -> (String, String, String) {
+    let (count, rest) = match shape {
+        [Dim::Frames, rest @ ..] => (Dim::Frames.rust(), rest),
+        _ => ("1".to_owned(), shape),
+    };
+    let (rows, cols) = match rest {
         [n] => (n.rust(), "1".to_owned()),
         [r, c] => (r.rust(), c.rust()),
         _ => ("0".to_owned(), "0".to_owned()),
-    }
+    };
+    (count, rows, cols)
 }
 
 /// The docstring of one binding (single or batch) for `dof` joints.
-fn docstring(binding: &Binding, dof: usize, batch: bool) -> String {
+/// `sizes` = (joints, frames).
+fn docstring(binding: &Binding, sizes: (usize, usize), batch: bool) -> String {
+    let dof = sizes.0;
     let (q, dq) = if batch { ("Q", "DQ") } else { ("q", "dq") };
     let mut text = String::new();
     if batch {
@@ -555,7 +750,11 @@ fn docstring(binding: &Binding, dof: usize, batch: bool) -> String {
             text,
             "{} Batch over the leading axis of {q}{}, without the GIL.",
             binding.doc,
-            if binding.needs_dq { " and DQ" } else { "" }
+            binding_inputs(binding)
+                .iter()
+                .skip(1)
+                .map(|(_, upper)| format!(" and {upper}"))
+                .collect::<String>()
         );
     } else {
         let _ = writeln!(text, "{}", binding.doc);
@@ -578,6 +777,19 @@ fn docstring(binding: &Binding, dof: usize, batch: bool) -> String {
     if binding.needs_dq {
         let _ = writeln!(text, "{dq}: joint velocities, same shape as {q}.");
     }
+    if let Some(third) = binding.third {
+        let name = if batch {
+            third.to_uppercase()
+        } else {
+            third.to_owned()
+        };
+        let what = if third == "tau" {
+            "joint torques"
+        } else {
+            "joint accelerations"
+        };
+        let _ = writeln!(text, "{name}: {what}, same shape as {q}.");
+    }
     let _ = writeln!(
         text,
         "Returns {}:",
@@ -592,7 +804,7 @@ fn docstring(binding: &Binding, dof: usize, batch: bool) -> String {
             text,
             "  {} {}: {}",
             output.key,
-            shape_python(output.shape, dof, batch),
+            shape_python(output.shape, sizes, batch),
             output.doc
         );
     }
@@ -647,9 +859,21 @@ fn return_expression(binding: &Binding, arrays: &[String]) -> String {
     }
 }
 
+/// The Python inputs of a binding: (name, batch name), q first.
+fn binding_inputs(binding: &Binding) -> Vec<(&'static str, String)> {
+    let mut inputs = vec![("q", "Q".to_owned())];
+    if binding.needs_dq {
+        inputs.push(("dq", "DQ".to_owned()));
+    }
+    if let Some(third) = binding.third {
+        inputs.push((third, third.to_uppercase()));
+    }
+    inputs
+}
+
 /// The kernel and the single and batch `#[pyfunction]`s of one binding.
 /// With `lanes`, the project has `src/lanes.rs` and bindings marked `lanes` use it.
-fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
+fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
     let name = binding.name;
     let mut text = String::new();
     // The kernel: the one place the generated function is called (through the lane
@@ -660,7 +884,7 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
             "/// Kernel of `{name}`: `lanes::{name}_one`, the operations of one lane of the batch's\n\
              /// kernel, so that a batch row equals the single call bit for bit.\n\
              #[inline(never)]\n\
-             fn {name}_kernel(q: &[f64; DOF], dq: &[f64; DOF]) -> {ty} {{\n    \
+             fn {name}_kernel(q: &[f64; DOF], dq: &[f64; DOF], _x: &[f64; DOF]) -> {ty} {{\n    \
                  lanes::{name}_one(q, dq)\n\
              }}\n",
             ty = binding.value_type,
@@ -670,7 +894,7 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
             text,
             "/// Kernel of `{name}` and `{name}_batch`: `{call}`.\n\
          #[inline(never)]\n\
-         fn {name}_kernel(q: &[f64; DOF], {dq}: &[f64; DOF]) -> {ty} {{\n    \
+         fn {name}_kernel(q: &[f64; DOF], {dq}: &[f64; DOF], {x}: &[f64; DOF]) -> {ty} {{\n    \
              let mut value = {init};\n    \
              {call};\n    \
              value\n\
@@ -679,26 +903,39 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
             ty = binding.value_type,
             init = binding.value_init,
             dq = if binding.needs_dq { "dq" } else { "_dq" },
+            x = if binding.third.is_some() { "x" } else { "_x" },
         );
     }
-    let (params, reads) = if binding.needs_dq {
-        (
-            "q: &Bound<'py, PyAny>, dq: &Bound<'py, PyAny>",
-            "let q = state(\"q\", q)?;\n    let dq = state(\"dq\", dq)?;",
-        )
-    } else {
-        (
-            "q: &Bound<'py, PyAny>",
-            "let q = state(\"q\", q)?;\n    let dq = [0.0; DOF];",
-        )
-    };
+    let inputs = binding_inputs(binding);
+    let params: Vec<String> = inputs
+        .iter()
+        .map(|(name, _)| format!("{name}: &Bound<'py, PyAny>"))
+        .collect();
+    let params = params.join(", ");
+    let mut reads = String::from("let q = state(\"q\", q)?;");
+    for (variable, given) in [("dq", binding.needs_dq), ("x", binding.third.is_some())] {
+        let source = if variable == "dq" {
+            "dq"
+        } else {
+            binding.third.unwrap_or("x")
+        };
+        if given {
+            let _ = write!(
+                reads,
+                "\n    let {variable} = state(\"{source}\", {source})?;"
+            );
+        } else {
+            let _ = write!(reads, "\n    let {variable} = [0.0; DOF];");
+        }
+    }
     // Single state.
     let arrays: Vec<String> = binding
         .outputs
         .iter()
         .map(|o| {
+            let (blocks, rows, cols) = blocks_rows_cols(o.shape);
             format!(
-                "array_of(py, numpy::ndarray::Dim({}), {})?",
+                "array_of(py, numpy::ndarray::Dim({}), {}, ({blocks}, {rows}, {cols}))?",
                 shape_rust(o.shape),
                 o.source
             )
@@ -709,28 +946,44 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
         "{doc}#[pyfunction]\n\
          fn {name}<'py>(py: Python<'py>, {params}) -> PyResult<Bound<'py, PyAny>> {{\n    \
              {reads}\n    \
-             let value = {name}_kernel(&q, &dq);\n    \
+             let value = {name}_kernel(&q, &dq, &x);\n    \
              {ret}\n\
          }}\n",
-        doc = rust_doc(&docstring(binding, dof, false)),
+        doc = rust_doc(&docstring(binding, sizes, false)),
         ret = return_expression(binding, &arrays),
     );
     // Batch.
-    let (batch_params, batch_reads) = if binding.needs_dq {
-        (
-            "q: &Bound<'py, PyAny>, dq: &Bound<'py, PyAny>",
-            "let q = states(\"Q\", q)?;\n    let dq = states(\"DQ\", dq)?;\n    \
-             if dq.len() != q.len() {\n        \
-                 return Err(value_error(format!(\n            \
-                     \"DQ has {} rows but Q has {}: expected the same shape\",\n            \
-                     dq.len(),\n            q.len()\n        )));\n    }",
-        )
-    } else {
-        (
-            "q: &Bound<'py, PyAny>",
-            "let q = states(\"Q\", q)?;\n    let dq = vec![[0.0; DOF]; q.len()];",
-        )
-    };
+    let batch_params = params;
+    let mut batch_reads = String::from("let q = states(\"Q\", q)?;");
+    for (variable, given) in [("dq", binding.needs_dq), ("x", binding.third.is_some())] {
+        let source = if variable == "dq" {
+            "dq"
+        } else {
+            binding.third.unwrap_or("x")
+        };
+        let upper = source.to_uppercase();
+        if given {
+            let _ = write!(
+                batch_reads,
+                "\n    let {variable} = states(\"{upper}\", {source})?;\n    \
+                 if {variable}.len() != q.len() {{\n        \
+                     return Err(value_error(format!(\n            \
+                         \"{upper} has {{}} rows but Q has {{}}: expected the same shape\",\n            \
+                         {variable}.len(),\n            \
+                         q.len()\n        \
+                     )));\n    \
+                 }}"
+            );
+        } else {
+            let _ = write!(
+                batch_reads,
+                "\n    let {variable} = vec![[0.0; DOF]; q.len()];"
+            );
+            if variable == "x" && binding.lanes {
+                batch_reads.push_str("\n    let _ = &x;");
+            }
+        }
+    }
     let mut allocations = String::new();
     let mut stores = String::new();
     let mut lane_stores = String::new();
@@ -738,7 +991,7 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
     let mut arrays = Vec::new();
     for (k, output) in binding.outputs.iter().enumerate() {
         let dims: Vec<String> = output.shape.iter().map(|d| d.rust()).collect();
-        let (rows, cols) = rows_cols(output.shape);
+        let (blocks, rows, cols) = blocks_rows_cols(output.shape);
         let _ = writeln!(
             allocations,
             "    let array_{k} = match out {{\n        \
@@ -755,7 +1008,7 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
              let data_{k} = guard_{k}\n        \
                  .as_slice_mut()\n        \
                  .map_err(|e| value_error(format!(\"{label}: {{e}}\")))?;\n    \
-             let size_{k} = {rows} * {cols};",
+             let size_{k} = {blocks} * {rows} * {cols};",
             dims = dims.join(", "),
             item = match binding.returns {
                 Returns::Array => "out.clone()".to_owned(),
@@ -772,7 +1025,7 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
         let _ = writeln!(
             stores,
             "            let range = b * size_{k}..(b + 1) * size_{k};\n            \
-             store({src}, {rows}, {cols}, &mut data_{k}[range]);",
+             store({src}, {blocks}, {rows}, {cols}, &mut data_{k}[range]);",
             src = output.source,
         );
         let _ = writeln!(
@@ -803,8 +1056,8 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
         )
     } else {
         format!(
-            "        for (b, (q, dq)) in q.iter().zip(dq.iter()).enumerate() {{\n            \
-                 let value = {name}_kernel(q, dq);\n\
+            "        for (b, ((q, dq), x)) in q.iter().zip(dq.iter()).zip(x.iter()).enumerate() {{\n            \
+                 let value = {name}_kernel(q, dq, x);\n\
              {stores}        \
              }}\n"
         )
@@ -825,15 +1078,19 @@ fn binding_rs(binding: &Binding, dof: usize, lanes: bool) -> String {
              }});\n    \
              {drops}{ret}\n\
          }}\n",
-        doc = rust_doc(&docstring(binding, dof, true)),
+        doc = rust_doc(&docstring(binding, sizes, true)),
         ret = return_expression(binding, &arrays),
-        signature = if binding.needs_dq { "q, dq" } else { "q" },
+        signature = inputs
+            .iter()
+            .map(|(name, _)| *name)
+            .collect::<Vec<_>>()
+            .join(", "),
     );
     text
 }
 
 fn lib_rs(meta: &ModuleMeta, lanes: bool) -> String {
-    let dof = meta.joint_names.len();
+    let sizes = (meta.joint_names.len(), meta.frame_names.len());
     let module = python_module_name(meta);
     let mut text = format!(
         "//! Python module `{module}`: the generated kinematics and dynamics of robot {robot:?}\n\
@@ -851,7 +1108,7 @@ fn lib_rs(meta: &ModuleMeta, lanes: bool) -> String {
     }
     text.push('\n');
     for binding in BINDINGS {
-        text.push_str(&binding_rs(binding, dof, lanes));
+        text.push_str(&binding_rs(binding, sizes, lanes));
     }
     let _ = writeln!(
         text,
@@ -870,6 +1127,12 @@ fn lib_rs(meta: &ModuleMeta, lanes: bool) -> String {
     }
     text.push_str(
         "    m.add(\"DOF\", DOF)?;\n    \
+         m.add(\"FRAMES\", model::FRAMES)?;\n    \
+         m.add(\"FRAME_NAMES\", PyTuple::new(m.py(), model::FRAME_NAMES)?)?;\n    \
+         m.add(\n        \
+             \"JOINT_PARENTS\",\n        \
+             PyTuple::new(m.py(), model::JOINT_PARENTS.map(|p| p.map_or(-1, |i| i as i64)))?,\n    \
+         )?;\n    \
          m.add(\"NAME\", model::NAME)?;\n    \
          m.add(\"JOINT_NAMES\", PyTuple::new(m.py(), model::JOINT_NAMES)?)?;\n    \
          m.add(\"GRAVITY\", PyTuple::new(m.py(), model::GRAVITY)?)?;\n    \
@@ -908,6 +1171,7 @@ fn stub_docstring(text: &str) -> String {
 
 fn pyi(meta: &ModuleMeta) -> String {
     let dof = meta.joint_names.len();
+    let sizes = (dof, meta.frame_names.len());
     let mut text = format!(
         "# Generated by codegen {version}: do not edit, regenerate instead.\n\
          \"\"\"Kinematics and dynamics of robot {robot:?} ({dof} joints), generated from its URDF.\"\"\"\n\
@@ -921,6 +1185,9 @@ fn pyi(meta: &ModuleMeta) -> String {
          State = Union[Array, Sequence[float]]\n\
          \n\
          DOF: int\n\
+         FRAMES: int\n\
+         FRAME_NAMES: Tuple[str, ...]\n\
+         JOINT_PARENTS: Tuple[int, ...]\n\
          NAME: str\n\
          JOINT_NAMES: Tuple[str, ...]\n\
          GRAVITY: Tuple[float, float, float]\n\
@@ -932,11 +1199,10 @@ fn pyi(meta: &ModuleMeta) -> String {
         robot = meta.robot_name,
     );
     for binding in BINDINGS {
-        let (single, batch) = if binding.needs_dq {
-            ("q: State, dq: State", "Q: Array, DQ: Array")
-        } else {
-            ("q: State", "Q: Array")
-        };
+        let inputs = binding_inputs(binding);
+        let single: Vec<String> = inputs.iter().map(|(n, _)| format!("{n}: State")).collect();
+        let batch: Vec<String> = inputs.iter().map(|(_, n)| format!("{n}: Array")).collect();
+        let (single, batch) = (single.join(", "), batch.join(", "));
         let ret = stub_return(binding);
         let batch = format!("{batch}, out: Optional[{ret}] = None");
         let _ = write!(
@@ -944,8 +1210,8 @@ fn pyi(meta: &ModuleMeta) -> String {
             "\ndef {name}({single}) -> {ret}:\n{doc}    ...\n\
              \ndef {name}_batch({batch}) -> {ret}:\n{batch_doc}    ...\n",
             name = binding.name,
-            doc = stub_docstring(&docstring(binding, dof, false)),
-            batch_doc = stub_docstring(&docstring(binding, dof, true)),
+            doc = stub_docstring(&docstring(binding, sizes, false)),
+            batch_doc = stub_docstring(&docstring(binding, sizes, true)),
         );
     }
     text
@@ -1081,7 +1347,7 @@ mod tests {
 
     #[test]
     fn docstring_names_batch_shapes() {
-        let text = docstring(&BINDINGS[0], 7, true);
+        let text = docstring(&BINDINGS[0], (7, 1), true);
         assert!(text.contains("Q: float64 array of shape (B, 7)"), "{text}");
         assert!(text.contains("M (B, 7, 7)"), "{text}");
     }
