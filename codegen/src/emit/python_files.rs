@@ -1337,10 +1337,15 @@ mod tests {
             keys.sort_unstable();
             keys.dedup();
             assert_eq!(keys.len(), binding.outputs.len(), "{}", binding.name);
-            assert!(binding
-                .outputs
-                .iter()
-                .all(|o| matches!(o.shape.len(), 1 | 2)));
+            // A vector or a matrix, optionally with a leading frame axis (only there).
+            for output in binding.outputs {
+                let block = match output.shape {
+                    [Dim::Frames, rest @ ..] => rest,
+                    shape => shape,
+                };
+                assert!(matches!(block.len(), 1 | 2), "{}", output.key);
+                assert!(!block.iter().any(|d| matches!(d, Dim::Frames)));
+            }
             assert!(binding.returns != Returns::Array || binding.outputs.len() == 1);
         }
     }
