@@ -1,15 +1,17 @@
 """Build and import the generated model's Python module (`codegen generate … --python DIR`).
 
 `codegen generate URDF --name N --python target/generated-python-projects/N` writes the
-PyO3 + maturin project; `pip install --no-build-isolation --no-deps DIR` builds it with
-the venv's pinned maturin (cargo target dir target/generated-python) and installs the
-module `N_model` into the running interpreter's environment, where it is imported.
+PyO3 + maturin project; the venv's pinned maturin builds its manylinux2014 wheel with zig
+(`maturin build --release --zig --compatibility manylinux2014`, cargo target dir
+target/generated-python; the ziglang package of tests/requirements.txt), and pip installs
+the wheel into the running interpreter's environment, where `N_model` is imported.
 """
 
 from __future__ import annotations
 
 import importlib
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -47,13 +49,33 @@ def generate_project(urdf: Path, name: str, base: str | None, tip: str | None,
     return project
 
 
-def install_and_import(project: Path, name: str) -> ModuleType:
-    """pip-install the project into this interpreter's environment and import `NAME_model`."""
+def _build_env() -> dict[str, str]:
     venv_bin = str(Path(sys.executable).parent)
-    env = dict(os.environ, CARGO_TARGET_DIR=str(PYTHON_TARGET_DIR),
-               PATH=os.pathsep.join([venv_bin, os.environ.get("PATH", "")]))
-    _run([sys.executable, "-m", "pip", "install", "--quiet", "--no-build-isolation", "--no-deps",
-          "--force-reinstall", str(project)], env)
+    return dict(os.environ, CARGO_TARGET_DIR=str(PYTHON_TARGET_DIR),
+                PATH=os.pathsep.join([venv_bin, os.environ.get("PATH", "")]))
+
+
+def build_wheel(project: Path, name: str) -> Path:
+    """The project's portable wheel: `maturin build --release --zig --compatibility
+    manylinux2014` (linked by zig against glibc 2.17, as the FMUs; maturin refuses a
+    binary that needs a newer symbol); returns the .whl path."""
+    wheels = PYTHON_TARGET_DIR / "wheels" / name
+    shutil.rmtree(wheels, ignore_errors=True)
+    maturin = Path(sys.executable).parent / "maturin"
+    _run([str(maturin), "build", "--release", "--zig", "--compatibility", "manylinux2014",
+          "-m", str(project / "Cargo.toml"), "-o", str(wheels)], _build_env())
+    built = sorted(wheels.glob("*.whl"))
+    if len(built) != 1:
+        raise PythonModuleError(f"expected one wheel in {wheels}, found {[w.name for w in built]}")
+    return built[0]
+
+
+def install_and_import(project: Path, name: str) -> ModuleType:
+    """Build the project's manylinux2014 wheel, pip-install it into this interpreter's
+    environment and import `NAME_model`."""
+    wheel = build_wheel(project, name)
+    _run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--force-reinstall", str(wheel)],
+         _build_env())
     module_name = f"{name}_model"
     if module_name in sys.modules:
         raise PythonModuleError(f"{module_name} was imported before this build: cannot reload an extension")

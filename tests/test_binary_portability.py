@@ -7,7 +7,10 @@ Read with pyelftools from the ELF files themselves:
   nothing else starting with `fmi`), and is linked with `-z nodelete` (DF_1_NODELETE), so
   that an importer unloading it cannot pull code from under a running thread-local
   destructor;
-- a generated cdylib exports every function its C header declares.
+- a generated cdylib exports every function its C header declares;
+- the generated Python extension module (the manylinux2014 wheel tests/python_module.py
+  builds with `maturin build --zig`) needs at most glibc 2.17 too, and its wheel is
+  tagged manylinux2014.
 The FMUs are the ones `tests/fmu_builds.sh` built (build/fmus/<robot>/); the cdylibs are
 built here by generated_model.build_crate (the same glibc-2.17 build as the FMUs).
 """
@@ -25,6 +28,7 @@ from elftools.elf.elffile import ELFFile
 from elftools.elf.gnuversions import GNUVerNeedSection
 
 from generated_model import build_crate, generate_crate
+from python_module import build_wheel, generate_project
 from repo_paths import fmu_path
 from robot_catalog import CHAINS
 
@@ -129,3 +133,20 @@ def test_generated_cdylib_exports_its_header(cdylib):
     declared = {name for header in headers for name in declaration.findall(header.read_text())}
     assert declared, f"{crate_dir} has no header declaring a function"
     assert declared <= facts.exports, f"missing exports: {sorted(declared - facts.exports)}"
+
+
+@pytest.fixture(scope="module")
+def python_wheel() -> Path:
+    case = next(case for case in CHAINS if case.name == "arm7")
+    return build_wheel(generate_project(case.urdf(), case.name, case.base, case.tip), case.name)
+
+
+def test_python_extension_needs_at_most_glibc_2_17(python_wheel):
+    assert "manylinux2014_x86_64" in python_wheel.name, python_wheel.name
+    with zipfile.ZipFile(python_wheel) as wheel:
+        libraries = [n for n in wheel.namelist() if n.endswith(".so")]
+        assert len(libraries) == 1, libraries
+        facts = ElfFacts(wheel.read(libraries[0]), f"{python_wheel.name}:{libraries[0]}")
+    newest = facts.newest_glibc()
+    assert newest <= GLIBC_FLOOR, f"{facts.label} needs GLIBC_{version_text(newest)}"
+    assert "PyInit_arm7_model" in facts.exports
