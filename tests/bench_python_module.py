@@ -6,7 +6,8 @@ For each robot, on the same random states (q within the joint limits, q̇ ∈ [�
 - one call: `terms(q, dq)` (M, c, g, J, J̇q̇, p, R as a dict of NumPy arrays) against the
   Pinocchio calls that give M, c + g, J and J̇q̇ from Python: `crba` + `nonLinearEffects`
   + `computeFrameJacobian` + `forwardKinematics(q, v, 0)` + `getFrameClassicalAcceleration`;
-- a batch of `--batch` states: `terms_batch(Q, DQ)` against a Python loop of those calls.
+- a batch of `--batch` states: `terms_batch(Q, DQ)` (fresh output arrays) and
+  `terms_batch(Q, DQ, out=previous)` (filled in place) against a Python loop of those calls.
 Times are the minimum over repeats (robust on a loaded machine) and every ratio comes
 from the same run. Prints a Markdown table (docs/benchmarks.md) and whether the issue-13
 targets hold (one call ≥ 5×, batch ≥ 100×); exit status 1 if one does not.
@@ -71,11 +72,13 @@ def bench_robot(case, batch: int) -> dict[str, float]:
             module.terms(q, dq)
 
     batch_ours = best_time(lambda: module.terms_batch(Q, DQ), number=5, repeat=5)
+    out = module.terms_batch(Q, DQ)
+    batch_out = best_time(lambda: module.terms_batch(Q, DQ, out=out), number=5, repeat=5)
     batch_pin = best_time(pinocchio_loop, number=1, repeat=3)
     loop_ours = best_time(ours_loop, number=1, repeat=3)
     return {
         "dof": module.DOF, "single_ours": single_ours, "single_pin": single_pin,
-        "batch_ours": batch_ours, "batch_pin": batch_pin, "loop_ours": loop_ours,
+        "batch_ours": batch_ours, "batch_out": batch_out, "batch_pin": batch_pin, "loop_ours": loop_ours,
     }
 
 
@@ -87,18 +90,20 @@ def main() -> int:
     cases = {case.name: case for case in CHAINS}
     print(f"load average {os.getloadavg()[0]:.2f}; pinocchio {pin.__version__}; numpy {np.__version__}; "
           f"batch {args.batch} states")
-    print("| robot | N | `terms` one call | Pinocchio one call | ratio | `terms_batch` | Pinocchio loop | ratio |"
-          " `terms` loop |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| robot | N | `terms` one call | Pinocchio one call | ratio | `terms_batch` | with `out=` |"
+          " Pinocchio loop | ratio | ratio with `out=` | `terms` loop |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     ok = True
     for name in args.robots:
         r = bench_robot(cases[name], args.batch)
         single_ratio = r["single_pin"] / r["single_ours"]
         batch_ratio = r["batch_pin"] / r["batch_ours"]
+        out_ratio = r["batch_pin"] / r["batch_out"]
         ok &= single_ratio >= SINGLE_TARGET and batch_ratio >= BATCH_TARGET
         print(f"| {name} | {r['dof']} | {r['single_ours'] * 1e6:.2f} µs | {r['single_pin'] * 1e6:.2f} µs | "
-              f"{single_ratio:.1f}× | {r['batch_ours'] * 1e3:.2f} ms | {r['batch_pin'] * 1e3:.1f} ms | "
-              f"{batch_ratio:.0f}× | {r['loop_ours'] * 1e3:.1f} ms |", flush=True)
+              f"{single_ratio:.1f}× | {r['batch_ours'] * 1e3:.2f} ms | {r['batch_out'] * 1e3:.2f} ms | "
+              f"{r['batch_pin'] * 1e3:.1f} ms | {batch_ratio:.0f}× | {out_ratio:.0f}× | "
+              f"{r['loop_ours'] * 1e3:.1f} ms |", flush=True)
     print(f"targets (one call ≥ {SINGLE_TARGET:.0f}×, batch ≥ {BATCH_TARGET:.0f}×): {'met' if ok else 'NOT met'}")
     return 0 if ok else 1
 

@@ -27,6 +27,35 @@ MAX_ORIENTATION = 1e-3
 SETTLING = 1.0
 
 
+# What docs/validation.md §4 reports per (scenario, robot): RMS and max position error
+# [µm] and max orientation error [rad] after the settling window. Every run asserts each
+# figure within 2× of its documented value (the runs are deterministic; 2× leaves room for
+# rounding changes in the generated code, and is well inside the 10× the project allows).
+DOCUMENTED = {
+    ("circle", "arm7"): (3.55, 5.76, 9.1e-5), ("circle", "panda"): (4.32, 5.69, 5.4e-5),
+    ("circle", "ur5"): (8.92, 12.8, 1.8e-7),
+    ("figure-eight", "arm7"): (9.20, 15.0, 9.6e-5), ("figure-eight", "panda"): (11.0, 16.8, 6.2e-5),
+    ("figure-eight", "ur5"): (13.3, 20.1, 1.1e-5),
+    ("internal circle", "arm7"): (5.67, 8.41, 1.3e-4),
+    ("internal figure-eight", "arm7"): (9.09, 15.2, 9.8e-5),
+    ("circle 2 ms", "arm7"): (7.05, 11.4, 1.8e-4), ("circle 2 ms", "panda"): (8.59, 11.3, 1.1e-4),
+    ("circle 5 ms", "arm7"): (17.3, 28.1, 4.4e-4), ("circle 5 ms", "panda"): (21.0, 27.7, 2.6e-4),
+    ("payload", "arm7"): (9050.0, 11500.0, 0.047), ("payload", "panda"): (7650.0, 9510.0, 0.038),
+    ("payload", "ur5"): (7180.0, 7370.0, 0.010),
+}
+DOCUMENTED_FACTOR = 2.0
+
+
+def assert_near_documented(scenario: str, robot_name: str, figures) -> None:
+    """RMS, max position and max orientation error each ≤ 2× what docs/validation.md says."""
+    rms_um, max_um, max_ori = DOCUMENTED[(scenario, robot_name)]
+    for what, measured, documented in [("RMS position [µm]", figures.rms_position * 1e6, rms_um),
+                                       ("max position [µm]", figures.max_position * 1e6, max_um),
+                                       ("max orientation [rad]", figures.max_orientation, max_ori)]:
+        assert measured <= DOCUMENTED_FACTOR * documented, (
+            f"{scenario} / {robot_name}: {what} {measured:.3g} > {DOCUMENTED_FACTOR}× the documented {documented:.3g}")
+
+
 def osid_circle(robot, **kwargs):
     return run_tracking(robot, periodic_path(robot, "circle"), stop_time=5.0, **kwargs)
 
@@ -57,6 +86,10 @@ def test_regulation_to_a_distant_pose(robot_name, law):
     assert_finite(result)
     final = tracking_figures(result, start=3.5)
     report("regulation", robot_name, law=LAW_NAMES[law], **figures_dict(final))
+    # docs/validation.md §4, max position error in [3.5, 4] s [µm].
+    documented_max_um = {LAW_OPERATIONAL_SPACE_INVERSE_DYNAMICS: {"arm7": 4e-4, "panda": 3e-4, "ur5": 2e-8},
+                         LAW_CARTESIAN_PD: {"arm7": 16.3, "panda": 21.3, "ur5": 0.015}}[law][robot_name]
+    assert final.max_position * 1e6 <= DOCUMENTED_FACTOR * documented_max_um
     assert final.max_position <= 1e-3
     assert final.max_orientation <= 1e-2
     assert result.signal("controller.status")[-1] == 0
@@ -70,6 +103,7 @@ def test_circle_tracking_with_operational_space_inverse_dynamics(robot_name):
     assert_finite(result)
     figures = tracking_figures(result, start=SETTLING)
     report("circle OSID 1 ms", robot_name, **figures_dict(figures))
+    assert_near_documented("circle", robot_name, figures)
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
@@ -84,6 +118,7 @@ def test_figure_eight_with_orientation_change(robot_name):
     assert_finite(result)
     figures = tracking_figures(result, start=SETTLING)
     report("figure-eight OSID 1 ms", robot_name, **figures_dict(figures))
+    assert_near_documented("figure-eight", robot_name, figures)
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
@@ -130,6 +165,7 @@ def test_internal_circle_generator(robot_name):
     assert np.max(travelled) >= 0.19  # it really goes round the circle
     figures = tracking_figures(result, start=SETTLING, source="controller")
     report("internal circle generator", robot_name, **figures_dict(figures))
+    assert_near_documented("internal circle", robot_name, figures)
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
@@ -155,6 +191,7 @@ def test_internal_figure_eight_generator(robot_name):
     np.testing.assert_allclose(swing, np.abs(amplitude * np.sin(phase)), atol=1e-9)
     figures = tracking_figures(result, start=SETTLING, source="controller")
     report("internal figure-eight generator", robot_name, **figures_dict(figures))
+    assert_near_documented("internal figure-eight", robot_name, figures)
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
@@ -180,6 +217,8 @@ def test_nullspace_posture_change_keeps_the_end_effector(robot_name):
            ori_max_rad=float(orientation_error.max()), joint_motion_rad=moved,
            posture_error_before=before, posture_error_after=after)
     assert position_error.max() <= 0.5e-3
+    # docs/validation.md §4: tip drift max 0.91 µm (arm7), 0.51 µm (Panda).
+    assert position_error.max() <= DOCUMENTED_FACTOR * {"arm7": 0.91e-6, "panda": 0.51e-6}[robot_name]
     assert moved >= 0.05
     assert after < before
 
@@ -208,6 +247,11 @@ def test_path_near_a_singularity(robot_name):
            saturated_fraction=float(result.signal("controller.saturated").mean()))
     assert final.max_position <= 1e-3
     assert final.max_orientation <= 1e-2
+    # docs/validation.md §4: max error on the way 1.65 mm (UR5) / 38 µm (arm7), final
+    # 6e-8 µm / 5e-4 µm.
+    on_the_way, final_error = {"ur5": (1.65e-3, 6e-14), "arm7": (38e-6, 5e-10)}[robot_name]
+    assert position_error.max() <= DOCUMENTED_FACTOR * on_the_way
+    assert final.max_position <= DOCUMENTED_FACTOR * final_error
 
 
 @pytest.mark.parametrize("robot_name", ARMS)
@@ -219,7 +263,9 @@ def test_unknown_payload_keeps_errors_bounded(robot_name):
     assert_finite(result)
     first = tracking_figures(result, start=1.0, end=3.0)
     last = tracking_figures(result, start=5.0, end=7.0)
-    report("1 kg payload mismatch", robot_name, **figures_dict(tracking_figures(result, start=SETTLING)))
+    whole = tracking_figures(result, start=SETTLING)
+    report("1 kg payload mismatch", robot_name, **figures_dict(whole))
+    assert_near_documented("payload", robot_name, whole)
     assert last.max_position <= 0.02
     assert last.max_position <= 1.2 * first.max_position  # not growing from one period to the next
 
@@ -235,6 +281,10 @@ def test_communication_step_sizes(robot_name):
         figures = tracking_figures(result, start=SETTLING)
         growth[step] = figures
         report("communication step", robot_name, step_ms=step * 1e3, **figures_dict(figures))
+        if step > 1e-3:
+            assert_near_documented(f"circle {step * 1e3:.0f} ms", robot_name, figures)
+        else:
+            assert_near_documented("circle", robot_name, figures)
         assert figures.max_position <= 1e-3
         assert figures.max_orientation <= 1e-2
     assert growth[1e-3].max_position <= MAX_POSITION
