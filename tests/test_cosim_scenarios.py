@@ -56,6 +56,42 @@ def assert_near_documented(scenario: str, robot_name: str, figures) -> None:
             f"{scenario} / {robot_name}: {what} {measured:.3g} > {DOCUMENTED_FACTOR}× the documented {documented:.3g}")
 
 
+# docs/validation.md §4 table row label → DOCUMENTED scenario.
+DOCS_ROWS = {
+    "circle, OSID, 1 ms": "circle", "figure-eight ±0.3 rad yaw, OSID, 1 ms": "figure-eight",
+    "controller's own circle (`reference = 2`)": "internal circle",
+    "controller's own figure-eight (`reference = 3`, ±0.3 rad)": "internal figure-eight",
+    "circle, OSID, 2 ms step": "circle 2 ms", "circle, OSID, 5 ms step": "circle 5 ms",
+    "circle, 1 kg payload unknown to the controller": "payload",
+}
+
+
+def documented_table() -> dict[tuple[str, str], tuple[float, float, float]]:
+    """(scenario, robot) → (RMS µm, max µm, max orientation rad) read from docs/validation.md §4
+    ("arm7 / panda" cells hold one value per robot; "9 050" is 9050)."""
+    from repo_paths import REPO_ROOT
+
+    table = {}
+    for line in (REPO_ROOT / "docs" / "validation.md").read_text().splitlines():
+        cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
+        if len(cells) != 6 or cells[0] not in DOCS_ROWS:
+            continue
+        robots = cells[1].split(" / ")
+        columns = [[float(v.replace(" ", "")) for v in cell.split(" / ")] for cell in (cells[2], cells[3], cells[5])]
+        for k, robot in enumerate(robots):
+            table[(DOCS_ROWS[cells[0]], robot)] = tuple(column[k] for column in columns)
+    return table
+
+
+def test_the_asserted_figures_are_the_documented_table():
+    """DOCUMENTED (what the runs below are held to) is exactly what docs/validation.md §4
+    prints, so neither can change without the other."""
+    table = documented_table()
+    assert set(DOCUMENTED) <= set(table), sorted(set(DOCUMENTED) - set(table))
+    for key, figures in DOCUMENTED.items():
+        assert table[key] == figures, (key, table[key], figures)
+
+
 def osid_circle(robot, **kwargs):
     return run_tracking(robot, periodic_path(robot, "circle"), stop_time=5.0, **kwargs)
 
