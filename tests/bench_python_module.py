@@ -8,8 +8,8 @@ For each robot, on the same random states (q within the joint limits, q̇ ∈ [�
   + `computeFrameJacobian` + `forwardKinematics(q, v, 0)` + `getFrameClassicalAcceleration`;
 - a batch of `--batch` states: `terms_batch(Q, DQ)` (fresh output arrays) and
   `terms_batch(Q, DQ, out=previous)` (filled in place) against a Python loop of those calls.
-Times are the minimum over repeats (robust on a loaded machine) and every ratio comes
-from the same run. Prints a Markdown table (docs/benchmarks.md) and whether the issue-13
+Times are the minimum over repeats of this thread's CPU time (robust on a loaded
+machine) and every ratio comes from the same run. Prints a Markdown table (docs/benchmarks.md) and whether the issue-13
 targets hold (one call ≥ 5×, batch ≥ 100×); exit status 1 if one does not.
 """
 
@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 import timeit
 import zlib
 from pathlib import Path
@@ -35,8 +36,11 @@ SINGLE_TARGET, BATCH_TARGET = 5.0, 100.0
 
 
 def best_time(function, number: int, repeat: int) -> float:
-    """Minimum over `repeat` runs of the time per call of `function` (called `number` times)."""
-    return min(timeit.repeat(function, number=number, repeat=repeat)) / number
+    """Minimum over `repeat` runs of the time per call of `function` (called `number` times),
+    in CPU time of this thread (`time.thread_time`): on a shared, loaded machine wall time
+    mostly measures how often the scheduler ran us. Every call measured here runs on the
+    calling thread (the batch releases the GIL but stays on it)."""
+    return min(timeit.repeat(function, number=number, repeat=repeat, timer=time.thread_time)) / number
 
 
 def bench_robot(case, batch: int) -> dict[str, float]:
