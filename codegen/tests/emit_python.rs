@@ -69,3 +69,25 @@ fn invalid_module_name_writes_nothing() {
     assert!(matches!(result, Err(EmitError::InvalidModuleName(_))));
     assert!(!dir.exists());
 }
+
+/// The generated module of a chain is rewritten over lanes (src/lanes.rs written, the
+/// batch using it); without this the rewrite can silently fall back to the scalar
+/// kernel, at a quarter of the batch speed, whenever the emitter's statements change
+/// (as when one `robot_model::sin_cos` per joint replaced `q[i].sin_cos()`).
+#[test]
+fn chain_terms_take_the_lane_kernel() {
+    let (graph, exprs) = planar_two_link();
+    let meta = planar_meta();
+    let module = emit_module(&graph, &exprs, &meta).unwrap();
+    let dir = std::env::temp_dir().join(format!("emit-python-lanes-{}", std::process::id()));
+    emit_python_project(&dir, &module, &meta).unwrap();
+    let lanes = std::fs::read_to_string(dir.join("src/lanes.rs"))
+        .expect("src/lanes.rs written: the terms body was rewritten over lanes");
+    assert!(lanes.contains(".sin_cos()"), "sin_cos over lanes");
+    let lib = std::fs::read_to_string(dir.join("src/lib.rs")).unwrap();
+    assert!(
+        lib.contains("lanes::terms("),
+        "terms_batch runs the lane kernel"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

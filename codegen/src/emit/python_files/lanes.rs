@@ -89,8 +89,28 @@ fn tokens_supported(text: &str) -> bool {
     true
 }
 
+/// `let (s, c) = robot_model::sin_cos(q[i]);` (the generated one argument reduction per
+/// joint) as `let (s, c) = q[i].sin_cos();`, the `Lanes` method; other text unchanged.
+fn lanes_sin_cos_call(text: &str) -> std::borrow::Cow<'_, str> {
+    const CALL: &str = "robot_model::sin_cos(";
+    let Some(start) = text.find(CALL) else {
+        return std::borrow::Cow::Borrowed(text);
+    };
+    let argument_start = start + CALL.len();
+    let Some(length) = text[argument_start..].find(')') else {
+        return std::borrow::Cow::Borrowed(text);
+    };
+    let argument = &text[argument_start..argument_start + length];
+    std::borrow::Cow::Owned(format!(
+        "{}{argument}.sin_cos(){}",
+        &text[..start],
+        &text[argument_start + length + 1..]
+    ))
+}
+
 /// One statement of the body over `Lanes`, or `None` if it is not supported.
 fn rewrite_statement(text: &str) -> Option<String> {
+    let text = &*lanes_sin_cos_call(text);
     if !tokens_supported(text) {
         return None;
     }
@@ -418,6 +438,10 @@ mod tests {
         assert_eq!(
             rewrite_statement("let (x0, x1) = q[0].sin_cos();").as_deref(),
             Some("let (x0, x1) = q[0].sin_cos();")
+        );
+        assert_eq!(
+            rewrite_statement("let (x0, x1) = robot_model::sin_cos(q[3]);").as_deref(),
+            Some("let (x0, x1) = q[3].sin_cos();")
         );
         assert_eq!(
             rewrite_statement("out.jacobian[1][2] = -(x0 * x68 + 1.5e-3 * x67);").as_deref(),
