@@ -17,6 +17,59 @@ use std::path::Path;
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
+/// The FMU-independent part of the suite as `#[test]` functions, one per check: every FMU
+/// crate's `tests/c_api.rs` calls this once, with its own `library()`, `library_path()`,
+/// `guid()` and `table()` in scope, and adds only its model-specific checks.
+#[macro_export]
+macro_rules! layer_conformance_tests {
+    () => {
+        #[test]
+        fn exports_exactly_the_34_functions() {
+            $crate::check_exported_symbols(&library_path()).unwrap();
+        }
+
+        #[test]
+        fn reports_version_and_platform() {
+            $crate::check_version_and_platform(&library()).unwrap();
+        }
+
+        #[test]
+        fn wrong_guid_and_bad_arguments_give_null_and_a_log_line() {
+            $crate::check_instantiate_rejections(&library(), guid()).unwrap();
+        }
+
+        #[test]
+        fn out_of_order_calls_are_errors() {
+            $crate::check_call_sequence(&library(), guid()).unwrap();
+        }
+
+        #[test]
+        fn unknown_value_references_are_rejected() {
+            $crate::check_value_reference_checks(&library(), guid(), table()).unwrap();
+        }
+
+        #[test]
+        fn percent_in_logged_strings_is_verbatim() {
+            $crate::check_percent_in_log(&library(), guid()).unwrap();
+        }
+
+        #[test]
+        fn debug_logging_honours_categories() {
+            $crate::check_log_categories(&library(), guid()).unwrap();
+        }
+
+        #[test]
+        fn survives_1000_instantiate_free_cycles() {
+            $crate::check_instantiate_free_cycles(&library(), guid(), 1000).unwrap();
+        }
+
+        #[test]
+        fn survives_repeated_load_unload() {
+            $crate::check_repeated_load_unload(&library_path(), guid(), 20).unwrap();
+        }
+    };
+}
+
 /// One message received by the test logger.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LogRecord {

@@ -29,25 +29,7 @@ fn outputs() -> Vec<u32> {
     real_vrs(table(), Causality::Output)
 }
 
-#[test]
-fn exports_exactly_the_34_functions() {
-    conformance::check_exported_symbols(&library_path()).unwrap();
-}
-
-#[test]
-fn reports_version_and_platform() {
-    conformance::check_version_and_platform(&library()).unwrap();
-}
-
-#[test]
-fn wrong_guid_and_bad_arguments_give_null_and_a_log_line() {
-    conformance::check_instantiate_rejections(&library(), guid()).unwrap();
-}
-
-#[test]
-fn out_of_order_calls_are_errors() {
-    conformance::check_call_sequence(&library(), guid()).unwrap();
-}
+fmu_conformance::layer_conformance_tests!();
 
 #[test]
 fn non_finite_inputs_are_rejected_with_a_log_line_and_finite_torques() {
@@ -68,21 +50,6 @@ fn non_finite_inputs_are_rejected_with_a_log_line_and_finite_torques() {
         assert!(after.iter().all(|t| t.is_finite()), "{after:?}");
         assert_eq!(after, before, "a rejected input changed the torque");
     }
-}
-
-#[test]
-fn unknown_value_references_are_rejected() {
-    conformance::check_value_reference_checks(&library(), guid(), table()).unwrap();
-}
-
-#[test]
-fn percent_in_logged_strings_is_verbatim() {
-    conformance::check_percent_in_log(&library(), guid()).unwrap();
-}
-
-#[test]
-fn debug_logging_honours_categories() {
-    conformance::check_log_categories(&library(), guid()).unwrap();
 }
 
 #[test]
@@ -312,16 +279,6 @@ fn corrupt_serialized_controller_states_are_rejected() {
     // The unmodified bytes are accepted by the same instance.
     let fresh = TestInstance::new(&library, "fresh", guid()).unwrap();
     restore_serialized(&fresh, &good);
-}
-
-#[test]
-fn survives_1000_instantiate_free_cycles() {
-    conformance::check_instantiate_free_cycles(&library(), guid(), 1000).unwrap();
-}
-
-#[test]
-fn survives_repeated_load_unload() {
-    conformance::check_repeated_load_unload(&library_path(), guid(), 20).unwrap();
 }
 
 #[test]

@@ -59,44 +59,11 @@ fn outputs() -> Vec<u32> {
     real_vrs(table(), Causality::Output)
 }
 
-#[test]
-fn exports_exactly_the_34_functions() {
-    conformance::check_exported_symbols(&library_path()).unwrap();
-}
-
-#[test]
-fn reports_version_and_platform() {
-    conformance::check_version_and_platform(&library()).unwrap();
-}
-
-#[test]
-fn wrong_guid_and_bad_arguments_give_null_and_a_log_line() {
-    conformance::check_instantiate_rejections(&library(), guid()).unwrap();
-}
-
-#[test]
-fn out_of_order_calls_are_errors() {
-    conformance::check_call_sequence(&library(), guid()).unwrap();
-}
+fmu_conformance::layer_conformance_tests!();
 
 #[test]
 fn non_finite_inputs_are_rejected_with_a_log_line_and_finite_torques() {
     conformance::check_non_finite_inputs(&library(), guid(), table()).unwrap();
-}
-
-#[test]
-fn unknown_value_references_are_rejected() {
-    conformance::check_value_reference_checks(&library(), guid(), table()).unwrap();
-}
-
-#[test]
-fn percent_in_logged_strings_is_verbatim() {
-    conformance::check_percent_in_log(&library(), guid()).unwrap();
-}
-
-#[test]
-fn debug_logging_honours_categories() {
-    conformance::check_log_categories(&library(), guid()).unwrap();
 }
 
 #[test]
@@ -131,16 +98,6 @@ fn reset_reproduces_the_first_run_and_restores_start_values() {
 fn fmu_state_rollback_passes_the_layer_conformance_check() {
     conformance::check_fmu_state_rollback(&library(), guid(), &home_inputs(0.05, 0.1), &outputs())
         .unwrap();
-}
-
-#[test]
-fn survives_1000_instantiate_free_cycles() {
-    conformance::check_instantiate_free_cycles(&library(), guid(), 1000).unwrap();
-}
-
-#[test]
-fn survives_repeated_load_unload() {
-    conformance::check_repeated_load_unload(&library_path(), guid(), 20).unwrap();
 }
 
 #[test]
