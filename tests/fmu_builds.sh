@@ -24,13 +24,14 @@ robots=("$@")
 
 for robot in "${robots[@]}"; do
     if [ "$robot" = baxter ]; then
-        # Baxter's whole tree (15 DOF): the plant and the multi-task controller FMUs of
+        # Baxter's whole tree (19 DOF): the plant, the single-task controller of the left
+        # gripper (issue 8) and the multi-task controller FMUs of
         # issue 9, one per task file tests/tasks/baxter_<hierarchy>.json, each in
         # build/fmus/baxter_<hierarchy>/ (same model name, so one cargo target dir).
         urdf="$(robot_data)/baxter_description/urdf/baxter.urdf"
-        echo "== building FMUs for baxter (plant + task hierarchies)"
+        echo "== building FMUs for baxter (plant, single-task controller of left_gripper, task hierarchies)"
         cargo run --release -p fmu-packaging --bin build-fmus -- --urdf "$urdf" --frame left_gripper \
-            --name baxter --only plant --out build/fmus/baxter
+            --name baxter --out build/fmus/baxter
         for tasks in tests/tasks/baxter_*.json; do
             hierarchy="$(basename "$tasks" .json)"
             cargo run --release -p fmu-packaging --bin build-fmus -- --urdf "$urdf" --name baxter \
@@ -40,10 +41,12 @@ for robot in "${robots[@]}"; do
                 exit 1
             fi
         done
-        if [ ! -f build/fmus/baxter/baxter_plant.fmu ]; then
-            echo "fmu_builds: build/fmus/baxter/baxter_plant.fmu was not produced" >&2
-            exit 1
-        fi
+        for kind in plant controller; do
+            if [ ! -f "build/fmus/baxter/baxter_$kind.fmu" ]; then
+                echo "fmu_builds: build/fmus/baxter/baxter_$kind.fmu was not produced" >&2
+                exit 1
+            fi
+        done
         continue
     fi
     case "$robot" in
