@@ -21,6 +21,11 @@ pub struct CholeskyFactor<const D: usize> {
     inverse_pivot: [f64; D],
     /// e_j^{-1/2} = 1/L_jj.
     inverse_diagonal: [f64; D],
+    /// First column of row i inside A's envelope (0 for a dense factor): U_ik = 0 for
+    /// k < envelope_start[i], which the tree-aware substitutions skip.
+    envelope_start: [usize; D],
+    /// One past the last row k with envelope_start[k] ≤ j: U_kj = 0 for k ≥ column_end[j].
+    column_end: [usize; D],
 }
 
 impl<const D: usize> CholeskyFactor<D> {
@@ -58,7 +63,79 @@ impl<const D: usize> CholeskyFactor<D> {
             u,
             inverse_pivot,
             inverse_diagonal,
+            envelope_start: [0; D],
+            column_end: [D; D],
         })
+    }
+
+    /// The same factor computed inside A's envelope (row i from its first nonzero
+    /// column): the envelope of a Cholesky factor is that of A (no fill outside it), so
+    /// the mass matrix of a tree whose branches meet only at the fixed base factors per
+    /// branch (Baxter's two arms: two 7×7 blocks instead of one 15×15). The envelope is
+    /// read from A's nonzeros; [`Self::new_in_envelope`] takes it from the tree.
+    pub fn new_enveloped(a: &SMatrix<f64, D, D>) -> Option<Self> {
+        let envelope_start =
+            std::array::from_fn(|i| (0..i).find(|&j| a[(i, j)] != 0.0).unwrap_or(i));
+        Self::new_in_envelope(a, &envelope_start)
+    }
+
+    /// The factor of A when A_ij = 0 for j < envelope_start[i] (row by row, visiting
+    /// only the envelope: U_ij e_j = A_ij − Σ_k U_ik U_jk e_k, e_i = A_ii − Σ_k U_ik² e_k).
+    /// Entries of A outside the envelope are not read.
+    pub fn new_in_envelope(a: &SMatrix<f64, D, D>, envelope_start: &[usize; D]) -> Option<Self> {
+        let mut u = [[0.0; D]; D];
+        // scaled[i][k] = U_ik e_k.
+        let mut scaled = [[0.0; D]; D];
+        let mut inverse_pivot = [0.0; D];
+        for i in 0..D {
+            let start = envelope_start[i].min(i);
+            for j in start..i {
+                let mut value = a[(i, j)];
+                for k in start.max(envelope_start[j])..j {
+                    value -= u[i][k] * scaled[j][k];
+                }
+                scaled[i][j] = value;
+                u[i][j] = value * inverse_pivot[j];
+            }
+            let mut pivot = a[(i, i)];
+            for k in start..i {
+                pivot -= u[i][k] * scaled[i][k];
+            }
+            // Rejects zero, negative and NaN pivots.
+            if pivot.is_nan() || pivot <= 0.0 || pivot.is_infinite() {
+                return None;
+            }
+            inverse_pivot[i] = 1.0 / pivot;
+        }
+        let inverse_diagonal = inverse_pivot.map(f64::sqrt);
+        let envelope_start: [usize; D] = std::array::from_fn(|i| envelope_start[i].min(i));
+        let column_end = std::array::from_fn(|j| {
+            (j + 1..D)
+                .rev()
+                .find(|&k| envelope_start[k] <= j)
+                .map_or(j + 1, |k| k + 1)
+        });
+        Some(CholeskyFactor {
+            u,
+            inverse_pivot,
+            inverse_diagonal,
+            envelope_start,
+            column_end,
+        })
+    }
+
+    /// The envelope of a tree's mass matrix from the parent of every joint (joints
+    /// depth-first, parents first): M_ij = 0 unless one joint is an ancestor of the
+    /// other, so row i starts at the top-most ancestor of joint i.
+    pub fn tree_envelope(parents: &[Option<usize>; D]) -> [usize; D] {
+        let mut start = [0; D];
+        for i in 0..D {
+            start[i] = match parents[i] {
+                Some(parent) if parent < i => start[parent],
+                _ => i,
+            };
+        }
+        start
     }
 
     /// x = A⁻¹ b by U z = b (forward), then Uᵀ x = E⁻¹ z (backward substitution).
@@ -187,18 +264,84 @@ impl<const D: usize> CholeskyFactor<D> {
     }
 
     /// x ← L⁻¹ x in place for one column held in a slice of length D (forward substitution).
+    ///
+    /// Leading zeros of x stay zero and are skipped (a task row of one branch of a tree
+    /// is zero on the joints before it), which changes no bit of the result.
     #[inline]
     pub fn forward_in_place(&self, x: &mut [f64]) {
-        for i in 0..D {
+        let start = x.iter().position(|&v| v != 0.0).unwrap_or(D);
+        for i in start..D {
             let mut value = x[i];
-            for k in 0..i {
+            for k in start.max(self.envelope_start[i])..i {
                 value -= self.u[i][k] * x[k];
             }
             x[i] = value;
         }
-        for i in 0..D {
+        for i in start..D {
             x[i] *= self.inverse_diagonal[i];
         }
+    }
+
+    /// x ← L⁻ᵀ x = U⁻ᵀ E^{-1/2} x in place for one column (backward substitution).
+    #[inline]
+    pub fn backward_in_place(&self, x: &mut [f64; D]) {
+        for i in (0..D).rev() {
+            let mut value = x[i] * self.inverse_diagonal[i];
+            for k in (i + 1)..self.column_end[i] {
+                value -= self.u[k][i] * x[k];
+            }
+            x[i] = value;
+        }
+    }
+
+    /// X ← L⁻¹ X for M right-hand sides held joint by joint (`x[joint][column]`) whose
+    /// nonzero rows lie in `start..end`: rows before `start` stay zero, rows past the
+    /// support that couple to no nonzero row (another branch of a tree) are skipped.
+    /// Returns the end of the result's support.
+    #[inline]
+    pub fn forward_block<const M: usize>(
+        &self,
+        x: &mut [[f64; M]; D],
+        start: usize,
+        end: usize,
+    ) -> usize {
+        let mut support_end = end;
+        for i in start..D {
+            let from = start.max(self.envelope_start[i]);
+            if i >= support_end && from >= support_end {
+                continue; // zero in, coupled only to zeros: stays zero
+            }
+            let mut row = x[i];
+            for k in from..i {
+                let factor = self.u[i][k];
+                for c in 0..M {
+                    row[c] -= factor * x[k][c];
+                }
+            }
+            x[i] = row;
+            support_end = support_end.max(i + 1);
+        }
+        for i in start..support_end {
+            let scale = self.inverse_diagonal[i];
+            for c in 0..M {
+                x[i][c] *= scale;
+            }
+        }
+        support_end
+    }
+
+    /// x ← L⁻¹ x for one vector of the factor's own size (E^{-1/2} U⁻¹ x).
+    #[inline]
+    pub fn forward_vector(&self, x: &SVector<f64, D>) -> SVector<f64, D> {
+        let mut y = [0.0; D];
+        for i in 0..D {
+            let mut value = x[i];
+            for k in 0..i {
+                value -= self.u[i][k] * y[k];
+            }
+            y[i] = value;
+        }
+        SVector::from_fn(|i, _| y[i] * self.inverse_diagonal[i])
     }
 
     /// L x = U (E^{1/2} x), the factor times a vector (x = L⁻¹ b back to b).
@@ -207,7 +350,7 @@ impl<const D: usize> CholeskyFactor<D> {
         let scaled: [f64; D] = std::array::from_fn(|i| x[i] / self.inverse_diagonal[i]);
         SVector::from_fn(|i, _| {
             let mut value = scaled[i];
-            for k in 0..i {
+            for k in self.envelope_start[i]..i {
                 value += self.u[i][k] * scaled[k];
             }
             value
@@ -221,9 +364,10 @@ impl<const D: usize> CholeskyFactor<D> {
 }
 
 /// A = L Lᵀ in place for a runtime size m (column-major `a[col * m + row]`, lower triangle
-/// read and overwritten with L; the upper triangle is left alone): the same factorisation
-/// for the per-level matrices of the task hierarchy, whose sizes are known only at run
-/// time. False unless A is positive definite (zero, negative or NaN pivot).
+/// read and overwritten with L, except that the diagonal holds 1/L_jj so that the
+/// substitutions multiply instead of divide; the upper triangle is left alone): the same
+/// factorisation for the per-level matrices of the task hierarchy, whose sizes are known
+/// only at run time. False unless A is positive definite (zero, negative or NaN pivot).
 pub fn factor_in_place(a: &mut [f64], m: usize) -> bool {
     for j in 0..m {
         let mut pivot = a[j * m + j];
@@ -233,9 +377,8 @@ pub fn factor_in_place(a: &mut [f64], m: usize) -> bool {
         if pivot.is_nan() || pivot <= 0.0 || pivot.is_infinite() {
             return false;
         }
-        let diagonal = pivot.sqrt();
-        a[j * m + j] = diagonal;
-        let inverse = 1.0 / diagonal;
+        let inverse = 1.0 / pivot.sqrt();
+        a[j * m + j] = inverse;
         for i in (j + 1)..m {
             let mut value = a[j * m + i];
             for k in 0..j {
@@ -254,7 +397,7 @@ pub fn forward_substitute(l: &[f64], m: usize, x: &mut [f64]) {
         for k in 0..i {
             value -= l[k * m + i] * x[k];
         }
-        x[i] = value / l[i * m + i];
+        x[i] = value * l[i * m + i];
     }
 }
 
@@ -266,7 +409,7 @@ pub fn solve_in_place(l: &[f64], m: usize, x: &mut [f64]) {
         for k in (i + 1)..m {
             value -= l[i * m + k] * x[k];
         }
-        x[i] = value / l[i * m + i];
+        x[i] = value * l[i * m + i];
     }
 }
 
@@ -310,6 +453,98 @@ mod tests {
         factor.forward_in_place(column.as_mut_slice());
         assert!((column - whitened.column(0)).norm() <= 1e-12 * rhs.norm());
         assert!((factor.factor_times(&column) - rhs.column(0)).norm() <= 1e-12 * rhs.norm());
+        let mut back: [f64; 6] = std::array::from_fn(|i| rhs[(i, 1)]);
+        factor.backward_in_place(&mut back);
+        let expected = factor.backward_columns(&rhs).column(1).into_owned();
+        assert!((Vector6::from(back) - expected).norm() <= 1e-12 * expected.norm());
+        assert!(
+            (reference_l.transpose() * Vector6::from(back) - rhs.column(1)).norm()
+                <= 1e-12 * rhs.norm()
+        );
+        let mut leading_zeros = Vector6::new(0.0, 0.0, 1.5, -0.5, 2.0, 1.0);
+        let dense = factor.forward_columns(&nalgebra::SMatrix::<f64, 6, 1>::from_column_slice(
+            leading_zeros.as_slice(),
+        ));
+        factor.forward_in_place(leading_zeros.as_mut_slice());
+        assert_eq!(leading_zeros.as_slice(), dense.as_slice());
+    }
+
+    #[test]
+    fn enveloped_factor_of_a_block_tree_matrix_equals_the_dense_one() {
+        // Two branches on a fixed base (rows 1–2 and 3–5) plus a lone joint 0.
+        let mut a = spd();
+        for (i, j) in [
+            (1, 0),
+            (2, 0),
+            (3, 0),
+            (4, 0),
+            (5, 0),
+            (3, 1),
+            (4, 1),
+            (5, 1),
+            (3, 2),
+        ] {
+            a[(i, j)] = 0.0;
+            a[(j, i)] = 0.0;
+        }
+        for (i, j) in [(4, 2), (5, 2)] {
+            a[(i, j)] = 0.0;
+            a[(j, i)] = 0.0;
+        }
+        let a = a + Matrix6::identity() * 10.0;
+        let dense = CholeskyFactor::new(&a).expect("SPD");
+        let sparse = CholeskyFactor::new_enveloped(&a).expect("SPD");
+        assert_eq!(sparse.envelope_start, [0, 1, 1, 3, 3, 3]);
+        // The same envelope from the tree: joint 0 alone, 1 → 2, 3 → 4 and 3 → 5.
+        let parents = [None, None, Some(1), None, Some(3), Some(3)];
+        assert_eq!(
+            CholeskyFactor::<6>::tree_envelope(&parents),
+            [0, 1, 1, 3, 3, 3]
+        );
+        assert_eq!(sparse.column_end, [1, 3, 3, 6, 6, 6]);
+        let b = Vector6::new(1.0, -2.0, 0.5, 3.0, -1.0, 0.25);
+        let mut x_dense = b;
+        let mut x_sparse = b;
+        dense.forward_in_place(x_dense.as_mut_slice());
+        sparse.forward_in_place(x_sparse.as_mut_slice());
+        assert!((x_dense - x_sparse).norm() <= 1e-14 * x_dense.norm());
+        assert!((sparse.factor_times(&x_sparse) - b).norm() <= 1e-13 * b.norm());
+        assert!((a * sparse.solve(&b) - b).norm() <= 1e-12 * b.norm());
+        let mut back_dense: [f64; 6] = b.into();
+        let mut back_sparse = back_dense;
+        dense.backward_in_place(&mut back_dense);
+        sparse.backward_in_place(&mut back_sparse);
+        assert!((Vector6::from(back_dense) - Vector6::from(back_sparse)).norm() <= 1e-14);
+        // Two right-hand sides on the second branch only (rows 3–5): the result keeps
+        // that support and equals the dense substitution.
+        let mut block = [[0.0; 2]; 6];
+        for (i, row) in block.iter_mut().enumerate().skip(3) {
+            *row = [i as f64 - 2.5, 1.0 / (i as f64)];
+        }
+        let expected: Vec<Vector6<f64>> = (0..2)
+            .map(|c| {
+                let mut column = Vector6::from_fn(|i, _| block[i][c]);
+                dense.forward_in_place(column.as_mut_slice());
+                column
+            })
+            .collect();
+        let end = sparse.forward_block(&mut block, 3, 6);
+        assert_eq!(end, 6);
+        for (c, column) in expected.iter().enumerate() {
+            assert!(
+                (Vector6::from_fn(|i, _| block[i][c]) - column).norm() <= 1e-14 * column.norm()
+            );
+        }
+        // One on the first branch (rows 1–2): rows 3–5 couple to it through nothing.
+        let mut first_branch = [[0.0; 1]; 6];
+        first_branch[1] = [2.0];
+        first_branch[2] = [-1.0];
+        assert_eq!(sparse.forward_block(&mut first_branch, 1, 3), 3);
+        assert!(first_branch[3..].iter().all(|row| row[0] == 0.0));
+        let vector = Vector6::new(0.5, 1.0, -1.0, 2.0, 0.25, -0.75);
+        let mut in_place = vector;
+        dense.forward_in_place(in_place.as_mut_slice());
+        assert!((dense.forward_vector(&vector) - in_place).norm() <= 1e-14 * in_place.norm());
     }
 
     #[test]

@@ -185,6 +185,8 @@ pub struct MultiTaskController<R: TreeModel<N, F>, const N: usize, const F: usiz
     references: Vec<TaskReference<N>>,
     hierarchy: PrioritizedOperationalSpace<N>,
     terms: TreeTerms<N, F>,
+    /// First nonzero column of each row of M (from the tree's parents).
+    mass_envelope: [usize; N],
     jacobian_rows: Vec<f64>,
     rhs: Vec<f64>,
     active: Vec<bool>,
@@ -264,6 +266,7 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
             params,
             hierarchy,
             terms: TreeTerms::default(),
+            mass_envelope: CholeskyFactor::<N>::tree_envelope(&R::JOINT_PARENTS),
             jacobian_rows: vec![0.0; rows * N],
             rhs: vec![0.0; rows],
             active: vec![false; rows],
@@ -556,8 +559,9 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         check_model(&self.terms)?;
         self.task_rows(q, dq, out)?;
         let mass = SMatrix::<f64, N, N>::from_fn(|row, col| self.terms.mass_matrix[col][row]);
-        let mass_cholesky =
-            CholeskyFactor::new(&mass).ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
+        // Factored inside M's envelope: branches that meet at the fixed base cost nothing.
+        let mass_cholesky = CholeskyFactor::new_in_envelope(&mass, &self.mass_envelope)
+            .ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
         let task_torque = self.hierarchy.solve(
             &mass_cholesky,
             &self.jacobian_rows,

@@ -10,7 +10,9 @@
 //! - Λ_k|prec⁻¹ = J_k|prec M⁻¹ J_k|precᵀ = Ỹ_kᵀ Ỹ_k,
 //! - τ_k = J_k|precᵀ F_k = L Ỹ_k F_k, with
 //!   F_k = Λ_k|prec (ẍ_k,cmd − J̇_k q̇ − J_k M⁻¹ Σ_{i<k} τ_i) and J_k M⁻¹ τ_i = Y_kᵀ Ỹ_i F_i,
-//! - P_{k+1} = P_k − Ỹ_k Λ_k|prec Ỹ_kᵀ (the projector of levels 1..k).
+//! - P_{k+1} = P_k − Ỹ_k Λ_k|prec Ỹ_kᵀ (the projector of levels 1..k), kept implicitly as
+//!   P_k = I − Z_k Z_kᵀ with Z_k the orthonormal whitened directions the levels above
+//!   took (Ỹ_k L_Λ⁻ᵀ per full-rank level), so applying it costs 2·N·rank, not N².
 //!
 //! Every level's torque lies in range(L P_k), which every higher level's whitened
 //! Jacobian is orthogonal to, so J_i M⁻¹ τ_k = Y_iᵀ P_k Y_k F_k = 0 for i < k whatever
@@ -18,6 +20,15 @@
 //! loses rank (an algorithmic singularity, or a task that conflicts with a higher one)
 //! is damped by the smooth DLS schedule of [`crate::damped_least_squares`] on its
 //! σ_min(Ỹ_k) = √λ_min(Λ_k|prec⁻¹): Λ_k|prec ← (Ỹ_kᵀỸ_k + λ²I)⁻¹.
+//!
+//! A level with more active rows than the d = N − rank(Z_k) joints the levels above
+//! leave (a whole-body posture below hand tasks) is rank-deficient by construction
+//! (σ_min = 0). It is solved in the d-dimensional free space instead of its m×m
+//! mobility: with B an orthonormal basis of range(P_k) (pivoted Cholesky of P_k) and
+//! A = Bᵀ Y_k = (L⁻ᵀ B)ᵀ J_kᵀ, Ỹ_k = B A, so by the push-through identity
+//! Ỹ_k (Ỹ_kᵀỸ_k + λ²I)⁻¹ r = B (A Aᵀ + λ²I)⁻¹ A r, a d×d system (d = 3 for a 15-DOF
+//! posture below two 6-D tasks), and direction by direction the eigen-decomposition of
+//! the d×d A Aᵀ gives the same directions as that of the m×m Ỹ_kᵀỸ_k.
 //!
 //! Sizes: N joints (compile time), any number of levels of any row count (run time); the
 //! workspace is allocated once by [`PrioritizedOperationalSpace::new`], and
@@ -27,7 +38,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::cholesky::{factor_in_place, forward_substitute, solve_in_place, CholeskyFactor};
+use crate::cholesky::{factor_in_place, solve_in_place, CholeskyFactor};
 use crate::damped_least_squares::damping_squared;
 use crate::error::ControlError;
 use crate::jacobi_eigen::symmetric_eigen_in_place;
@@ -41,17 +52,6 @@ const COLD_ITERATIONS: usize = 12;
 /// projection) below which the direction counts as lost: the level gets no force along
 /// it and the projector of the levels below does not remove it.
 const RANK_TOLERANCE: f64 = 1e-6;
-
-/// How a level's force is computed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum LevelMode {
-    /// Full rank, σ_min above the threshold: F = Λ (…) with the Cholesky factor.
-    Exact,
-    /// The last level below the threshold: one λ² on every direction.
-    Uniform,
-    /// Below the threshold: Λ⁻¹ = V diag(μ) Vᵀ, each direction damped on its own σ_i.
-    Directional,
-}
 
 /// The damped least-squares schedule of one level (threshold ε and λ_max, in the units
 /// of σ(L⁻¹J_k|precᵀ), i.e. of √(task mobility)).
@@ -77,26 +77,25 @@ pub struct LevelReport {
 pub struct PrioritizedOperationalSpace<const N: usize> {
     /// First stacked row of each level, and one past the last (len = levels + 1).
     level_start: Vec<usize>,
-    /// Y_k = L⁻¹ J_kᵀ of the current level, N × m column-major.
-    whitened: Vec<f64>,
-    /// Ỹ_k = P_k Y_k, N × m column-major.
-    projected: Vec<f64>,
-    /// Λ_k|prec⁻¹ (+ padding, + λ²), m × m, then its Cholesky factor.
+    /// A damped level's Λ_k|prec⁻¹ for its eigen-decomposition (m × m), or, for a level
+    /// solved in the free space, A Aᵀ (d × d).
     mobility: Vec<f64>,
-    /// A copy of the undamped mobility for the σ_min iteration, m × m.
-    mobility_factor: Vec<f64>,
-    /// Right-hand side, then F_k (m).
-    force: Vec<f64>,
-    /// Scratch of length m.
+    /// Scratch of length max(m, N).
     scratch: Vec<f64>,
-    /// Eigenvectors V of a damped level's Λ⁻¹, m × m.
+    /// Eigenvectors V of a damped level's Λ⁻¹, m × m (or of A Aᵀ, d × d).
     eigen_vectors: Vec<f64>,
     /// The right-hand side kept while F is accumulated direction by direction (m).
     eigen_rhs: Vec<f64>,
-    /// Scratch of length N·m: Z = Ỹ L_Λ⁻ᵀ for the projector update.
-    basis: Vec<f64>,
-    /// P_k, the whitened projector of the levels above (N × N).
-    projector: SMatrix<f64, N, N>,
+    /// Z: orthonormal whitened directions taken by the levels above (P_k = I − Z Zᵀ).
+    taken: Vec<[f64; N]>,
+    /// The joints outside which each column of `taken` is exactly zero (tree sparsity).
+    taken_support: Vec<Support>,
+    /// Number of columns of `taken` in use (rank of the levels above).
+    taken_count: usize,
+    /// B: orthonormal basis of range(P_k), for a level solved in the free space.
+    free_basis: Vec<[f64; N]>,
+    /// L⁻ᵀ B, column by column.
+    free_whitened: Vec<[f64; N]>,
     /// Warm-start direction of each level's σ_min inverse iteration (stacked rows).
     sigma_direction: Vec<f64>,
     /// Whether each level's direction is warm.
@@ -107,10 +106,119 @@ pub struct PrioritizedOperationalSpace<const N: usize> {
     reports: Vec<LevelReport>,
 }
 
-/// M⁻¹ products all go through the factor L of M; this is one whitened column of N.
-fn whiten_column<const N: usize>(mass: &CholeskyFactor<N>, jacobian_row: &[f64], out: &mut [f64]) {
-    out.copy_from_slice(jacobian_row);
-    mass.forward_in_place(out);
+/// Half-open range of joints `lo..hi` outside which a whitened vector is exactly zero:
+/// on a tree, a task of one branch lives on that branch's joints (empty: lo ≥ hi).
+type Support = (usize, usize);
+
+/// The smallest support covering both.
+#[inline]
+fn union(a: Support, b: Support) -> Support {
+    if a.0 >= a.1 {
+        b
+    } else if b.0 >= b.1 {
+        a
+    } else {
+        (a.0.min(b.0), a.1.max(b.1))
+    }
+}
+
+/// a · b over the joints `lo..hi` (enough when either vector is zero outside them).
+#[inline]
+fn dot_over<const N: usize>(a: &[f64; N], b: &[f64; N], (lo, hi): Support) -> f64 {
+    let mut sum = 0.0;
+    for j in lo..hi {
+        sum += a[j] * b[j];
+    }
+    sum
+}
+
+/// x ← P x = x − Z (Zᵀ x), one direction of Z after the other (modified Gram–Schmidt),
+/// skipping the directions whose support does not meet x's; `support` grows with x's.
+#[inline]
+fn project_out<const N: usize>(
+    taken: &[[f64; N]],
+    taken_support: &[Support],
+    x: &mut [f64; N],
+    support: &mut Support,
+) {
+    for (z, &z_support) in taken.iter().zip(taken_support) {
+        let overlap = (z_support.0.max(support.0), z_support.1.min(support.1));
+        if overlap.0 >= overlap.1 {
+            continue;
+        }
+        let coefficient = dot_over(z, x, overlap);
+        if coefficient != 0.0 {
+            for j in z_support.0..z_support.1 {
+                x[j] -= coefficient * z[j];
+            }
+            *support = union(*support, z_support);
+        }
+    }
+}
+
+/// tr(Λ⁻¹)/σ_min² above which a full-rank level's new directions Ỹ_k L_Λ⁻ᵀ are
+/// re-orthogonalised against Z before they are taken (their loss of orthogonality is
+/// about ε κ(L_Λ) ≤ ε √(this bound), 1e-14 here).
+const REORTHOGONALISE_CONDITION: f64 = 1e4;
+
+/// Pivot of the free-space basis below which P_k has no direction left (its nonzero
+/// eigenvalues are 1, so while a direction remains some diagonal entry is ≥ 1/N).
+const FREE_PIVOT_TOLERANCE: f64 = 1e-6;
+
+/// B with B Bᵀ = P = I − Z Zᵀ by pivoted Cholesky of P (at most N − rank(Z) columns):
+/// for a projector the columns come out orthonormal. Returns their number.
+fn free_space_basis<const N: usize>(
+    taken: &[[f64; N]],
+    taken_support: &[Support],
+    basis: &mut [[f64; N]],
+) -> usize {
+    let mut diagonal = [1.0; N];
+    for (z, &(lo, hi)) in taken.iter().zip(taken_support) {
+        for j in lo..hi {
+            diagonal[j] -= z[j] * z[j];
+        }
+    }
+    let mut count = 0;
+    while count + taken.len() < N {
+        let mut pivot = 0;
+        for j in 1..N {
+            if diagonal[j] > diagonal[pivot] {
+                pivot = j;
+            }
+        }
+        let largest = diagonal[pivot];
+        if largest.is_nan() || largest <= FREE_PIVOT_TOLERANCE {
+            break;
+        }
+        // Column `pivot` of P minus what the basis already spans, scaled to unit length.
+        let mut column = [0.0; N];
+        column[pivot] = 1.0;
+        for (z, &(lo, hi)) in taken.iter().zip(taken_support) {
+            let coefficient = z[pivot];
+            if coefficient != 0.0 {
+                for j in lo..hi {
+                    column[j] -= coefficient * z[j];
+                }
+            }
+        }
+        for b in &basis[..count] {
+            let coefficient = b[pivot];
+            if coefficient != 0.0 {
+                for j in 0..N {
+                    column[j] -= coefficient * b[j];
+                }
+            }
+        }
+        let inverse = 1.0 / largest.sqrt();
+        for j in 0..N {
+            column[j] *= inverse;
+            diagonal[j] -= column[j] * column[j];
+        }
+        diagonal[pivot] = 0.0;
+        basis[count] = column;
+        count += 1;
+    }
+    count
 }
 
 impl<const N: usize> PrioritizedOperationalSpace<N> {
@@ -136,18 +244,18 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             level_start.push(total);
         }
         let widest = level_rows.iter().copied().max().unwrap_or(1);
+        let square = widest.max(N);
         Ok(PrioritizedOperationalSpace {
             level_start,
-            whitened: vec![0.0; N * widest],
-            projected: vec![0.0; N * widest],
-            mobility: vec![0.0; widest * widest],
-            mobility_factor: vec![0.0; widest * widest],
-            force: vec![0.0; widest],
-            scratch: vec![0.0; widest],
-            eigen_vectors: vec![0.0; widest * widest],
-            eigen_rhs: vec![0.0; widest],
-            basis: vec![0.0; N * widest],
-            projector: SMatrix::identity(),
+            mobility: vec![0.0; square * square],
+            scratch: vec![0.0; square],
+            eigen_vectors: vec![0.0; square * square],
+            eigen_rhs: vec![0.0; square],
+            taken: vec![[0.0; N]; N],
+            taken_support: vec![(0, 0); N],
+            taken_count: 0,
+            free_basis: vec![[0.0; N]; N],
+            free_whitened: vec![[0.0; N]; N],
             sigma_direction: level_rows
                 .iter()
                 .flat_map(|&rows| std::iter::repeat_n(1.0 / (rows as f64).sqrt(), rows))
@@ -248,265 +356,534 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             });
         }
         // w = Σ_{i<k} Ỹ_i F_i = L⁻¹ Σ_{i<k} τ_i: the whitened torque of the levels above.
-        let mut whitened_torque = SVector::<f64, N>::zeros();
-        self.projector = SMatrix::identity();
+        let mut whitened_torque = [0.0; N];
+        self.taken_count = 0;
         let levels = self.levels();
         for level in 0..levels {
             let range = self.level_range(level);
-            let m = range.len();
-            let first = range.start;
-            // Y_k = L⁻¹ J_kᵀ, one column per task row.
-            for (column, row) in range.clone().enumerate() {
-                whiten_column(
+            let active_rows = active[range.clone()].iter().filter(|&&a| a).count();
+            let free = N - self.taken_count;
+            let rows = range.len();
+            let level_whitened = if active_rows > free {
+                self.free_space_level(
+                    level,
                     mass,
-                    &jacobian_rows[row * N..(row + 1) * N],
-                    &mut self.whitened[column * N..(column + 1) * N],
+                    jacobian_rows,
+                    rhs,
+                    active,
+                    damping,
+                    &whitened_torque,
+                )
+            } else {
+                // Computed at a fixed size: exact for 1–3 rows (positions, orientations,
+                // small postures), padded to 6 for up to a pose, to N beyond (rows ≤ N here).
+                let args = (
+                    level,
+                    mass,
+                    jacobian_rows,
+                    rhs,
+                    active,
+                    damping,
+                    &whitened_torque,
                 );
-            }
-            // tr(Y_kᵀY_k) = tr(J_k M⁻¹ J_kᵀ): the level's scale before projection, against
-            // which a projected direction counts as lost.
-            let own_scale: f64 = self.whitened[..N * m].iter().map(|v| v * v).sum();
-            let lost = RANK_TOLERANCE * RANK_TOLERANCE * own_scale;
-            // Ỹ_k = P_k Y_k (P_1 = I).
-            if level == 0 {
-                self.projected[..N * m].copy_from_slice(&self.whitened[..N * m]);
-            } else {
-                // Column by column of P (contiguous, column-major): out = Σ_j P[:, j] y_j.
-                let projector = self.projector.as_slice();
-                for column in 0..m {
-                    let y = &self.whitened[column * N..(column + 1) * N];
-                    let out = &mut self.projected[column * N..(column + 1) * N];
-                    out.fill(0.0);
-                    for (j, &yj) in y.iter().enumerate() {
-                        if yj == 0.0 {
-                            continue;
-                        }
-                        let p_column = &projector[j * N..(j + 1) * N];
-                        for (o, &p) in out.iter_mut().zip(p_column) {
-                            *o += p * yj;
-                        }
-                    }
+                match rows {
+                    1 => self.row_space_level::<1>(
+                        args.0, args.1, args.2, args.3, args.4, args.5, args.6,
+                    ),
+                    2 => self.row_space_level::<2>(
+                        args.0, args.1, args.2, args.3, args.4, args.5, args.6,
+                    ),
+                    3 => self.row_space_level::<3>(
+                        args.0, args.1, args.2, args.3, args.4, args.5, args.6,
+                    ),
+                    4..=6 => self.row_space_level::<6>(
+                        args.0, args.1, args.2, args.3, args.4, args.5, args.6,
+                    ),
+                    _ => self.row_space_level::<N>(
+                        args.0, args.1, args.2, args.3, args.4, args.5, args.6,
+                    ),
                 }
-            }
-            // Λ_k|prec⁻¹ = Ỹ_kᵀ Ỹ_k (exactly symmetric: lower triangle mirrored).
-            let mut trace = 0.0;
-            for c in 0..m {
-                for r in c..m {
-                    let mut value = 0.0;
-                    let a = &self.projected[r * N..(r + 1) * N];
-                    let b = &self.projected[c * N..(c + 1) * N];
-                    for j in 0..N {
-                        value += a[j] * b[j];
-                    }
-                    self.mobility[c * m + r] = value;
-                    self.mobility[r * m + c] = value;
-                }
-                trace += self.mobility[c * m + c];
-            }
-            // σ_min by inverse iteration on Λ⁻¹ with the inactive rows padded to a scale
-            // above every eigenvalue (so they neither count nor couple), warm-started.
-            let padding = trace.abs() + 1.0;
-            let factor = &mut self.mobility_factor[..m * m];
-            factor.copy_from_slice(&self.mobility[..m * m]);
-            for row in 0..m {
-                if !active[first + row] {
-                    factor[row * m + row] = padding;
-                }
-            }
-            let factored = factor_in_place(factor, m);
-            let sigma_min = if factored {
-                let direction = &mut self.sigma_direction[first..first + m];
-                let iterations = if self.sigma_warm[level] {
-                    WARM_ITERATIONS
-                } else {
-                    COLD_ITERATIONS
-                };
-                for _ in 0..iterations {
-                    solve_in_place(factor, m, direction);
-                    let norm = direction.iter().map(|v| v * v).sum::<f64>().sqrt();
-                    if !(norm.is_finite() && norm > 0.0) {
-                        direction
-                            .iter_mut()
-                            .for_each(|v| *v = 1.0 / (m as f64).sqrt());
-                        break;
-                    }
-                    direction.iter_mut().for_each(|v| *v /= norm);
-                }
-                self.sigma_warm[level] = true;
-                // Rayleigh quotient xᵀ Λ⁻¹ x ≥ λ_min: never under-estimates σ_min.
-                let mut quotient = 0.0;
-                for c in 0..m {
-                    let mut value = if active[first + c] {
-                        0.0
-                    } else {
-                        (padding - self.mobility[c * m + c]) * direction[c]
-                    };
-                    for r in 0..m {
-                        value += self.mobility[c * m + r] * direction[r];
-                    }
-                    quotient += direction[c] * value;
-                }
-                quotient.max(0.0).sqrt()
-            } else {
-                0.0
             };
-            let schedule = damping[level];
-            let lambda_squared =
-                damping_squared(sigma_min, schedule.sigma_threshold, schedule.lambda_max);
-            self.reports[level] = LevelReport {
-                sigma_min,
-                damping_squared: lambda_squared,
-            };
-            // Right-hand side ẍ_cmd − J̇q̇ − J_k M⁻¹ Σ_{i<k} τ_i, J_k M⁻¹ τ_i = Y_kᵀ Ỹ_i F_i.
-            for row in 0..m {
-                let y = &self.whitened[row * N..(row + 1) * N];
-                let mut coupling = 0.0;
-                for j in 0..N {
-                    coupling += y[j] * whitened_torque[j];
-                }
-                self.force[row] = if active[first + row] {
-                    rhs[first + row] - coupling
-                } else {
-                    0.0
-                };
+            for j in 0..N {
+                whitened_torque[j] += level_whitened[j];
             }
-            let last = level + 1 == levels;
-            let mode = if factored && lambda_squared == 0.0 && sigma_min * sigma_min > lost {
-                LevelMode::Exact
-            } else if last && lambda_squared > 0.0 {
-                LevelMode::Uniform
-            } else {
-                LevelMode::Directional
-            };
-            let mode = if mode == LevelMode::Uniform {
-                // The last level protects no lower one: one λ² on every direction.
-                let damped = &mut self.eigen_vectors[..m * m];
-                damped.copy_from_slice(&self.mobility[..m * m]);
-                for row in 0..m {
-                    damped[row * m + row] += if active[first + row] {
-                        lambda_squared
-                    } else {
-                        padding
-                    };
-                }
-                if factor_in_place(damped, m) {
-                    LevelMode::Uniform
-                } else {
-                    LevelMode::Directional
-                }
-            } else {
-                mode
-            };
-            match mode {
-                LevelMode::Exact => {
-                    // F_k = Λ_k|prec (…), undamped.
-                    solve_in_place(&self.mobility_factor[..m * m], m, &mut self.force[..m]);
-                }
-                LevelMode::Uniform => {
-                    solve_in_place(&self.eigen_vectors[..m * m], m, &mut self.force[..m]);
-                }
-                LevelMode::Directional => {
-                    // Λ⁻¹ = V diag(μ) Vᵀ; each direction damped by its own σ_i = √μ_i.
-                    let values = &mut self.scratch[..m];
-                    symmetric_eigen_in_place(
-                        &mut self.mobility[..m * m],
-                        m,
-                        &mut self.eigen_vectors[..m * m],
-                        values,
-                    );
-                    let rhs_k = &mut self.eigen_rhs[..m];
-                    rhs_k.copy_from_slice(&self.force[..m]);
-                    self.force[..m].iter_mut().for_each(|f| *f = 0.0);
-                    for i in 0..m {
-                        let mu = values[i].max(0.0);
-                        let sigma = mu.sqrt();
-                        let v = &self.eigen_vectors[i * m..(i + 1) * m];
-                        if mu <= lost {
-                            continue; // a lost direction: the level cannot act along it
-                        }
-                        let denominator = mu
-                            + damping_squared(sigma, schedule.sigma_threshold, schedule.lambda_max);
-                        let projection: f64 = v.iter().zip(rhs_k.iter()).map(|(a, b)| a * b).sum();
-                        let scale = projection / denominator;
-                        for r in 0..m {
-                            self.force[r] += v[r] * scale;
-                        }
-                    }
-                }
-            }
-            // τ_k = L Ỹ_k F_k.
-            let mut level_whitened = SVector::<f64, N>::zeros();
-            for column in 0..m {
-                let f = self.force[column];
-                let y = &self.projected[column * N..(column + 1) * N];
-                for j in 0..N {
-                    level_whitened[j] += y[j] * f;
-                }
-            }
-            // Re-project onto range(P_k): removes the round-off that a damped level's
-            // large force along nearly lost directions would carry into higher levels.
-            if level > 0 {
-                level_whitened = self.projector * level_whitened;
-            }
-            whitened_torque += level_whitened;
-            self.level_torque[level] = mass.factor_times(&level_whitened);
-            if last {
-                continue;
-            }
-            // P_{k+1} = P_k − Ỹ_k (Λ_k|prec⁻¹)⁺ Ỹ_kᵀ, always with the undamped Λ so that
-            // the lower levels stay exactly out of this level's way while its own force
-            // is damped: Z = Ỹ_k L_Λ⁻ᵀ (Z Zᵀ = Ỹ_k Λ_k|prec Ỹ_kᵀ) at full rank, else the
-            // unit directions u_i = Ỹ_k v_i / σ_i of every σ_i above round-off.
-            let basis_columns = if mode == LevelMode::Exact {
-                for j in 0..N {
-                    let row = &mut self.scratch[..m];
-                    for c in 0..m {
-                        row[c] = self.projected[c * N + j];
-                    }
-                    forward_substitute(&self.mobility_factor[..m * m], m, row);
-                    for c in 0..m {
-                        self.basis[c * N + j] = row[c];
-                    }
-                }
-                m
-            } else {
-                let values = &self.scratch[..m];
-                let mut kept = 0;
-                for i in 0..m {
-                    if values[i].is_nan() || values[i] <= lost {
-                        continue;
-                    }
-                    let inverse_sigma = 1.0 / values[i].sqrt();
-                    let v = &self.eigen_vectors[i * m..(i + 1) * m];
-                    for j in 0..N {
-                        let mut value = 0.0;
-                        for c in 0..m {
-                            value += self.projected[c * N + j] * v[c];
-                        }
-                        self.basis[kept * N + j] = value * inverse_sigma;
-                    }
-                    kept += 1;
-                }
-                kept
-            };
-            let projector = self.projector.as_mut_slice();
-            for c in 0..basis_columns {
-                let z = &self.basis[c * N..(c + 1) * N];
-                for (col, &zc) in z.iter().enumerate() {
-                    if zc == 0.0 {
-                        continue;
-                    }
-                    let p_column = &mut projector[col * N..(col + 1) * N];
-                    for (p, &zr) in p_column.iter_mut().zip(z) {
-                        *p -= zr * zc;
-                    }
-                }
-            }
+            self.level_torque[level] = mass.factor_times(&SVector::from(level_whitened));
         }
-        let tau = mass.factor_times(&whitened_torque);
+        let tau = mass.factor_times(&SVector::from(whitened_torque));
         if !tau.iter().all(|v| v.is_finite()) {
             return Err(ControlError::NonFiniteModel("hierarchy torque"));
         }
         Ok(tau)
     }
+
+    /// Append a unit whitened direction (zero outside `support`) to Z: the levels below
+    /// stay out of its way.
+    fn take(&mut self, direction: [f64; N], support: Support) {
+        if self.taken_count < N {
+            self.taken[self.taken_count] = direction;
+            self.taken_support[self.taken_count] = support;
+            self.taken_count += 1;
+        }
+    }
+
+    /// Append a direction after re-orthogonalising it against Z: the round-off of a new
+    /// direction grows with the conditioning of its level, and Z must stay orthonormal
+    /// for P_k = I − Z Zᵀ to be a projector. A direction Z already spans (norm ≤ ½ after
+    /// projection) is not taken.
+    fn take_orthogonalised(&mut self, mut direction: [f64; N], mut support: Support) {
+        project_out(
+            &self.taken[..self.taken_count],
+            &self.taken_support[..self.taken_count],
+            &mut direction,
+            &mut support,
+        );
+        let norm = dot_over(&direction, &direction, support).sqrt();
+        if norm > 0.5 {
+            direction.iter_mut().for_each(|v| *v /= norm);
+            self.take(direction, support);
+        }
+    }
+
+    /// One level with no more active rows than free joints, in its m × m mobility
+    /// Λ_k|prec⁻¹ = Ỹ_kᵀỸ_k: returns its whitened torque Ỹ_k F_k and extends Z.
+    ///
+    /// `M ≥ m` is the compile-time size the level is computed at (rows m..M are padded
+    /// as inactive rows), so the small per-level matrices live on the stack and their
+    /// loops have fixed lengths; Y_k and Ỹ_k are held joint by joint (`y[joint][row]`)
+    /// so that every inner loop runs over the level's rows, and only over the joints of
+    /// the level's support.
+    #[allow(clippy::too_many_arguments)]
+    fn row_space_level<const M: usize>(
+        &mut self,
+        level: usize,
+        mass: &CholeskyFactor<N>,
+        jacobian_rows: &[f64],
+        rhs: &[f64],
+        active: &[bool],
+        damping: &[LevelDamping],
+        whitened_torque: &[f64; N],
+    ) -> [f64; N] {
+        let range = self.level_range(level);
+        let m = range.len();
+        let first = range.start;
+        let last = level + 1 == self.levels();
+        // J_kᵀ joint by joint, and the joints its active rows touch.
+        let mut is_active = [false; M];
+        let mut projected = [[0.0; M]; N];
+        let (mut lo, mut hi) = (N, 0);
+        for c in 0..m {
+            let row = first + c;
+            if !active[row] {
+                continue; // an inactive row is zero
+            }
+            is_active[c] = true;
+            let jacobian_row = &jacobian_rows[row * N..(row + 1) * N];
+            for j in 0..N {
+                let value = jacobian_row[j];
+                if value != 0.0 {
+                    projected[j][c] = value;
+                    lo = lo.min(j);
+                    hi = hi.max(j + 1);
+                }
+            }
+        }
+        // Y_k = L⁻¹ J_kᵀ, all rows at once, inside M's envelope.
+        let mut support = if lo < hi {
+            (lo, mass.forward_block(&mut projected, lo, hi))
+        } else {
+            (0, 0)
+        };
+        // Right-hand side ẍ_cmd − J̇q̇ − J_k M⁻¹ Σ_{i<k} τ_i, J_k M⁻¹ τ_i = Y_kᵀ Ỹ_i F_i,
+        // and tr(Y_kᵀY_k) = tr(J_k M⁻¹ J_kᵀ): the level's scale before projection,
+        // against which a projected direction counts as lost.
+        let mut force = SVector::<f64, M>::zeros();
+        let mut own_scale = 0.0;
+        for j in support.0..support.1 {
+            let w = whitened_torque[j];
+            for c in 0..M {
+                let y = projected[j][c];
+                force[c] -= y * w;
+                own_scale += y * y;
+            }
+        }
+        for c in 0..m {
+            if is_active[c] {
+                force[c] += rhs[first + c];
+            }
+        }
+        let lost = RANK_TOLERANCE * RANK_TOLERANCE * own_scale;
+        // Ỹ_k = P_k Y_k = Y_k − Z (Zᵀ Y_k) (P_1 = I), direction by direction.
+        for t in 0..self.taken_count {
+            let z = &self.taken[t];
+            let z_support = self.taken_support[t];
+            let overlap = (z_support.0.max(support.0), z_support.1.min(support.1));
+            if overlap.0 >= overlap.1 {
+                continue; // another branch: already orthogonal
+            }
+            let mut coefficients = [0.0; M];
+            for j in overlap.0..overlap.1 {
+                let zj = z[j];
+                for c in 0..M {
+                    coefficients[c] += zj * projected[j][c];
+                }
+            }
+            for j in z_support.0..z_support.1 {
+                let zj = z[j];
+                for c in 0..M {
+                    projected[j][c] -= zj * coefficients[c];
+                }
+            }
+            support = union(support, z_support);
+        }
+        // Λ_k|prec⁻¹ = Ỹ_kᵀ Ỹ_k (exactly symmetric), and the same with the inactive rows
+        // padded to a scale above every eigenvalue (so they neither count nor couple).
+        let mut mobility = SMatrix::<f64, M, M>::zeros();
+        for j in support.0..support.1 {
+            let p = &projected[j];
+            for c in 0..M {
+                for r in c..M {
+                    mobility[(r, c)] += p[r] * p[c];
+                }
+            }
+        }
+        let mut trace: f64 = 0.0;
+        for c in 0..M {
+            for r in (c + 1)..M {
+                mobility[(c, r)] = mobility[(r, c)];
+            }
+            trace += mobility[(c, c)];
+        }
+        let padding = trace.abs() + 1.0;
+        let mut padded = mobility;
+        for c in 0..M {
+            if !is_active[c] {
+                padded[(c, c)] = padding;
+            }
+        }
+        let factor = CholeskyFactor::<M>::new(&padded);
+        // σ_min by inverse iteration on the padded Λ⁻¹, warm-started.
+        let sigma_min = if let Some(factor) = &factor {
+            let mut direction = SVector::<f64, M>::zeros();
+            direction.as_mut_slice()[..m].copy_from_slice(&self.sigma_direction[first..first + m]);
+            let iterations = if self.sigma_warm[level] {
+                WARM_ITERATIONS
+            } else {
+                COLD_ITERATIONS
+            };
+            for _ in 0..iterations {
+                direction = factor.solve(&direction);
+                let norm = direction.norm();
+                if !(norm.is_finite() && norm > 0.0) {
+                    direction =
+                        SVector::from_fn(|r, _| if r < m { 1.0 / (m as f64).sqrt() } else { 0.0 });
+                    break;
+                }
+                direction /= norm;
+            }
+            self.sigma_warm[level] = true;
+            self.sigma_direction[first..first + m].copy_from_slice(&direction.as_slice()[..m]);
+            // Rayleigh quotient xᵀ Λ⁻¹ x ≥ λ_min: never under-estimates σ_min.
+            direction.dot(&(padded * direction)).max(0.0).sqrt()
+        } else {
+            0.0
+        };
+        let schedule = damping[level];
+        let lambda_squared =
+            damping_squared(sigma_min, schedule.sigma_threshold, schedule.lambda_max);
+        self.reports[level] = LevelReport {
+            sigma_min,
+            damping_squared: lambda_squared,
+        };
+        let exact = match &factor {
+            Some(factor) if lambda_squared == 0.0 && sigma_min * sigma_min > lost => Some(factor),
+            _ => None,
+        };
+        // The last level protects no lower one: one λ² on every direction.
+        let uniform = if exact.is_none() && last && lambda_squared > 0.0 {
+            let mut damped = padded;
+            for c in 0..M {
+                if is_active[c] {
+                    damped[(c, c)] += lambda_squared;
+                }
+            }
+            CholeskyFactor::<M>::new(&damped)
+        } else {
+            None
+        };
+        // Eigenvalues μ_i of a directionally damped level (in `self.scratch`).
+        let directional = exact.is_none() && uniform.is_none();
+        if let Some(factor) = exact {
+            // F_k = Λ_k|prec (…), undamped.
+            force = factor.solve(&force);
+        } else if let Some(damped) = &uniform {
+            force = damped.solve(&force);
+        } else {
+            // Λ⁻¹ = V diag(μ) Vᵀ; each direction damped by its own σ_i = √μ_i.
+            let matrix = &mut self.mobility[..M * M];
+            matrix.copy_from_slice(mobility.as_slice());
+            let values = &mut self.scratch[..M];
+            symmetric_eigen_in_place(matrix, M, &mut self.eigen_vectors[..M * M], values);
+            let right = force;
+            force = SVector::zeros();
+            for i in 0..M {
+                let mu = values[i].max(0.0);
+                if mu <= lost {
+                    continue; // a lost direction: the level cannot act along it
+                }
+                let v = &self.eigen_vectors[i * M..(i + 1) * M];
+                let denominator =
+                    mu + damping_squared(mu.sqrt(), schedule.sigma_threshold, schedule.lambda_max);
+                let projection: f64 = v.iter().zip(right.iter()).map(|(a, b)| a * b).sum();
+                let scale = projection / denominator;
+                for r in 0..M {
+                    force[r] += v[r] * scale;
+                }
+            }
+        }
+        // Ỹ_k F_k.
+        let mut level_whitened = [0.0; N];
+        for j in support.0..support.1 {
+            let p = &projected[j];
+            let mut value = 0.0;
+            for c in 0..M {
+                value += p[c] * force[c];
+            }
+            level_whitened[j] = value;
+        }
+        // Re-project onto range(P_k): removes the round-off that a damped level's
+        // large force along nearly lost directions would carry into higher levels.
+        let mut level_support = support;
+        project_out(
+            &self.taken[..self.taken_count],
+            &self.taken_support[..self.taken_count],
+            &mut level_whitened,
+            &mut level_support,
+        );
+        if last {
+            return level_whitened;
+        }
+        // P_{k+1} = P_k − Ỹ_k (Λ_k|prec⁻¹)⁺ Ỹ_kᵀ, always with the undamped Λ so that
+        // the lower levels stay exactly out of this level's way while its own force
+        // is damped: Z gains the columns of Ỹ_k L_Λ⁻ᵀ at full rank (orthonormal, as
+        // L_Λ⁻¹ Ỹ_kᵀỸ_k L_Λ⁻ᵀ = I), else the unit directions u_i = Ỹ_k v_i / σ_i of
+        // every σ_i above round-off.
+        if let Some(factor) = exact {
+            // Row j of Ỹ_k L_Λ⁻ᵀ is L_Λ⁻¹ (row j of Ỹ_k); an inactive row's column is zero
+            // (its padded pivot decouples it) and is not taken.
+            let mut columns = [[0.0; N]; M];
+            for j in support.0..support.1 {
+                let row = factor.forward_vector(&SVector::from(projected[j]));
+                for c in 0..M {
+                    columns[c][j] = row[c];
+                }
+            }
+            let well_conditioned = sigma_min * sigma_min * REORTHOGONALISE_CONDITION >= trace;
+            for c in 0..M {
+                if !is_active[c] {
+                    continue;
+                }
+                if well_conditioned {
+                    // κ(Λ⁻¹) below the bound: orthonormal to round-off.
+                    self.take(columns[c], support);
+                } else {
+                    self.take_orthogonalised(columns[c], support);
+                }
+            }
+        } else if directional {
+            for i in 0..M {
+                let mu = self.scratch[i];
+                if mu.is_nan() || mu <= lost {
+                    continue;
+                }
+                let inverse_sigma = 1.0 / mu.sqrt();
+                let v = &self.eigen_vectors[i * M..(i + 1) * M];
+                let mut direction = [0.0; N];
+                for j in support.0..support.1 {
+                    let p = &projected[j];
+                    let mut value = 0.0;
+                    for c in 0..M {
+                        value += p[c] * v[c];
+                    }
+                    direction[j] = value * inverse_sigma;
+                }
+                self.take_orthogonalised(direction, support);
+            }
+        }
+        level_whitened
+    }
+
+    /// One level with more active rows than the d free joints (rank-deficient by
+    /// construction, σ_min = 0), solved in the free space: B (A Aᵀ + λ²I)⁻¹ A r with
+    /// A = (L⁻ᵀ B)ᵀ J_kᵀ, d × d instead of m × m. Returns its whitened torque.
+    #[allow(clippy::too_many_arguments)]
+    fn free_space_level(
+        &mut self,
+        level: usize,
+        mass: &CholeskyFactor<N>,
+        jacobian_rows: &[f64],
+        rhs: &[f64],
+        active: &[bool],
+        damping: &[LevelDamping],
+        whitened_torque: &[f64; N],
+    ) -> [f64; N] {
+        let range = self.level_range(level);
+        let last = level + 1 == self.levels();
+        let schedule = damping[level];
+        let lambda_squared = damping_squared(0.0, schedule.sigma_threshold, schedule.lambda_max);
+        self.reports[level] = LevelReport {
+            sigma_min: 0.0,
+            damping_squared: lambda_squared,
+        };
+        let taken_before = self.taken_count;
+        let d = free_space_basis(
+            &self.taken[..taken_before],
+            &self.taken_support[..taken_before],
+            &mut self.free_basis,
+        );
+        if d == 0 {
+            return [0.0; N];
+        }
+        // v = L⁻ᵀ w, so J_k M⁻¹ Σ_{i<k} τ_i = Y_kᵀ w = J_k v.
+        let mut coupling = *whitened_torque;
+        mass.backward_in_place(&mut coupling);
+        // L⁻ᵀ B, and b = A r with A = (L⁻ᵀ B)ᵀ J_kᵀ, row by row of the level.
+        for t in 0..d {
+            let mut column = self.free_basis[t];
+            mass.backward_in_place(&mut column);
+            self.free_whitened[t] = column;
+        }
+        let gram = &mut self.mobility[..d * d];
+        gram.fill(0.0);
+        let projected_rhs = &mut self.eigen_rhs[..d];
+        projected_rhs.fill(0.0);
+        let mut reduced = [0.0; N];
+        for row in range {
+            if !active[row] {
+                continue; // an inactive row is zero: it adds nothing to A Aᵀ or A r
+            }
+            let jacobian_row = &jacobian_rows[row * N..(row + 1) * N];
+            let lo = jacobian_row.iter().position(|&v| v != 0.0).unwrap_or(N);
+            let hi = jacobian_row
+                .iter()
+                .rposition(|&v| v != 0.0)
+                .map_or(lo, |j| j + 1);
+            let mut right = rhs[row];
+            for j in lo..hi {
+                right -= jacobian_row[j] * coupling[j];
+            }
+            for t in 0..d {
+                let x = &self.free_whitened[t];
+                let mut value = 0.0;
+                for j in lo..hi {
+                    value += jacobian_row[j] * x[j];
+                }
+                reduced[t] = value;
+                projected_rhs[t] += value * right;
+            }
+            // A Aᵀ += a aᵀ (lower triangle).
+            for c in 0..d {
+                for r in c..d {
+                    gram[c * d + r] += reduced[r] * reduced[c];
+                }
+            }
+        }
+        for c in 0..d {
+            for r in c..d {
+                gram[r * d + c] = gram[c * d + r];
+            }
+        }
+        let mut coefficients = [0.0; N];
+        let uniform = last && lambda_squared > 0.0 && {
+            let damped = &mut self.eigen_vectors[..d * d];
+            damped.copy_from_slice(&self.mobility[..d * d]);
+            for t in 0..d {
+                damped[t * d + t] += lambda_squared;
+            }
+            factor_in_place(damped, d)
+        };
+        if uniform {
+            // u = (A Aᵀ + λ²I)⁻¹ A r: the last level protects no lower one.
+            coefficients[..d].copy_from_slice(&self.eigen_rhs[..d]);
+            solve_in_place(&self.eigen_vectors[..d * d], d, &mut coefficients[..d]);
+        } else {
+            // A Aᵀ = U diag(μ) Uᵀ: u = Σ_i U_i (U_iᵀ A r) / (μ_i + λ²(σ_i)), and the
+            // directions B U_i of every σ_i above round-off go to Z.
+            let own_scale = range_scale(mass, jacobian_rows, active, self.level_range(level));
+            let lost = RANK_TOLERANCE * RANK_TOLERANCE * own_scale;
+            let values = &mut self.scratch[..d];
+            symmetric_eigen_in_place(
+                &mut self.mobility[..d * d],
+                d,
+                &mut self.eigen_vectors[..d * d],
+                values,
+            );
+            for i in 0..d {
+                let mu = values[i];
+                if mu.is_nan() || mu <= lost {
+                    continue;
+                }
+                let u = &self.eigen_vectors[i * d..(i + 1) * d];
+                let denominator =
+                    mu + damping_squared(mu.sqrt(), schedule.sigma_threshold, schedule.lambda_max);
+                let projection: f64 = u.iter().zip(&self.eigen_rhs[..d]).map(|(a, b)| a * b).sum();
+                let scale = projection / denominator;
+                for t in 0..d {
+                    coefficients[t] += u[t] * scale;
+                }
+            }
+            if !last {
+                for i in 0..d {
+                    let mu = self.scratch[i];
+                    if mu.is_nan() || mu <= lost {
+                        continue;
+                    }
+                    let mut direction = [0.0; N];
+                    for t in 0..d {
+                        let coefficient = self.eigen_vectors[i * d + t];
+                        let b = &self.free_basis[t];
+                        for j in 0..N {
+                            direction[j] += b[j] * coefficient;
+                        }
+                    }
+                    self.take(direction, (0, N));
+                }
+            }
+        }
+        // B u, re-projected onto range(P_k) against round-off.
+        let mut level_whitened = [0.0; N];
+        for t in 0..d {
+            let coefficient = coefficients[t];
+            let b = &self.free_basis[t];
+            for j in 0..N {
+                level_whitened[j] += b[j] * coefficient;
+            }
+        }
+        let mut support = (0, N);
+        project_out(
+            &self.taken[..taken_before],
+            &self.taken_support[..taken_before],
+            &mut level_whitened,
+            &mut support,
+        );
+        level_whitened
+    }
+}
+
+/// tr(J_k M⁻¹ J_kᵀ) over the active rows of `rows`: a level's scale before projection.
+fn range_scale<const N: usize>(
+    mass: &CholeskyFactor<N>,
+    jacobian_rows: &[f64],
+    active: &[bool],
+    rows: std::ops::Range<usize>,
+) -> f64 {
+    let mut scale = 0.0;
+    for row in rows {
+        if active[row] {
+            let mut y = [0.0; N];
+            y.copy_from_slice(&jacobian_rows[row * N..(row + 1) * N]);
+            mass.forward_in_place(&mut y);
+            scale += y.iter().map(|v| v * v).sum::<f64>();
+        }
+    }
+    scale
 }
