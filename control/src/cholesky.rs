@@ -330,6 +330,25 @@ impl<const D: usize> CholeskyFactor<D> {
         support_end
     }
 
+    /// X ← L⁻ᵀ X for M right-hand sides held joint by joint (`x[joint][column]`).
+    #[inline]
+    pub fn backward_block<const M: usize>(&self, x: &mut [[f64; M]; D]) {
+        for i in (0..D).rev() {
+            let scale = self.inverse_diagonal[i];
+            let mut row = x[i];
+            for c in 0..M {
+                row[c] *= scale;
+            }
+            for k in (i + 1)..self.column_end[i] {
+                let factor = self.u[k][i];
+                for c in 0..M {
+                    row[c] -= factor * x[k][c];
+                }
+            }
+            x[i] = row;
+        }
+    }
+
     /// x ← L⁻¹ x for one vector of the factor's own size (E^{-1/2} U⁻¹ x).
     #[inline]
     pub fn forward_vector(&self, x: &SVector<f64, D>) -> SVector<f64, D> {
@@ -360,56 +379,6 @@ impl<const D: usize> CholeskyFactor<D> {
     /// A⁻¹ (for telemetry and tests; prefer `solve`).
     pub fn inverse(&self) -> SMatrix<f64, D, D> {
         self.solve_columns(&SMatrix::<f64, D, D>::identity())
-    }
-}
-
-/// A = L Lᵀ in place for a runtime size m (column-major `a[col * m + row]`, lower triangle
-/// read and overwritten with L, except that the diagonal holds 1/L_jj so that the
-/// substitutions multiply instead of divide; the upper triangle is left alone): the same
-/// factorisation for the per-level matrices of the task hierarchy, whose sizes are known
-/// only at run time. False unless A is positive definite (zero, negative or NaN pivot).
-pub fn factor_in_place(a: &mut [f64], m: usize) -> bool {
-    for j in 0..m {
-        let mut pivot = a[j * m + j];
-        for k in 0..j {
-            pivot -= a[k * m + j] * a[k * m + j];
-        }
-        if pivot.is_nan() || pivot <= 0.0 || pivot.is_infinite() {
-            return false;
-        }
-        let inverse = 1.0 / pivot.sqrt();
-        a[j * m + j] = inverse;
-        for i in (j + 1)..m {
-            let mut value = a[j * m + i];
-            for k in 0..j {
-                value -= a[k * m + i] * a[k * m + j];
-            }
-            a[j * m + i] = value * inverse;
-        }
-    }
-    true
-}
-
-/// x ← L⁻¹ x with L from [`factor_in_place`] (forward substitution).
-pub fn forward_substitute(l: &[f64], m: usize, x: &mut [f64]) {
-    for i in 0..m {
-        let mut value = x[i];
-        for k in 0..i {
-            value -= l[k * m + i] * x[k];
-        }
-        x[i] = value * l[i * m + i];
-    }
-}
-
-/// x ← A⁻¹ x = L⁻ᵀ L⁻¹ x with L from [`factor_in_place`].
-pub fn solve_in_place(l: &[f64], m: usize, x: &mut [f64]) {
-    forward_substitute(l, m, x);
-    for i in (0..m).rev() {
-        let mut value = x[i];
-        for k in (i + 1)..m {
-            value -= l[i * m + k] * x[k];
-        }
-        x[i] = value * l[i * m + i];
     }
 }
 
@@ -510,6 +479,17 @@ mod tests {
         assert!((x_dense - x_sparse).norm() <= 1e-14 * x_dense.norm());
         assert!((sparse.factor_times(&x_sparse) - b).norm() <= 1e-13 * b.norm());
         assert!((a * sparse.solve(&b) - b).norm() <= 1e-12 * b.norm());
+        let mut columns = [[0.0; 2]; 6];
+        for (i, row) in columns.iter_mut().enumerate() {
+            *row = [b[i], (i as f64).cos()];
+        }
+        let mut second: [f64; 6] = std::array::from_fn(|i| columns[i][1]);
+        sparse.backward_block(&mut columns);
+        dense.backward_in_place(&mut second);
+        assert!(
+            (Vector6::from_fn(|i, _| columns[i][1]) - Vector6::from(second)).norm()
+                <= 1e-14 * Vector6::from(second).norm()
+        );
         let mut back_dense: [f64; 6] = b.into();
         let mut back_sparse = back_dense;
         dense.backward_in_place(&mut back_dense);
@@ -545,20 +525,6 @@ mod tests {
         let mut in_place = vector;
         dense.forward_in_place(in_place.as_mut_slice());
         assert!((dense.forward_vector(&vector) - in_place).norm() <= 1e-14 * in_place.norm());
-    }
-
-    #[test]
-    fn runtime_size_factor_solves() {
-        let a = spd();
-        let mut factor: Vec<f64> = a.as_slice().to_vec();
-        assert!(factor_in_place(&mut factor, 6));
-        let b = Vector6::new(1.0, -2.0, 0.5, 3.0, -1.0, 0.25);
-        let mut x = b;
-        solve_in_place(&factor, 6, x.as_mut_slice());
-        assert!((a * x - b).norm() <= 1e-12 * b.norm());
-        let mut indefinite: Vec<f64> = a.as_slice().to_vec();
-        indefinite[3 * 6 + 3] = -1.0;
-        assert!(!factor_in_place(&mut indefinite, 6));
     }
 
     #[test]

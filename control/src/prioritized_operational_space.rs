@@ -38,7 +38,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::cholesky::{factor_in_place, solve_in_place, CholeskyFactor};
+use crate::cholesky::CholeskyFactor;
 use crate::damped_least_squares::damping_squared;
 use crate::error::ControlError;
 use crate::jacobi_eigen::symmetric_eigen_in_place;
@@ -84,8 +84,6 @@ pub struct PrioritizedOperationalSpace<const N: usize> {
     scratch: Vec<f64>,
     /// Eigenvectors V of a damped level's Λ⁻¹, m × m (or of A Aᵀ, d × d).
     eigen_vectors: Vec<f64>,
-    /// The right-hand side kept while F is accumulated direction by direction (m).
-    eigen_rhs: Vec<f64>,
     /// Z: orthonormal whitened directions taken by the levels above (P_k = I − Z Zᵀ).
     taken: Vec<[f64; N]>,
     /// The joints outside which each column of `taken` is exactly zero (tree sparsity).
@@ -94,8 +92,6 @@ pub struct PrioritizedOperationalSpace<const N: usize> {
     taken_count: usize,
     /// B: orthonormal basis of range(P_k), for a level solved in the free space.
     free_basis: Vec<[f64; N]>,
-    /// L⁻ᵀ B, column by column.
-    free_whitened: Vec<[f64; N]>,
     /// Warm-start direction of each level's σ_min inverse iteration (stacked rows).
     sigma_direction: Vec<f64>,
     /// Whether each level's direction is warm.
@@ -250,12 +246,10 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             mobility: vec![0.0; square * square],
             scratch: vec![0.0; square],
             eigen_vectors: vec![0.0; square * square],
-            eigen_rhs: vec![0.0; square],
             taken: vec![[0.0; N]; N],
             taken_support: vec![(0, 0); N],
             taken_count: 0,
             free_basis: vec![[0.0; N]; N],
-            free_whitened: vec![[0.0; N]; N],
             sigma_direction: level_rows
                 .iter()
                 .flat_map(|&rows| std::iter::repeat_n(1.0 / (rows as f64).sqrt(), rows))
@@ -365,15 +359,26 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             let free = N - self.taken_count;
             let rows = range.len();
             let level_whitened = if active_rows > free {
-                self.free_space_level(
-                    level,
-                    mass,
-                    jacobian_rows,
-                    rhs,
-                    active,
-                    damping,
-                    &whitened_torque,
-                )
+                // B, the free space's orthonormal basis; the level is computed at a fixed
+                // size D ≥ d (padded with zero directions, which carry no force).
+                let d = free_space_basis(
+                    &self.taken[..self.taken_count],
+                    &self.taken_support[..self.taken_count],
+                    &mut self.free_basis,
+                );
+                let args = (level, mass, jacobian_rows, rhs, active, damping);
+                let w = &whitened_torque;
+                match d {
+                    0 => {
+                        self.report_free_space_level(level, damping);
+                        [0.0; N]
+                    }
+                    1 => self.free_space_level::<1>(args, w, d),
+                    2 => self.free_space_level::<2>(args, w, d),
+                    3 => self.free_space_level::<3>(args, w, d),
+                    4..=6 => self.free_space_level::<6>(args, w, d),
+                    _ => self.free_space_level::<N>(args, w, d),
+                }
             } else {
                 // Computed at a fixed size: exact for 1–3 rows (positions, orientations,
                 // small postures), padded to 6 for up to a pose, to N beyond (rows ≤ N here).
@@ -712,151 +717,140 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
         level_whitened
     }
 
-    /// One level with more active rows than the d free joints (rank-deficient by
-    /// construction, σ_min = 0), solved in the free space: B (A Aᵀ + λ²I)⁻¹ A r with
-    /// A = (L⁻ᵀ B)ᵀ J_kᵀ, d × d instead of m × m. Returns its whitened torque.
-    #[allow(clippy::too_many_arguments)]
-    fn free_space_level(
-        &mut self,
-        level: usize,
-        mass: &CholeskyFactor<N>,
-        jacobian_rows: &[f64],
-        rhs: &[f64],
-        active: &[bool],
-        damping: &[LevelDamping],
-        whitened_torque: &[f64; N],
-    ) -> [f64; N] {
-        let range = self.level_range(level);
-        let last = level + 1 == self.levels();
+    /// σ_min = 0 and the schedule's λ² of a level with more active rows than free
+    /// joints (rank-deficient by construction); returns λ².
+    fn report_free_space_level(&mut self, level: usize, damping: &[LevelDamping]) -> f64 {
         let schedule = damping[level];
         let lambda_squared = damping_squared(0.0, schedule.sigma_threshold, schedule.lambda_max);
         self.reports[level] = LevelReport {
             sigma_min: 0.0,
             damping_squared: lambda_squared,
         };
+        lambda_squared
+    }
+
+    /// One level with more active rows than the d free joints (rank-deficient by
+    /// construction, σ_min = 0), solved in the free space spanned by the d columns of
+    /// `self.free_basis`: B (A Aᵀ + λ²I)⁻¹ A r with A = (L⁻ᵀ B)ᵀ J_kᵀ, a D × D system
+    /// (D ≥ d, padded with zero directions) instead of m × m. Returns its whitened torque.
+    #[allow(clippy::type_complexity)]
+    fn free_space_level<const D: usize>(
+        &mut self,
+        (level, mass, jacobian_rows, rhs, active, damping): (
+            usize,
+            &CholeskyFactor<N>,
+            &[f64],
+            &[f64],
+            &[bool],
+            &[LevelDamping],
+        ),
+        whitened_torque: &[f64; N],
+        d: usize,
+    ) -> [f64; N] {
+        let range = self.level_range(level);
+        let last = level + 1 == self.levels();
+        let schedule = damping[level];
+        let lambda_squared = self.report_free_space_level(level, damping);
         let taken_before = self.taken_count;
-        let d = free_space_basis(
-            &self.taken[..taken_before],
-            &self.taken_support[..taken_before],
-            &mut self.free_basis,
-        );
-        if d == 0 {
-            return [0.0; N];
+        // B and X = L⁻ᵀ B joint by joint (`basis[joint][t]`).
+        let mut basis = [[0.0; D]; N];
+        for t in 0..d {
+            let column = &self.free_basis[t];
+            for j in 0..N {
+                basis[j][t] = column[j];
+            }
         }
+        let mut whitened_basis = basis;
+        mass.backward_block(&mut whitened_basis);
         // v = L⁻ᵀ w, so J_k M⁻¹ Σ_{i<k} τ_i = Y_kᵀ w = J_k v.
         let mut coupling = *whitened_torque;
         mass.backward_in_place(&mut coupling);
-        // L⁻ᵀ B, and b = A r with A = (L⁻ᵀ B)ᵀ J_kᵀ, row by row of the level.
-        for t in 0..d {
-            let mut column = self.free_basis[t];
-            mass.backward_in_place(&mut column);
-            self.free_whitened[t] = column;
-        }
-        let gram = &mut self.mobility[..d * d];
-        gram.fill(0.0);
-        let projected_rhs = &mut self.eigen_rhs[..d];
-        projected_rhs.fill(0.0);
-        let mut reduced = [0.0; N];
+        // A Aᵀ and A r, row by row of the level: a = Σ_j J_kj X[j].
+        let mut gram = SMatrix::<f64, D, D>::zeros();
+        let mut projected_rhs = SVector::<f64, D>::zeros();
         for row in range {
             if !active[row] {
-                continue; // an inactive row is zero: it adds nothing to A Aᵀ or A r
+                continue; // an inactive row is zero: it adds nothing
             }
             let jacobian_row = &jacobian_rows[row * N..(row + 1) * N];
-            let lo = jacobian_row.iter().position(|&v| v != 0.0).unwrap_or(N);
-            let hi = jacobian_row
-                .iter()
-                .rposition(|&v| v != 0.0)
-                .map_or(lo, |j| j + 1);
             let mut right = rhs[row];
-            for j in lo..hi {
-                right -= jacobian_row[j] * coupling[j];
-            }
-            for t in 0..d {
-                let x = &self.free_whitened[t];
-                let mut value = 0.0;
-                for j in lo..hi {
-                    value += jacobian_row[j] * x[j];
-                }
-                reduced[t] = value;
-                projected_rhs[t] += value * right;
-            }
-            // A Aᵀ += a aᵀ (lower triangle).
-            for c in 0..d {
-                for r in c..d {
-                    gram[c * d + r] += reduced[r] * reduced[c];
+            let mut reduced = SVector::<f64, D>::zeros();
+            for j in 0..N {
+                let value = jacobian_row[j];
+                if value != 0.0 {
+                    right -= value * coupling[j];
+                    for t in 0..D {
+                        reduced[t] += value * whitened_basis[j][t];
+                    }
                 }
             }
+            for c in 0..D {
+                for r in c..D {
+                    gram[(r, c)] += reduced[r] * reduced[c];
+                }
+            }
+            projected_rhs += reduced * right;
         }
-        for c in 0..d {
-            for r in c..d {
-                gram[r * d + c] = gram[c * d + r];
+        for c in 0..D {
+            for r in (c + 1)..D {
+                gram[(c, r)] = gram[(r, c)];
             }
         }
-        let mut coefficients = [0.0; N];
-        let uniform = last && lambda_squared > 0.0 && {
-            let damped = &mut self.eigen_vectors[..d * d];
-            damped.copy_from_slice(&self.mobility[..d * d]);
-            for t in 0..d {
-                damped[t * d + t] += lambda_squared;
-            }
-            factor_in_place(damped, d)
+        let uniform = if last && lambda_squared > 0.0 {
+            CholeskyFactor::<D>::new(&(gram + SMatrix::<f64, D, D>::identity() * lambda_squared))
+        } else {
+            None
         };
-        if uniform {
+        let coefficients = if let Some(damped) = uniform {
             // u = (A Aᵀ + λ²I)⁻¹ A r: the last level protects no lower one.
-            coefficients[..d].copy_from_slice(&self.eigen_rhs[..d]);
-            solve_in_place(&self.eigen_vectors[..d * d], d, &mut coefficients[..d]);
+            damped.solve(&projected_rhs)
         } else {
             // A Aᵀ = U diag(μ) Uᵀ: u = Σ_i U_i (U_iᵀ A r) / (μ_i + λ²(σ_i)), and the
             // directions B U_i of every σ_i above round-off go to Z.
             let own_scale = range_scale(mass, jacobian_rows, active, self.level_range(level));
             let lost = RANK_TOLERANCE * RANK_TOLERANCE * own_scale;
-            let values = &mut self.scratch[..d];
-            symmetric_eigen_in_place(
-                &mut self.mobility[..d * d],
-                d,
-                &mut self.eigen_vectors[..d * d],
-                values,
-            );
-            for i in 0..d {
+            let matrix = &mut self.mobility[..D * D];
+            matrix.copy_from_slice(gram.as_slice());
+            let values = &mut self.scratch[..D];
+            symmetric_eigen_in_place(matrix, D, &mut self.eigen_vectors[..D * D], values);
+            let mut coefficients = SVector::<f64, D>::zeros();
+            for i in 0..D {
                 let mu = values[i];
                 if mu.is_nan() || mu <= lost {
-                    continue;
+                    continue; // lost, or a padding direction
                 }
-                let u = &self.eigen_vectors[i * d..(i + 1) * d];
+                let u = &self.eigen_vectors[i * D..(i + 1) * D];
                 let denominator =
                     mu + damping_squared(mu.sqrt(), schedule.sigma_threshold, schedule.lambda_max);
-                let projection: f64 = u.iter().zip(&self.eigen_rhs[..d]).map(|(a, b)| a * b).sum();
+                let projection: f64 = u.iter().zip(projected_rhs.iter()).map(|(a, b)| a * b).sum();
                 let scale = projection / denominator;
-                for t in 0..d {
+                for t in 0..D {
                     coefficients[t] += u[t] * scale;
                 }
             }
             if !last {
-                for i in 0..d {
+                for i in 0..D {
                     let mu = self.scratch[i];
                     if mu.is_nan() || mu <= lost {
                         continue;
                     }
-                    let mut direction = [0.0; N];
-                    for t in 0..d {
-                        let coefficient = self.eigen_vectors[i * d + t];
-                        let b = &self.free_basis[t];
-                        for j in 0..N {
-                            direction[j] += b[j] * coefficient;
-                        }
-                    }
-                    self.take(direction, (0, N));
+                    let u = &self.eigen_vectors[i * D..(i + 1) * D];
+                    let direction: [f64; N] =
+                        std::array::from_fn(|j| (0..D).map(|t| basis[j][t] * u[t]).sum::<f64>());
+                    self.take_orthogonalised(direction, (0, N));
                 }
             }
-        }
-        // B u, re-projected onto range(P_k) against round-off.
+            coefficients
+        };
+        // B u, re-projected onto range(P_k): B ⊥ Z only to the round-off of the pivoted
+        // Cholesky, which the levels above would otherwise feel.
         let mut level_whitened = [0.0; N];
-        for t in 0..d {
-            let coefficient = coefficients[t];
-            let b = &self.free_basis[t];
-            for j in 0..N {
-                level_whitened[j] += b[j] * coefficient;
+        for j in 0..N {
+            let mut value = 0.0;
+            for t in 0..D {
+                value += basis[j][t] * coefficients[t];
             }
+            level_whitened[j] = value;
         }
         let mut support = (0, N);
         project_out(
