@@ -19,6 +19,7 @@ import pinocchio as pin
 
 from pinocchio_oracle import PinocchioChain
 from references import TaskReference
+from rk4 import integrate_joint_dynamics
 
 
 def quaternion_of(rotation: np.ndarray) -> np.ndarray:
@@ -81,10 +82,6 @@ def simulate_reference(oracle: PinocchioChain, reference: Callable[[float], Task
     h = step / substeps
     samples = {key: [] for key in ('time', 'q', 'position', 'quaternion', 'desired_position', 'desired_quaternion', 'tau')}
 
-    def derivative(state, tau):
-        n = len(q0)
-        return np.concatenate([state[n:], oracle.forward_dynamics(state[:n], state[n:], tau)])
-
     for k in range(int(round(duration / step)) + 1):
         t = k * step
         wanted = reference(t)
@@ -97,12 +94,5 @@ def simulate_reference(oracle: PinocchioChain, reference: Callable[[float], Task
                            ("quaternion", quaternion_of(terms.rotation)), ("desired_position", wanted.position),
                            ("desired_quaternion", wanted.quaternion), ("tau", tau)]:
             samples[key].append(value)
-        state = np.concatenate([q, dq])
-        for _ in range(substeps):
-            k1 = derivative(state, tau)
-            k2 = derivative(state + 0.5 * h * k1, tau)
-            k3 = derivative(state + 0.5 * h * k2, tau)
-            k4 = derivative(state + h * k3, tau)
-            state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        q, dq = state[: len(q0)], state[len(q0) :]
+        q, dq = integrate_joint_dynamics(oracle, q, dq, step, h, torque=tau)
     return {key: np.array(values) for key, values in samples.items()}

@@ -12,6 +12,7 @@ from fmpy.ssp.ssd import Parameter, ParameterSet
 from mil.cosim import vector_names
 from pinocchio_oracle import PinocchioChain
 from repo_paths import MODELS_DIR, example_robot_data_dir, fmu_path
+from rk4 import integrate_joint_dynamics
 from rotations import rotation_angle_between
 from scenarios import ROBOTS
 from ssp_system import write_ssp
@@ -28,25 +29,6 @@ PLANT_MODELS = {
 def test_validate_fmu_finds_no_problem(robot_name, role):
     problems = validate_fmu(str(fmu_path(robot_name, role)))
     assert problems == []
-
-
-def rk4_free_fall(oracle: PinocchioChain, q0: np.ndarray, duration: float, step: float,
-                  friction: np.ndarray | None = None) -> np.ndarray:
-    """q(duration) for τ = 0 by classical RK4 on (q, q̇)' = (q̇, aba(q, q̇, −f q̇)) (viscous friction f)."""
-    state = np.concatenate([q0, np.zeros_like(q0)])
-    n = len(q0)
-    friction = np.zeros(n) if friction is None else friction
-
-    def derivative(x):
-        return np.concatenate([x[n:], oracle.forward_dynamics(x[:n], x[n:], -friction * x[n:])])
-
-    for _ in range(int(round(duration / step))):
-        k1 = derivative(state)
-        k2 = derivative(state + 0.5 * step * k1)
-        k3 = derivative(state + 0.5 * step * k2)
-        k4 = derivative(state + step * k3)
-        state = state + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return state[:n]
 
 
 @pytest.mark.parametrize("variant", ["bare", "payload", "friction"])
@@ -74,8 +56,9 @@ def test_plant_alone_with_simulate_fmu_falls_like_pinocchio(robot_name, variant)
     oracle = PinocchioChain(locate(), base, tip)
     if variant == "payload":
         oracle.add_tip_payload(1.0, payload_center)
-    q_reference = rk4_free_fall(oracle, np.asarray(robot.home), duration, integrator_step,
-                                friction if variant == "friction" else None)
+    home = np.asarray(robot.home)
+    viscous = (lambda q, dq: -friction * dq) if variant == "friction" else None
+    q_reference, _ = integrate_joint_dynamics(oracle, home, np.zeros(dof), duration, integrator_step, viscous)
     print(f"free fall {robot_name} ({variant}): |Δq| = {np.linalg.norm(q_reference - np.asarray(robot.home)):.3f} rad, "
           f"FMU vs Pinocchio max {np.max(np.abs(q_fmu - q_reference)):.2e} rad")
     assert np.linalg.norm(q_reference - np.asarray(robot.home)) > 1e-2  # it really fell
