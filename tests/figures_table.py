@@ -1,36 +1,553 @@
-"""Print the figures recorded in build/validation/figures.jsonl as Markdown tables (for docs/validation.md)."""
+"""The docs tables of measured correctness figures, written from build/validation/figures.jsonl.
+
+Every test that measures a figure appends a record to build/validation/figures.jsonl
+(`tracking_metrics.report`): {"scenario": …, "robot": …, <keys such as law, quantity,
+step_ms>, <figure>: value, …}. The tables of TABLES below are generated from those records:
+in the docs each sits between
+
+    <!-- BEGIN GENERATED TABLE <id> … -->
+    <!-- END GENERATED TABLE <id> -->
+
+and nothing inside those markers is typed by hand.
+
+    python tests/figures_table.py            print the tables as they would be written
+    python tests/figures_table.py --write    rewrite exactly the marked tables of docs/
+    python tests/figures_table.py --check    exit 1 unless every marked table is what the
+                                             records would render, each figure within 10×
+
+A figure comes from the latest record (last line) that has its keys and its field, so a
+partial pytest run followed by `--write` updates what that run measured. `--check` is run
+by tests/run_all.sh after pytest, which starts from an empty figures.jsonl, so there it
+compares the docs with that run only: it fails if a documented figure is not within
+TOLERANCE_FACTOR of the fresh measurement (in either direction), if a marked table names a
+figure the run did not record (no stale rows), and if a marked table's text, rows or
+columns differ from the rendering in anything but the figures' values. tests/test_figures_table.py
+plants such tables in a temporary copy and asserts the check exits non-zero.
+
+The tests read the figures they are held to from the same tables (`documented`), so a
+figure is typed nowhere: measured, recorded, rendered, and asserted against the next run.
+"""
 
 from __future__ import annotations
 
+import argparse
 import json
+import math
+import re
 import sys
-from collections import defaultdict
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
 
 from repo_paths import REPO_ROOT
 
+FIGURES_PATH = REPO_ROOT / "build" / "validation" / "figures.jsonl"
+# Every documented correctness figure is within this factor of the fresh measurement.
+TOLERANCE_FACTOR = 10.0
+CHECK_COMMAND = "tests/figures_table.py --check"
+PYTEST = ".venv/bin/python -m pytest -q"
 
-def main() -> int:
-    path = REPO_ROOT / "build" / "validation" / "figures.jsonl"
+
+@dataclass(frozen=True)
+class Figure:
+    """One measured value: `field` of the latest record whose keys equal `match`, times `scale`,
+    printed with `digits` significant digits. Values whose magnitude is at most `floor` (the
+    rounding level of the quantity, e.g. a few ε of a scaled error) agree with each other."""
+
+    match: tuple[tuple[str, object], ...]
+    field: str
+    digits: int = 2
+    scale: float = 1.0
+    floor: float = 0.0
+
+    def key(self) -> tuple:
+        return (self.match, self.field)
+
+    def describe(self) -> str:
+        return ", ".join(f"{k}={v!r}" for k, v in self.match) + f": {self.field}"
+
+
+def fig(scenario: str, robot: str, field: str, digits: int = 2, scale: float = 1.0, floor: float = 0.0,
+        **keys) -> Figure:
+    return Figure(tuple(sorted({"scenario": scenario, "robot": robot, **keys}.items())), field, digits, scale, floor)
+
+
+# Rounding levels (Figure.floor): below these a figure is round-off, and 0 and 7e-16 agree.
+SCALED_ERROR_FLOOR = 1e-15  # ≈ 4.5 ε of a relative error
+POSITION_FLOOR_UM = 1e-6  # 1 pm
+ORIENTATION_FLOOR_RAD = 1e-12
+POSITION_FLOOR_M = 1e-12
+
+
+# A table cell: a tuple of parts, each literal text (str) or a Figure, rendered in order.
+Cell = tuple
+
+
+def joined(*figures: Figure, separator: str = " / ") -> tuple:
+    """'a / b / c' — one cell holding one figure per robot."""
+    parts: list = []
+    for k, figure in enumerate(figures):
+        if k:
+            parts.append(separator)
+        parts.append(figure)
+    return tuple(parts)
+
+
+def as_cell(cell) -> Cell:
+    return cell if isinstance(cell, tuple) else (cell,)
+
+
+@dataclass(frozen=True)
+class Table:
+    """A docs table: its id (the markers' name), the page, the pytest files recording its
+    figures, the header and the rows (each a list of cells; a cell is text and Figures)."""
+
+    id: str
+    page: str
+    producers: tuple[str, ...]
+    header: tuple[str, ...]
+    rows: tuple[tuple[Cell, ...], ...] = field(repr=False)
+
+    def figures(self) -> list[Figure]:
+        return [part for row in self.rows for cell in row for part in cell if isinstance(part, Figure)]
+
+    def command(self) -> str:
+        return f"{PYTEST} {' '.join(self.producers)}"
+
+
+# --- number format --------------------------------------------------------------------
+
+NUMBER = r"-?(?:\d{1,3}(?: \d{3})+|\d+)(?:\.\d+)?(?:e[-+]?\d+)?|nan|-?inf"
+
+
+def format_number(value: float, digits: int) -> str:
+    """`digits` significant digits; fixed notation for 1e-3 ≤ |v| < 1e5 (thousands grouped
+    by a space: 9 020), otherwise 1.6e-15; exactly 0 is 0."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError(f"not a number: {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    if value == 0.0:
+        return "0"
+    mantissa, exponent = f"{value:.{digits - 1}e}".split("e")
+    exponent = int(exponent)
+    if -3 <= exponent < 5:
+        decimals = max(digits - 1 - exponent, 0)
+        text = f"{float(mantissa + 'e' + str(exponent)):,.{decimals}f}"
+        return text.replace(",", " ")
+    return f"{mantissa}e{exponent}"
+
+
+def parse_number(text: str) -> float:
+    return float(text.replace(" ", ""))
+
+
+# --- the tables -----------------------------------------------------------------------
+
+PINOCCHIO_QUANTITIES = (("p", "position"), ("R", "rotation"), ("J", "jacobian"), ("J̇", "jacobian_derivative"),
+                        ("J̇q̇", "jacobian_dot_qdot"), ("M", "mass_matrix"), ("c", "coriolis"), ("g", "gravity"))
+PINOCCHIO_CHAINS = (("panda_link8", 7), ("panda_tcp", 7), ("ur5", 6), ("ur10", 6), ("kinova", 6), ("two_link", 2),
+                    ("planar_4dof", 4), ("arm7", 7), ("chain12", 12))
+
+OSID = "operational-space inverse dynamics"
+PD = "Cartesian PD + g"
+PD_DAMPING = "Cartesian PD + g + joint damping"
+RESOLVED = "resolved acceleration"
+TRACKING_FIELDS = (("rms_pos_um", 3, POSITION_FLOOR_UM), ("max_pos_um", 3, POSITION_FLOOR_UM),
+                   ("rms_ori_rad", 2, ORIENTATION_FLOOR_RAD), ("max_ori_rad", 2, ORIENTATION_FLOOR_RAD))
+
+
+def tracking_row(label: str, robots: tuple[str, ...], scenario: str, **keys) -> tuple:
+    """label | robots | RMS pos | max pos | RMS ori | max ori, one value per robot in each cell."""
+    return ((label,), (" / ".join(robots),),
+            *(joined(*(fig(scenario, robot, name, digits, floor=floor, **keys) for robot in robots))
+              for name, digits, floor in TRACKING_FIELDS))
+
+
+def tracking_rows(label: str, robots: tuple[str, ...], scenario: str, **keys) -> tuple:
+    return tuple(tracking_row(label, (robot,), scenario, **keys) for robot in robots)
+
+
+def nullspace_row(label: str, robot: str) -> tuple:
+    s = "nullspace posture"
+    return ((label,), (robot,), ("tip drift max ", fig(s, robot, "drift_max_um", floor=POSITION_FLOOR_UM), " µm, orientation ",
+                                 fig(s, robot, "ori_max_rad", floor=ORIENTATION_FLOOR_RAD), " rad; joints moved ",
+                                 fig(s, robot, "joint_motion_rad"), " rad; ‖q − q_null‖ ",
+                                 fig(s, robot, "posture_error_before"), " → ",
+                                 fig(s, robot, "posture_error_after"), " rad"))
+
+
+def singular_row(label: str, robot: str) -> tuple:
+    s = "near-singular path"
+    return ((label,), (robot,), ("σ_min down to ", fig(s, robot, "sigma_min_min"), ", max error on the way ",
+                                 fig(s, robot, "max_pos_err_mm", 3), " mm, saturated a fraction ",
+                                 fig(s, robot, "saturated_fraction"), " of the time, final error ",
+                                 fig(s, robot, "final_max_pos_um", floor=POSITION_FLOOR_UM), " µm"))
+
+
+REFERENCE_ROBOTS = ("arm7", "panda", "ur5")
+
+TABLES = (
+    Table(
+        "pinocchio-agreement", "validation.md", ("tests/test_pinocchio_agreement.py",),
+        ("chain", "DOF", *(symbol for symbol, _ in PINOCCHIO_QUANTITIES)),
+        tuple(((chain,), (str(dof),),
+               *((fig("pinocchio agreement", chain, "worst_scaled_error", floor=SCALED_ERROR_FLOOR,
+                      quantity=quantity),)
+                 for _, quantity in PINOCCHIO_QUANTITIES))
+              for chain, dof in PINOCCHIO_CHAINS)),
+    Table(
+        "cosim-tracking", "validation.md",
+        ("tests/test_cosim_scenarios.py", "tests/test_cosim_tree_single_task.py"),
+        ("scenario", "robot", "RMS pos", "max pos", "RMS ori", "max ori"),
+        (*tracking_rows("circle, OSID, 1 ms", ("arm7", "panda", "ur5"), "circle OSID 1 ms"),
+         *tracking_rows("circle, OSID, 1 ms", ("baxter",), "circle"),
+         *tracking_rows("figure-eight ±0.3 rad yaw, OSID, 1 ms", ("arm7", "panda", "ur5"), "figure-eight OSID 1 ms"),
+         *tracking_rows("circle, resolved acceleration", ("arm7", "panda"), "circle other law", law=RESOLVED),
+         *tracking_rows("circle, Cartesian PD + g", ("arm7", "panda"), "circle other law", law=PD),
+         *tracking_rows("circle, PD + g + joint damping", ("arm7", "panda"), "circle other law", law=PD_DAMPING),
+         *tracking_rows("controller's own circle (`reference = 2`)", ("arm7",), "internal circle generator"),
+         *tracking_rows("controller's own figure-eight (`reference = 3`, ±0.3 rad)", ("arm7",),
+                        "internal figure-eight generator"),
+         tracking_row("circle, OSID, 2 ms step", ("arm7", "panda"), "communication step", step_ms=2.0),
+         tracking_row("circle, OSID, 5 ms step", ("arm7", "panda"), "communication step", step_ms=5.0),
+         *tracking_rows("circle, 1 kg payload unknown to the controller", ("arm7", "panda", "ur5"),
+                        "1 kg payload mismatch"),
+         tracking_row("regulation, OSID, error in [3.5, 4] s", ("arm7", "panda", "ur5"), "regulation", law=OSID),
+         tracking_row("regulation, Cartesian PD + g, error in [3.5, 4] s", ("arm7", "panda", "ur5"), "regulation",
+                      law=PD))),
+    Table(
+        "cosim-other-scenarios", "validation.md", ("tests/test_cosim_scenarios.py", "tests/test_reference_osid.py"),
+        ("scenario", "robot", "figures"),
+        (nullspace_row("nullspace posture change (`q_null[1]` +0.5 rad)", "arm7"),
+         nullspace_row("nullspace posture change (`q_null[1]` +0.5 rad)", "panda"),
+         singular_row("path to the wrist singularity and back", "ur5"),
+         singular_row("path to the stretched elbow and back", "arm7"),
+         (("kp 100 → 400 at t = 2 s against the payload",), ("arm7",),
+          ("RMS offset ", fig("gain change", "arm7", "offset_before_um", 3, scale=1e-3), " mm → ",
+           fig("gain change", "arm7", "offset_after_um", 3, scale=1e-3), " mm (ratio ",
+           fig("gain change", "arm7", "ratio", 3), "; 1/4 expected from e = a/K_P)")),
+         (("Python reference OSID on a Pinocchio plant (`test_reference_osid.py`)",), (" / ".join(REFERENCE_ROBOTS),),
+          ("circle RMS ", *joined(*(fig("reference OSID circle", r, "rms_pos_um", 3) for r in REFERENCE_ROBOTS)),
+           " µm, figure-eight ",
+           *joined(*(fig("reference OSID figure_eight", r, "rms_pos_um", 3) for r in REFERENCE_ROBOTS)),
+           " µm: the FMUs reproduce a plain implementation of the law — asserted in §8 (same plant, RMS within "
+           "1 %, paths within 2e-7 m)")))),
+    Table(
+        "plant-effects-closed-loop", "validation.md", ("tests/test_plant_effects.py",),
+        ("effect", "scenario", "without", "with"),
+        ((("stiction",),
+          ("1 cm step under Cartesian PD + g (law 2, `gains_for`), `coulomb` = 1.5 N·m on every joint, "
+           "max error over 2.5 … 3 s",),
+          (fig("stiction under PD + g", "arm7", "offset_without_m", floor=POSITION_FLOOR_M), " m"),
+          ("**", fig("stiction under PD + g", "arm7", "offset_with_m"), " m** (sticks short of the goal)")),
+         (("velocity noise",),
+          ("OSID holding home, RMS position error over 0.5 … 1.5 s, `noise_dq_std` σ on every joint",),
+          (fig("velocity noise", "arm7", "rms_position_m", floor=POSITION_FLOOR_M, noise_dq_std=0.0), " m (σ = 0)"),
+          (fig("velocity noise", "arm7", "rms_position_m", noise_dq_std=1e-3), " m (σ = 1e-3 rad/s), ",
+           fig("velocity noise", "arm7", "rms_position_m", noise_dq_std=1e-2), " m (σ = 1e-2): ∝ σ")),
+         (("output latency",),
+          ("OSID holding a 2 cm step, largest stable K_P of 100 … 1e5 (×4 steps; stable = max error < 1 mm "
+           "over 1.2 … 1.5 s)",),
+          (fig("largest stable gain", "arm7", "largest_stable_kp", delay_steps=0), " (the top of the sweep: "
+           "every gain stable)"),
+          ("**", fig("largest stable gain", "arm7", "largest_stable_kp", delay_steps=5),
+           "** with 5 ms delay (K_P = ", fig("largest stable gain", "arm7", "first_unstable_kp", 3, delay_steps=5),
+           " oscillates: ", fig("largest stable gain", "arm7", "first_unstable_max_error_m", scale=1e3,
+                                delay_steps=5), " mm)")))),
+)
+TABLES_BY_ID = {table.id: table for table in TABLES}
+
+
+# --- records --------------------------------------------------------------------------
+
+def read_records(path: Path) -> list[dict]:
     if not path.is_file():
-        print(f"{path} does not exist: run the tests first", file=sys.stderr)
+        raise FileNotFoundError(f"{path} does not exist: run the tests that record the figures first")
+    records = []
+    for number, line in enumerate(path.read_text().splitlines(), 1):
+        if line.strip():
+            try:
+                records.append(json.loads(line))
+            except json.JSONDecodeError as error:
+                raise ValueError(f"{path}:{number}: not a JSON record ({error})") from error
+    return records
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
+        return float(a) == float(b)
+    return a == b
+
+
+def measured_values(records: list[dict], figures: list[Figure]) -> dict[tuple, float]:
+    """Figure key → value (in the record's unit) of the latest record with the figure's keys and
+    field; figures no record has are left out."""
+    values = {}
+    for figure in figures:
+        for record in reversed(records):
+            if figure.field in record and all(_same(record.get(k), v) for k, v in figure.match):
+                values[figure.key()] = float(record[figure.field])
+                break
+    return values
+
+
+# --- rendering and parsing ------------------------------------------------------------
+
+def begin_marker(table: Table) -> str:
+    return (f"<!-- BEGIN GENERATED TABLE {table.id}: written by tests/figures_table.py --write from "
+            f"build/validation/figures.jsonl; do not edit by hand -->")
+
+
+def end_marker(table: Table) -> str:
+    return f"<!-- END GENERATED TABLE {table.id} -->"
+
+
+def caption(table: Table) -> str:
+    return (f"*Generated from the figures recorded by `{table.command()}` "
+            f"(`python tests/figures_table.py --write`); `{CHECK_COMMAND}` in tests/run_all.sh fails the run "
+            f"unless every figure is within {TOLERANCE_FACTOR:g}× of that run's measurement.*")
+
+
+def render_cell(cell: Cell, values: dict[tuple, float]) -> str:
+    text = "".join(part if isinstance(part, str) else format_number(values[part.key()] * part.scale, part.digits)
+                   for part in cell)
+    if "|" in text or "\n" in text:
+        raise ValueError(f"a generated cell may not hold '|' or a line break: {text!r}")
+    return text
+
+
+def markdown_row(cells: list[str]) -> str:
+    return "| " + " | ".join(cells) + " |"
+
+
+def render_block(table: Table, values: dict[tuple, float]) -> list[str]:
+    """The lines between the markers (markers included)."""
+    missing = [figure.describe() for figure in table.figures() if figure.key() not in values]
+    if missing:
+        raise MissingFigures(table, missing)
+    lines = [begin_marker(table), markdown_row(list(table.header)), "|" + "---|" * len(table.header)]
+    lines += [markdown_row([render_cell(cell, values) for cell in map(as_cell, row)]) for row in table.rows]
+    lines += ["", caption(table), end_marker(table)]
+    return lines
+
+
+class MissingFigures(Exception):
+    def __init__(self, table: Table, missing: list[str]):
+        self.table, self.missing = table, missing
+        super().__init__(f"table {table.id}: {len(missing)} figure(s) not recorded in figures.jsonl "
+                         f"(run `{table.command()}`), e.g. {missing[0]}")
+
+
+def cell_pattern(cell: Cell) -> re.Pattern:
+    return re.compile("".join(re.escape(part) if isinstance(part, str) else f"({NUMBER})" for part in cell))
+
+
+def split_row(line: str) -> list[str]:
+    line = line.strip()
+    if not (line.startswith("|") and line.endswith("|")):
+        raise ValueError(f"not a table row: {line!r}")
+    return [cell.strip() for cell in line[1:-1].split("|")]
+
+
+MARKER = re.compile(r"<!-- (BEGIN|END) GENERATED TABLE ([\w-]+)")
+
+
+def find_blocks(text: str, page: str) -> dict[str, tuple[int, int]]:
+    """Table id → (index of the BEGIN line, index of the END line) in text.splitlines()."""
+    blocks, open_id, start = {}, None, 0
+    for index, line in enumerate(text.splitlines()):
+        match = MARKER.match(line.strip())
+        if not match:
+            continue
+        kind, table_id = match.groups()
+        if table_id not in TABLES_BY_ID:
+            raise ValueError(f"{page}:{index + 1}: unknown generated table {table_id!r} (not in figures_table.TABLES)")
+        if kind == "BEGIN":
+            if open_id is not None:
+                raise ValueError(f"{page}:{index + 1}: table {table_id} begins inside table {open_id}")
+            if table_id in blocks:
+                raise ValueError(f"{page}:{index + 1}: table {table_id} appears twice")
+            open_id, start = table_id, index
+        else:
+            if open_id != table_id:
+                raise ValueError(f"{page}:{index + 1}: END of {table_id} without its BEGIN")
+            blocks[table_id], open_id = (start, index), None
+    if open_id is not None:
+        raise ValueError(f"{page}: table {open_id} has no END marker")
+    return blocks
+
+
+def parse_block(table: Table, lines: list[str], page: str) -> dict[tuple, float]:
+    """Figure key → documented value of a marked block; ValueError naming the first line that
+    is not what the table's rendering would be (apart from the figures' values)."""
+    if lines[0] != begin_marker(table):
+        raise ValueError(f"{page}: table {table.id}: the BEGIN marker is not {begin_marker(table)!r}")
+    expected_header = [markdown_row(list(table.header)), "|" + "---|" * len(table.header)]
+    if lines[1:3] != expected_header:
+        raise ValueError(f"{page}: table {table.id}: the header is not {expected_header[0]!r}")
+    body = lines[3:3 + len(table.rows)]
+    rest = lines[3 + len(table.rows):]
+    if len(body) < len(table.rows) or not all(line.startswith("|") for line in body):
+        raise ValueError(f"{page}: table {table.id}: {len([l for l in body if l.startswith('|')])} rows, "
+                         f"the table has {len(table.rows)}")
+    if rest[:2] != ["", caption(table)] or rest[2:] != [end_marker(table)]:
+        extra = [line for line in rest if line.startswith("|")]
+        what = f"a row the table does not have: {extra[0]!r}" if extra else "the text after the rows differs"
+        raise ValueError(f"{page}: table {table.id}: {what}")
+    values = {}
+    for number, (line, row) in enumerate(zip(body, table.rows), 1):
+        cells = split_row(line)
+        row = [as_cell(cell) for cell in row]
+        if len(cells) != len(row):
+            raise ValueError(f"{page}: table {table.id}, row {number}: {len(cells)} cells, expected {len(row)}")
+        for text, cell in zip(cells, row):
+            match = cell_pattern(cell).fullmatch(text)
+            if match is None:
+                expected = "".join(p if isinstance(p, str) else "<figure>" for p in cell)
+                raise ValueError(f"{page}: table {table.id}, row {number}: {text!r} is not of the form {expected!r}")
+            for figure, number_text in zip((p for p in cell if isinstance(p, Figure)), match.groups()):
+                values[figure.key()] = parse_number(number_text) / figure.scale
+    return values
+
+
+def documented_values(docs_dir: Path) -> dict[tuple, float]:
+    """Figure key → the value (in the record's unit) the marked tables of docs_dir show."""
+    values = {}
+    for page in sorted({table.page for table in TABLES}):
+        text = (docs_dir / page).read_text()
+        lines = text.splitlines()
+        for table_id, (start, end) in find_blocks(text, page).items():
+            values.update(parse_block(TABLES_BY_ID[table_id], lines[start:end + 1], page))
+    return values
+
+
+@lru_cache(maxsize=None)
+def _documented_in_repo() -> dict[tuple, float]:
+    return documented_values(REPO_ROOT / "docs")
+
+
+def documented(scenario: str, robot: str, field: str, **keys) -> float:
+    """The value docs/ shows for a figure (its generated table), in the record's unit, for the
+    tests to assert against."""
+    figure = fig(scenario, robot, field, **keys)
+    values = _documented_in_repo()
+    if figure.key() not in values:
+        raise KeyError(f"no generated docs table shows {figure.describe()} (tests/figures_table.py TABLES)")
+    return values[figure.key()]
+
+
+# --- check and write ------------------------------------------------------------------
+
+def within_tolerance(documented_value: float, measured: float, floor: float = 0.0) -> bool:
+    """Equal, both at most `floor` in magnitude, or of one sign and within TOLERANCE_FACTOR of
+    each other."""
+    if documented_value == measured or (abs(documented_value) <= floor and abs(measured) <= floor):
+        return True
+    if not (math.isfinite(documented_value) and math.isfinite(measured)):
+        return False
+    if documented_value == 0.0 or measured == 0.0 or (documented_value > 0) != (measured > 0):
+        return False
+    ratio = documented_value / measured
+    return 1.0 / TOLERANCE_FACTOR <= ratio <= TOLERANCE_FACTOR
+
+
+def check(docs_dir: Path, records: list[dict]) -> list[str]:
+    """Every problem of the marked tables against the records (empty: the docs hold)."""
+    problems = []
+    for page in sorted({table.page for table in TABLES}):
+        text = (docs_dir / page).read_text()
+        lines = text.splitlines()
+        try:
+            blocks = find_blocks(text, page)
+        except ValueError as error:
+            problems.append(str(error))
+            continue
+        for table in (t for t in TABLES if t.page == page):
+            if table.id not in blocks:
+                problems.append(f"{page}: table {table.id} has no BEGIN/END GENERATED TABLE markers")
+                continue
+            start, end = blocks[table.id]
+            try:
+                shown = parse_block(table, lines[start:end + 1], page)
+            except ValueError as error:
+                problems.append(str(error))
+                continue
+            fresh = measured_values(records, table.figures())
+            for figure in table.figures():
+                where = f"{page}: table {table.id}: {figure.describe()}"
+                if figure.key() not in fresh:
+                    problems.append(f"{where}: shown as {shown[figure.key()]:g} but not recorded by this run "
+                                    f"(`{table.command()}`)")
+                elif not within_tolerance(shown[figure.key()], fresh[figure.key()], figure.floor):
+                    problems.append(f"{where}: documented {shown[figure.key()]:.3g}, measured "
+                                    f"{fresh[figure.key()]:.3g} (not within {TOLERANCE_FACTOR:g}×)")
+    return problems
+
+
+def write(docs_dir: Path, records: list[dict]) -> list[str]:
+    """Rewrites every marked table whose figures are all recorded; returns the problems
+    (tables left as they were)."""
+    problems = []
+    for page in sorted({table.page for table in TABLES}):
+        path = docs_dir / page
+        text = path.read_text()
+        lines = text.splitlines()
+        blocks = find_blocks(text, page)
+        for table in sorted((t for t in TABLES if t.page == page), key=lambda t: -blocks.get(t.id, (-1, 0))[0]):
+            if table.id not in blocks:
+                problems.append(f"{page}: table {table.id} has no BEGIN/END GENERATED TABLE markers; "
+                                f"add them where the table goes")
+                continue
+            try:
+                block = render_block(table, measured_values(records, table.figures()))
+            except MissingFigures as error:
+                problems.append(f"{page}: {error} — left as it was")
+                continue
+            start, end = blocks[table.id]
+            lines[start:end + 1] = block
+        new_text = "\n".join(lines) + ("\n" if text.endswith("\n") else "")
+        if new_text != text:
+            path.write_text(new_text)
+    return problems
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--write", action="store_true", help="rewrite the marked tables of the docs")
+    mode.add_argument("--check", action="store_true", help="fail unless the marked tables hold for the records")
+    parser.add_argument("--figures", type=Path, default=FIGURES_PATH, help="the records (figures.jsonl)")
+    parser.add_argument("--docs", type=Path, default=REPO_ROOT / "docs", help="the docs directory")
+    args = parser.parse_args(argv)
+    try:
+        records = read_records(args.figures)
+    except (FileNotFoundError, ValueError) as error:
+        print(error, file=sys.stderr)
         return 1
-    latest: dict[tuple, dict] = {}
-    for line in path.read_text().splitlines():
-        row = json.loads(line)
-        key = (row["scenario"], row["robot"], row.get("law"), row.get("quantity"), row.get("step_ms"))
-        latest[key] = row  # the last run wins
-    by_scenario = defaultdict(list)
-    for row in latest.values():
-        by_scenario[row["scenario"]].append(row)
-    for scenario, rows in by_scenario.items():
-        columns = [c for c in rows[0] if c not in ("scenario",)]
-        print(f"\n### {scenario}\n")
-        print("| " + " | ".join(columns) + " |")
-        print("|" + "---|" * len(columns))
-        for row in rows:
-            cells = [f"{row.get(c):.3g}" if isinstance(row.get(c), float) else str(row.get(c, "")) for c in columns]
-            print("| " + " | ".join(cells) + " |")
-    return 0
+    if args.check:
+        problems = check(args.docs, records)
+        for problem in problems:
+            print(f"figures check: {problem}", file=sys.stderr)
+        count = sum(len(table.figures()) for table in TABLES)
+        if not problems:
+            print(f"figures check: {len(TABLES)} generated tables, {count} figures, each within "
+                  f"{TOLERANCE_FACTOR:g}× of {args.figures}")
+        return 1 if problems else 0
+    if args.write:
+        problems = write(args.docs, records)
+        for problem in problems:
+            print(problem, file=sys.stderr)
+        return 1 if problems else 0
+    status = 0
+    for table in TABLES:
+        try:
+            print("\n".join(render_block(table, measured_values(records, table.figures()))) + "\n")
+        except MissingFigures as error:
+            print(error, file=sys.stderr)
+            status = 1
+    return status
 
 
 if __name__ == "__main__":

@@ -40,6 +40,15 @@ stage "cargo test"
 cargo test --workspace --release
 
 stage "pytest"
+# This run's figures start from an empty file, so the check below compares the docs with
+# this run alone (the previous run's records are kept beside it).
+figures=build/validation/figures.jsonl
+if [ -f "$figures" ]; then mv -f "$figures" "$figures.previous"; fi
 "$python" -m pytest -q tests/
+
+stage "docs tables vs this run's figures"
+# Every generated table of docs/ (tests/figures_table.py): each figure within 10× of what
+# this run measured, and no figure the run did not record.
+"$python" tests/figures_table.py --check
 
 stage "all tests passed"

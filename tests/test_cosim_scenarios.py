@@ -16,6 +16,7 @@ from rotations import quaternion_from_axis_angle, quaternion_multiply, rotation_
 from scenarios import (LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_NAMES,
                        LAW_OPERATIONAL_SPACE_INVERSE_DYNAMICS, LAW_RESOLVED_ACCELERATION, ROBOTS,
                        assert_finite, fmu_has_variable, gains_for, periodic_path, run_tracking)
+from figures_table import documented
 from tracking_metrics import figures_dict, pose_errors, report, tracking_figures
 
 ARMS = ["arm7", "panda", "ur5"]
@@ -27,69 +28,49 @@ MAX_ORIENTATION = 1e-3
 SETTLING = 1.0
 
 
-# What docs/validation.md §4 reports per (scenario, robot): RMS and max position error
-# [µm] and max orientation error [rad] after the settling window. Every run asserts each
-# figure within 2× of its documented value (the runs are deterministic; 2× leaves room for
-# rounding changes in the generated code, and is well inside the 10× the project allows).
-DOCUMENTED = {
-    ("circle", "arm7"): (3.55, 5.76, 9.1e-5), ("circle", "panda"): (4.32, 5.69, 5.4e-5),
-    ("circle", "ur5"): (8.92, 12.8, 1.8e-7),
-    ("figure-eight", "arm7"): (9.20, 15.0, 9.6e-5), ("figure-eight", "panda"): (11.0, 16.8, 6.2e-5),
-    ("figure-eight", "ur5"): (13.3, 20.1, 1.1e-5),
-    ("internal circle", "arm7"): (5.67, 8.41, 1.3e-4),
-    ("internal figure-eight", "arm7"): (9.09, 15.2, 9.8e-5),
-    ("circle 2 ms", "arm7"): (7.05, 11.4, 1.8e-4), ("circle 2 ms", "panda"): (8.59, 11.3, 1.1e-4),
-    ("circle 5 ms", "arm7"): (17.3, 28.1, 4.4e-4), ("circle 5 ms", "panda"): (21.0, 27.7, 2.6e-4),
-    ("payload", "arm7"): (9050.0, 11500.0, 0.047), ("payload", "panda"): (7650.0, 9510.0, 0.038),
-    ("payload", "ur5"): (7180.0, 7370.0, 0.010),
-}
+# The runs hold their figures within 2× of what the generated tables of docs/validation.md
+# §4 show (tests/figures_table.py: written from the figures these tests record, and checked
+# within 10× of every full run). The runs are deterministic; 2× leaves room for rounding
+# changes in the generated code, and is well inside the 10× the project allows.
 DOCUMENTED_FACTOR = 2.0
 
 
-def assert_near_documented(scenario: str, robot_name: str, figures) -> None:
-    """RMS, max position and max orientation error each ≤ 2× what docs/validation.md says."""
-    rms_um, max_um, max_ori = DOCUMENTED[(scenario, robot_name)]
-    for what, measured, documented in [("RMS position [µm]", figures.rms_position * 1e6, rms_um),
-                                       ("max position [µm]", figures.max_position * 1e6, max_um),
-                                       ("max orientation [rad]", figures.max_orientation, max_ori)]:
-        assert measured <= DOCUMENTED_FACTOR * documented, (
-            f"{scenario} / {robot_name}: {what} {measured:.3g} > {DOCUMENTED_FACTOR}× the documented {documented:.3g}")
+def assert_near_documented(scenario: str, robot_name: str, figures, **keys) -> None:
+    """RMS, max position and max orientation error each ≤ 2× what docs/validation.md shows
+    for the record (scenario, robot, keys)."""
+    for what, measured, name in [("RMS position [µm]", figures.rms_position * 1e6, "rms_pos_um"),
+                                 ("max position [µm]", figures.max_position * 1e6, "max_pos_um"),
+                                 ("max orientation [rad]", figures.max_orientation, "max_ori_rad")]:
+        shown = documented(scenario, robot_name, name, **keys)
+        assert measured <= DOCUMENTED_FACTOR * shown, (
+            f"{scenario} / {robot_name}: {what} {measured:.3g} > {DOCUMENTED_FACTOR}× the documented {shown:.3g}")
 
 
-# docs/validation.md §4 table row label → DOCUMENTED scenario.
-DOCS_ROWS = {
-    "circle, OSID, 1 ms": "circle", "figure-eight ±0.3 rad yaw, OSID, 1 ms": "figure-eight",
-    "controller's own circle (`reference = 2`)": "internal circle",
-    "controller's own figure-eight (`reference = 3`, ±0.3 rad)": "internal figure-eight",
-    "circle, OSID, 2 ms step": "circle 2 ms", "circle, OSID, 5 ms step": "circle 5 ms",
-    "circle, 1 kg payload unknown to the controller": "payload",
-}
+# Every documented figure the tests below are held to: (scenario, robot, field, keys).
+HELD_TO_THE_DOCS = [
+    *((scenario, robot, name, {}) for scenario, robots in [("circle OSID 1 ms", ARMS), ("figure-eight OSID 1 ms", ARMS),
+                                                            ("internal circle generator", ["arm7"]),
+                                                            ("internal figure-eight generator", ["arm7"]),
+                                                            ("1 kg payload mismatch", ARMS)]
+      for robot in robots for name in ("rms_pos_um", "max_pos_um", "max_ori_rad")),
+    *(("communication step", robot, name, {"step_ms": step}) for robot in REDUNDANT_ARMS for step in (2.0, 5.0)
+      for name in ("rms_pos_um", "max_pos_um", "max_ori_rad")),
+    *(("regulation", robot, "max_pos_um", {"law": LAW_NAMES[law]}) for robot in ARMS
+      for law in (LAW_CARTESIAN_PD, LAW_OPERATIONAL_SPACE_INVERSE_DYNAMICS)),
+    *(("circle other law", robot, "max_pos_um", {"law": LAW_NAMES[law]}) for robot in REDUNDANT_ARMS
+      for law in (LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_RESOLVED_ACCELERATION)),
+    *(("nullspace posture", robot, "drift_max_um", {}) for robot in REDUNDANT_ARMS),
+    *(("near-singular path", robot, name, {}) for robot in ("ur5", "arm7")
+      for name in ("max_pos_err_mm", "final_max_pos_um")),
+]
 
 
-def documented_table() -> dict[tuple[str, str], tuple[float, float, float]]:
-    """(scenario, robot) → (RMS µm, max µm, max orientation rad) read from docs/validation.md §4
-    ("arm7 / panda" cells hold one value per robot; "9 050" is 9050)."""
-    from repo_paths import REPO_ROOT
-
-    table = {}
-    for line in (REPO_ROOT / "docs" / "validation.md").read_text().splitlines():
-        cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
-        if len(cells) != 6 or cells[0] not in DOCS_ROWS:
-            continue
-        robots = cells[1].split(" / ")
-        columns = [[float(v.replace(" ", "")) for v in cell.split(" / ")] for cell in (cells[2], cells[3], cells[5])]
-        for k, robot in enumerate(robots):
-            table[(DOCS_ROWS[cells[0]], robot)] = tuple(column[k] for column in columns)
-    return table
-
-
-def test_the_asserted_figures_are_the_documented_table():
-    """DOCUMENTED (what the runs below are held to) is exactly what docs/validation.md §4
-    prints, so neither can change without the other."""
-    table = documented_table()
-    assert set(DOCUMENTED) <= set(table), sorted(set(DOCUMENTED) - set(table))
-    for key, figures in DOCUMENTED.items():
-        assert table[key] == figures, (key, table[key], figures)
+def test_every_figure_the_scenarios_are_held_to_is_in_a_generated_docs_table():
+    """The figures asserted below are read from docs/validation.md §4, whose tables
+    tests/figures_table.py writes from the recorded figures: each one must be there (and
+    the tables must parse), so neither the docs nor the tests can drop one silently."""
+    for scenario, robot, name, keys in HELD_TO_THE_DOCS:
+        assert documented(scenario, robot, name, **keys) > 0, (scenario, robot, name, keys)
 
 
 def osid_circle(robot, **kwargs):
@@ -123,8 +104,7 @@ def test_regulation_to_a_distant_pose(robot_name, law):
     final = tracking_figures(result, start=3.5)
     report("regulation", robot_name, law=LAW_NAMES[law], **figures_dict(final))
     # docs/validation.md §4, max position error in [3.5, 4] s [µm].
-    documented_max_um = {LAW_OPERATIONAL_SPACE_INVERSE_DYNAMICS: {"arm7": 4e-4, "panda": 3e-4, "ur5": 2e-8},
-                         LAW_CARTESIAN_PD: {"arm7": 16.3, "panda": 21.3, "ur5": 0.015}}[law][robot_name]
+    documented_max_um = documented("regulation", robot_name, "max_pos_um", law=LAW_NAMES[law])
     assert final.max_position * 1e6 <= DOCUMENTED_FACTOR * documented_max_um
     assert final.max_position <= 1e-3
     assert final.max_orientation <= 1e-2
@@ -139,7 +119,7 @@ def test_circle_tracking_with_operational_space_inverse_dynamics(robot_name):
     assert_finite(result)
     figures = tracking_figures(result, start=SETTLING)
     report("circle OSID 1 ms", robot_name, **figures_dict(figures))
-    assert_near_documented("circle", robot_name, figures)
+    assert_near_documented("circle OSID 1 ms", robot_name, figures)
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
@@ -154,18 +134,10 @@ def test_figure_eight_with_orientation_change(robot_name):
     assert_finite(result)
     figures = tracking_figures(result, start=SETTLING)
     report("figure-eight OSID 1 ms", robot_name, **figures_dict(figures))
-    assert_near_documented("figure-eight", robot_name, figures)
+    assert_near_documented("figure-eight OSID 1 ms", robot_name, figures)
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
-
-
-# Measured maximum position error [m] of the circle with the other laws (docs/validation.md §4).
-DOCUMENTED_OTHER_LAW_MAX = {
-    ("arm7", LAW_CARTESIAN_PD): 14.3e-3, ("panda", LAW_CARTESIAN_PD): 15.3e-3,
-    ("arm7", LAW_CARTESIAN_PD_JOINT_DAMPING): 21.2e-3, ("panda", LAW_CARTESIAN_PD_JOINT_DAMPING): 22.4e-3,
-    ("arm7", LAW_RESOLVED_ACCELERATION): 5.76e-6, ("panda", LAW_RESOLVED_ACCELERATION): 5.67e-6,
-}
 
 
 @pytest.mark.parametrize("law", [LAW_CARTESIAN_PD, LAW_CARTESIAN_PD_JOINT_DAMPING, LAW_RESOLVED_ACCELERATION])
@@ -178,7 +150,8 @@ def test_circle_tracking_with_the_other_laws(robot_name, law):
     figures = tracking_figures(result, start=SETTLING)
     report("circle other law", robot_name, law=LAW_NAMES[law], **figures_dict(figures))
     # Within 2× of the maximum docs/validation.md §4 reports for this robot and law.
-    assert figures.max_position <= 2.0 * DOCUMENTED_OTHER_LAW_MAX[(robot_name, law)]
+    documented_max_um = documented("circle other law", robot_name, "max_pos_um", law=LAW_NAMES[law])
+    assert figures.max_position * 1e6 <= DOCUMENTED_FACTOR * documented_max_um
     if law == LAW_RESOLVED_ACCELERATION:  # model-based with feed-forward, like OSID
         assert figures.max_position <= MAX_POSITION
 
@@ -201,7 +174,7 @@ def test_internal_circle_generator(robot_name):
     assert np.max(travelled) >= 0.19  # it really goes round the circle
     figures = tracking_figures(result, start=SETTLING, source="controller")
     report("internal circle generator", robot_name, **figures_dict(figures))
-    assert_near_documented("internal circle", robot_name, figures)
+    assert_near_documented("internal circle generator", robot_name, figures)
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
@@ -227,7 +200,7 @@ def test_internal_figure_eight_generator(robot_name):
     np.testing.assert_allclose(swing, np.abs(amplitude * np.sin(phase)), atol=1e-9)
     figures = tracking_figures(result, start=SETTLING, source="controller")
     report("internal figure-eight generator", robot_name, **figures_dict(figures))
-    assert_near_documented("internal figure-eight", robot_name, figures)
+    assert_near_documented("internal figure-eight generator", robot_name, figures)
     assert figures.rms_position <= MAX_RMS_POSITION
     assert figures.max_position <= MAX_POSITION
     assert figures.max_orientation <= MAX_ORIENTATION
@@ -253,8 +226,8 @@ def test_nullspace_posture_change_keeps_the_end_effector(robot_name):
            ori_max_rad=float(orientation_error.max()), joint_motion_rad=moved,
            posture_error_before=before, posture_error_after=after)
     assert position_error.max() <= 0.5e-3
-    # docs/validation.md §4: tip drift max 0.91 µm (arm7), 0.51 µm (Panda).
-    assert position_error.max() <= DOCUMENTED_FACTOR * {"arm7": 0.91e-6, "panda": 0.51e-6}[robot_name]
+    # docs/validation.md §4: the tip drift.
+    assert position_error.max() * 1e6 <= DOCUMENTED_FACTOR * documented("nullspace posture", robot_name, "drift_max_um")
     assert moved >= 0.05
     assert after < before
 
@@ -283,11 +256,11 @@ def test_path_near_a_singularity(robot_name):
            saturated_fraction=float(result.signal("controller.saturated").mean()))
     assert final.max_position <= 1e-3
     assert final.max_orientation <= 1e-2
-    # docs/validation.md §4: max error on the way 1.65 mm (UR5) / 38 µm (arm7), final
-    # 6e-8 µm / 5e-4 µm.
-    on_the_way, final_error = {"ur5": (1.65e-3, 6e-14), "arm7": (38e-6, 5e-10)}[robot_name]
-    assert position_error.max() <= DOCUMENTED_FACTOR * on_the_way
-    assert final.max_position <= DOCUMENTED_FACTOR * final_error
+    # docs/validation.md §4: the max error on the way and the final error.
+    on_the_way_mm = documented("near-singular path", robot_name, "max_pos_err_mm")
+    final_um = documented("near-singular path", robot_name, "final_max_pos_um")
+    assert position_error.max() * 1e3 <= DOCUMENTED_FACTOR * on_the_way_mm
+    assert final.max_position * 1e6 <= DOCUMENTED_FACTOR * final_um
 
 
 @pytest.mark.parametrize("robot_name", ARMS)
@@ -301,7 +274,7 @@ def test_unknown_payload_keeps_errors_bounded(robot_name):
     last = tracking_figures(result, start=5.0, end=7.0)
     whole = tracking_figures(result, start=SETTLING)
     report("1 kg payload mismatch", robot_name, **figures_dict(whole))
-    assert_near_documented("payload", robot_name, whole)
+    assert_near_documented("1 kg payload mismatch", robot_name, whole)
     assert last.max_position <= 0.02
     assert last.max_position <= 1.2 * first.max_position  # not growing from one period to the next
 
@@ -318,9 +291,9 @@ def test_communication_step_sizes(robot_name):
         growth[step] = figures
         report("communication step", robot_name, step_ms=step * 1e3, **figures_dict(figures))
         if step > 1e-3:
-            assert_near_documented(f"circle {step * 1e3:.0f} ms", robot_name, figures)
+            assert_near_documented("communication step", robot_name, figures, step_ms=step * 1e3)
         else:
-            assert_near_documented("circle", robot_name, figures)
+            assert_near_documented("circle OSID 1 ms", robot_name, figures)
         assert figures.max_position <= 1e-3
         assert figures.max_orientation <= 1e-2
     assert growth[1e-3].max_position <= MAX_POSITION

@@ -16,7 +16,8 @@ import re
 import numpy as np
 from fmpy import read_model_description
 
-from test_cosim_scenarios import DOCUMENTED_FACTOR, documented_table
+from figures_table import documented
+from test_cosim_scenarios import DOCUMENTED_FACTOR
 from scenarios import ScenarioRobot, assert_finite, periodic_path, run_tracking
 from tracking_metrics import figures_dict, report, tracking_figures
 
@@ -50,7 +51,8 @@ def test_left_gripper_tracks_a_circle_on_the_whole_tree():
     figures = tracking_figures(result, start=1.0)
     report("circle", "baxter", **figures_dict(figures))
     # The row "circle, OSID, 1 ms | baxter" of docs/validation.md §4, read from the docs.
-    rms_um, max_um, max_ori = documented_table()[("circle", "baxter")]
+    rms_um, max_um, max_ori = (documented("circle", "baxter", name) for name in ("rms_pos_um", "max_pos_um",
+                                                                                 "max_ori_rad"))
     assert figures.rms_position * 1e6 <= DOCUMENTED_FACTOR * rms_um, figures
     assert figures.max_position * 1e6 <= DOCUMENTED_FACTOR * max_um, figures
     assert figures.max_orientation <= DOCUMENTED_FACTOR * max_ori, figures

@@ -15,19 +15,20 @@ import pytest
 from fmpy import simulate_fmu
 
 from mil.cosim import vector_names
+from figures_table import documented
 from pinocchio_oracle import PinocchioChain
 from references import PoseHold
 from repo_paths import MODELS_DIR
 from scenarios import LAW_CARTESIAN_PD, ROBOTS, gains_for, run_tracking
+from rk4 import integrate_joint_dynamics
 from tracking_metrics import report, tracking_figures
 
 ROBOT = ROBOTS["arm7"]
 DOF = len(ROBOT.home)
 HOME = np.asarray(ROBOT.home)
-# docs/validation.md, "The plant as a real robot" (each asserted within 10×).
-DOC_STICTION_OFFSET_M = 8.2e-3
-DOC_NOISE_RMS_M = {1e-3: 6.1e-6, 1e-2: 6.2e-5}
-DOC_MAX_STABLE_KP = {0: 1e5, 5: 6.4e3}
+# The closed-loop figures are asserted within 10× of what the generated table of
+# docs/validation.md, "The plant as a real robot", shows (tests/figures_table.py).
+SWEEP_KP = (1e2, 4e2, 1.6e3, 6.4e3, 2.56e4, 1e5)
 
 
 def within_ten_times(value: float, documented: float) -> bool:
@@ -38,21 +39,9 @@ def oracle() -> PinocchioChain:
     return PinocchioChain(MODELS_DIR / "arm7.urdf", "base_link", "tcp")
 
 
-def rk4(chain: PinocchioChain, q0: np.ndarray, dq0: np.ndarray, duration: float, step: float) -> np.ndarray:
-    """q(duration) for τ = 0 by RK4 on (q, q̇)' = (q̇, aba(q, q̇, 0))."""
-    x = np.concatenate([q0, dq0])
-    zero = np.zeros(DOF)
-
-    def f(x):
-        return np.concatenate([x[DOF:], chain.forward_dynamics(x[:DOF], x[DOF:], zero)])
-
-    for _ in range(int(round(duration / step))):
-        k1 = f(x)
-        k2 = f(x + 0.5 * step * k1)
-        k3 = f(x + 0.5 * step * k2)
-        k4 = f(x + step * k3)
-        x = x + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return x[:DOF]
+def free_motion(chain: PinocchioChain, q0: np.ndarray, dq0: np.ndarray, duration: float, step: float) -> np.ndarray:
+    """q(duration) for τ = 0 (the tests' one RK4, tests/rk4.py)."""
+    return integrate_joint_dynamics(chain, q0, dq0, duration, step)[0]
 
 
 def plant_final_q(start: dict, duration: float) -> np.ndarray:
@@ -74,8 +63,8 @@ def test_armature_free_motion_equals_pinocchio_aba_with_model_armature():
     chain = oracle()
     chain.model.armature[chain.idx_v] = armature
     chain.data = chain.model.createData()
-    q_ref = rk4(chain, HOME, dq0, 0.5, 2e-5)
-    q_no_armature = rk4(oracle(), HOME, dq0, 0.5, 1e-3)
+    q_ref = free_motion(chain, HOME, dq0, 0.5, 2e-5)
+    q_no_armature = free_motion(oracle(), HOME, dq0, 0.5, 1e-3)
     error = np.max(np.abs(q_fmu - q_ref))
     print(f"armature free motion 0.5 s: FMU vs Pinocchio max {error:.2e} rad; "
           f"armature changes q by {np.max(np.abs(q_ref - q_no_armature)):.3f} rad")
@@ -99,8 +88,8 @@ def test_mass_and_inertia_scaling_equal_pinocchio_with_the_same_scaled_inertias(
         chain.model.inertias[joint] = pin.Inertia(inertia.mass * mass_scale[k], inertia.lever,
                                                   inertia.inertia * inertia_scale[k])
     chain.data = chain.model.createData()
-    q_ref = rk4(chain, HOME, np.zeros(DOF), 0.2, 1e-4)
-    q_nominal = rk4(oracle(), HOME, np.zeros(DOF), 0.2, 1e-4)
+    q_ref = free_motion(chain, HOME, np.zeros(DOF), 0.2, 1e-4)
+    q_nominal = free_motion(oracle(), HOME, np.zeros(DOF), 0.2, 1e-4)
     error = np.max(np.abs(q_fmu - q_ref))
     print(f"scaled bodies free fall 0.2 s: FMU vs Pinocchio max {error:.2e} rad; "
           f"scaling changes q by {np.max(np.abs(q_ref - q_nominal)):.2e} rad")
@@ -126,7 +115,7 @@ def test_stiction_leaves_an_offset_under_cartesian_pd_and_gravity_compensation()
     report("stiction under PD + g", "arm7", offset_without_m=smooth.max_position, offset_with_m=sticky.max_position)
     assert smooth.max_position < 1e-4
     assert sticky.max_position > 10 * smooth.max_position
-    assert within_ten_times(sticky.max_position, DOC_STICTION_OFFSET_M)
+    assert within_ten_times(sticky.max_position, documented("stiction under PD + g", "arm7", "offset_with_m"))
 
 
 def test_velocity_noise_raises_the_rms_error_with_its_level():
@@ -138,13 +127,15 @@ def test_velocity_noise_raises_the_rms_error_with_its_level():
         report("velocity noise", "arm7", noise_dq_std=std, rms_position_m=rms[std])
     assert rms[0.0] < rms[1e-3] / 10
     assert rms[1e-2] > 3 * rms[1e-3]
-    for std, documented in DOC_NOISE_RMS_M.items():
-        assert within_ten_times(rms[std], documented)
+    for std in (1e-3, 1e-2):
+        assert within_ten_times(rms[std], documented("velocity noise", "arm7", "rms_position_m", noise_dq_std=std))
 
 
 def largest_stable_kp(delay_steps: int) -> float:
-    stable = 0.0
-    for kp in (1e2, 4e2, 1.6e3, 6.4e3, 2.56e4, 1e5):
+    """The largest K_P of SWEEP_KP (tried in order, stopping at the first unstable one) that holds
+    the 2 cm step to < 1 mm over 1.2 … 1.5 s; recorded with the first unstable gain and its error."""
+    stable, unstable = 0.0, {}
+    for kp in SWEEP_KP:
         gains = {f"kp[{i}]": kp for i in range(1, 7)}
         result = hold(np.array([0.02, 0.0, 0.0]), 1.5, controller=gains,
                       plant={"output_delay_steps": delay_steps})
@@ -152,8 +143,10 @@ def largest_stable_kp(delay_steps: int) -> float:
         ok = bool(np.isfinite(final.max_position) and final.max_position < 1e-3)
         report("latency vs gain", "arm7", delay_steps=delay_steps, kp=kp, max_error_m=final.max_position, stable=ok)
         if not ok:
+            unstable = {"first_unstable_kp": kp, "first_unstable_max_error_m": final.max_position}
             break
         stable = kp
+    report("largest stable gain", "arm7", delay_steps=delay_steps, largest_stable_kp=stable, **unstable)
     return stable
 
 
@@ -163,8 +156,9 @@ def test_output_latency_shrinks_the_stable_gain_range():
     undelayed, delayed = largest_stable_kp(0), largest_stable_kp(5)
     print(f"largest stable kp: {undelayed:g} without delay, {delayed:g} with 5 steps")
     assert delayed < undelayed / 4
-    assert within_ten_times(undelayed, DOC_MAX_STABLE_KP[0])
-    assert within_ten_times(delayed, DOC_MAX_STABLE_KP[5])
+    for delay_steps, measured in ((0, undelayed), (5, delayed)):
+        shown = documented("largest stable gain", "arm7", "largest_stable_kp", delay_steps=delay_steps)
+        assert within_ten_times(measured, shown)
 
 
 def test_noise_and_delays_continue_bit_for_bit_after_fmu_state_restore_through_fmpy(tmp_path):
