@@ -187,6 +187,10 @@ def singular_row(label: str, robot: str) -> tuple:
 
 
 REFERENCE_ROBOTS = ("arm7", "panda", "ur5")
+PYTHON_MODULE_TERMS = (("p", "pos"), ("R", "rot"), ("J", "J"), ("J̇q̇", "jdqd"), ("M", "M"), ("c", "c"), ("g", "g"),
+                       ("ID", "inverse_dynamics"), ("FD (norm-wise)", "forward_dynamics (norm-wise)"))
+PYTHON_MODULE_MODELS = (("panda_tcp", "python module vs pinocchio"), ("ur5", "python module vs pinocchio"),
+                        ("arm7", "python module vs pinocchio"), ("tiago_tree", "python module vs pinocchio (tree)"))
 
 TABLES = (
     Table(
@@ -256,6 +260,12 @@ TABLES = (
            "** with 5 ms delay (K_P = ", fig("largest stable gain", "arm7", "first_unstable_kp", 3, delay_steps=5),
            " oscillates: ", fig("largest stable gain", "arm7", "first_unstable_max_error_m", scale=1e3,
                                 delay_steps=5), " mm)")))),
+    Table(
+        "python-module-agreement", "python.md", ("tests/test_python_module.py",),
+        ("model", *(symbol for symbol, _ in PYTHON_MODULE_TERMS)),
+        tuple(((model,), *((fig(scenario, model, "worst_scaled_error", floor=SCALED_ERROR_FLOOR, term=term),)
+                           for _, term in PYTHON_MODULE_TERMS))
+              for model, scenario in PYTHON_MODULE_MODELS)),
 )
 TABLES_BY_ID = {table.id: table for table in TABLES}
 

@@ -17,6 +17,7 @@ import zlib
 import numpy as np
 import pytest
 
+from figures_table import SCALED_ERROR_FLOOR, documented
 from pinocchio_oracle import PinocchioChain
 from python_module import build_module
 from pinocchio_oracle import PinocchioTree
@@ -26,17 +27,13 @@ from tracking_metrics import report
 STATES = 100
 RTOL, ATOL = 1e-9, 1e-10
 PYTHON_CHAINS = [case for case in CHAINS if case.name in ("panda_tcp", "ur5", "arm7")]
-# Worst scaled errors docs/python.md quotes (100 states per robot), each asserted within 10×:
-# every term of the chains (Panda, UR5, arm7) 1.1e-13, inverse dynamics 2.0e-14, forward
-# dynamics (norm-wise) 1.2e-13; the TIAGo tree's terms 1.6e-13 and forward dynamics 9.0e-12
-# (cond(M) of the tree, as tests/test_pinocchio_tree_agreement.py).
-DOCUMENTED_WORST = {"terms": 1.1e-13, "inverse_dynamics": 2.0e-14, "forward_dynamics (norm-wise)": 1.2e-13,
-                    "tree terms": 1.6e-13, "tree forward_dynamics (norm-wise)": 9.0e-12}
-
-
-def assert_within_documented(quantity: str, value: float) -> None:
-    documented = DOCUMENTED_WORST[quantity]
-    assert value <= 10.0 * documented, f"{quantity}: worst {value:.2e} > 10× the documented {documented:.1e}"
+# Every worst scaled error is asserted within 10× of what the generated table of
+# docs/python.md shows for that model and term (tests/figures_table.py writes it from the
+# figures recorded below).
+def assert_within_documented(scenario: str, model: str, term: str, value: float) -> None:
+    shown = documented(scenario, model, "worst_scaled_error", term=term)
+    assert value <= 10.0 * max(shown, SCALED_ERROR_FLOOR), (
+        f"{model} {term}: worst {value:.2e} > 10× the documented {shown:.1e}")
 
 
 # terms key → ModelTerms field of the oracle.
@@ -119,7 +116,8 @@ def test_terms_agree_with_pinocchio(robot):
     for key, value in worst.items():
         report("python module vs pinocchio", robot.name, term=key, worst_scaled_error=value,
                states=len(robot.states))
-        assert_within_documented("terms", value)
+    for key, value in worst.items():  # after every figure is recorded
+        assert_within_documented("python module vs pinocchio", robot.name, key, value)
 
 
 def test_terms_are_separate_arrays(robot):
@@ -217,7 +215,8 @@ def test_dynamics_agree_with_pinocchio(robot):
     for key, value in worst.items():
         report("python module vs pinocchio", robot.name, term=key, worst_scaled_error=value,
                states=len(robot.states))
-        assert_within_documented(key, value)
+    for key, value in worst.items():  # after every figure is recorded
+        assert_within_documented("python module vs pinocchio", robot.name, key, value)
 
 
 def test_frames_terms_of_a_chain_are_its_terms(robot):
@@ -275,8 +274,8 @@ def test_tree_frames_agree_with_pinocchio(tree):
     for key, value in worst.items():
         report("python module vs pinocchio (tree)", tree.name, term=key, worst_scaled_error=value,
                states=len(tree.states))
-        assert_within_documented("tree forward_dynamics (norm-wise)" if key.startswith("forward")
-                                 else "tree terms", value)
+    for key, value in worst.items():  # after every figure is recorded
+        assert_within_documented("python module vs pinocchio (tree)", tree.name, key, value)
 
 
 @pytest.mark.parametrize("function", ["frames_terms", "frames_forward_kinematics", "frames_jacobian",
