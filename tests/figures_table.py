@@ -109,7 +109,8 @@ class Table:
     rows: tuple[tuple[Cell, ...], ...] = field(repr=False)
 
     def figures(self) -> list[Figure]:
-        return [part for row in self.rows for cell in row for part in cell if isinstance(part, Figure)]
+        return [part for row in self.rows for cell in map(as_cell, row) for part in cell
+                if isinstance(part, Figure)]
 
     def command(self) -> str:
         return f"{PYTEST} {' '.join(self.producers)}"
