@@ -7,7 +7,7 @@ set -euo pipefail
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo_root"
 command -v valgrind >/dev/null || { echo "bench_instructions: valgrind is not installed" >&2; exit 2; }
-cargo build --release -q -p control --example step_timing
+cargo build --release -q -p control --example step_timing --example hierarchy_steps
 cargo build --release -q -p fmu-controller --lib --example exchange_instructions
 
 instructions() {
@@ -24,3 +24,9 @@ for law in osid resolved_acceleration cartesian_pd joint_computed_torque; do
     echo "control step arm7 $law: $(per_step target/release/examples/step_timing "$law") instructions"
 done
 echo "controller FMU set -> get -> doStep arm7: $(per_step target/release/examples/exchange_instructions) instructions"
+# The task hierarchy bench's configurations (baxter needs EXAMPLE_ROBOT_DATA_DIR at build time).
+hierarchies="arm7 spatial_tree"
+if [ -n "${EXAMPLE_ROBOT_DATA_DIR:-}" ]; then hierarchies="$hierarchies baxter"; fi
+for configuration in $hierarchies; do
+    echo "multi-task step $configuration: $(per_step target/release/examples/hierarchy_steps "$configuration") instructions"
+done

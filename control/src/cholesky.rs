@@ -83,6 +83,23 @@ impl<const D: usize> CholeskyFactor<D> {
     /// only the envelope: U_ij e_j = A_ij − Σ_k U_ik U_jk e_k, e_i = A_ii − Σ_k U_ik² e_k).
     /// Entries of A outside the envelope are not read.
     pub fn new_in_envelope(a: &SMatrix<f64, D, D>, envelope_start: &[usize; D]) -> Option<Self> {
+        Self::factor_in_envelope(|i, j| a[(i, j)], envelope_start)
+    }
+
+    /// [`Self::new_in_envelope`] of the matrix whose column j is `columns[j]` (the layout
+    /// of the generated mass matrix), without copying it into an `SMatrix` first.
+    pub fn from_columns_in_envelope(
+        columns: &[[f64; D]; D],
+        envelope_start: &[usize; D],
+    ) -> Option<Self> {
+        Self::factor_in_envelope(|i, j| columns[j][i], envelope_start)
+    }
+
+    #[inline(always)]
+    fn factor_in_envelope(
+        a: impl Fn(usize, usize) -> f64,
+        envelope_start: &[usize; D],
+    ) -> Option<Self> {
         let mut u = [[0.0; D]; D];
         // scaled[i][k] = U_ik e_k.
         let mut scaled = [[0.0; D]; D];
@@ -90,14 +107,14 @@ impl<const D: usize> CholeskyFactor<D> {
         for i in 0..D {
             let start = envelope_start[i].min(i);
             for j in start..i {
-                let mut value = a[(i, j)];
+                let mut value = a(i, j);
                 for k in start.max(envelope_start[j])..j {
                     value -= u[i][k] * scaled[j][k];
                 }
                 scaled[i][j] = value;
                 u[i][j] = value * inverse_pivot[j];
             }
-            let mut pivot = a[(i, i)];
+            let mut pivot = a(i, i);
             for k in start..i {
                 pivot -= u[i][k] * scaled[i][k];
             }
@@ -471,6 +488,10 @@ mod tests {
             [0, 1, 1, 3, 3, 3]
         );
         assert_eq!(sparse.column_end, [1, 3, 3, 6, 6, 6]);
+        let columns: [[f64; 6]; 6] = std::array::from_fn(|j| std::array::from_fn(|i| a[(i, j)]));
+        let from_columns =
+            CholeskyFactor::from_columns_in_envelope(&columns, &[0, 1, 1, 3, 3, 3]).expect("SPD");
+        assert_eq!(from_columns, sparse);
         let b = Vector6::new(1.0, -2.0, 0.5, 3.0, -1.0, 0.25);
         let mut x_dense = b;
         let mut x_sparse = b;

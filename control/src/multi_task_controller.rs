@@ -3,7 +3,7 @@
 //! and Coriolis compensation → torque-rate limit and saturation, in one allocation-free
 //! step (the workspace is allocated by [`MultiTaskController::new`]).
 
-use nalgebra::{SMatrix, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 use robot_model::{TreeModel, TreeTerms};
 
 use crate::cholesky::CholeskyFactor;
@@ -558,10 +558,10 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         self.model.tree_terms(q, dq, &mut self.terms);
         check_model(&self.terms)?;
         self.task_rows(q, dq, out)?;
-        let mass = SMatrix::<f64, N, N>::from_fn(|row, col| self.terms.mass_matrix[col][row]);
         // Factored inside M's envelope: branches that meet at the fixed base cost nothing.
-        let mass_cholesky = CholeskyFactor::new_in_envelope(&mass, &self.mass_envelope)
-            .ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
+        let mass_cholesky =
+            CholeskyFactor::from_columns_in_envelope(&self.terms.mass_matrix, &self.mass_envelope)
+                .ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
         let task_torque = self.hierarchy.solve(
             &mass_cholesky,
             &self.jacobian_rows,

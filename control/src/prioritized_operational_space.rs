@@ -96,8 +96,10 @@ pub struct PrioritizedOperationalSpace<const N: usize> {
     sigma_direction: Vec<f64>,
     /// Whether each level's direction is warm.
     sigma_warm: Vec<bool>,
-    /// Torque of each level τ_k (for tests and telemetry).
-    level_torque: Vec<SVector<f64, N>>,
+    /// Whitened torque L⁻¹ τ_k of each level (τ_k on request, for tests and telemetry).
+    level_whitened: Vec<[f64; N]>,
+    /// The factor of M of the last solve (so τ_k = L (L⁻¹ τ_k) can be given on request).
+    last_mass: Option<CholeskyFactor<N>>,
     /// σ_min and λ² of each level.
     reports: Vec<LevelReport>,
 }
@@ -255,7 +257,8 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
                 .flat_map(|&rows| std::iter::repeat_n(1.0 / (rows as f64).sqrt(), rows))
                 .collect(),
             sigma_warm: vec![false; level_rows.len()],
-            level_torque: vec![SVector::zeros(); level_rows.len()],
+            level_whitened: vec![[0.0; N]; level_rows.len()],
+            last_mass: None,
             reports: vec![LevelReport::default(); level_rows.len()],
         })
     }
@@ -275,9 +278,12 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
         self.level_start[level]..self.level_start[level + 1]
     }
 
-    /// τ_k of the last solve (0-based level).
-    pub fn level_torque(&self, level: usize) -> &SVector<f64, N> {
-        &self.level_torque[level]
+    /// τ_k of the last solve (0-based level; zero before the first).
+    pub fn level_torque(&self, level: usize) -> SVector<f64, N> {
+        match &self.last_mass {
+            Some(mass) => mass.factor_times(&SVector::from(self.level_whitened[level])),
+            None => SVector::zeros(),
+        }
     }
 
     /// σ_min and damping of every level of the last solve.
@@ -412,8 +418,9 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             for j in 0..N {
                 whitened_torque[j] += level_whitened[j];
             }
-            self.level_torque[level] = mass.factor_times(&SVector::from(level_whitened));
+            self.level_whitened[level] = level_whitened;
         }
+        self.last_mass = Some(*mass);
         let tau = mass.factor_times(&SVector::from(whitened_torque));
         if !tau.iter().all(|v| v.is_finite()) {
             return Err(ControlError::NonFiniteModel("hierarchy torque"));
