@@ -3,6 +3,7 @@
 
 use nalgebra::{SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
 use robot_model::{RobotModel, Terms};
+use serde::{Deserialize, Serialize};
 
 use crate::cholesky::CholeskyFactor;
 use crate::damped_least_squares::{damping_squared, SmallestSingularValueTracker};
@@ -39,8 +40,12 @@ struct MotionStart {
 /// Everything a [`Controller`] carries between steps besides its model and parameters:
 /// the previous torque (rate limit), the posture q₀, the reference-motion start and the
 /// σ_min tracker's warm start. Snapshot with [`Controller::state`], put back with
-/// [`Controller::restore`] (FMI get/set FMU state), flatten with `write_values`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// [`Controller::restore`] (FMI get/set FMU state).
+///
+/// Serialized through serde as a [`ControllerStateRecord`]; deserializing checks every
+/// length and value, so a `ControllerState` is always one a controller can continue from.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(into = "ControllerStateRecord", try_from = "ControllerStateRecord")]
 pub struct ControllerState<const N: usize> {
     previous_tau: Option<[f64; N]>,
     posture: Option<[f64; N]>,
@@ -48,63 +53,82 @@ pub struct ControllerState<const N: usize> {
     sigma_tracker: SmallestSingularValueTracker,
 }
 
-impl<const N: usize> ControllerState<N> {
-    /// Number of f64 values of the flat form: 2N + 25.
-    pub const fn values_len() -> usize {
-        3 + 2 * N + 1 + MinimumJerk::VALUES + SmallestSingularValueTracker::VALUES
-    }
+/// The serialized form of a [`ControllerState`] (joint arrays as sequences, so that any
+/// joint count serializes; their lengths are checked when read back).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerStateRecord {
+    /// τ of the last step (N values), absent before the first step.
+    pub previous_tau: Option<Vec<f64>>,
+    /// Posture target q₀ (N values), absent before the first step.
+    pub posture: Option<Vec<f64>>,
+    /// Start of the internal reference motion, absent until captured.
+    pub motion: Option<MotionStartRecord>,
+    /// The σ_min tracker's warm start.
+    pub sigma_tracker: SmallestSingularValueTracker,
+}
 
-    /// Write the flat form [has τ, τ(N), has q₀, q₀(N), has motion, t₀, segment(14), tracker(7)].
-    pub fn write_values(&self, out: &mut [f64]) -> Result<(), ControlError> {
-        if out.len() != Self::values_len() {
-            return Err(ControlError::InvalidState("wrong length"));
-        }
-        let flag = |present: bool| if present { 1.0 } else { 0.0 };
-        out[0] = flag(self.previous_tau.is_some());
-        out[1..1 + N].copy_from_slice(&self.previous_tau.unwrap_or([0.0; N]));
-        out[1 + N] = flag(self.posture.is_some());
-        out[2 + N..2 + 2 * N].copy_from_slice(&self.posture.unwrap_or([0.0; N]));
-        let base = 2 + 2 * N;
-        out[base] = flag(self.motion.is_some());
-        let (time, segment) = match &self.motion {
-            Some((time, segment)) => (*time, segment.to_values()),
-            None => (0.0, [0.0; MinimumJerk::VALUES]),
-        };
-        out[base + 1] = time;
-        out[base + 2..base + 2 + MinimumJerk::VALUES].copy_from_slice(&segment);
-        out[base + 2 + MinimumJerk::VALUES..].copy_from_slice(&self.sigma_tracker.to_values());
-        Ok(())
-    }
+/// Start time and path of the internal reference motion.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MotionStartRecord {
+    /// t₀ [s].
+    pub time: f64,
+    /// The minimum-jerk segment from the pose at t₀.
+    pub minimum_jerk: MinimumJerk,
+}
 
-    /// Read the flat form written by [`ControllerState::write_values`].
-    pub fn read_values(values: &[f64]) -> Result<Self, ControlError> {
-        if values.len() != Self::values_len() {
-            return Err(ControlError::InvalidState("wrong length"));
+impl<const N: usize> From<ControllerState<N>> for ControllerStateRecord {
+    fn from(state: ControllerState<N>) -> Self {
+        ControllerStateRecord {
+            previous_tau: state.previous_tau.map(Vec::from),
+            posture: state.posture.map(Vec::from),
+            motion: state
+                .motion
+                .map(|(time, minimum_jerk)| MotionStartRecord { time, minimum_jerk }),
+            sigma_tracker: state.sigma_tracker,
         }
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(ControlError::InvalidState("non-finite value"));
-        }
-        let array = |slice: &[f64]| -> [f64; N] { std::array::from_fn(|i| slice[i]) };
-        let previous_tau = (values[0] != 0.0).then(|| array(&values[1..1 + N]));
-        let posture = (values[1 + N] != 0.0).then(|| array(&values[2 + N..2 + 2 * N]));
-        let base = 2 + 2 * N;
-        let motion = if values[base] != 0.0 {
-            let segment: [f64; MinimumJerk::VALUES] = std::array::from_fn(|i| values[base + 2 + i]);
-            let segment = MinimumJerk::from_values(&segment)
-                .ok_or(ControlError::InvalidState("minimum-jerk segment"))?;
-            Some((values[base + 1], segment))
-        } else {
-            None
+    }
+}
+
+/// `values` as N finite values, or the error naming `field`.
+pub(crate) fn joint_array<const N: usize>(
+    values: &[f64],
+    field: &'static str,
+) -> Result<[f64; N], ControlError> {
+    let array: [f64; N] = values.try_into().map_err(|_| ControlError::StateLength {
+        field,
+        expected: N,
+        found: values.len(),
+    })?;
+    if array.iter().any(|v| !v.is_finite()) {
+        return Err(ControlError::NonFiniteState(field));
+    }
+    Ok(array)
+}
+
+impl<const N: usize> TryFrom<ControllerStateRecord> for ControllerState<N> {
+    type Error = ControlError;
+
+    fn try_from(record: ControllerStateRecord) -> Result<Self, ControlError> {
+        let previous_tau = record
+            .previous_tau
+            .map(|tau| joint_array(&tau, "previous_tau"))
+            .transpose()?;
+        let posture = record
+            .posture
+            .map(|q| joint_array(&q, "posture"))
+            .transpose()?;
+        let motion = match record.motion {
+            Some(motion) if !motion.time.is_finite() => {
+                return Err(ControlError::NonFiniteState("motion.time"))
+            }
+            Some(motion) => Some((motion.time, motion.minimum_jerk)),
+            None => None,
         };
-        let tracker: [f64; SmallestSingularValueTracker::VALUES] =
-            std::array::from_fn(|i| values[base + 2 + MinimumJerk::VALUES + i]);
-        let sigma_tracker = SmallestSingularValueTracker::from_values(&tracker)
-            .ok_or(ControlError::InvalidState("sigma tracker direction"))?;
         Ok(ControllerState {
             previous_tau,
             posture,
             motion,
-            sigma_tracker,
+            sigma_tracker: record.sigma_tracker,
         })
     }
 }
@@ -221,8 +245,9 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         }
     }
 
-    /// Put back a snapshot taken by [`Controller::state`]: the next step continues exactly
-    /// as it would have after the snapshot (parameters are not part of the state).
+    /// Put back a snapshot taken by [`Controller::state`] (or deserialized, which checked
+    /// it): the next step continues exactly as it would have after the snapshot
+    /// (parameters are not part of the state). Infallible: every `ControllerState` is valid.
     pub fn restore(&mut self, state: &ControllerState<N>) {
         self.previous_tau = state.previous_tau;
         self.start = state.posture.map(|posture| StartState { posture });

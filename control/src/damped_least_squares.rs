@@ -15,8 +15,10 @@
 #![allow(clippy::needless_range_loop)] // the index loops are the textbook formulas
 
 use nalgebra::{Matrix6, SymmetricEigen, Vector6};
+use serde::{Deserialize, Serialize};
 
 use crate::cholesky::CholeskyFactor;
+use crate::error::ControlError;
 
 /// λ² = λ_max²(1 − (σ/ε)²)² below the threshold ε, 0 above (the DLS schedule above).
 pub fn damping_squared(sigma_min: f64, sigma_threshold: f64, lambda_max: f64) -> f64 {
@@ -58,7 +60,14 @@ pub fn smallest_singular_value(gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64
 /// round-off, and along a trajectory the warm start tracks the smallest direction;
 /// where the two smallest eigenvalues nearly cross it lags by up to ~0.1 %.
 /// Because σ̂ ≥ σ_min, a well-conditioned J is never damped by an estimation error.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// Serialized (controller snapshots) as [`SingularValueTrackerRecord`]; reading one back
+/// checks it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(
+    into = "SingularValueTrackerRecord",
+    try_from = "SingularValueTrackerRecord"
+)]
 pub struct SmallestSingularValueTracker {
     direction: Vector6<f64>,
     warm: bool,
@@ -78,37 +87,6 @@ impl SmallestSingularValueTracker {
     pub const ITERATIONS: usize = 3;
     /// Inverse iterations of the first (cold) update.
     pub const COLD_ITERATIONS: usize = 12;
-
-    /// Number of values in [`SmallestSingularValueTracker::to_values`].
-    pub const VALUES: usize = 7;
-
-    /// Flat copy (direction, warm flag 0/1), for serialising a controller state.
-    pub fn to_values(&self) -> [f64; Self::VALUES] {
-        let d = &self.direction;
-        [
-            d[0],
-            d[1],
-            d[2],
-            d[3],
-            d[4],
-            d[5],
-            if self.warm { 1.0 } else { 0.0 },
-        ]
-    }
-
-    /// Inverse of [`SmallestSingularValueTracker::to_values`]; None unless the direction is a unit vector.
-    pub fn from_values(values: &[f64; Self::VALUES]) -> Option<Self> {
-        let direction = Vector6::from_fn(|i, _| values[i]);
-        // Stored unit vector: taken as is (bit-exact), rejected unless unit to 1e-9.
-        let deviation = (direction.norm() - 1.0).abs();
-        if deviation.is_nan() || deviation > 1e-9 {
-            return None;
-        }
-        Some(SmallestSingularValueTracker {
-            direction,
-            warm: values[6] != 0.0,
-        })
-    }
 
     /// Forget the tracked direction (after a reset).
     pub fn reset(&mut self) {
@@ -171,6 +149,46 @@ impl SmallestSingularValueTracker {
         self.direction = direction;
         self.warm = true;
         direction.dot(&(padded * direction)).max(0.0).sqrt()
+    }
+}
+
+/// The serialized form of a [`SmallestSingularValueTracker`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SingularValueTrackerRecord {
+    /// The warm-start direction, a unit vector.
+    pub direction: [f64; 6],
+    /// Whether the direction has been iterated (the next update does fewer iterations).
+    pub warm: bool,
+}
+
+impl From<SmallestSingularValueTracker> for SingularValueTrackerRecord {
+    fn from(tracker: SmallestSingularValueTracker) -> Self {
+        SingularValueTrackerRecord {
+            direction: tracker.direction.into(),
+            warm: tracker.warm,
+        }
+    }
+}
+
+impl TryFrom<SingularValueTrackerRecord> for SmallestSingularValueTracker {
+    type Error = ControlError;
+
+    /// Refuses a non-finite direction or one off unit norm by more than 1e-9; a valid
+    /// record is taken as is (bit for bit).
+    fn try_from(record: SingularValueTrackerRecord) -> Result<Self, ControlError> {
+        if record.direction.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::NonFiniteState("sigma_tracker.direction"));
+        }
+        let direction = Vector6::from(record.direction);
+        if (direction.norm() - 1.0).abs() > 1e-9 {
+            return Err(ControlError::InvalidState(
+                "sigma_tracker.direction is not a unit vector",
+            ));
+        }
+        Ok(SmallestSingularValueTracker {
+            direction,
+            warm: record.warm,
+        })
     }
 }
 

@@ -34,9 +34,22 @@ pub enum ControlError {
     /// The model produced a non-finite value (bad robot model or extreme state).
     #[error("model term `{0}` is not finite")]
     NonFiniteModel(&'static str),
-    /// A serialized controller state has the wrong length or invalid values.
-    #[error("serialized controller state is invalid: {0}")]
+    /// A saved controller state holds an invalid value.
+    #[error("saved controller state is invalid: {0}")]
     InvalidState(&'static str),
+    /// A saved controller state holds a NaN or infinite value.
+    #[error("saved controller state: `{0}` is not finite")]
+    NonFiniteState(&'static str),
+    /// An array of a saved controller state has the wrong length for this controller.
+    #[error("saved controller state: `{field}` has {found} values, expected {expected}")]
+    StateLength {
+        /// Which array.
+        field: &'static str,
+        /// Length this controller needs.
+        expected: usize,
+        /// Length found.
+        found: usize,
+    },
 }
 
 impl ControlError {
@@ -50,7 +63,9 @@ impl ControlError {
             ControlError::TaskInertiaSingular => 5,
             ControlError::InvalidTimeStep(_) => 6,
             ControlError::NonFiniteModel(_) => 7,
-            ControlError::InvalidState(_) => 8,
+            ControlError::InvalidState(_)
+            | ControlError::NonFiniteState(_)
+            | ControlError::StateLength { .. } => 8,
         }
     }
 }

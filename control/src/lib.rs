@@ -35,11 +35,12 @@ pub mod task_hierarchy;
 
 mod controller;
 
-pub use controller::{Controller, ControllerState};
+pub use controller::{Controller, ControllerState, ControllerStateRecord, MotionStartRecord};
 pub use error::ControlError;
 pub use io::{Inputs, Outputs};
 pub use multi_task_controller::{
-    MultiTaskController, MultiTaskOutputs, MultiTaskParams, TaskError, TaskReference,
+    MultiTaskController, MultiTaskOutputs, MultiTaskParams, MultiTaskState, MultiTaskStateRecord,
+    TaskError, TaskReference,
 };
 pub use params::{Law, NullProjector, Params, ReferenceKind, TaskKind};
 pub use prioritized_operational_space::{LevelDamping, LevelReport, PrioritizedOperationalSpace};

@@ -5,8 +5,10 @@
 
 use nalgebra::{SMatrix, UnitQuaternion, Vector3};
 use robot_model::{TreeModel, TreeTerms};
+use serde::{Deserialize, Serialize};
 
 use crate::cholesky::CholeskyFactor;
+use crate::controller::joint_array;
 use crate::error::ControlError;
 use crate::limits::{clip_norm, limit_torque_rate, saturate_torque};
 use crate::orientation_error::orientation_error;
@@ -60,6 +62,61 @@ pub struct TaskError {
     /// ‖q_d − q‖ over the task's joints (posture), or the deepest intrusion into a
     /// joint-limit margin (joint-limit avoidance) [rad or m].
     pub joints: f64,
+}
+
+/// Everything a [`MultiTaskController`] carries between steps besides its model,
+/// hierarchy and parameters: the previous torque (rate limit) and every level's σ_min
+/// warm start. Snapshot with [`MultiTaskController::state`], put back with
+/// [`MultiTaskController::restore`] (which checks the lengths against its hierarchy).
+///
+/// Serialized through serde as a [`MultiTaskStateRecord`]; deserializing checks the torque
+/// length and that every value is finite.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(into = "MultiTaskStateRecord", try_from = "MultiTaskStateRecord")]
+pub struct MultiTaskState<const N: usize> {
+    previous_tau: Option<[f64; N]>,
+    sigma_direction: Vec<f64>,
+    sigma_warm: Vec<bool>,
+}
+
+/// The serialized form of a [`MultiTaskState`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MultiTaskStateRecord {
+    /// τ of the last step (N values), absent before the first step.
+    pub previous_tau: Option<Vec<f64>>,
+    /// σ_min inverse-iteration direction of every stacked task row.
+    pub sigma_direction: Vec<f64>,
+    /// Whether each level's direction is warm.
+    pub sigma_warm: Vec<bool>,
+}
+
+impl<const N: usize> From<MultiTaskState<N>> for MultiTaskStateRecord {
+    fn from(state: MultiTaskState<N>) -> Self {
+        MultiTaskStateRecord {
+            previous_tau: state.previous_tau.map(Vec::from),
+            sigma_direction: state.sigma_direction,
+            sigma_warm: state.sigma_warm,
+        }
+    }
+}
+
+impl<const N: usize> TryFrom<MultiTaskStateRecord> for MultiTaskState<N> {
+    type Error = ControlError;
+
+    fn try_from(record: MultiTaskStateRecord) -> Result<Self, ControlError> {
+        let previous_tau = record
+            .previous_tau
+            .map(|tau| joint_array(&tau, "previous_tau"))
+            .transpose()?;
+        if record.sigma_direction.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::NonFiniteState("sigma_direction"));
+        }
+        Ok(MultiTaskState {
+            previous_tau,
+            sigma_direction: record.sigma_direction,
+            sigma_warm: record.sigma_warm,
+        })
+    }
 }
 
 /// Parameters of the whole controller (the tasks' gains live in the hierarchy).
@@ -352,32 +409,34 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         self.hierarchy.reset();
     }
 
-    /// Number of values of [`MultiTaskController::write_state`].
-    pub fn state_len(&self) -> usize {
-        1 + N + self.hierarchy.state_len()
+    /// Snapshot of the state carried between steps (previous torque, σ_min warm starts).
+    pub fn state(&self) -> MultiTaskState<N> {
+        let (directions, warm) = self.hierarchy.warm_start();
+        MultiTaskState {
+            previous_tau: self.previous_tau,
+            sigma_direction: directions.to_vec(),
+            sigma_warm: warm.to_vec(),
+        }
     }
 
-    /// The state carried between steps: [has τ, τ(N), σ_min warm starts].
-    pub fn write_state(&self, out: &mut Vec<f64>) {
-        out.push(if self.previous_tau.is_some() {
-            1.0
-        } else {
-            0.0
-        });
-        out.extend_from_slice(&self.previous_tau.unwrap_or([0.0; N]));
-        self.hierarchy.write_state(out);
+    /// [`MultiTaskController::state`] into `state`, allocation-free once `state` has this
+    /// controller's sizes (the FMU commits a state every step).
+    pub fn state_into(&self, state: &mut MultiTaskState<N>) {
+        let (directions, warm) = self.hierarchy.warm_start();
+        state.previous_tau = self.previous_tau;
+        state.sigma_direction.clear();
+        state.sigma_direction.extend_from_slice(directions);
+        state.sigma_warm.clear();
+        state.sigma_warm.extend_from_slice(warm);
     }
 
-    /// Restore what [`MultiTaskController::write_state`] wrote.
-    pub fn read_state(&mut self, values: &[f64]) -> Result<(), ControlError> {
-        if values.len() != self.state_len() {
-            return Err(ControlError::InvalidState("wrong length"));
-        }
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(ControlError::InvalidState("non-finite value"));
-        }
-        self.hierarchy.read_state(&values[1 + N..])?;
-        self.previous_tau = (values[0] != 0.0).then(|| std::array::from_fn(|i| values[1 + i]));
+    /// Put back a snapshot of [`MultiTaskController::state`]: the next step continues
+    /// exactly as after the snapshot. The snapshot's lengths must fit this controller's
+    /// hierarchy (a deserialized one may come from another); on error nothing changes.
+    pub fn restore(&mut self, state: &MultiTaskState<N>) -> Result<(), ControlError> {
+        self.hierarchy
+            .restore_warm_start(&state.sigma_direction, &state.sigma_warm)?;
+        self.previous_tau = state.previous_tau;
         Ok(())
     }
 

@@ -195,30 +195,39 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
         }
     }
 
-    /// Flat σ_min warm-start state (directions, then warm flags), for controller snapshots.
-    pub fn write_state(&self, out: &mut Vec<f64>) {
-        out.extend_from_slice(&self.sigma_direction);
-        out.extend(self.sigma_warm.iter().map(|&w| if w { 1.0 } else { 0.0 }));
+    /// The σ_min warm starts, for controller snapshots: the inverse-iteration direction of
+    /// every stacked row and whether each level's direction is warm.
+    pub fn warm_start(&self) -> (&[f64], &[bool]) {
+        (&self.sigma_direction, &self.sigma_warm)
     }
 
-    /// Number of values [`PrioritizedOperationalSpace::write_state`] writes.
-    pub fn state_len(&self) -> usize {
-        self.sigma_direction.len() + self.sigma_warm.len()
-    }
-
-    /// Restore what [`PrioritizedOperationalSpace::write_state`] wrote.
-    pub fn read_state(&mut self, values: &[f64]) -> Result<(), ControlError> {
-        if values.len() != self.state_len() {
-            return Err(ControlError::InvalidState("wrong length"));
+    /// Put back what [`PrioritizedOperationalSpace::warm_start`] returned. Lengths must
+    /// match this hierarchy (one direction value per stacked row, one flag per level) and
+    /// every direction value be finite; on error nothing changes.
+    pub fn restore_warm_start(
+        &mut self,
+        directions: &[f64],
+        warm: &[bool],
+    ) -> Result<(), ControlError> {
+        if directions.len() != self.sigma_direction.len() {
+            return Err(ControlError::StateLength {
+                field: "sigma_direction",
+                expected: self.sigma_direction.len(),
+                found: directions.len(),
+            });
         }
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(ControlError::InvalidState("non-finite value"));
+        if warm.len() != self.sigma_warm.len() {
+            return Err(ControlError::StateLength {
+                field: "sigma_warm",
+                expected: self.sigma_warm.len(),
+                found: warm.len(),
+            });
         }
-        let (directions, warm) = values.split_at(self.sigma_direction.len());
+        if directions.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::NonFiniteState("sigma_direction"));
+        }
         self.sigma_direction.copy_from_slice(directions);
-        for (flag, &value) in self.sigma_warm.iter_mut().zip(warm) {
-            *flag = value != 0.0;
-        }
+        self.sigma_warm.copy_from_slice(warm);
         Ok(())
     }
 

@@ -212,10 +212,10 @@ fn restored_state_continues_bit_for_bit() {
             .step(k as f64 * 1e-3, 1e-3, &input, &mut out)
             .expect("step");
     }
-    // Snapshot, flatten, read back and restore into a fresh controller.
-    let mut values = vec![0.0; control::ControllerState::<4>::values_len()];
-    original.state().write_values(&mut values).expect("length");
-    let state = control::ControllerState::<4>::read_values(&values).expect("valid state");
+    // Snapshot, serialize (CBOR through serde), read back and restore into a fresh controller.
+    let mut bytes = Vec::new();
+    ciborium::into_writer(&original.state(), &mut bytes).expect("encode");
+    let state: control::ControllerState<4> = ciborium::from_reader(&bytes[..]).expect("decode");
     assert_eq!(state, original.state());
     let mut restored = Controller::new(four_link(), params).expect("valid");
     restored.restore(&state);
@@ -234,7 +234,32 @@ fn restored_state_continues_bit_for_bit() {
     let mut fresh = Controller::new(four_link(), params).expect("valid");
     fresh.step(0.04, 1e-3, &input, &mut b).expect("step");
     assert_ne!(a.p_ref, b.p_ref);
-    values[0] = f64::NAN;
-    assert!(control::ControllerState::<4>::read_values(&values).is_err());
-    assert!(control::ControllerState::<4>::read_values(&values[1..]).is_err());
+    // A saved state of the wrong length or with a non-finite value is refused, naming it.
+    let record = control::ControllerStateRecord::from(original.state());
+    let decode = |record: &control::ControllerStateRecord| {
+        let mut bytes = Vec::new();
+        ciborium::into_writer(record, &mut bytes).expect("encode");
+        ciborium::from_reader::<control::ControllerState<4>, _>(&bytes[..])
+            .map_err(|error| error.to_string())
+    };
+    assert!(decode(&record).is_ok());
+    let mut short = record.clone();
+    short
+        .previous_tau
+        .as_mut()
+        .expect("a torque after steps")
+        .pop();
+    let error = decode(&short).expect_err("a short torque");
+    assert!(
+        error.contains("`previous_tau` has 3 values, expected 4"),
+        "{error}"
+    );
+    let mut nan = record.clone();
+    nan.posture.as_mut().expect("a posture after steps")[2] = f64::NAN;
+    let error = decode(&nan).expect_err("a NaN posture");
+    assert!(error.contains("`posture` is not finite"), "{error}");
+    let mut infinite_motion = record;
+    infinite_motion.motion.as_mut().expect("a motion").time = f64::INFINITY;
+    let error = decode(&infinite_motion).expect_err("an infinite start time");
+    assert!(error.contains("`motion.time` is not finite"), "{error}");
 }

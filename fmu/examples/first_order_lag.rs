@@ -170,21 +170,29 @@ impl FmuModel for FirstOrderLag {
         values.integer[s.steps] = values.integer[s.steps].saturating_add(1);
         Ok(())
     }
-    fn write_state(&self, out: &mut Vec<f64>) {
-        out.push(self.elapsed);
-    }
-    fn read_state(&mut self, data: &[f64]) -> Result<(), ModelError> {
-        match data {
-            [elapsed] => {
-                self.elapsed = *elapsed;
-                Ok(())
-            }
-            _ => Err(ModelError::StateLength {
-                expected: 1,
-                found: data.len(),
-            }),
+    type State = LagState;
+    fn state(&self) -> LagState {
+        LagState {
+            elapsed: self.elapsed,
         }
     }
+    fn restore_state(&mut self, state: LagState) -> Result<(), ModelError> {
+        if !state.elapsed.is_finite() {
+            return Err(ModelError::InvalidState(format!(
+                "elapsed = {} is not finite",
+                state.elapsed
+            )));
+        }
+        self.elapsed = state.elapsed;
+        Ok(())
+    }
+}
+
+/// What a serialized FMU state holds of the model besides the variables.
+#[derive(serde::Serialize, serde::Deserialize)]
+pub struct LagState {
+    /// Simulated time since the start [s].
+    pub elapsed: f64,
 }
 
 fmu::export_fmi2!(FirstOrderLag);

@@ -664,11 +664,14 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
         // SAFETY: registered states are only borrowed for the duration of one call.
         let saved = unsafe { saved_state::<M>(fmu_state) };
         match (saved, size.is_null() || !size.is_aligned()) {
-            (Some(saved), false) => {
-                // SAFETY: checked non-NULL and aligned; valid by the contract.
-                unsafe { *size = Instance::<M>::serialize(saved).len() };
-                Fmi2Status::Ok
-            }
+            (Some(saved), false) => match Instance::<M>::serialize(saved) {
+                Ok(bytes) => {
+                    // SAFETY: checked non-NULL and aligned; valid by the contract.
+                    unsafe { *size = bytes.len() };
+                    Fmi2Status::Ok
+                }
+                Err(e) => inst.fail(&format!("fmi2SerializedFMUstateSize: {e}")),
+            },
             _ => inst.fail("fmi2SerializedFMUstateSize: invalid FMUstate or NULL size"),
         }
     })
@@ -689,7 +692,10 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
         let Some(saved) = (unsafe { saved_state::<M>(fmu_state) }) else {
             return inst.fail("fmi2SerializeFMUstate: not an FMU state of this FMU");
         };
-        let bytes = Instance::<M>::serialize(saved);
+        let bytes = match Instance::<M>::serialize(saved) {
+            Ok(bytes) => bytes,
+            Err(e) => return inst.fail(&format!("fmi2SerializeFMUstate: {e}")),
+        };
         // SAFETY: NULL or valid for `size` writes by the contract.
         match unsafe { slice_mut(serialized_state.cast::<u8>(), size) } {
             Some(out) if out.len() >= bytes.len() => {

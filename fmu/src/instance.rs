@@ -2,7 +2,7 @@
 //! behaviour of every FMI 2.0 Co-Simulation function on safe Rust arguments.
 
 use crate::fmi2_types::Fmi2Status;
-use crate::fmu_state_serialization::{deserialize_state, serialize_state, StateSnapshot};
+use crate::fmu_state_serialization::{deserialize_state, serialize_state, StateRef};
 use crate::logger::{Logger, LOG_EVENTS, LOG_STATUS_WARNING};
 use crate::model::FmuModel;
 use crate::state_machine::{Call, MachineState};
@@ -436,33 +436,34 @@ impl<M: FmuModel> Instance<M> {
         self.model = saved.model.clone();
     }
 
-    /// `fmi2SerializeFMUstate`: the versioned byte form of `saved`.
-    pub fn serialize(saved: &SavedState<M>) -> Vec<u8> {
-        let mut model_state = Vec::new();
-        saved.model.write_state(&mut model_state);
-        let snapshot = StateSnapshot {
+    /// `fmi2SerializeFMUstate`: the versioned byte form of `saved`
+    /// ([`crate::fmu_state_serialization`]).
+    pub fn serialize(saved: &SavedState<M>) -> Result<Vec<u8>, String> {
+        let model = saved.model.state();
+        let state = StateRef {
             time: saved.time,
             machine_state: saved.machine_state,
             outputs_stale: saved.outputs_stale,
-            values: saved.values.clone(),
-            model_state,
+            values: &saved.values,
+            model: &model,
         };
-        serialize_state(&M::info().guid, &snapshot)
+        serialize_state(&M::info().guid, M::variables(), &state).map_err(|e| e.to_string())
     }
 
-    /// `fmi2DeSerializeFMUstate`: parses bytes written by [`Instance::serialize`].
+    /// `fmi2DeSerializeFMUstate`: parses bytes written by [`Instance::serialize`] into a
+    /// new saved state, checking everything (this instance is not touched).
     pub fn deserialize(&self, bytes: &[u8]) -> Result<SavedState<M>, String> {
-        let snapshot = deserialize_state(&M::info().guid, M::variables().slot_counts(), bytes)
+        let decoded = deserialize_state::<M::State>(&M::info().guid, M::variables(), bytes)
             .map_err(|e| e.to_string())?;
         let mut model = M::new();
         model
-            .read_state(&snapshot.model_state)
-            .map_err(|e| e.to_string())?;
+            .restore_state(decoded.model)
+            .map_err(|e| format!("serialized FMU state: {e}"))?;
         Ok(SavedState {
-            time: snapshot.time,
-            machine_state: snapshot.machine_state,
-            outputs_stale: snapshot.outputs_stale,
-            values: snapshot.values,
+            time: decoded.time,
+            machine_state: decoded.machine_state,
+            outputs_stale: decoded.outputs_stale,
+            values: decoded.values,
             model,
         })
     }

@@ -2,6 +2,8 @@
 //! code computing its variables. Everything FMI-specific is done by the generic layer.
 
 use crate::variable::{SlotRange, Values, VariableTable};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 use thiserror::Error;
 
 /// Fixed facts about one FMU, written into modelDescription.xml and checked at instantiation.
@@ -46,21 +48,18 @@ pub enum ModelError {
         /// Which and why.
         reason: &'static str,
     },
-    /// Saved internal state of the wrong length.
-    #[error("internal state has {found} values, expected {expected}")]
-    StateLength {
-        /// Expected number of values.
-        expected: usize,
-        /// Number of values supplied.
-        found: usize,
-    },
+    /// A saved internal state (from a deserialized FMU state) this model cannot continue from.
+    #[error("saved model state is invalid: {0}")]
+    InvalidState(String),
 }
 
 /// One FMU model: a variable table plus the code that computes the variables.
 ///
 /// The layer owns the [`Values`] (inputs, parameters, outputs) and calls these hooks;
-/// the model keeps only what is not a variable (e.g. a filter state) and reports it
-/// through [`FmuModel::write_state`]/[`FmuModel::read_state`] for FMU-state rollback.
+/// the model keeps only what is not a variable (e.g. a filter state). In-memory FMU states
+/// (`fmi2GetFMUstate`) are clones of the model; a serialized FMU state carries the
+/// model's [`FmuModel::State`], a serde type of the model's choosing
+/// ([`crate::fmu_state_serialization`]).
 pub trait FmuModel: Clone + Send + 'static {
     /// Description and GUID of this FMU.
     fn info() -> &'static ModelInfo;
@@ -83,21 +82,14 @@ pub trait FmuModel: Clone + Send + 'static {
     fn outputs_deferred_after_step(&self) -> bool {
         false
     }
-    /// Appends the internal state that is not held in [`Values`] (default: none).
-    fn write_state(&self, out: &mut Vec<f64>) {
-        let _ = out;
-    }
-    /// Restores what [`FmuModel::write_state`] wrote.
-    fn read_state(&mut self, data: &[f64]) -> Result<(), ModelError> {
-        if data.is_empty() {
-            Ok(())
-        } else {
-            Err(ModelError::StateLength {
-                expected: 0,
-                found: data.len(),
-            })
-        }
-    }
+    /// The internal state that is not held in [`Values`], as written into a serialized
+    /// FMU state (`()` for a model without one).
+    type State: Serialize + DeserializeOwned;
+    /// The internal state now (what [`FmuModel::restore_state`] continues from exactly).
+    fn state(&self) -> Self::State;
+    /// Continues from `state` (deserialized, so from anywhere): checks it completely and
+    /// returns [`ModelError::InvalidState`] naming the bad part, leaving `self` unchanged.
+    fn restore_state(&mut self, state: Self::State) -> Result<(), ModelError>;
 }
 
 /// Copies the Reals of `slots` into a fixed-size array (missing elements stay 0).

@@ -67,29 +67,31 @@ impl MachineState {
         }
     }
 
-    /// Stable numeric code of the state (used in the serialized FMU state).
-    pub fn code(self) -> u8 {
+    /// Every state, in the order of the FMI 2.0 state diagram.
+    pub const ALL: [MachineState; 6] = [
+        MachineState::Instantiated,
+        MachineState::InitializationMode,
+        MachineState::StepComplete,
+        MachineState::StepFailed,
+        MachineState::Terminated,
+        MachineState::Error,
+    ];
+
+    /// Stable name of the state (written into the serialized FMU state).
+    pub fn name(self) -> &'static str {
         match self {
-            MachineState::Instantiated => 0,
-            MachineState::InitializationMode => 1,
-            MachineState::StepComplete => 2,
-            MachineState::StepFailed => 3,
-            MachineState::Terminated => 4,
-            MachineState::Error => 5,
+            MachineState::Instantiated => "Instantiated",
+            MachineState::InitializationMode => "InitializationMode",
+            MachineState::StepComplete => "StepComplete",
+            MachineState::StepFailed => "StepFailed",
+            MachineState::Terminated => "Terminated",
+            MachineState::Error => "Error",
         }
     }
 
-    /// The state of a numeric code, if valid.
-    pub fn from_code(code: u8) -> Option<Self> {
-        Some(match code {
-            0 => MachineState::Instantiated,
-            1 => MachineState::InitializationMode,
-            2 => MachineState::StepComplete,
-            3 => MachineState::StepFailed,
-            4 => MachineState::Terminated,
-            5 => MachineState::Error,
-            _ => return None,
-        })
+    /// The state of a name written by [`MachineState::name`], if valid.
+    pub fn from_name(name: &str) -> Option<Self> {
+        MachineState::ALL.into_iter().find(|s| s.name() == name)
     }
 }
 
@@ -107,17 +109,10 @@ mod tests {
     }
 
     #[test]
-    fn codes_round_trip() {
-        for s in [
-            MachineState::Instantiated,
-            MachineState::InitializationMode,
-            MachineState::StepComplete,
-            MachineState::StepFailed,
-            MachineState::Terminated,
-            MachineState::Error,
-        ] {
-            assert_eq!(MachineState::from_code(s.code()), Some(s));
+    fn names_round_trip() {
+        for s in MachineState::ALL {
+            assert_eq!(MachineState::from_name(s.name()), Some(s));
         }
-        assert_eq!(MachineState::from_code(6), None);
+        assert_eq!(MachineState::from_name("Stepping"), None);
     }
 }

@@ -404,7 +404,7 @@ impl VariableTable {
 }
 
 /// The current value of every variable, one array per base type, indexed by slot.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Values {
     /// Real values.
     pub real: Vec<f64>,

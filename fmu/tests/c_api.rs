@@ -60,6 +60,16 @@ fn state_rollback_includes_internal_model_state() {
 }
 
 #[test]
+fn corrupt_serialized_states_are_refused_by_name_and_change_nothing() {
+    let run =
+        conformance::check_corrupted_serialized_states(&library(), &guid(), &[(U, 0.4)], &[Y, K_U])
+            .unwrap();
+    // The lag's model state is one number: no array to shorten.
+    assert!(!run.contains(&"a model array one short"), "{run:?}");
+    assert_eq!(run.len(), 13, "{run:?}");
+}
+
+#[test]
 fn feedthrough_output_follows_the_input_without_a_step() {
     let library = library();
     let inst = TestInstance::new(&library, "feedthrough", &guid()).unwrap();

@@ -6,12 +6,17 @@
 //! angular velocity is ω = R₀ φ ṡ and ω̇ = R₀ φ s̈, since the axis is constant.
 
 use nalgebra::{UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::{stack, ReferenceSample};
+use crate::error::ControlError;
 use crate::quaternion::{from_rotation_vector, rotation_vector};
 
 /// Minimum-jerk motion from a start pose to a target pose over `duration` seconds.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// Serialized (controller snapshots) as [`MinimumJerkRecord`]; reading one back checks it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(into = "MinimumJerkRecord", try_from = "MinimumJerkRecord")]
 pub struct MinimumJerk {
     start_position: Vector3<f64>,
     target_position: Vector3<f64>,
@@ -37,51 +42,6 @@ impl MinimumJerk {
             body_rotation: rotation_vector(&(start_orientation.inverse() * target_orientation)),
             duration,
         }
-    }
-
-    /// Number of values in [`MinimumJerk::to_values`].
-    pub const VALUES: usize = 14;
-
-    /// Flat copy (p₀, p₁, q₀ as w, x, y, z, φ, T), for serialising a controller state.
-    pub fn to_values(&self) -> [f64; Self::VALUES] {
-        let q = &self.start_orientation;
-        [
-            self.start_position.x,
-            self.start_position.y,
-            self.start_position.z,
-            self.target_position.x,
-            self.target_position.y,
-            self.target_position.z,
-            q.w,
-            q.i,
-            q.j,
-            q.k,
-            self.body_rotation.x,
-            self.body_rotation.y,
-            self.body_rotation.z,
-            self.duration,
-        ]
-    }
-
-    /// Inverse of [`MinimumJerk::to_values`]; None for non-finite values, a non-unit
-    /// quaternion or a non-positive duration.
-    pub fn from_values(values: &[f64; Self::VALUES]) -> Option<Self> {
-        if values.iter().any(|v| !v.is_finite()) || values[13] <= 0.0 {
-            return None;
-        }
-        // Stored unit quaternion: taken as is (bit-exact), rejected unless unit to 1e-9.
-        let quaternion = nalgebra::Quaternion::new(values[6], values[7], values[8], values[9]);
-        if (quaternion.norm() - 1.0).abs() > 1e-9 {
-            return None;
-        }
-        let orientation = UnitQuaternion::new_unchecked(quaternion);
-        Some(MinimumJerk {
-            start_position: Vector3::new(values[0], values[1], values[2]),
-            target_position: Vector3::new(values[3], values[4], values[5]),
-            start_orientation: orientation,
-            body_rotation: Vector3::new(values[10], values[11], values[12]),
-            duration: values[13],
-        })
     }
 
     /// Time scaling (s, ṡ, s̈) of the quintic s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ at time t.
@@ -111,6 +71,72 @@ impl MinimumJerk {
             twist: stack(displacement * ds, axis_world * ds),
             acceleration: stack(displacement * dds, axis_world * dds),
         }
+    }
+}
+
+/// The serialized form of a [`MinimumJerk`]: its fields as plain arrays, bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MinimumJerkRecord {
+    /// p₀ [m].
+    pub start_position: [f64; 3],
+    /// p₁ [m].
+    pub target_position: [f64; 3],
+    /// q₀ as (w, x, y, z), a unit quaternion.
+    pub start_orientation: [f64; 4],
+    /// φ = log(q₀⁻¹ q₁), body frame of q₀ [rad].
+    pub body_rotation: [f64; 3],
+    /// T > 0 [s].
+    pub duration: f64,
+}
+
+impl From<MinimumJerk> for MinimumJerkRecord {
+    fn from(path: MinimumJerk) -> Self {
+        let q = &path.start_orientation;
+        MinimumJerkRecord {
+            start_position: path.start_position.into(),
+            target_position: path.target_position.into(),
+            start_orientation: [q.w, q.i, q.j, q.k],
+            body_rotation: path.body_rotation.into(),
+            duration: path.duration,
+        }
+    }
+}
+
+impl TryFrom<MinimumJerkRecord> for MinimumJerk {
+    type Error = ControlError;
+
+    /// Refuses non-finite values, a quaternion off unit norm by more than 1e-9 and a
+    /// non-positive duration; a valid record is taken as is (bit for bit).
+    fn try_from(r: MinimumJerkRecord) -> Result<Self, ControlError> {
+        let mut all = r
+            .start_position
+            .iter()
+            .chain(&r.target_position)
+            .chain(&r.start_orientation)
+            .chain(&r.body_rotation)
+            .chain(std::iter::once(&r.duration));
+        if all.any(|v| !v.is_finite()) {
+            return Err(ControlError::NonFiniteState("minimum_jerk"));
+        }
+        if r.duration <= 0.0 {
+            return Err(ControlError::InvalidState(
+                "minimum_jerk.duration must be > 0",
+            ));
+        }
+        let [w, x, y, z] = r.start_orientation;
+        let quaternion = nalgebra::Quaternion::new(w, x, y, z);
+        if (quaternion.norm() - 1.0).abs() > 1e-9 {
+            return Err(ControlError::InvalidState(
+                "minimum_jerk.start_orientation is not a unit quaternion",
+            ));
+        }
+        Ok(MinimumJerk {
+            start_position: r.start_position.into(),
+            target_position: r.target_position.into(),
+            start_orientation: UnitQuaternion::new_unchecked(quaternion),
+            body_rotation: r.body_rotation.into(),
+            duration: r.duration,
+        })
     }
 }
 

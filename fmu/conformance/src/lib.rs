@@ -1036,6 +1036,295 @@ pub fn check_fmu_state_rollback(
     Ok(())
 }
 
+/// The CBOR content of a serialized FMU state (without its CRC-32), changed by `edit`
+/// (which says whether it applied) and re-encoded with a valid CRC-32: a state that is
+/// intact as bytes but wrong in one field.
+fn tampered(
+    bytes: &[u8],
+    edit: impl FnOnce(&mut Vec<(ciborium::Value, ciborium::Value)>) -> bool,
+) -> Result<Option<Vec<u8>>, String> {
+    let content = &bytes[..bytes.len().saturating_sub(4)];
+    let mut value: ciborium::Value =
+        ciborium::from_reader(content).map_err(|e| format!("the state is not CBOR: {e}"))?;
+    let map = value
+        .as_map_mut()
+        .ok_or("the serialized state is not a CBOR map")?;
+    if !edit(map) {
+        return Ok(None);
+    }
+    let mut out = Vec::new();
+    ciborium::into_writer(&value, &mut out).map_err(|e| e.to_string())?;
+    let checksum = crc32fast::hash(&out);
+    out.extend_from_slice(&checksum.to_le_bytes());
+    Ok(Some(out))
+}
+
+/// The value of field `name` of a CBOR map.
+fn field<'a>(
+    map: &'a mut [(ciborium::Value, ciborium::Value)],
+    name: &str,
+) -> Option<&'a mut ciborium::Value> {
+    map.iter_mut()
+        .find(|(key, _)| key.as_text() == Some(name))
+        .map(|(_, value)| value)
+}
+
+/// The first array of floats in `value`, depth first.
+fn first_float_array(value: &mut ciborium::Value) -> Option<&mut Vec<ciborium::Value>> {
+    use ciborium::Value;
+    let is_float_array = matches!(value, Value::Array(items)
+        if !items.is_empty() && items.iter().all(|i| matches!(i, Value::Float(_))));
+    match value {
+        Value::Array(items) => {
+            if is_float_array {
+                Some(items)
+            } else {
+                items.iter_mut().find_map(first_float_array)
+            }
+        }
+        Value::Map(entries) => entries.iter_mut().find_map(|(_, v)| first_float_array(v)),
+        _ => None,
+    }
+}
+
+/// The first float in `value`, depth first.
+fn first_float(value: &mut ciborium::Value) -> Option<&mut ciborium::Value> {
+    use ciborium::Value;
+    match value {
+        Value::Float(_) => Some(value),
+        Value::Array(items) => items.iter_mut().find_map(first_float),
+        Value::Map(entries) => entries.iter_mut().find_map(|(_, v)| first_float(v)),
+        _ => None,
+    }
+}
+
+/// A trace as bit patterns (bit-for-bit comparison, also of −0.0 and NaN).
+fn bits(trace: &[Vec<f64>]) -> Vec<Vec<u64>> {
+    trace
+        .iter()
+        .map(|row| row.iter().map(|v| v.to_bits()).collect())
+        .collect()
+}
+
+/// Serialized FMU states corrupted in every way the format detects — truncated, a flipped
+/// byte in the content and in the checksum, an appended byte, another format version,
+/// another GUID, an unknown machine state, a wrong number of Reals, a non-finite Real,
+/// a model-state array of the wrong length, a non-finite model value, a missing model
+/// field, the version-1 layout — each give `fmi2Error` from `fmi2DeSerializeFMUstate` with
+/// a log message naming the problem, never a crash; the `fmi2FMUstate` slot keeps the
+/// live state it held (or NULL), which still continues bit for bit, and the intact bytes
+/// then still deserialize and continue bit for bit. Returns the names of the cases run
+/// (a model state without arrays has no array-length case).
+pub fn check_corrupted_serialized_states(
+    library: &FmuLibrary,
+    guid: &str,
+    inputs: &[(u32, f64)],
+    observed: &[u32],
+) -> Result<Vec<&'static str>, String> {
+    let source = TestInstance::new(library, "source", guid)?;
+    let api = source.api;
+    source.initialize(&[])?;
+    source.run(0.0, 0.001, 30, inputs, observed)?;
+    let mut state: Fmi2FmuState = null_mut();
+    let mut size = 0usize;
+    // SAFETY: live components, valid state pointers and buffers throughout.
+    unsafe {
+        expect_ok(
+            "fmi2GetFMUstate",
+            (api.get_fmu_state)(source.component, &mut state),
+            &source,
+        )?;
+        expect_ok(
+            "fmi2SerializedFMUstateSize",
+            (api.serialized_fmu_state_size)(source.component, state, &mut size),
+            &source,
+        )?;
+        let mut buffer = vec![0 as Fmi2Byte; size];
+        expect_ok(
+            "fmi2SerializeFMUstate",
+            (api.serialize_fmu_state)(source.component, state, buffer.as_mut_ptr(), size),
+            &source,
+        )?;
+        expect_ok(
+            "fmi2FreeFMUstate",
+            (api.free_fmu_state)(source.component, &mut state),
+            &source,
+        )?;
+        let good: Vec<u8> = buffer.iter().map(|&b| b as u8).collect();
+        let continuation = bits(&source.run(0.030, 0.001, 20, inputs, observed)?);
+
+        let target = TestInstance::new(library, "target", guid)?;
+        target.initialize(&[])?;
+        target.run(0.0, 0.001, 10, inputs, observed)?;
+        let mut kept: Fmi2FmuState = null_mut();
+        expect_ok(
+            "fmi2GetFMUstate",
+            (api.get_fmu_state)(target.component, &mut kept),
+            &target,
+        )?;
+        let kept_continuation = bits(&target.run(0.010, 0.001, 20, inputs, observed)?);
+
+        let mut cases: Vec<(&'static str, Vec<u8>, &'static str)> = vec![
+            (
+                "truncated to half",
+                good[..good.len() / 2].to_vec(),
+                "truncated",
+            ),
+            (
+                "truncated by one byte",
+                good[..good.len() - 1].to_vec(),
+                "truncated",
+            ),
+            (
+                "a flipped content byte",
+                flip(&good, good.len() / 3),
+                "corrupted",
+            ),
+            (
+                "a flipped checksum byte",
+                flip(&good, good.len() - 1),
+                "corrupted",
+            ),
+            (
+                "an appended byte",
+                [&good[..], &[0u8]].concat(),
+                "corrupted",
+            ),
+            (
+                "the version-1 layout",
+                [&b"RTSCFMU\0"[..], &[1, 0, 0, 0], &good[..]].concat(),
+                "format version 1",
+            ),
+        ];
+        let mut edit = |name: &'static str,
+                        message: &'static str,
+                        edit: &dyn Fn(&mut Vec<(ciborium::Value, ciborium::Value)>) -> bool|
+         -> Result<(), String> {
+            if let Some(bytes) = tampered(&good, edit)? {
+                cases.push((name, bytes, message));
+            }
+            Ok(())
+        };
+        edit("another format version", "format version 99", &|m| {
+            field(m, "version").map(|v| *v = 99.into()).is_some()
+        })?;
+        edit("another GUID", "belongs to GUID", &|m| {
+            field(m, "guid")
+                .map(|v| *v = "{not-this-fmu}".into())
+                .is_some()
+        })?;
+        edit("an unknown machine state", "unknown machine state", &|m| {
+            field(m, "machine_state")
+                .map(|v| *v = "Stepping".into())
+                .is_some()
+        })?;
+        edit("one Real too few", "Real values, this FMU has", &|m| {
+            field(m, "values")
+                .and_then(|v| v.as_map_mut())
+                .and_then(|v| field(v, "real"))
+                .and_then(|v| v.as_array_mut())
+                .and_then(|reals| reals.pop())
+                .is_some()
+        })?;
+        edit("a NaN Real", "is not finite", &|m| {
+            field(m, "values")
+                .and_then(|v| v.as_map_mut())
+                .and_then(|v| field(v, "real"))
+                .and_then(|v| v.as_array_mut())
+                .and_then(|reals| reals.first_mut())
+                .map(|v| *v = f64::NAN.into())
+                .is_some()
+        })?;
+        edit("a model array one short", "values, expected", &|m| {
+            field(m, "model")
+                .and_then(first_float_array)
+                .and_then(|array| array.pop())
+                .is_some()
+        })?;
+        edit("an infinite model value", "not finite", &|m| {
+            field(m, "model")
+                .and_then(first_float)
+                .map(|v| *v = f64::INFINITY.into())
+                .is_some()
+        })?;
+        edit("a missing model field", "missing field", &|m| {
+            field(m, "model")
+                .and_then(|v| v.as_map_mut())
+                .filter(|fields| !fields.is_empty())
+                .map(|fields| fields.remove(0))
+                .is_some()
+        })?;
+
+        let mut run = Vec::new();
+        for (name, bytes, message) in &cases {
+            for null_slot in [false, true] {
+                target.sink.clear();
+                let mut slot = if null_slot { null_mut() } else { kept };
+                let status = (api.deserialize_fmu_state)(
+                    target.component,
+                    bytes.as_ptr().cast(),
+                    bytes.len(),
+                    &mut slot,
+                );
+                ensure(status == Fmi2Status::Error, || {
+                    format!("{name}: fmi2DeSerializeFMUstate returned {status:?}")
+                })?;
+                ensure(slot == if null_slot { null_mut() } else { kept }, || {
+                    format!("{name}: the FMUstate slot was overwritten")
+                })?;
+                let records = target.sink.records();
+                ensure(
+                    records.iter().any(|r| {
+                        r.status == Fmi2Status::Error
+                            && r.message.contains("fmi2DeSerializeFMUstate")
+                            && r.message.contains(message)
+                    }),
+                    || format!("{name}: no error message with {message:?}; log: {records:?}"),
+                )?;
+            }
+            run.push(*name);
+        }
+        // The kept state is intact and the instance continues from it exactly.
+        expect_ok(
+            "fmi2SetFMUstate",
+            (api.set_fmu_state)(target.component, kept),
+            &target,
+        )?;
+        ensure(
+            bits(&target.run(0.010, 0.001, 20, inputs, observed)?) == kept_continuation,
+            || "the kept FMU state no longer continues bit for bit".to_owned(),
+        )?;
+        // The intact bytes still deserialize (into the kept state, reused) and continue.
+        expect_ok(
+            "fmi2DeSerializeFMUstate",
+            (api.deserialize_fmu_state)(target.component, buffer.as_ptr(), buffer.len(), &mut kept),
+            &target,
+        )?;
+        expect_ok(
+            "fmi2SetFMUstate",
+            (api.set_fmu_state)(target.component, kept),
+            &target,
+        )?;
+        ensure(
+            bits(&target.run(0.030, 0.001, 20, inputs, observed)?) == continuation,
+            || "the deserialized state does not continue bit for bit".to_owned(),
+        )?;
+        expect_ok(
+            "fmi2FreeFMUstate",
+            (api.free_fmu_state)(target.component, &mut kept),
+            &target,
+        )?;
+        Ok(run)
+    }
+}
+
+/// `bytes` with the byte at `index` flipped in its lowest bit.
+fn flip(bytes: &[u8], index: usize) -> Vec<u8> {
+    let mut out = bytes.to_vec();
+    out[index] ^= 0x01;
+    out
+}
+
 /// `cycles` instantiate/initialize/free cycles succeed.
 pub fn check_instantiate_free_cycles(
     library: &FmuLibrary,

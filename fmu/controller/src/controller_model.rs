@@ -19,6 +19,7 @@ use crate::robot::{Model, DOF};
 use crate::signal_mapping::{read_inputs, read_params, write_outputs};
 use control::{ControlError, Controller, ControllerState, Outputs};
 use fmu::{FmuModel, ModelError, ModelInfo, Values, VariableTable};
+use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::sync::LazyLock;
 
@@ -55,9 +56,6 @@ static INFO: LazyLock<ModelInfo> = LazyLock::new(|| ModelInfo {
 pub fn controller_variables() -> &'static ControllerVariables {
     &VARIABLES
 }
-
-/// Number of f64 values [`ControllerModel`] writes as its serialized state.
-pub const SERIALIZED_STATE_LEN: usize = 3 + ControllerState::<DOF>::values_len();
 
 /// The controller model of one FMU instance.
 #[derive(Clone, Debug)]
@@ -158,12 +156,18 @@ fn model_error(error: ControlError) -> ModelError {
     }
 }
 
-/// A serialized state the model cannot use (allocates only on this error path).
-fn corrupt_state(reason: String) -> ModelError {
-    ModelError::InvalidParameter {
-        name: "serialized controller state".to_owned(),
-        reason,
-    }
+/// What a serialized FMU state holds of the controller model besides the variables:
+/// the model's time fields and the committed controller state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerModelState {
+    /// Current communication time as far as the model knows it [s].
+    pub time: f64,
+    /// Whether the first `fmi2DoStep` has told the start time.
+    pub time_known: bool,
+    /// Size of the last communication step [s].
+    pub last_step: f64,
+    /// The committed controller state (checked when deserialized).
+    pub controller: ControllerState<DOF>,
 }
 
 impl ControllerModel {
@@ -263,41 +267,37 @@ impl FmuModel for ControllerModel {
         true
     }
 
-    /// `[time, time_known, last_step]` then the committed `ControllerState` (flat form).
-    fn write_state(&self, out: &mut Vec<f64>) {
-        let start = out.len();
-        out.push(self.time);
-        out.push(if self.time_known { 1.0 } else { 0.0 });
-        out.push(self.last_step);
-        out.resize(start + SERIALIZED_STATE_LEN, 0.0);
-        if self.committed.write_values(&mut out[start + 3..]).is_err() {
-            // Unreachable (the slice has values_len()); a short state is then refused on read.
-            out.truncate(start);
+    type State = ControllerModelState;
+
+    /// The time fields and the committed controller state.
+    fn state(&self) -> ControllerModelState {
+        ControllerModelState {
+            time: self.time,
+            time_known: self.time_known,
+            last_step: self.last_step,
+            controller: self.committed,
         }
     }
 
-    /// Restores what `write_state` wrote; the next evaluation starts from that state.
-    fn read_state(&mut self, data: &[f64]) -> Result<(), ModelError> {
-        if data.len() != SERIALIZED_STATE_LEN {
-            return Err(ModelError::StateLength {
-                expected: SERIALIZED_STATE_LEN,
-                found: data.len(),
-            });
-        }
-        let (time, known, last_step) = (data[0], data[1], data[2]);
-        let step_valid = last_step.is_finite() && last_step > 0.0;
-        if !time.is_finite() || !step_valid || !(known == 0.0 || known == 1.0) {
-            return Err(corrupt_state(format!(
-                "time {time}, step {last_step} or start-time flag {known} out of range"
+    /// Continues from `state`; the next evaluation starts from its committed state.
+    fn restore_state(&mut self, state: ControllerModelState) -> Result<(), ModelError> {
+        if !state.time.is_finite() {
+            return Err(ModelError::InvalidState(format!(
+                "controller time {} is not finite",
+                state.time
             )));
         }
-        let committed = ControllerState::<DOF>::read_values(&data[3..])
-            .map_err(|error| corrupt_state(error.to_string()))?;
+        if !(state.last_step.is_finite() && state.last_step > 0.0) {
+            return Err(ModelError::InvalidState(format!(
+                "controller last_step {} is not positive and finite",
+                state.last_step
+            )));
+        }
         *self = ControllerModel::new();
-        self.committed = committed;
-        self.time = time;
-        self.time_known = known == 1.0;
-        self.last_step = last_step;
+        self.committed = state.controller;
+        self.time = state.time;
+        self.time_known = state.time_known;
+        self.last_step = state.last_step;
         Ok(())
     }
 }
@@ -338,15 +338,24 @@ mod tests {
         model
     }
 
+    fn encode<T: Serialize>(value: &T) -> Vec<u8> {
+        let mut bytes = Vec::new();
+        ciborium::into_writer(value, &mut bytes).expect("encode");
+        bytes
+    }
+
     #[test]
-    fn written_state_reads_back_to_the_same_state() {
+    fn the_serialized_model_state_reads_back_to_the_same_state() {
         let model = stepped_model();
-        let mut data = vec![7.0];
-        model.write_state(&mut data);
-        assert_eq!(data.len(), 1 + SERIALIZED_STATE_LEN);
-        assert_eq!(&data[1..4], &[0.252, 1.0, 2e-3]);
+        let state: ControllerModelState =
+            ciborium::from_reader(&encode(&model.state())[..]).expect("decode");
+        assert_eq!(state, model.state());
+        assert_eq!(
+            (state.time, state.time_known, state.last_step),
+            (0.252, true, 2e-3)
+        );
         let mut restored = ControllerModel::new();
-        restored.read_state(&data[1..]).expect("a valid state");
+        restored.restore_state(state).expect("a valid state");
         assert_eq!(restored.committed, model.committed);
         assert_ne!(restored.committed, ControllerModel::new().committed);
         assert_eq!(
@@ -356,27 +365,61 @@ mod tests {
     }
 
     #[test]
-    fn malformed_states_are_rejected() {
-        let mut data = Vec::new();
-        stepped_model().write_state(&mut data);
-        let mut model = ControllerModel::new();
-        assert!(matches!(
-            model.read_state(&data[1..]),
-            Err(ModelError::StateLength { .. })
-        ));
-        for (index, bad) in [
-            (0, f64::NAN),
-            (1, 0.5),
-            (2, 0.0),
-            (2, -1e-3),
-            (4, f64::INFINITY),
+    fn invalid_model_states_are_refused_by_name_and_change_nothing() {
+        let good = stepped_model().state();
+        let mut model = stepped_model();
+        let before = model.state();
+        for (state, expected) in [
+            (
+                ControllerModelState {
+                    time: f64::NAN,
+                    ..good.clone()
+                },
+                "controller time NaN is not finite",
+            ),
+            (
+                ControllerModelState {
+                    last_step: 0.0,
+                    ..good.clone()
+                },
+                "last_step 0 is not positive",
+            ),
+            (
+                ControllerModelState {
+                    last_step: f64::INFINITY,
+                    ..good.clone()
+                },
+                "last_step inf is not positive",
+            ),
         ] {
-            let mut corrupt = data.clone();
-            corrupt[index] = bad;
-            assert!(
-                model.read_state(&corrupt).is_err(),
-                "value {bad} at {index} accepted"
-            );
+            let error = model.restore_state(state).expect_err(expected);
+            assert!(error.to_string().contains(expected), "{error}");
+            assert_eq!(model.state(), before);
         }
+        // The controller part is checked while decoding (lengths, finiteness, unit vectors).
+        let tamper = |edit: &dyn Fn(&mut control::ControllerStateRecord)| {
+            let mut record = control::ControllerStateRecord::from(good.controller);
+            edit(&mut record);
+            let mut value = ciborium::Value::serialized(&good).expect("to a CBOR value");
+            let controller = value
+                .as_map_mut()
+                .and_then(|m| {
+                    m.iter_mut()
+                        .find(|(k, _)| k.as_text() == Some("controller"))
+                })
+                .expect("a controller field");
+            controller.1 = ciborium::Value::serialized(&record).expect("to a CBOR value");
+            value
+                .deserialized::<ControllerModelState>()
+                .expect_err("a tampered controller state")
+                .to_string()
+        };
+        let error = tamper(&|r| {
+            r.previous_tau.as_mut().expect("a torque").pop();
+        });
+        let expected = format!("`previous_tau` has {} values, expected {DOF}", DOF - 1);
+        assert!(error.contains(&expected), "{error}");
+        let error = tamper(&|r| r.posture.as_mut().expect("q0")[3] = f64::INFINITY);
+        assert!(error.contains("`posture` is not finite"), "{error}");
     }
 }

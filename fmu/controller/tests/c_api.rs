@@ -249,36 +249,16 @@ fn fmu_state_rollback_passes_the_layer_conformance_check() {
 }
 
 #[test]
-fn corrupt_serialized_controller_states_are_rejected() {
-    // The model's part of the serialized state is its trailing f64 values: a NaN in the
-    // σ_min tracker's direction (the last value) must be refused at deserialization.
-    let library = library();
-    let inst = stateful_instance(&library, false);
-    let mut bytes = serialized_state(&inst);
-    let good = bytes.clone();
-    let last = bytes.len() - 8;
-    bytes[last..].copy_from_slice(&f64::NAN.to_le_bytes());
-    let other = TestInstance::new(&library, "other", guid()).unwrap();
-    let mut restored = std::ptr::null_mut();
-    // SAFETY: live component, valid buffer and state pointer.
-    let status = unsafe {
-        (other.api.deserialize_fmu_state)(
-            other.component,
-            bytes.as_ptr().cast(),
-            bytes.len(),
-            &mut restored,
-        )
-    };
-    assert_eq!(status, Fmi2Status::Error);
-    assert!(restored.is_null());
-    assert!(other
-        .sink
-        .records()
-        .iter()
-        .any(|r| r.message.contains("serialized controller state")));
-    // The unmodified bytes are accepted by the same instance.
-    let fresh = TestInstance::new(&library, "fresh", guid()).unwrap();
-    restore_serialized(&fresh, &good);
+fn corrupt_serialized_states_are_refused_by_name_and_change_nothing() {
+    let run = conformance::check_corrupted_serialized_states(
+        &library(),
+        guid(),
+        &home_inputs(0.05, 0.1),
+        &outputs(),
+    )
+    .unwrap();
+    assert!(run.contains(&"a model array one short"), "{run:?}");
+    assert_eq!(run.len(), 14, "{run:?}");
 }
 
 #[test]

@@ -11,10 +11,11 @@ use crate::hierarchy_variables::{describe_space, HierarchyVariables, NO_LIMIT};
 use crate::robot::{Model, DOF, FRAMES};
 use control::quaternion::{from_column_major_rotation, to_wxyz_positive_w};
 use control::{
-    ControlError, LevelDamping, MultiTaskController, MultiTaskOutputs, MultiTaskParams, TaskGains,
-    TaskSpace,
+    ControlError, LevelDamping, MultiTaskController, MultiTaskOutputs, MultiTaskParams,
+    MultiTaskState, TaskGains, TaskSpace,
 };
 use fmu::{read_real_array, FmuModel, ModelError, ModelInfo, Values, VariableTable};
+use serde::{Deserialize, Serialize};
 use std::sync::LazyLock;
 
 static VARIABLES: LazyLock<HierarchyVariables> =
@@ -83,8 +84,8 @@ pub struct HierarchyModel {
     /// The parameters read from the values (compared with the controller's, so that
     /// unchanged parameters cost no validation and no allocation).
     params: MultiTaskParams<DOF>,
-    /// The committed controller state (flat), every evaluation starts from it.
-    committed: Vec<f64>,
+    /// The committed controller state, every evaluation starts from it.
+    committed: MultiTaskState<DOF>,
     outputs: MultiTaskOutputs<DOF>,
     evaluated: bool,
     time: f64,
@@ -260,7 +261,7 @@ impl HierarchyModel {
         self.apply_parameters(values)?;
         self.apply_inputs(values);
         self.controller
-            .read_state(&self.committed)
+            .restore(&self.committed)
             .map_err(model_error)?;
         let q: [f64; DOF] = read_real_array(values, v.q);
         let dq: [f64; DOF] = read_real_array(values, v.dq);
@@ -274,11 +275,20 @@ impl HierarchyModel {
         self.evaluated = true;
         Ok(())
     }
+}
 
-    /// Number of f64 values of the serialized state.
-    pub fn serialized_state_len(&self) -> usize {
-        3 + self.controller.state_len()
-    }
+/// What a serialized FMU state holds of the multi-task controller model besides the
+/// variables: the model's time fields and the committed controller state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HierarchyModelState {
+    /// Current communication time as far as the model knows it [s].
+    pub time: f64,
+    /// Whether the first `fmi2DoStep` has told the start time.
+    pub time_known: bool,
+    /// Size of the last communication step [s].
+    pub last_step: f64,
+    /// The committed controller state (its lengths are checked against the hierarchy).
+    pub controller: MultiTaskState<DOF>,
 }
 
 impl FmuModel for HierarchyModel {
@@ -297,8 +307,7 @@ impl FmuModel for HierarchyModel {
         params.damping = vec![crate::spec::DAMPING; levels];
         let controller = MultiTaskController::new(Model, spec, params.clone())
             .expect("the task file was validated at build time (checked by a unit test)");
-        let mut committed = Vec::with_capacity(controller.state_len());
-        controller.write_state(&mut committed);
+        let committed = controller.state();
         HierarchyModel {
             outputs: controller.new_outputs(),
             controller,
@@ -330,8 +339,7 @@ impl FmuModel for HierarchyModel {
         if !self.evaluated {
             self.evaluate(values)?;
         }
-        self.committed.clear();
-        self.controller.write_state(&mut self.committed);
+        self.controller.state_into(&mut self.committed);
         self.time = time + step;
         self.last_step = step;
         self.evaluated = false;
@@ -342,44 +350,39 @@ impl FmuModel for HierarchyModel {
         true
     }
 
-    fn write_state(&self, out: &mut Vec<f64>) {
-        out.push(self.time);
-        out.push(if self.time_known { 1.0 } else { 0.0 });
-        out.push(self.last_step);
-        out.extend_from_slice(&self.committed);
+    type State = HierarchyModelState;
+
+    fn state(&self) -> HierarchyModelState {
+        HierarchyModelState {
+            time: self.time,
+            time_known: self.time_known,
+            last_step: self.last_step,
+            controller: self.committed.clone(),
+        }
     }
 
-    fn read_state(&mut self, data: &[f64]) -> Result<(), ModelError> {
-        let expected = self.serialized_state_len();
-        if data.len() != expected {
-            return Err(ModelError::StateLength {
-                expected,
-                found: data.len(),
-            });
+    fn restore_state(&mut self, state: HierarchyModelState) -> Result<(), ModelError> {
+        if !state.time.is_finite() {
+            return Err(ModelError::InvalidState(format!(
+                "controller time {} is not finite",
+                state.time
+            )));
         }
-        let (time, known, last_step) = (data[0], data[1], data[2]);
-        let valid = time.is_finite() && last_step.is_finite() && last_step > 0.0;
-        if !valid || !(known == 0.0 || known == 1.0) {
-            return Err(ModelError::InvalidParameter {
-                name: "serialized controller state".to_owned(),
-                reason: format!(
-                    "time {time}, step {last_step} or start-time flag {known} out of range"
-                ),
-            });
+        if !(state.last_step.is_finite() && state.last_step > 0.0) {
+            return Err(ModelError::InvalidState(format!(
+                "controller last_step {} is not positive and finite",
+                state.last_step
+            )));
         }
         let mut fresh = HierarchyModel::new();
         fresh
             .controller
-            .read_state(&data[3..])
-            .map_err(|e| ModelError::InvalidParameter {
-                name: "serialized controller state".to_owned(),
-                reason: e.to_string(),
-            })?;
-        fresh.committed.clear();
-        fresh.committed.extend_from_slice(&data[3..]);
-        fresh.time = time;
-        fresh.time_known = known == 1.0;
-        fresh.last_step = last_step;
+            .restore(&state.controller)
+            .map_err(|e| ModelError::InvalidState(e.to_string()))?;
+        fresh.committed = state.controller;
+        fresh.time = state.time;
+        fresh.time_known = state.time_known;
+        fresh.last_step = state.last_step;
         *self = fresh;
         Ok(())
     }
@@ -409,12 +412,23 @@ mod tests {
         model
             .do_step(&mut values, 0.0, 1e-3)
             .expect("a step from the start values");
-        let mut state = Vec::new();
-        model.write_state(&mut state);
         let mut restored = HierarchyModel::new();
-        restored.read_state(&state).expect("valid state");
+        restored.restore_state(model.state()).expect("valid state");
         assert_eq!(restored.committed, model.committed);
-        state[2] = -1.0;
-        assert!(restored.read_state(&state).is_err());
+        assert_eq!(restored.state(), model.state());
+        let bad = HierarchyModelState {
+            last_step: -1.0,
+            ..model.state()
+        };
+        let error = restored.restore_state(bad).expect_err("a negative step");
+        assert!(
+            error.to_string().contains("last_step -1 is not positive"),
+            "{error}"
+        );
+        assert_eq!(
+            restored.state(),
+            model.state(),
+            "a refused state changed the model"
+        );
     }
 }

@@ -101,6 +101,18 @@ fn fmu_state_rollback_passes_the_layer_conformance_check() {
 }
 
 #[test]
+fn corrupt_serialized_states_are_refused_by_name_and_change_nothing() {
+    let run = conformance::check_corrupted_serialized_states(
+        &library(),
+        guid(),
+        &home_inputs(0.05, 0.1),
+        &outputs(),
+    )
+    .unwrap();
+    assert_eq!(run.len(), 14, "{run:?}");
+}
+
+#[test]
 fn start_values_match_the_model_description() {
     let xml = fmu::model_description::model_description_xml(HierarchyModel::info(), table())
         .expect("xml");

@@ -32,32 +32,37 @@ impl<const W: usize> DelayLine<W> {
         &self.samples[(self.newest + len - steps.min(MAX_DELAY_STEPS)) % len]
     }
 
-    /// Appends the raw contents (position of the newest, then the samples) to `out`.
-    pub fn write(&self, out: &mut Vec<f64>) {
-        out.push(self.newest as f64);
-        for sample in &self.samples {
-            out.extend_from_slice(sample);
-        }
+    /// The whole history, newest first (`MAX_DELAY_STEPS + 1` samples of `W` values), as
+    /// saved in a serialized FMU state.
+    pub fn history(&self) -> Vec<Vec<f64>> {
+        (0..=MAX_DELAY_STEPS)
+            .map(|steps| self.delayed(steps).to_vec())
+            .collect()
     }
 
-    /// Number of f64 values [`DelayLine::write`] appends.
-    pub const STATE_LEN: usize = 1 + W * (MAX_DELAY_STEPS + 1);
-
-    /// Restores what [`DelayLine::write`] wrote (`data.len() == STATE_LEN`); `None` if invalid.
-    pub fn read(data: &[f64]) -> Option<Self> {
-        let newest = data.first().copied()?;
-        if data.len() != Self::STATE_LEN
-            || !(0.0..=MAX_DELAY_STEPS as f64).contains(&newest)
-            || newest.fract() != 0.0
-        {
-            return None;
+    /// The line whose [`DelayLine::history`] is `history`; the error says what is wrong
+    /// (sample count, a sample's width, a non-finite value).
+    pub fn from_history(history: &[Vec<f64>]) -> Result<Self, String> {
+        if history.len() != MAX_DELAY_STEPS + 1 {
+            return Err(format!(
+                "has {} samples, expected {}",
+                history.len(),
+                MAX_DELAY_STEPS + 1
+            ));
         }
         let mut line = DelayLine::filled([0.0; W]);
-        line.newest = newest as usize;
-        for (sample, chunk) in line.samples.iter_mut().zip(data[1..].chunks_exact(W)) {
-            sample.copy_from_slice(chunk);
+        // Oldest first, so that the newest ends at `newest`.
+        for (age, sample) in history.iter().enumerate().rev() {
+            let sample: [f64; W] = sample
+                .as_slice()
+                .try_into()
+                .map_err(|_| format!("sample {age} has {} values, expected {W}", sample.len()))?;
+            if sample.iter().any(|v| !v.is_finite()) {
+                return Err(format!("sample {age} is not finite"));
+            }
+            line.push(sample);
         }
-        Some(line)
+        Ok(line)
     }
 }
 
@@ -73,10 +78,28 @@ mod tests {
         }
         assert_eq!(line.delayed(0), &[119.0, 59.5]);
         assert_eq!(line.delayed(MAX_DELAY_STEPS), &[69.0, 34.5]);
-        let mut data = Vec::new();
-        line.write(&mut data);
-        assert_eq!(DelayLine::<2>::read(&data), Some(line));
-        assert_eq!(DelayLine::<2>::read(&data[1..]), None);
+        let history = line.history();
+        assert_eq!(history[0], [119.0, 59.5]);
+        let restored = DelayLine::<2>::from_history(&history).expect("a valid history");
+        for steps in 0..=MAX_DELAY_STEPS {
+            assert_eq!(restored.delayed(steps), line.delayed(steps));
+        }
+        assert_eq!(
+            DelayLine::<2>::from_history(&history[1..]),
+            Err("has 50 samples, expected 51".to_owned())
+        );
+        let mut narrow = history.clone();
+        narrow[4].pop();
+        assert_eq!(
+            DelayLine::<2>::from_history(&narrow),
+            Err("sample 4 has 1 values, expected 2".to_owned())
+        );
+        let mut nan = history;
+        nan[7][1] = f64::NAN;
+        assert_eq!(
+            DelayLine::<2>::from_history(&nan),
+            Err("sample 7 is not finite".to_owned())
+        );
         let fresh = DelayLine::<1>::filled([3.0]);
         assert_eq!(fresh.delayed(7), &[3.0]);
     }

@@ -16,6 +16,7 @@ use fmu::{
     read_real_array, write_real_array, FmuModel, ModelError, ModelInfo, Values, VariableTable,
 };
 use robot_model::{Pose, RobotModel};
+use serde::{Deserialize, Serialize};
 use std::sync::LazyLock;
 
 /// The chain's bodies (build.rs, from the chain the generated code was derived from).
@@ -70,9 +71,38 @@ pub struct PlantModel {
     torques: DelayLine<DOF>,
 }
 
-/// Number of f64 values of [`PlantModel`]'s internal state.
-const STATE_LEN: usize =
-    2 * DOF + 4 + DelayLine::<MEASUREMENT>::STATE_LEN + DelayLine::<DOF>::STATE_LEN;
+/// What a serialized FMU state holds of the plant besides the variables: the true joint
+/// state, the noise generator and both delay lines (checked by `restore_state`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantState {
+    /// True joint positions q (DOF values) [rad].
+    pub q: Vec<f64>,
+    /// True joint velocities q̇ (DOF values) [rad/s].
+    pub dq: Vec<f64>,
+    /// The xoshiro256** words of the sensor-noise generator (not all zero).
+    pub noise_generator: [u64; 4],
+    /// Measurement history (q, q̇) for the output delay, newest first.
+    pub measurements: Vec<Vec<f64>>,
+    /// Torque history for the input delay, newest first.
+    pub torques: Vec<Vec<f64>>,
+}
+
+/// `values` as DOF finite values, or the error naming `field`.
+fn joint_state(values: &[f64], field: &str) -> Result<[f64; DOF], ModelError> {
+    let array: [f64; DOF] = values.try_into().map_err(|_| {
+        ModelError::InvalidState(format!(
+            "plant {field} has {} values, expected {DOF}",
+            values.len()
+        ))
+    })?;
+    match array.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(ModelError::InvalidState(format!(
+            "plant {field}[{i}] = {} is not finite",
+            array[i]
+        ))),
+        None => Ok(array),
+    }
+}
 
 /// The plant's parameters read from the variables for one step.
 struct StepParameters {
@@ -311,33 +341,116 @@ impl FmuModel for PlantModel {
         self.write_outputs(values)
     }
 
-    /// True q, q̇, the generator words (as f64 bit patterns) and both delay lines.
-    fn write_state(&self, out: &mut Vec<f64>) {
-        out.extend_from_slice(&self.q);
-        out.extend_from_slice(&self.dq);
-        out.extend(self.noise.words().map(f64::from_bits));
-        self.measurements.write(out);
-        self.torques.write(out);
+    type State = PlantState;
+
+    /// True q, q̇, the generator words and both delay lines.
+    fn state(&self) -> PlantState {
+        PlantState {
+            q: self.q.to_vec(),
+            dq: self.dq.to_vec(),
+            noise_generator: self.noise.words(),
+            measurements: self.measurements.history(),
+            torques: self.torques.history(),
+        }
     }
 
-    fn read_state(&mut self, data: &[f64]) -> Result<(), ModelError> {
-        if data.len() != STATE_LEN {
-            return Err(ModelError::StateLength {
-                expected: STATE_LEN,
-                found: data.len(),
-            });
+    fn restore_state(&mut self, state: PlantState) -> Result<(), ModelError> {
+        let q = joint_state(&state.q, "q")?;
+        let dq = joint_state(&state.dq, "dq")?;
+        let noise = NoiseGenerator::from_words(state.noise_generator).ok_or_else(|| {
+            ModelError::InvalidState("plant noise_generator is all zero".to_owned())
+        })?;
+        fn line_error(name: &'static str) -> impl Fn(String) -> ModelError {
+            move |reason| ModelError::InvalidState(format!("plant {name} {reason}"))
         }
-        let invalid = ModelError::Numerical {
-            reason: "saved plant state is corrupt",
+        let measurements =
+            DelayLine::from_history(&state.measurements).map_err(line_error("measurements"))?;
+        let torques = DelayLine::from_history(&state.torques).map_err(line_error("torques"))?;
+        *self = PlantModel {
+            q,
+            dq,
+            noise,
+            measurements,
+            torques,
         };
-        let (state, rest) = data.split_at(2 * DOF + 4);
-        let (measurements, torques) = rest.split_at(DelayLine::<MEASUREMENT>::STATE_LEN);
-        let words = std::array::from_fn(|i| state[2 * DOF + i].to_bits());
-        self.noise = NoiseGenerator::from_words(words).ok_or(invalid.clone())?;
-        self.measurements = DelayLine::read(measurements).ok_or(invalid.clone())?;
-        self.torques = DelayLine::read(torques).ok_or(invalid)?;
-        self.q.copy_from_slice(&state[..DOF]);
-        self.dq.copy_from_slice(&state[DOF..2 * DOF]);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A plant that has stepped with noise and both delays on (every part of its state set).
+    fn stepped_plant() -> PlantModel {
+        let v = plant_variables();
+        let mut values = PlantModel::variables().start_values();
+        let table = PlantModel::variables();
+        let set_integer = |values: &mut Values, name: &str, value: i32| {
+            let (_, variable) = table.by_name(name).expect("variable");
+            values.integer[variable.slot] = value;
+        };
+        set_integer(&mut values, "output_delay_steps", 3);
+        set_integer(&mut values, "input_delay_steps", 2);
+        let (_, noise) = table.by_name("noise_q_std[1]").expect("noise variable");
+        values.real[noise.slot] = 1e-3;
+        let mut plant = PlantModel::new();
+        plant.initialize(&mut values).expect("initialize");
+        for k in 0..20 {
+            values
+                .reals_mut(v.tau)
+                .iter_mut()
+                .for_each(|t| *t = 0.1 * k as f64);
+            plant
+                .do_step(&mut values, 1e-3 * k as f64, 1e-3)
+                .expect("step");
+        }
+        plant
+    }
+
+    #[test]
+    fn the_restored_state_is_the_saved_one() {
+        let plant = stepped_plant();
+        let mut restored = PlantModel::new();
+        restored
+            .restore_state(plant.state())
+            .expect("a valid state");
+        assert_eq!(restored.state(), plant.state());
+        assert_eq!(restored.noise, plant.noise);
+        assert_ne!(PlantModel::new().state(), plant.state());
+    }
+
+    #[test]
+    fn invalid_states_are_refused_by_name_and_change_nothing() {
+        let good = stepped_plant().state();
+        let mut plant = stepped_plant();
+        let cases: [(&str, fn(&mut PlantState)); 6] = [
+            ("plant q has 6 values", |s| {
+                s.q.pop();
+            }),
+            ("plant dq[2] = NaN is not finite", |s| s.dq[2] = f64::NAN),
+            ("plant noise_generator is all zero", |s| {
+                s.noise_generator = [0; 4]
+            }),
+            ("plant measurements has 50 samples, expected 51", |s| {
+                s.measurements.pop();
+            }),
+            ("plant torques sample 3 has 8 values", |s| {
+                s.torques[3].push(0.0)
+            }),
+            ("plant measurements sample 9 is not finite", |s| {
+                s.measurements[9][0] = f64::INFINITY
+            }),
+        ];
+        for (expected, edit) in cases {
+            let mut state = good.clone();
+            edit(&mut state);
+            let error = plant.restore_state(state).expect_err(expected);
+            let expected = expected
+                .replace("has 6 values", &format!("has {} values", DOF - 1))
+                .replace("has 8 values", &format!("has {} values", DOF + 1));
+            assert!(error.to_string().contains(&expected), "{error}");
+            assert_eq!(plant.state(), good, "a refused state changed the plant");
+        }
     }
 }

@@ -67,6 +67,18 @@ fn reset_reproduces_the_first_run() {
 }
 
 #[test]
+fn corrupt_serialized_states_are_refused_by_name_and_change_nothing() {
+    let run = conformance::check_corrupted_serialized_states(
+        &library(),
+        guid(),
+        &torques(0.5),
+        &outputs(),
+    )
+    .unwrap();
+    assert_eq!(run.len(), 14, "{run:?}");
+}
+
+#[test]
 fn fmu_state_rollback_and_serialization_continue_identically() {
     conformance::check_fmu_state_rollback(&library(), guid(), &torques(0.5), &outputs()).unwrap();
 }

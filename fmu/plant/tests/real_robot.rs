@@ -410,7 +410,7 @@ fn fmu_state_round_trip_continues_noise_and_delays_bit_for_bit() {
         plant.step(&torque(n));
     }
     let saved = plant.instance.save_state();
-    let bytes = Instance::<PlantModel>::serialize(&saved);
+    let bytes = Instance::<PlantModel>::serialize(&saved).expect("serialize");
     let time = plant.time;
     let first: Vec<Vec<f64>> = (50..80).map(|n| plant.step(&torque(n))).collect();
     plant.instance.restore_state(&saved);
