@@ -1036,12 +1036,15 @@ pub fn check_fmu_state_rollback(
     Ok(())
 }
 
+/// The entries of a CBOR map.
+type CborMap = Vec<(ciborium::Value, ciborium::Value)>;
+
 /// The CBOR content of a serialized FMU state (without its CRC-32), changed by `edit`
 /// (which says whether it applied) and re-encoded with a valid CRC-32: a state that is
 /// intact as bytes but wrong in one field.
 fn tampered(
     bytes: &[u8],
-    edit: impl FnOnce(&mut Vec<(ciborium::Value, ciborium::Value)>) -> bool,
+    edit: impl FnOnce(&mut CborMap) -> bool,
 ) -> Result<Option<Vec<u8>>, String> {
     let content = &bytes[..bytes.len().saturating_sub(4)];
     let mut value: ciborium::Value =
@@ -1198,7 +1201,7 @@ pub fn check_corrupted_serialized_states(
         ];
         let mut edit = |name: &'static str,
                         message: &'static str,
-                        edit: &dyn Fn(&mut Vec<(ciborium::Value, ciborium::Value)>) -> bool|
+                        edit: &dyn Fn(&mut CborMap) -> bool|
          -> Result<(), String> {
             if let Some(bytes) = tampered(&good, edit)? {
                 cases.push((name, bytes, message));

@@ -424,7 +424,8 @@ mod tests {
     fn invalid_states_are_refused_by_name_and_change_nothing() {
         let good = stepped_plant().state();
         let mut plant = stepped_plant();
-        let cases: [(&str, fn(&mut PlantState)); 6] = [
+        type Edit = fn(&mut PlantState);
+        let cases: [(&str, Edit); 6] = [
             ("plant q has 6 values", |s| {
                 s.q.pop();
             }),
