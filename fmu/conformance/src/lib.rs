@@ -1154,6 +1154,7 @@ pub fn check_corrupted_serialized_states(
             &source,
         )?;
         let good: Vec<u8> = buffer.iter().map(|&b| b as u8).collect();
+        println!("serialized FMU state of {guid}: {size} bytes");
         let continuation = bits(&source.run(0.030, 0.001, 20, inputs, observed)?);
 
         let target = TestInstance::new(library, "target", guid)?;
