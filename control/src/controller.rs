@@ -9,7 +9,7 @@ use crate::damped_least_squares::{damping_squared, SmallestSingularValueTracker}
 use crate::damped_pseudo_inverse::DampedPseudoInverse;
 use crate::error::ControlError;
 use crate::gram_matrix::row_gram;
-use crate::io::{Inputs, Outputs};
+use crate::io::{publish_step_outcome, Inputs, Outputs};
 use crate::laws;
 use crate::limits::{clip_norm, joint_limit_repulsion, limit_torque_rate, saturate_torque};
 use crate::nullspace_projection::{
@@ -248,18 +248,8 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         input: &Inputs<N>,
         out: &mut Outputs<N>,
     ) -> Result<(), ControlError> {
-        match self.try_step(t, dt, input, out) {
-            Ok(()) => {
-                out.status = 0;
-                Ok(())
-            }
-            Err(error) => {
-                out.tau = self.previous_tau.unwrap_or([0.0; N]);
-                out.saturated = false;
-                out.status = error.status_code();
-                Err(error)
-            }
-        }
+        let result = self.try_step(t, dt, input, out);
+        publish_step_outcome(result, self.previous_tau, out)
     }
 
     fn reference(

@@ -1,5 +1,7 @@
 //! Inputs and outputs of one control step (the FMU's input/output variables).
 
+use crate::error::ControlError;
+
 /// Signals read by [`crate::Controller::step`]. Task vectors are (linear, angular).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs<const N: usize> {
@@ -73,4 +75,42 @@ impl<const N: usize> Default for Outputs<N> {
             status: 0,
         }
     }
+}
+
+/// The outputs in which a control step publishes its outcome.
+pub(crate) trait StepOutcome<const N: usize> {
+    /// The torque command, the saturation flag and the status.
+    fn outcome_mut(&mut self) -> (&mut [f64; N], &mut bool, &mut i32);
+}
+
+impl<const N: usize> StepOutcome<N> for Outputs<N> {
+    fn outcome_mut(&mut self) -> (&mut [f64; N], &mut bool, &mut i32) {
+        (&mut self.tau, &mut self.saturated, &mut self.status)
+    }
+}
+
+impl<const N: usize> StepOutcome<N> for crate::MultiTaskOutputs<N> {
+    fn outcome_mut(&mut self) -> (&mut [f64; N], &mut bool, &mut i32) {
+        (&mut self.tau, &mut self.saturated, &mut self.status)
+    }
+}
+
+/// Publishes the outcome of one control step: `status` 0 on success; on error the previous
+/// torque held (zero before the first good step), `saturated` cleared and `status` the
+/// error's [`ControlError::status_code`]. The result is passed on unchanged.
+pub(crate) fn publish_step_outcome<const N: usize>(
+    result: Result<(), ControlError>,
+    previous_tau: Option<[f64; N]>,
+    out: &mut impl StepOutcome<N>,
+) -> Result<(), ControlError> {
+    let (tau, saturated, status) = out.outcome_mut();
+    match result {
+        Ok(()) => *status = 0,
+        Err(error) => {
+            *tau = previous_tau.unwrap_or([0.0; N]);
+            *saturated = false;
+            *status = error.status_code();
+        }
+    }
+    result
 }

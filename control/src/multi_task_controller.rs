@@ -392,18 +392,8 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         dq: &[f64; N],
         out: &mut MultiTaskOutputs<N>,
     ) -> Result<(), ControlError> {
-        match self.try_step(dt, q, dq, out) {
-            Ok(()) => {
-                out.status = 0;
-                Ok(())
-            }
-            Err(error) => {
-                out.tau = self.previous_tau.unwrap_or([0.0; N]);
-                out.saturated = false;
-                out.status = error.status_code();
-                Err(error)
-            }
-        }
+        let result = self.try_step(dt, q, dq, out);
+        crate::io::publish_step_outcome(result, self.previous_tau, out)
     }
 
     /// Fill the stacked rows of every task (J row scaled, ẍ_cmd − J̇q̇ scaled, activity).
