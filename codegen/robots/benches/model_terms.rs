@@ -8,28 +8,10 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use robot_model::{Pose, RobotModel, Terms};
 
-/// Deterministic pseudo-random states in [−1.5, 1.5].
-fn states<const N: usize>(count: usize) -> Vec<([f64; N], [f64; N])> {
-    let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
-    };
-    (0..count)
-        .map(|_| {
-            let mut q = [0.0; N];
-            let mut dq = [0.0; N];
-            q.iter_mut().for_each(|x| *x = next());
-            dq.iter_mut().for_each(|x| *x = next());
-            (q, dq)
-        })
-        .collect()
-}
+mod support;
 
 fn bench_robot<R: RobotModel<N>, const N: usize>(c: &mut Criterion, model: R) {
-    let states = states::<N>(64);
+    let states = support::states::<N, 2>(64);
     let mut group = c.benchmark_group(R::NAME);
     let mut k = 0usize;
     let mut next = || {
@@ -39,7 +21,7 @@ fn bench_robot<R: RobotModel<N>, const N: usize>(c: &mut Criterion, model: R) {
     let mut terms = Terms::<N>::default();
     group.bench_function(BenchmarkId::new("terms (fused)", N), |b| {
         b.iter(|| {
-            let (q, dq) = next();
+            let [q, dq] = next();
             model.terms(black_box(q), black_box(dq), &mut terms);
             black_box(&terms);
         })
@@ -47,28 +29,28 @@ fn bench_robot<R: RobotModel<N>, const N: usize>(c: &mut Criterion, model: R) {
     let mut pose = Pose::default();
     group.bench_function(BenchmarkId::new("forward_kinematics", N), |b| {
         b.iter(|| {
-            model.forward_kinematics(black_box(&next().0), &mut pose);
+            model.forward_kinematics(black_box(&next()[0]), &mut pose);
             black_box(&pose);
         })
     });
     let mut jacobian = [[0.0; 6]; N];
     group.bench_function(BenchmarkId::new("jacobian", N), |b| {
         b.iter(|| {
-            model.jacobian(black_box(&next().0), &mut jacobian);
+            model.jacobian(black_box(&next()[0]), &mut jacobian);
             black_box(&jacobian);
         })
     });
     let mut mass = [[0.0; N]; N];
     group.bench_function(BenchmarkId::new("mass_matrix", N), |b| {
         b.iter(|| {
-            model.mass_matrix(black_box(&next().0), &mut mass);
+            model.mass_matrix(black_box(&next()[0]), &mut mass);
             black_box(&mass);
         })
     });
     let mut coriolis = [0.0; N];
     group.bench_function(BenchmarkId::new("coriolis", N), |b| {
         b.iter(|| {
-            let (q, dq) = next();
+            let [q, dq] = next();
             model.coriolis(black_box(q), black_box(dq), &mut coriolis);
             black_box(&coriolis);
         })
@@ -76,14 +58,14 @@ fn bench_robot<R: RobotModel<N>, const N: usize>(c: &mut Criterion, model: R) {
     let mut gravity = [0.0; N];
     group.bench_function(BenchmarkId::new("gravity", N), |b| {
         b.iter(|| {
-            model.gravity(black_box(&next().0), &mut gravity);
+            model.gravity(black_box(&next()[0]), &mut gravity);
             black_box(&gravity);
         })
     });
     let mut jdqd = [0.0; 6];
     group.bench_function(BenchmarkId::new("jacobian_dot_qdot", N), |b| {
         b.iter(|| {
-            let (q, dq) = next();
+            let [q, dq] = next();
             model.jacobian_dot_qdot(black_box(q), black_box(dq), &mut jdqd);
             black_box(&jdqd);
         })

@@ -9,22 +9,10 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use robot_model::{RobotModel, TreeModel, TreeTerms};
 
-/// Deterministic pseudo-random vectors in [−1.5, 1.5].
-fn states<const N: usize>(count: usize) -> Vec<[[f64; N]; 3]> {
-    let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
-    };
-    (0..count)
-        .map(|_| std::array::from_fn(|_| std::array::from_fn(|_| next())))
-        .collect()
-}
+mod support;
 
 fn bench_dynamics<R: RobotModel<N>, const N: usize>(c: &mut Criterion, model: R) {
-    let states = states::<N>(64);
+    let states = support::states::<N, 3>(64);
     let mut group = c.benchmark_group(R::NAME);
     let mut k = 0usize;
     let mut out = [0.0; N];
@@ -48,7 +36,7 @@ fn bench_dynamics<R: RobotModel<N>, const N: usize>(c: &mut Criterion, model: R)
 }
 
 fn bench_tree<R: TreeModel<N, F>, const N: usize, const F: usize>(c: &mut Criterion, model: R) {
-    let states = states::<N>(64);
+    let states = support::states::<N, 3>(64);
     let mut group = c.benchmark_group(R::NAME);
     let mut k = 0usize;
     let mut terms = TreeTerms::<N, F>::default();
