@@ -64,6 +64,23 @@ struct Output {
     doc: &'static str,
 }
 
+impl Output {
+    /// The array `key`, read as `source` on the kernel's `value`, of `shape`.
+    const fn new(
+        key: &'static str,
+        source: &'static str,
+        shape: &'static [Dim],
+        doc: &'static str,
+    ) -> Output {
+        Output {
+            key,
+            source,
+            shape,
+            doc,
+        }
+    }
+}
+
 /// How a binding returns its outputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Returns {
@@ -102,84 +119,33 @@ struct Binding {
     lanes: bool,
 }
 
-const POSITION: Output = Output {
-    key: "pos",
-    source: "&value.position",
-    shape: &[Dim::Fixed(3)],
-    doc: "tip position p(q) in the base frame [m]",
-};
-const ROTATION: Output = Output {
-    key: "rot",
-    source: "value.rotation.as_flattened()",
-    shape: &[Dim::Fixed(3), Dim::Fixed(3)],
-    doc: "tip rotation R(q), tip to base",
-};
-const JACOBIAN: Output = Output {
-    key: "J",
-    source: "value.jacobian.as_flattened()",
-    shape: &[Dim::Fixed(6), Dim::Dof],
-    doc: "geometric Jacobian J(q) of the tip origin, base frame, linear rows first",
-};
-const JACOBIAN_DOT_QDOT: Output = Output {
-    key: "jdqd",
-    source: "&value.jacobian_dot_qdot",
-    shape: &[Dim::Fixed(6)],
-    doc: "J̇(q, q̇) q̇, the tip's classical acceleration at q̈ = 0 (linear, angular)",
-};
-const MASS_MATRIX: Output = Output {
-    key: "M",
-    source: "value.mass_matrix.as_flattened()",
-    shape: &[Dim::Dof, Dim::Dof],
-    doc: "joint-space mass matrix M(q)",
-};
-const CORIOLIS: Output = Output {
-    key: "c",
-    source: "&value.coriolis",
-    shape: &[Dim::Dof],
-    doc: "Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇",
-};
-const GRAVITY: Output = Output {
-    key: "g",
-    source: "&value.gravity",
-    shape: &[Dim::Dof],
-    doc: "gravity torques g(q)",
-};
+/// The arrays the bindings return, one row each: key, source on the kernel's `value`,
+/// shape, docstring text.
+#[rustfmt::skip] // a table: one row per array
+mod arrays {
+    use super::Dim::{Dof, Fixed, Frames};
+    use super::Output;
 
-const FRAME_POSITIONS: Output = Output {
-    key: "pos",
-    source: "value.positions.as_flattened()",
-    shape: &[Dim::Frames, Dim::Fixed(3)],
-    doc: "position of every task frame (FRAME_NAMES order) in the base frame [m]",
-};
-const FRAME_ROTATIONS: Output = Output {
-    key: "rot",
-    source: "value.rotations.as_flattened().as_flattened()",
-    shape: &[Dim::Frames, Dim::Fixed(3), Dim::Fixed(3)],
-    doc: "rotation of every task frame, frame to base",
-};
-const FRAME_JACOBIANS: Output = Output {
-    key: "J",
-    source: "value.jacobians.as_flattened().as_flattened()",
-    shape: &[Dim::Frames, Dim::Fixed(6), Dim::Dof],
-    doc: "geometric Jacobian of every task frame (zero columns off its branch)",
-};
-const FRAME_JACOBIAN_DOT_QDOT: Output = Output {
-    key: "jdqd",
-    source: "value.jacobian_dot_qdot.as_flattened()",
-    shape: &[Dim::Frames, Dim::Fixed(6)],
-    doc: "J̇q̇ of every task frame, its classical acceleration at q̈ = 0",
-};
-const TORQUES: Output = Output {
-    key: "tau",
-    source: "&value.joints",
-    shape: &[Dim::Dof],
-    doc: "joint torques τ = M(q) q̈ + c(q, q̇) + g(q)",
-};
-const ACCELERATIONS: Output = Output {
-    key: "ddq",
-    source: "&value.joints",
-    shape: &[Dim::Dof],
-    doc: "joint accelerations q̈ = M(q)⁻¹ (τ − c(q, q̇) − g(q))",
+    pub(super) const POSITION: Output = Output::new("pos", "&value.position", &[Fixed(3)], "tip position p(q) in the base frame [m]");
+    pub(super) const ROTATION: Output = Output::new("rot", "value.rotation.as_flattened()", &[Fixed(3), Fixed(3)], "tip rotation R(q), tip to base");
+    pub(super) const JACOBIAN: Output = Output::new("J", "value.jacobian.as_flattened()", &[Fixed(6), Dof], "geometric Jacobian J(q) of the tip origin, base frame, linear rows first");
+    pub(super) const JACOBIAN_DOT_QDOT: Output = Output::new("jdqd", "&value.jacobian_dot_qdot", &[Fixed(6)], "J̇(q, q̇) q̇, the tip's classical acceleration at q̈ = 0 (linear, angular)");
+    pub(super) const MASS_MATRIX: Output = Output::new("M", "value.mass_matrix.as_flattened()", &[Dof, Dof], "joint-space mass matrix M(q)");
+    pub(super) const CORIOLIS: Output = Output::new("c", "&value.coriolis", &[Dof], "Coriolis and centrifugal torques c(q, q̇) = C(q, q̇) q̇");
+    pub(super) const GRAVITY: Output = Output::new("g", "&value.gravity", &[Dof], "gravity torques g(q)");
+
+    pub(super) const FRAME_POSITIONS: Output = Output::new("pos", "value.positions.as_flattened()", &[Frames, Fixed(3)], "position of every task frame (FRAME_NAMES order) in the base frame [m]");
+    pub(super) const FRAME_ROTATIONS: Output = Output::new("rot", "value.rotations.as_flattened().as_flattened()", &[Frames, Fixed(3), Fixed(3)], "rotation of every task frame, frame to base");
+    pub(super) const FRAME_JACOBIANS: Output = Output::new("J", "value.jacobians.as_flattened().as_flattened()", &[Frames, Fixed(6), Dof], "geometric Jacobian of every task frame (zero columns off its branch)");
+    pub(super) const FRAME_JACOBIAN_DOT_QDOT: Output = Output::new("jdqd", "value.jacobian_dot_qdot.as_flattened()", &[Frames, Fixed(6)], "J̇q̇ of every task frame, its classical acceleration at q̈ = 0");
+    pub(super) const TORQUES: Output = Output::new("tau", "&value.joints", &[Dof], "joint torques τ = M(q) q̈ + c(q, q̇) + g(q)");
+    pub(super) const ACCELERATIONS: Output = Output::new("ddq", "&value.joints", &[Dof], "joint accelerations q̈ = M(q)⁻¹ (τ − c(q, q̇) − g(q))");
+}
+
+use arrays::{
+    ACCELERATIONS, CORIOLIS, FRAME_JACOBIANS, FRAME_JACOBIAN_DOT_QDOT, FRAME_POSITIONS,
+    FRAME_ROTATIONS, GRAVITY, JACOBIAN, JACOBIAN_DOT_QDOT, MASS_MATRIX, POSITION, ROTATION,
+    TORQUES,
 };
 
 /// Every generated function the Python module exposes.
