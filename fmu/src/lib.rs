@@ -20,10 +20,12 @@ pub mod model;
 pub mod model_description;
 pub mod resource_uri;
 pub mod state_machine;
+pub mod table_builder;
 pub mod variable;
 
 pub use export_macro::FMI2_CS_FUNCTIONS;
 pub use model::{read_real_array, write_real_array, FmuModel, ModelError, ModelInfo};
+pub use table_builder::{Role, TableBuilder};
 pub use variable::{
     Attributes, BaseType, Causality, Initial, SlotRange, Values, Variability, VariableTable,
 };

@@ -337,6 +337,16 @@ impl VariableTable {
         )
     }
 
+    /// Value references of every variable of `causality`, in table order.
+    pub fn value_references_of(&self, causality: Causality) -> Vec<u32> {
+        self.variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == causality)
+            .filter_map(|(i, _)| u32::try_from(i).ok())
+            .collect()
+    }
+
     /// Value references of the variables of `base_type` stored in `slots`.
     pub fn value_references(&self, base_type: BaseType, slots: SlotRange) -> Vec<u32> {
         self.variables

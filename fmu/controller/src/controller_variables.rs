@@ -5,7 +5,7 @@
 
 use crate::robot::{DOF, JOINT_LIMITS, JOINT_NAMES, JOINT_TYPES};
 use control::{Inputs, Law, NullProjector, Outputs, Params, ReferenceKind, TaskKind};
-use fmu::{Attributes, BaseType, Causality, Initial, SlotRange, Variability, VariableTable};
+use fmu::{BaseType, Causality, Role, SlotRange, TableBuilder, VariableTable};
 use robot_model::JointType;
 
 /// The value standing for "no limit" (`f64::INFINITY` in `control::Params`): FMI start,
@@ -51,9 +51,9 @@ macro_rules! slot_type {
 }
 
 /// The table, declared once: each row `field: kind(arguments);` is a field of
-/// [`ControllerVariables`] (its slot, `slot_type!(kind)`) and one call of the
-/// [`TableBuilder`] method `kind` with the variable name `stringify!(field)` and the
-/// arguments, in row order (the value-reference order). Start values come from the
+/// [`ControllerVariables`] (its slot, `slot_type!(kind)`) and one row of
+/// [`fmu::table_rows!`]: the [`TableBuilder`] method `kind` with the variable name
+/// `stringify!(field)` and the arguments, in row order (the value-reference order). Start values come from the
 /// identifiers bound by `with (params, inputs, outputs)`: `start_params()`,
 /// `Inputs::default()` and `Outputs::default()`.
 macro_rules! variable_table {
@@ -75,10 +75,8 @@ macro_rules! variable_table {
                 let $params = start_params();
                 let $inputs = Inputs::<DOF>::default();
                 let $outputs = Outputs::<DOF>::default();
-                let mut builder = TableBuilder {
-                    table: VariableTable::new(),
-                };
-                $( let $field = builder.$kind(stringify!($field), $($arg),*); )*
+                let mut builder = TableBuilder::new();
+                fmu::table_rows! { builder; $( $field: $kind($($arg),*); )* }
                 let mut variables = ControllerVariables {
                     table: builder.table,
                     $( $field, )*
@@ -119,189 +117,6 @@ const EFFORT_RATE: usize = 4;
 
 /// Task axis names (x, y, z, rx, ry, rz) for descriptions.
 const TASK_AXES: [&str; 6] = ["x", "y", "z", "rotation x", "rotation y", "rotation z"];
-
-/// Builds the table row by row, keeping each row's first slot.
-struct TableBuilder {
-    table: VariableTable,
-}
-
-/// Causality, variability and (for parameters) `initial="exact"` of one row kind.
-#[derive(Clone, Copy)]
-enum Role {
-    Input,
-    Structural,
-    Tunable,
-    Output,
-}
-
-impl Role {
-    fn causality(self) -> Causality {
-        match self {
-            Role::Input => Causality::Input,
-            Role::Structural | Role::Tunable => Causality::Parameter,
-            Role::Output => Causality::Output,
-        }
-    }
-    fn variability(self, base_type: BaseType) -> Variability {
-        match self {
-            Role::Input => Variability::Continuous,
-            Role::Structural => Variability::Fixed,
-            Role::Tunable => Variability::Tunable,
-            Role::Output if base_type == BaseType::Real => Variability::Continuous,
-            Role::Output => Variability::Discrete,
-        }
-    }
-    fn initial(self) -> Option<Initial> {
-        match self {
-            Role::Input => None,
-            Role::Structural | Role::Tunable => Some(Initial::Exact),
-            Role::Output => Some(Initial::Calculated),
-        }
-    }
-}
-
-/// Name, description, unit and range of one Real row.
-struct RealRow {
-    name: String,
-    description: String,
-    unit: Option<&'static str>,
-    min: Option<f64>,
-    max: Option<f64>,
-    start: f64,
-    role: Role,
-}
-
-impl TableBuilder {
-    fn real(&mut self, row: RealRow) -> usize {
-        let attributes = Attributes {
-            description: row.description,
-            unit: row.unit,
-            min: row.min,
-            max: row.max,
-            initial: row.role.initial(),
-        };
-        self.table.add_real(
-            &row.name,
-            row.role.causality(),
-            row.role.variability(BaseType::Real),
-            row.start,
-            &attributes,
-        )
-    }
-
-    /// `name[1..=starts.len()]` with per-element description suffix and unit.
-    #[allow(clippy::too_many_arguments)]
-    fn real_array(
-        &mut self,
-        name: &str,
-        role: Role,
-        description: &str,
-        starts: &[f64],
-        element: impl Fn(usize) -> (String, Option<&'static str>),
-        min: Option<f64>,
-        max: Option<f64>,
-    ) -> SlotRange {
-        let first = self.table.slot_counts().0;
-        for (i, &start) in starts.iter().enumerate() {
-            let (suffix, unit) = element(i);
-            self.real(RealRow {
-                name: format!("{name}[{}]", i + 1),
-                description: format!("{description}{suffix}"),
-                unit,
-                min,
-                max,
-                start,
-                role,
-            });
-        }
-        SlotRange {
-            start: first,
-            len: starts.len(),
-        }
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn real_scalar(
-        &mut self,
-        name: &str,
-        role: Role,
-        description: &str,
-        unit: Option<&'static str>,
-        start: f64,
-        min: Option<f64>,
-        max: Option<f64>,
-    ) -> usize {
-        self.real(RealRow {
-            name: name.to_owned(),
-            description: description.to_owned(),
-            unit,
-            min,
-            max,
-            start,
-            role,
-        })
-    }
-
-    fn integer(
-        &mut self,
-        name: &str,
-        role: Role,
-        description: &str,
-        start: i32,
-        range: Option<(i32, i32)>,
-    ) -> usize {
-        self.table.add_integer(
-            name,
-            role.causality(),
-            role.variability(BaseType::Integer),
-            start,
-            range,
-            &Attributes {
-                description: description.to_owned(),
-                initial: role.initial(),
-                ..Attributes::default()
-            },
-        )
-    }
-
-    /// `name[1..=starts.len()]` with per-element description suffix.
-    fn boolean_array(
-        &mut self,
-        name: &str,
-        role: Role,
-        description: &str,
-        starts: &[bool],
-        suffix: impl Fn(usize) -> String,
-    ) -> SlotRange {
-        let first = self.table.slot_counts().2;
-        for (i, &start) in starts.iter().enumerate() {
-            self.boolean(
-                &format!("{name}[{}]", i + 1),
-                role,
-                &format!("{description}{}", suffix(i)),
-                start,
-            );
-        }
-        SlotRange {
-            start: first,
-            len: starts.len(),
-        }
-    }
-
-    fn boolean(&mut self, name: &str, role: Role, description: &str, start: bool) -> usize {
-        self.table.add_boolean(
-            name,
-            role.causality(),
-            role.variability(BaseType::Boolean),
-            start,
-            &Attributes {
-                description: description.to_owned(),
-                initial: role.initial(),
-                ..Attributes::default()
-            },
-        )
-    }
-}
 
 fn joint_suffix(i: usize) -> String {
     format!(", joint {}", JOINT_NAMES[i])
@@ -480,13 +295,7 @@ fn declare_dependencies(s: &mut ControllerVariables) {
         .iter()
         .flat_map(|&slots| vrs(t, slots))
         .collect();
-    let parameters: Vec<u32> = t
-        .variables()
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Parameter)
-        .filter_map(|(i, _)| u32::try_from(i).ok())
-        .collect();
+    let parameters = t.value_references_of(Causality::Parameter);
     let with_parameters = |inputs: &[u32]| -> Vec<u32> {
         inputs
             .iter()

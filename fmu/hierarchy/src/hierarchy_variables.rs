@@ -4,8 +4,8 @@
 //! the per-level σ_min and damping outputs, `saturated`, `damped` and `status`.
 
 use crate::robot::{DOF, JOINT_LIMITS, JOINT_NAMES, JOINT_TYPES};
-use control::{HierarchySpec, TaskSpace};
-use fmu::{Attributes, BaseType, Causality, Initial, SlotRange, Variability, VariableTable};
+use control::{HierarchySpec, TaskSpace, TaskSpec};
+use fmu::{BaseType, Causality, Role, SlotRange, TableBuilder, VariableTable};
 use robot_model::JointType;
 
 /// The value standing for "no limit" (FMI start values must be finite).
@@ -128,104 +128,210 @@ fn units(i: usize) -> [Option<&'static str>; 5] {
 
 const AXES: [&str; 6] = ["x", "y", "z", "rotation x", "rotation y", "rotation z"];
 
-struct Builder {
-    table: VariableTable,
+/// Which twist axes a frame task's mask selects: (linear, angular, first axis, count).
+fn frame_layout(mask: &[bool; 6]) -> (bool, bool, usize, usize) {
+    let linear = mask[..3].iter().any(|&m| m);
+    let angular = mask[3..].iter().any(|&m| m);
+    let (offset, count) = match (linear, angular) {
+        (true, true) => (0, 6),
+        (true, false) => (0, 3),
+        _ => (3, 3),
+    };
+    (linear, angular, offset, count)
 }
 
-impl Builder {
-    #[allow(clippy::too_many_arguments)]
-    fn reals(
-        &mut self,
-        name: &str,
-        causality: Causality,
-        variability: Variability,
-        description: &str,
-        starts: &[f64],
-        element: impl Fn(usize) -> (String, Option<&'static str>),
-        min: Option<f64>,
-    ) -> SlotRange {
-        let first = self.table.slot_counts().0;
-        let initial = match causality {
-            Causality::Parameter => Some(Initial::Exact),
-            Causality::Output => Some(Initial::Calculated),
-            _ => None,
-        };
-        for (i, &start) in starts.iter().enumerate() {
-            let (suffix, unit) = element(i);
-            self.table.add_real(
-                &format!("{name}[{}]", i + 1),
-                causality,
-                variability,
-                start,
-                &Attributes {
-                    description: format!("{description}{suffix}"),
-                    unit,
-                    min,
-                    max: None,
-                    initial,
-                },
-            );
-        }
-        SlotRange {
-            start: first,
-            len: starts.len(),
-        }
-    }
+/// A position row `name[1..3]` [m], one element per axis.
+fn position_row(b: &mut TableBuilder, name: &str, role: Role, description: &str) -> SlotRange {
+    let axis = |i: usize| (format!(", axis {}", AXES[i]), Some("m"));
+    b.real_array(name, role, description, &[0.0; 3], axis, None, None)
+}
 
-    #[allow(clippy::too_many_arguments)]
-    fn real(
-        &mut self,
-        name: &str,
-        causality: Causality,
-        variability: Variability,
-        description: &str,
-        unit: Option<&'static str>,
-        start: f64,
-        min: Option<f64>,
-    ) -> usize {
-        let initial = match causality {
-            Causality::Parameter => Some(Initial::Exact),
-            Causality::Output => Some(Initial::Calculated),
-            _ => None,
-        };
-        self.table.add_real(
-            name,
-            causality,
-            variability,
-            start,
-            &Attributes {
-                description: description.to_owned(),
-                unit,
-                min,
-                max: None,
-                initial,
-            },
-        )
-    }
+/// An orientation row `name[1..4]` (w, x, y, z), starting at the identity.
+fn quaternion_row(b: &mut TableBuilder, name: &str, role: Role, description: &str) -> SlotRange {
+    let part = |i: usize| (format!(", {}", ["w", "x", "y", "z"][i]), None);
+    b.real_array(
+        name,
+        role,
+        description,
+        &[1.0, 0.0, 0.0, 0.0],
+        part,
+        None,
+        None,
+    )
+}
 
-    fn boolean(
-        &mut self,
-        name: &str,
-        causality: Causality,
-        description: &str,
-        start: bool,
-    ) -> usize {
-        let (variability, initial) = match causality {
-            Causality::Parameter => (Variability::Tunable, Some(Initial::Exact)),
-            _ => (Variability::Discrete, Some(Initial::Calculated)),
-        };
-        self.table.add_boolean(
-            name,
-            causality,
-            variability,
-            start,
-            &Attributes {
-                description: description.to_owned(),
-                initial,
-                ..Attributes::default()
-            },
-        )
+/// The reference inputs and gains of one task, each row declared once for every kind of
+/// task: frame tasks take position, orientation, twist and acceleration references on
+/// their selected axes, posture tasks joint references; every task has kp and kd.
+fn task_inputs(b: &mut TableBuilder, task: &TaskSpec, what: &str) -> TaskSlots {
+    let name = &task.name;
+    let mut slots = TaskSlots::empty();
+    let axis = |offset: usize| move |i: usize| format!(", axis {}", AXES[i + offset]);
+    // The gain rows: (first gain, count, one per axis (else one for every joint)).
+    let gains: (usize, usize, bool);
+    if let Some((_, mask)) = task.space.frame_axes() {
+        let (linear, angular, offset, count) = frame_layout(&mask);
+        slots.twist_offset = offset;
+        if linear {
+            let description = format!("Desired position of task {what}");
+            slots.p_d = Some(position_row(
+                b,
+                &format!("{name}.p_d"),
+                Role::Input,
+                &description,
+            ));
+        }
+        if angular {
+            let description = format!("Desired orientation (w, x, y, z) of task {what}");
+            let row = quaternion_row(b, &format!("{name}.quat_d"), Role::Input, &description);
+            slots.quat_d = Some(row);
+        }
+        let references = [
+            (&mut slots.v_d, "v_d", "Desired velocity", ["m/s", "rad/s"]),
+            (
+                &mut slots.a_d,
+                "a_d",
+                "Desired acceleration",
+                ["m/s2", "rad/s2"],
+            ),
+        ];
+        for (target, field, quantity, [linear_unit, angular_unit]) in references {
+            let unit = |i: usize| {
+                Some(if i + offset < 3 {
+                    linear_unit
+                } else {
+                    angular_unit
+                })
+            };
+            *target = Some(b.real_array(
+                &format!("{name}.{field}"),
+                Role::Input,
+                &format!("{quantity} (feed-forward) of task {what}"),
+                &vec![0.0; count],
+                |i| (axis(offset)(i), unit(i)),
+                None,
+                None,
+            ));
+        }
+        slots.gain_offset = offset;
+        gains = (offset, count, true);
+    } else {
+        if let TaskSpace::JointPosture { joints } = &task.space {
+            let suffix = |k: usize| format!(", joint {}", JOINT_NAMES[joints[k]]);
+            let references = [
+                (&mut slots.q_d, "q_d", "Posture target"),
+                (&mut slots.dq_d, "dq_d", "Posture velocity (feed-forward)"),
+                (
+                    &mut slots.ddq_d,
+                    "ddq_d",
+                    "Posture acceleration (feed-forward)",
+                ),
+            ];
+            for (derivative, (target, field, quantity)) in references.into_iter().enumerate() {
+                *target = Some(b.real_array(
+                    &format!("{name}.{field}"),
+                    Role::Input,
+                    &format!("{quantity} of task {what}"),
+                    &vec![0.0; joints.len()],
+                    |k| (suffix(k), units(joints[k])[derivative]),
+                    None,
+                    None,
+                ));
+            }
+        }
+        gains = (0, 1, false);
     }
+    let (first, count, per_axis) = gains;
+    let every = if per_axis { "" } else { " (every joint)" };
+    let element = |i: usize| {
+        if per_axis {
+            axis(first)(i)
+        } else {
+            String::new()
+        }
+    };
+    let gain_rows = [
+        (&mut slots.kp, "kp", "Stiffness", &task.gains.kp, "1/s2"),
+        (&mut slots.kd, "kd", "Damping", &task.gains.kd, "1/s"),
+    ];
+    for (target, field, quantity, values, unit) in gain_rows {
+        *target = b.real_array(
+            &format!("{name}.{field}"),
+            Role::Tunable,
+            &format!("{quantity} of task {what}{every}"),
+            &values[first..first + count],
+            |i| (element(i), Some(unit)),
+            Some(0.0),
+            None,
+        );
+    }
+    slots
+}
+
+/// The error and frame-pose outputs of one task, into its `slots`.
+fn task_outputs(b: &mut TableBuilder, task: &TaskSpec, slots: &mut TaskSlots) {
+    let name = &task.name;
+    let Some((_, mask)) = task.space.frame_axes() else {
+        let description = format!(
+            "Joint error norm of task {name} (posture) or deepest intrusion into a joint-limit margin"
+        );
+        let err = b.real_scalar(
+            &format!("{name}.err"),
+            Role::Output,
+            &description,
+            None,
+            0.0,
+            None,
+            None,
+        );
+        slots.err_joint = Some(err);
+        return;
+    };
+    let (linear, angular, _, _) = frame_layout(&mask);
+    let errors = [
+        (
+            &mut slots.err_pos,
+            linear,
+            "err_pos",
+            "Position error norm",
+            "m",
+        ),
+        (
+            &mut slots.err_ori,
+            angular,
+            "err_ori",
+            "Orientation error angle",
+            "rad",
+        ),
+    ];
+    for (target, selected, field, quantity, unit) in errors {
+        if selected {
+            *target = Some(b.real_scalar(
+                &format!("{name}.{field}"),
+                Role::Output,
+                &format!("{quantity} of task {name} (controlled axes)"),
+                Some(unit),
+                0.0,
+                None,
+                None,
+            ));
+        }
+    }
+    let position = format!("Measured position of the frame of task {name}");
+    slots.p = Some(position_row(
+        b,
+        &format!("{name}.p"),
+        Role::Output,
+        &position,
+    ));
+    let orientation =
+        format!("Measured orientation (w, x, y, z; w >= 0) of the frame of task {name}");
+    slots.quat = Some(quaternion_row(
+        b,
+        &format!("{name}.quat"),
+        Role::Output,
+        &orientation,
+    ));
 }
 
 /// Short description of a task's space, for variable descriptions and documentation.
@@ -269,178 +375,19 @@ pub fn describe_space(space: &TaskSpace) -> String {
 impl HierarchyVariables {
     /// The table of hierarchy `spec` (with its build-time gains as start values).
     pub fn new(spec: &HierarchySpec) -> Self {
-        let mut b = Builder {
-            table: VariableTable::new(),
-        };
-        use Causality::{Input, Output, Parameter};
-        use Variability::{Continuous, Tunable};
+        let mut b = TableBuilder::new();
         let joint = |i: usize| format!(", joint {}", JOINT_NAMES[i]);
-        let q = b.reals(
-            "q",
-            Input,
-            Continuous,
-            "Measured joint position",
-            &[0.0; DOF],
-            |i| (joint(i), units(i)[0]),
-            None,
-        );
-        let dq = b.reals(
-            "dq",
-            Input,
-            Continuous,
-            "Measured joint velocity",
-            &[0.0; DOF],
-            |i| (joint(i), units(i)[1]),
-            None,
-        );
+        let zeros = [0.0; DOF];
+        fmu::table_rows! { b;
+            q: real_array(Role::Input, "Measured joint position", &zeros, |i| (joint(i), units(i)[0]), None, None);
+            dq: real_array(Role::Input, "Measured joint velocity", &zeros, |i| (joint(i), units(i)[1]), None, None);
+        }
         let mut tasks = Vec::new();
         for (level, level_tasks) in spec.levels.iter().enumerate() {
             for task in level_tasks {
-                let name = &task.name;
-                let what = format!(
-                    "{name} (level {}: {})",
-                    level + 1,
-                    describe_space(&task.space)
-                );
-                let mut slots = TaskSlots::empty();
-                let axis = |offset: usize| move |i: usize| format!(", axis {}", AXES[i + offset]);
-                let frame_axes = task.space.frame_axes();
-                if let Some((_, mask)) = frame_axes {
-                    let linear = mask[..3].iter().any(|&m| m);
-                    let angular = mask[3..].iter().any(|&m| m);
-                    let (offset, count) = match (linear, angular) {
-                        (true, true) => (0, 6),
-                        (true, false) => (0, 3),
-                        _ => (3, 3),
-                    };
-                    let twist_unit = move |i: usize| {
-                        if i + offset < 3 {
-                            Some("m/s")
-                        } else {
-                            Some("rad/s")
-                        }
-                    };
-                    let acceleration_unit = move |i: usize| {
-                        if i + offset < 3 {
-                            Some("m/s2")
-                        } else {
-                            Some("rad/s2")
-                        }
-                    };
-                    slots.twist_offset = offset;
-                    if linear {
-                        slots.p_d = Some(b.reals(
-                            &format!("{name}.p_d"),
-                            Input,
-                            Continuous,
-                            &format!("Desired position of task {what}"),
-                            &[0.0; 3],
-                            |i| (axis(0)(i), Some("m")),
-                            None,
-                        ));
-                    }
-                    if angular {
-                        slots.quat_d = Some(b.reals(
-                            &format!("{name}.quat_d"),
-                            Input,
-                            Continuous,
-                            &format!("Desired orientation (w, x, y, z) of task {what}"),
-                            &[1.0, 0.0, 0.0, 0.0],
-                            |i| (format!(", {}", ["w", "x", "y", "z"][i]), None),
-                            None,
-                        ));
-                    }
-                    slots.v_d = Some(b.reals(
-                        &format!("{name}.v_d"),
-                        Input,
-                        Continuous,
-                        &format!("Desired velocity (feed-forward) of task {what}"),
-                        &vec![0.0; count],
-                        |i| (axis(offset)(i), twist_unit(i)),
-                        None,
-                    ));
-                    slots.a_d = Some(b.reals(
-                        &format!("{name}.a_d"),
-                        Input,
-                        Continuous,
-                        &format!("Desired acceleration (feed-forward) of task {what}"),
-                        &vec![0.0; count],
-                        |i| (axis(offset)(i), acceleration_unit(i)),
-                        None,
-                    ));
-                    slots.gain_offset = offset;
-                    slots.kp = b.reals(
-                        &format!("{name}.kp"),
-                        Parameter,
-                        Tunable,
-                        &format!("Stiffness of task {what}"),
-                        &task.gains.kp[offset..offset + count],
-                        |i| (axis(offset)(i), Some("1/s2")),
-                        Some(0.0),
-                    );
-                    slots.kd = b.reals(
-                        &format!("{name}.kd"),
-                        Parameter,
-                        Tunable,
-                        &format!("Damping of task {what}"),
-                        &task.gains.kd[offset..offset + count],
-                        |i| (axis(offset)(i), Some("1/s")),
-                        Some(0.0),
-                    );
-                } else {
-                    if let TaskSpace::JointPosture { joints } = &task.space {
-                        let listed = joints.clone();
-                        let suffix = move |k: usize| format!(", joint {}", JOINT_NAMES[listed[k]]);
-                        let zeros = vec![0.0; joints.len()];
-                        let unit = |k: usize, u: usize| units(joints[k])[u];
-                        slots.q_d = Some(b.reals(
-                            &format!("{name}.q_d"),
-                            Input,
-                            Continuous,
-                            &format!("Posture target of task {what}"),
-                            &zeros,
-                            |k| (suffix(k), unit(k, 0)),
-                            None,
-                        ));
-                        slots.dq_d = Some(b.reals(
-                            &format!("{name}.dq_d"),
-                            Input,
-                            Continuous,
-                            &format!("Posture velocity (feed-forward) of task {what}"),
-                            &zeros,
-                            |k| (suffix(k), unit(k, 1)),
-                            None,
-                        ));
-                        slots.ddq_d = Some(b.reals(
-                            &format!("{name}.ddq_d"),
-                            Input,
-                            Continuous,
-                            &format!("Posture acceleration (feed-forward) of task {what}"),
-                            &zeros,
-                            |k| (suffix(k), unit(k, 2)),
-                            None,
-                        ));
-                    }
-                    slots.kp = b.reals(
-                        &format!("{name}.kp"),
-                        Parameter,
-                        Tunable,
-                        &format!("Stiffness of task {what} (every joint)"),
-                        &task.gains.kp[..1],
-                        |_| (String::new(), Some("1/s2")),
-                        Some(0.0),
-                    );
-                    slots.kd = b.reals(
-                        &format!("{name}.kd"),
-                        Parameter,
-                        Tunable,
-                        &format!("Damping of task {what} (every joint)"),
-                        &task.gains.kd[..1],
-                        |_| (String::new(), Some("1/s")),
-                        Some(0.0),
-                    );
-                }
-                tasks.push(slots);
+                let space = describe_space(&task.space);
+                let what = format!("{} (level {}: {space})", task.name, level + 1);
+                tasks.push(task_inputs(&mut b, task, &what));
             }
         }
         let effort = |i: usize| {
@@ -452,144 +399,34 @@ impl HierarchyVariables {
             }
         };
         let tau_max_start: Vec<f64> = (0..DOF).map(effort).collect();
-        let tau_max = b.reals(
-            "tau_max",
-            Parameter,
-            Tunable,
-            "Torque saturation |tau| <= tau_max",
-            &tau_max_start,
-            |i| (joint(i), units(i)[3]),
-            Some(0.0),
-        );
-        let tau_rate_max = b.reals(
-            "tau_rate_max",
-            Parameter,
-            Tunable,
-            "Torque-rate limit",
-            &[NO_LIMIT; DOF],
-            |i| (joint(i), units(i)[4]),
-            Some(0.0),
-        );
-        let err_clip_pos = b.real(
-            "err_clip_pos",
-            Parameter,
-            Tunable,
-            "Position error clip of every frame task",
-            Some("m"),
-            NO_LIMIT,
-            Some(0.0),
-        );
-        let err_clip_ori = b.real(
-            "err_clip_ori",
-            Parameter,
-            Tunable,
-            "Orientation error clip of every frame task",
-            Some("rad"),
-            NO_LIMIT,
-            Some(0.0),
-        );
-        let dls_sigma_threshold = b.real(
-            "dls_sigma_threshold",
-            Parameter,
-            Tunable,
-            "Damped least squares: a level is damped below this sigma_min (of L^-1 J_k|prec^T)",
-            None,
-            crate::spec::DAMPING.sigma_threshold,
-            Some(0.0),
-        );
-        let dls_lambda_max = b.real(
-            "dls_lambda_max",
-            Parameter,
-            Tunable,
-            "Damped least squares: damping lambda at sigma_min = 0",
-            None,
-            crate::spec::DAMPING.lambda_max,
-            Some(0.0),
-        );
-        let gravity_comp = b.boolean(
-            "gravity_comp",
-            Parameter,
-            "Add gravity compensation g(q)",
-            true,
-        );
-        let coriolis_comp = b.boolean(
-            "coriolis_comp",
-            Parameter,
-            "Add Coriolis compensation c(q, dq)",
-            true,
-        );
-        let tau = b.reals(
-            "tau",
-            Output,
-            Continuous,
-            "Commanded joint torque",
-            &[0.0; DOF],
-            |i| (joint(i), units(i)[3]),
-            None,
-        );
+        let damping = crate::spec::DAMPING;
+        fmu::table_rows! { b;
+            tau_max: real_array(Role::Tunable, "Torque saturation |tau| <= tau_max", &tau_max_start, |i| (joint(i), units(i)[3]), Some(0.0), None);
+            tau_rate_max: real_array(Role::Tunable, "Torque-rate limit", &[NO_LIMIT; DOF], |i| (joint(i), units(i)[4]), Some(0.0), None);
+            err_clip_pos: real_scalar(Role::Tunable, "Position error clip of every frame task", Some("m"), NO_LIMIT, Some(0.0), None);
+            err_clip_ori: real_scalar(Role::Tunable, "Orientation error clip of every frame task", Some("rad"), NO_LIMIT, Some(0.0), None);
+            dls_sigma_threshold: real_scalar(Role::Tunable, "Damped least squares: a level is damped below this sigma_min (of L^-1 J_k|prec^T)", None, damping.sigma_threshold, Some(0.0), None);
+            dls_lambda_max: real_scalar(Role::Tunable, "Damped least squares: damping lambda at sigma_min = 0", None, damping.lambda_max, Some(0.0), None);
+            gravity_comp: boolean(Role::Tunable, "Add gravity compensation g(q)", true);
+            coriolis_comp: boolean(Role::Tunable, "Add Coriolis compensation c(q, dq)", true);
+            tau: real_array(Role::Output, "Commanded joint torque", &zeros, |i| (joint(i), units(i)[3]), None, None);
+        }
         for (slots, task) in tasks.iter_mut().zip(spec.tasks()) {
-            let name = &task.name;
-            match task.space.frame_axes() {
-                Some((_, mask)) => {
-                    if mask[..3].iter().any(|&m| m) {
-                        slots.err_pos = Some(b.real(
-                            &format!("{name}.err_pos"),
-                            Output,
-                            Continuous,
-                            &format!("Position error norm of task {name} (controlled axes)"),
-                            Some("m"),
-                            0.0,
-                            None,
-                        ));
-                    }
-                    if mask[3..].iter().any(|&m| m) {
-                        slots.err_ori = Some(b.real(
-                            &format!("{name}.err_ori"),
-                            Output,
-                            Continuous,
-                            &format!("Orientation error angle of task {name} (controlled axes)"),
-                            Some("rad"),
-                            0.0,
-                            None,
-                        ));
-                    }
-                    slots.p = Some(b.reals(
-                        &format!("{name}.p"),
-                        Output,
-                        Continuous,
-                        &format!("Measured position of the frame of task {name}"),
-                        &[0.0; 3],
-                        |i| (format!(", axis {}", AXES[i]), Some("m")),
-                        None,
-                    ));
-                    slots.quat = Some(b.reals(
-                        &format!("{name}.quat"),
-                        Output,
-                        Continuous,
-                        &format!(
-                            "Measured orientation (w, x, y, z; w >= 0) of the frame of task {name}"
-                        ),
-                        &[1.0, 0.0, 0.0, 0.0],
-                        |i| (format!(", {}", ["w", "x", "y", "z"][i]), None),
-                        None,
-                    ));
-                }
-                None => {
-                    slots.err_joint = Some(b.real(&format!("{name}.err"), Output, Continuous, &format!("Joint error norm of task {name} (posture) or deepest intrusion into a joint-limit margin"), None, 0.0, None));
-                }
-            }
+            task_outputs(&mut b, task, slots);
         }
         let levels = spec.levels.len();
-        let level_sigma_min = b.reals("level_sigma_min", Output, Continuous, "Smallest singular value of L^-1 J_k|prec^T (sqrt of the smallest eigenvalue of the inverse task inertia) of level", &vec![0.0; levels], |k| (format!(" {}", k + 1), None), None);
+        fmu::table_rows! { b;
+            level_sigma_min: real_array(Role::Output, "Smallest singular value of L^-1 J_k|prec^T (sqrt of the smallest eigenvalue of the inverse task inertia) of level", &vec![0.0; levels], |k| (format!(" {}", k + 1), None), None, None);
+        }
         let first_damped = b.table.slot_counts().2;
-        for k in 0..levels {
+        for k in 1..=levels {
+            let description = format!(
+                "Level {k} is damped (rank lost: singular or conflicting with a higher level)"
+            );
             b.boolean(
-                &format!("level_damped[{}]", k + 1),
-                Output,
-                &format!(
-                    "Level {} is damped (rank lost: singular or conflicting with a higher level)",
-                    k + 1
-                ),
+                &format!("level_damped[{k}]"),
+                Role::Output,
+                &description,
                 false,
             );
         }
@@ -597,25 +434,11 @@ impl HierarchyVariables {
             start: first_damped,
             len: levels,
         };
-        let saturated = b.boolean(
-            "saturated",
-            Output,
-            "The torque-rate limit or the torque saturation was active",
-            false,
-        );
-        let damped = b.boolean("damped", Output, "Some level with no more rows than the joints its higher levels leave is damped: singular, out of reach or in conflict with a higher level", false);
-        let status = b.table.add_integer(
-            "status",
-            Output,
-            Variability::Discrete,
-            0,
-            None,
-            &Attributes {
-                description: "0 ok; else the error code of the failed step (torque held): 1 non-finite input, 2 zero quaternion, 3 invalid parameter, 4 mass matrix not positive definite, 5 task inertia singular, 6 invalid time step, 7 non-finite model term".to_owned(),
-                initial: Some(Initial::Calculated),
-                ..Attributes::default()
-            },
-        );
+        fmu::table_rows! { b;
+            saturated: boolean(Role::Output, "The torque-rate limit or the torque saturation was active", false);
+            damped: boolean(Role::Output, "Some level with no more rows than the joints its higher levels leave is damped: singular, out of reach or in conflict with a higher level", false);
+            status: integer(Role::Output, "0 ok; else the error code of the failed step (torque held): 1 non-finite input, 2 zero quaternion, 3 invalid parameter, 4 mass matrix not positive definite, 5 task inertia singular, 6 invalid time step, 7 non-finite model term", 0, None);
+        }
         let mut variables = HierarchyVariables {
             table: b.table,
             q,
@@ -644,20 +467,8 @@ impl HierarchyVariables {
     /// frame positions only on q), and during initialization also on every parameter.
     fn declare_dependencies(&mut self) {
         let t = &mut self.table;
-        let inputs: Vec<u32> = t
-            .variables()
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Input)
-            .filter_map(|(i, _)| u32::try_from(i).ok())
-            .collect();
-        let parameters: Vec<u32> = t
-            .variables()
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Parameter)
-            .filter_map(|(i, _)| u32::try_from(i).ok())
-            .collect();
+        let inputs = t.value_references_of(Causality::Input);
+        let parameters = t.value_references_of(Causality::Parameter);
         let q = t.value_references(BaseType::Real, self.q);
         let with_parameters: Vec<u32> = inputs.iter().chain(&parameters).copied().collect();
         let positions: Vec<SlotRange> = self
@@ -666,13 +477,7 @@ impl HierarchyVariables {
             .flat_map(|s| [s.p, s.quat])
             .flatten()
             .collect();
-        let outputs: Vec<u32> = t
-            .variables()
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Output)
-            .filter_map(|(i, _)| u32::try_from(i).ok())
-            .collect();
+        let outputs = t.value_references_of(Causality::Output);
         for vr in outputs {
             let is_position = t.get(vr).is_some_and(|v| {
                 v.base_type() == BaseType::Real
