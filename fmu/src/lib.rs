@@ -8,6 +8,7 @@
 //! the packaging tools (archive writer, content GUID, `build-fmus`) are the crate
 //! `fmu-packaging` (fmu/packaging).
 
+pub mod controller_clock;
 pub mod description_tool;
 pub mod documentation;
 pub mod entry_points;
@@ -23,6 +24,7 @@ pub mod state_machine;
 pub mod table_builder;
 pub mod variable;
 
+pub use controller_clock::{ControllerClock, LazyController};
 pub use export_macro::FMI2_CS_FUNCTIONS;
 pub use model::{read_real_array, write_real_array, FmuModel, ModelError, ModelInfo};
 pub use table_builder::{Role, TableBuilder};

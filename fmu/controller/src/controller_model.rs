@@ -18,7 +18,9 @@ use crate::controller_variables::{start_params, ControllerVariables};
 use crate::robot::{Model, DOF};
 use crate::signal_mapping::{read_inputs, read_params, write_outputs};
 use control::{ControlError, Controller, ControllerState, Outputs};
-use fmu::{FmuModel, ModelError, ModelInfo, Values, VariableTable};
+use fmu::{
+    ControllerClock, FmuModel, LazyController, ModelError, ModelInfo, Values, VariableTable,
+};
 use std::cell::Cell;
 use std::sync::LazyLock;
 
@@ -69,14 +71,9 @@ pub struct ControllerModel {
     committed: ControllerState<DOF>,
     /// Outputs of the last evaluation.
     outputs: Outputs<DOF>,
-    /// Whether `controller` holds the evaluation of the current values at `time`.
-    evaluated: bool,
-    /// Current communication time as far as the model knows it [s].
-    time: f64,
-    /// False until the first `fmi2DoStep` tells the model the real start time.
-    time_known: bool,
-    /// Size of the last communication step (the rate limit's dt) [s].
-    last_step: f64,
+    /// Communication time, last step and whether `controller` holds the evaluation of
+    /// the current values at that time.
+    clock: ControllerClock,
     /// The parameter values `controller` was configured from: an evaluation with the same
     /// values neither reads nor validates them again (they change rarely, inputs every step).
     configured_from: Option<ParameterValues>,
@@ -166,16 +163,19 @@ fn corrupt_state(reason: String) -> ModelError {
     }
 }
 
-impl ControllerModel {
-    /// One control step at `self.time` from the committed state; control errors other
-    /// than invalid parameters are published through `status` (τ held), not raised.
+impl LazyController for ControllerModel {
+    fn clock_mut(&mut self) -> &mut ControllerClock {
+        &mut self.clock
+    }
+
+    /// One control step at the clock's time from the committed state; control errors
+    /// other than invalid parameters are published through `status` (τ held), not raised.
     ///
     /// The parameters are set before the committed state is restored: `reference` and
     /// `ref_*` are fixed variables, so a committed reference motion always belongs to the
     /// current parameters (also after deserialization into a fresh controller).
-    fn evaluate(&mut self, values: &mut Values) -> Result<(), ModelError> {
+    fn evaluate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let v = controller_variables();
-        self.evaluated = false;
         if !self
             .configured_from
             .as_ref()
@@ -191,15 +191,22 @@ impl ControllerModel {
         let inputs = read_inputs(v, values);
         self.controller.restore(&self.committed);
         LAW_EVALUATIONS.with(|count| count.set(count.get() + 1));
-        let result = self
-            .controller
-            .step(self.time, self.last_step, &inputs, &mut self.outputs);
+        let result = self.controller.step(
+            self.clock.time,
+            self.clock.last_step,
+            &inputs,
+            &mut self.outputs,
+        );
         if let Err(error @ ControlError::InvalidParameter { .. }) = result {
             return Err(model_error(error));
         }
         write_outputs(v, values, &self.outputs);
-        self.evaluated = true;
         Ok(())
+    }
+
+    /// Keeps the previous torque, start posture and reference start of the evaluation.
+    fn commit(&mut self) {
+        self.committed = self.controller.state();
     }
 }
 
@@ -219,43 +226,25 @@ impl FmuModel for ControllerModel {
             committed: controller.state(),
             controller,
             outputs: Outputs::default(),
-            evaluated: false,
-            time: 0.0,
-            time_known: false,
-            last_step: DEFAULT_STEP_SIZE,
+            clock: ControllerClock::new(DEFAULT_STEP_SIZE),
             configured_from: None,
         }
     }
 
     /// Outputs from the parameters and inputs set so far (nothing is committed).
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.evaluate(values)
+        ControllerClock::evaluate(self, values)
     }
 
     /// τ(t) and the other outputs for the inputs just set (nothing is committed).
     fn calculate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.evaluate(values)
+        ControllerClock::evaluate(self, values)
     }
 
     /// Commits the evaluation at `time` (evaluating first if the values changed since the
     /// last one) and advances to `time + step`; the outputs there are evaluated lazily.
     fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
-        if !self.time_known {
-            // The first step tells the start time (fmi2SetupExperiment is not passed on).
-            self.time_known = true;
-            if time != self.time {
-                self.time = time;
-                self.evaluated = false;
-            }
-        }
-        if !self.evaluated {
-            self.evaluate(values)?;
-        }
-        self.committed = self.controller.state();
-        self.time = time + step;
-        self.last_step = step;
-        self.evaluated = false;
-        Ok(())
+        ControllerClock::do_step(self, values, time, step)
     }
 
     /// The outputs at `time + step` wait for the layer's next `calculate_outputs`.
@@ -266,9 +255,9 @@ impl FmuModel for ControllerModel {
     /// `[time, time_known, last_step]` then the committed `ControllerState` (flat form).
     fn write_state(&self, out: &mut Vec<f64>) {
         let start = out.len();
-        out.push(self.time);
-        out.push(if self.time_known { 1.0 } else { 0.0 });
-        out.push(self.last_step);
+        out.push(self.clock.time);
+        out.push(if self.clock.time_known { 1.0 } else { 0.0 });
+        out.push(self.clock.last_step);
         out.resize(start + SERIALIZED_STATE_LEN, 0.0);
         if self.committed.write_values(&mut out[start + 3..]).is_err() {
             // Unreachable (the slice has values_len()); a short state is then refused on read.
@@ -295,9 +284,9 @@ impl FmuModel for ControllerModel {
             .map_err(|error| corrupt_state(error.to_string()))?;
         *self = ControllerModel::new();
         self.committed = committed;
-        self.time = time;
-        self.time_known = known == 1.0;
-        self.last_step = last_step;
+        self.clock.time = time;
+        self.clock.time_known = known == 1.0;
+        self.clock.last_step = last_step;
         Ok(())
     }
 }
@@ -350,8 +339,16 @@ mod tests {
         assert_eq!(restored.committed, model.committed);
         assert_ne!(restored.committed, ControllerModel::new().committed);
         assert_eq!(
-            (restored.time, restored.time_known, restored.last_step),
-            (model.time, model.time_known, model.last_step)
+            (
+                restored.clock.time,
+                restored.clock.time_known,
+                restored.clock.last_step
+            ),
+            (
+                model.clock.time,
+                model.clock.time_known,
+                model.clock.last_step
+            )
         );
     }
 

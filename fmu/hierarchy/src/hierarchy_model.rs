@@ -14,7 +14,10 @@ use control::{
     ControlError, LevelDamping, MultiTaskController, MultiTaskOutputs, MultiTaskParams, TaskGains,
     TaskSpace,
 };
-use fmu::{read_real_array, FmuModel, ModelError, ModelInfo, Values, VariableTable};
+use fmu::{
+    read_real_array, ControllerClock, FmuModel, LazyController, ModelError, ModelInfo, Values,
+    VariableTable,
+};
 use std::sync::LazyLock;
 
 static VARIABLES: LazyLock<HierarchyVariables> =
@@ -86,10 +89,8 @@ pub struct HierarchyModel {
     /// The committed controller state (flat), every evaluation starts from it.
     committed: Vec<f64>,
     outputs: MultiTaskOutputs<DOF>,
-    evaluated: bool,
-    time: f64,
-    time_known: bool,
-    last_step: f64,
+    /// Communication time, last step and whether the outputs are current.
+    clock: ControllerClock,
 }
 
 fn limit_from_fmu(value: f64) -> f64 {
@@ -252,11 +253,21 @@ impl HierarchyModel {
         values.integer[v.status] = out.status;
     }
 
-    /// One step at `self.time` from the committed state; control errors other than
+    /// Number of f64 values of the serialized state.
+    pub fn serialized_state_len(&self) -> usize {
+        3 + self.controller.state_len()
+    }
+}
+
+impl LazyController for HierarchyModel {
+    fn clock_mut(&mut self) -> &mut ControllerClock {
+        &mut self.clock
+    }
+
+    /// One step at the clock's time from the committed state; control errors other than
     /// invalid parameters are published through `status` (torque held), not raised.
-    fn evaluate(&mut self, values: &mut Values) -> Result<(), ModelError> {
+    fn evaluate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let v = hierarchy_variables();
-        self.evaluated = false;
         self.apply_parameters(values)?;
         self.apply_inputs(values);
         self.controller
@@ -266,18 +277,18 @@ impl HierarchyModel {
         let dq: [f64; DOF] = read_real_array(values, v.dq);
         let result = self
             .controller
-            .step(self.last_step, &q, &dq, &mut self.outputs);
+            .step(self.clock.last_step, &q, &dq, &mut self.outputs);
         if let Err(error @ ControlError::InvalidParameter { .. }) = result {
             return Err(model_error(error));
         }
         self.write_outputs(values);
-        self.evaluated = true;
         Ok(())
     }
 
-    /// Number of f64 values of the serialized state.
-    pub fn serialized_state_len(&self) -> usize {
-        3 + self.controller.state_len()
+    /// Keeps the previous torque and the σ_min warm starts of the evaluation.
+    fn commit(&mut self) {
+        self.committed.clear();
+        self.controller.write_state(&mut self.committed);
     }
 }
 
@@ -304,38 +315,20 @@ impl FmuModel for HierarchyModel {
             controller,
             params,
             committed,
-            evaluated: false,
-            time: 0.0,
-            time_known: false,
-            last_step: DEFAULT_STEP_SIZE,
+            clock: ControllerClock::new(DEFAULT_STEP_SIZE),
         }
     }
 
     fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.evaluate(values)
+        ControllerClock::evaluate(self, values)
     }
 
     fn calculate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.evaluate(values)
+        ControllerClock::evaluate(self, values)
     }
 
     fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
-        if !self.time_known {
-            self.time_known = true;
-            if time != self.time {
-                self.time = time;
-                self.evaluated = false;
-            }
-        }
-        if !self.evaluated {
-            self.evaluate(values)?;
-        }
-        self.committed.clear();
-        self.controller.write_state(&mut self.committed);
-        self.time = time + step;
-        self.last_step = step;
-        self.evaluated = false;
-        Ok(())
+        ControllerClock::do_step(self, values, time, step)
     }
 
     fn outputs_deferred_after_step(&self) -> bool {
@@ -343,9 +336,9 @@ impl FmuModel for HierarchyModel {
     }
 
     fn write_state(&self, out: &mut Vec<f64>) {
-        out.push(self.time);
-        out.push(if self.time_known { 1.0 } else { 0.0 });
-        out.push(self.last_step);
+        out.push(self.clock.time);
+        out.push(if self.clock.time_known { 1.0 } else { 0.0 });
+        out.push(self.clock.last_step);
         out.extend_from_slice(&self.committed);
     }
 
@@ -377,9 +370,9 @@ impl FmuModel for HierarchyModel {
             })?;
         fresh.committed.clear();
         fresh.committed.extend_from_slice(&data[3..]);
-        fresh.time = time;
-        fresh.time_known = known == 1.0;
-        fresh.last_step = last_step;
+        fresh.clock.time = time;
+        fresh.clock.time_known = known == 1.0;
+        fresh.clock.last_step = last_step;
         *self = fresh;
         Ok(())
     }
