@@ -84,3 +84,41 @@ impl ControllerClock {
         Ok(())
     }
 }
+
+/// The [`FmuModel`](crate::FmuModel) methods of a [`LazyController`], for its
+/// `impl FmuModel` block: `initialize` and `calculate_outputs` evaluate at the clock's
+/// time, `do_step` is [`ControllerClock::do_step`], and the outputs after a step wait for
+/// the layer's next `calculate_outputs`.
+#[macro_export]
+macro_rules! lazy_controller_steps {
+    () => {
+        /// Outputs for the parameters and inputs set so far (nothing is committed).
+        fn initialize(&mut self, values: &mut $crate::Values) -> Result<(), $crate::ModelError> {
+            $crate::ControllerClock::evaluate(self, values)
+        }
+
+        /// The outputs for the inputs just set (nothing is committed).
+        fn calculate_outputs(
+            &mut self,
+            values: &mut $crate::Values,
+        ) -> Result<(), $crate::ModelError> {
+            $crate::ControllerClock::evaluate(self, values)
+        }
+
+        /// Commits the evaluation at `time` (evaluating first if the values changed since
+        /// the last one) and advances to `time + step`; the outputs there are evaluated lazily.
+        fn do_step(
+            &mut self,
+            values: &mut $crate::Values,
+            time: f64,
+            step: f64,
+        ) -> Result<(), $crate::ModelError> {
+            $crate::ControllerClock::do_step(self, values, time, step)
+        }
+
+        /// The outputs at `time + step` wait for the layer's next `calculate_outputs`.
+        fn outputs_deferred_after_step(&self) -> bool {
+            true
+        }
+    };
+}

@@ -231,26 +231,8 @@ impl FmuModel for ControllerModel {
         }
     }
 
-    /// Outputs from the parameters and inputs set so far (nothing is committed).
-    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        ControllerClock::evaluate(self, values)
-    }
-
-    /// τ(t) and the other outputs for the inputs just set (nothing is committed).
-    fn calculate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        ControllerClock::evaluate(self, values)
-    }
-
-    /// Commits the evaluation at `time` (evaluating first if the values changed since the
-    /// last one) and advances to `time + step`; the outputs there are evaluated lazily.
-    fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
-        ControllerClock::do_step(self, values, time, step)
-    }
-
-    /// The outputs at `time + step` wait for the layer's next `calculate_outputs`.
-    fn outputs_deferred_after_step(&self) -> bool {
-        true
-    }
+    // initialize, calculate_outputs (τ(t) for the inputs just set), do_step (commit, advance).
+    fmu::lazy_controller_steps!();
 
     /// `[time, time_known, last_step]` then the committed `ControllerState` (flat form).
     fn write_state(&self, out: &mut Vec<f64>) {

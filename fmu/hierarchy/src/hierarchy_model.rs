@@ -319,21 +319,8 @@ impl FmuModel for HierarchyModel {
         }
     }
 
-    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        ControllerClock::evaluate(self, values)
-    }
-
-    fn calculate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        ControllerClock::evaluate(self, values)
-    }
-
-    fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
-        ControllerClock::do_step(self, values, time, step)
-    }
-
-    fn outputs_deferred_after_step(&self) -> bool {
-        true
-    }
+    // initialize, calculate_outputs (τ(t) for the inputs just set), do_step (commit, advance).
+    fmu::lazy_controller_steps!();
 
     fn write_state(&self, out: &mut Vec<f64>) {
         out.push(self.clock.time);

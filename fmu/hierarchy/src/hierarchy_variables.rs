@@ -337,6 +337,13 @@ fn task_outputs(b: &mut TableBuilder, task: &TaskSpec, slots: &mut TaskSlots) {
 /// Short description of a task's space, for variable descriptions and documentation.
 pub fn describe_space(space: &TaskSpace) -> String {
     let frame = |f: usize| crate::spec::FRAME_LINKS.get(f).map_or("?", |l| l.0);
+    let joint_list = |joints: &[usize]| {
+        joints
+            .iter()
+            .map(|&j| JOINT_NAMES[j])
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let axes = |mask: &[bool], offset: usize| {
         mask.iter()
             .enumerate()
@@ -353,21 +360,10 @@ pub fn describe_space(space: &TaskSpace) -> String {
         TaskSpace::Orientation { frame: f, mask } => {
             format!("orientation of {} ({})", frame(*f), axes(mask, 3))
         }
-        TaskSpace::JointPosture { joints } => format!(
-            "posture of {}",
-            joints
-                .iter()
-                .map(|&j| JOINT_NAMES[j])
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
+        TaskSpace::JointPosture { joints } => format!("posture of {}", joint_list(joints)),
         TaskSpace::JointLimitAvoidance { joints, margin } => format!(
             "joint-limit avoidance (margin {margin}) of {}",
-            joints
-                .iter()
-                .map(|&j| JOINT_NAMES[j])
-                .collect::<Vec<_>>()
-                .join(", ")
+            joint_list(joints)
         ),
     }
 }
