@@ -44,6 +44,47 @@ pub enum JointType {
     Prismatic,
 }
 
+/// SI units of one joint's quantities, spelled as FMI unit names (`N.m`, `rad/s2`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct JointUnits {
+    /// Position q: `rad` or `m`.
+    pub position: &'static str,
+    /// Velocity q̇: `rad/s` or `m/s`.
+    pub velocity: &'static str,
+    /// Acceleration q̈: `rad/s2` or `m/s2`.
+    pub acceleration: &'static str,
+    /// Effort τ: `N.m` or `N`.
+    pub effort: &'static str,
+    /// Effort rate τ̇: `N.m/s` for a revolute joint; none declared for a prismatic one.
+    pub effort_rate: Option<&'static str>,
+    /// Viscous damping τ / q̇: `N.m.s/rad` or `N.s/m`.
+    pub damping: &'static str,
+}
+
+impl JointType {
+    /// The units of this joint's position, velocity, acceleration, effort and damping.
+    pub const fn units(self) -> JointUnits {
+        match self {
+            JointType::Revolute => JointUnits {
+                position: "rad",
+                velocity: "rad/s",
+                acceleration: "rad/s2",
+                effort: "N.m",
+                effort_rate: Some("N.m/s"),
+                damping: "N.m.s/rad",
+            },
+            JointType::Prismatic => JointUnits {
+                position: "m",
+                velocity: "m/s",
+                acceleration: "m/s2",
+                effort: "N",
+                effort_rate: None,
+                damping: "N.s/m",
+            },
+        }
+    }
+}
+
 /// Pose of the tip frame in the base frame: p and R (column-major, `rotation[col][row]`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {

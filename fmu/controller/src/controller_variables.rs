@@ -6,7 +6,7 @@
 use crate::robot::{DOF, JOINT_LIMITS, JOINT_NAMES, JOINT_TYPES};
 use control::{Inputs, Law, NullProjector, Outputs, Params, ReferenceKind, TaskKind};
 use fmu::{BaseType, Causality, Role, SlotRange, TableBuilder, VariableTable};
-use robot_model::JointType;
+use robot_model::JointUnits;
 
 /// The value standing for "no limit" (`f64::INFINITY` in `control::Params`): FMI start,
 /// min and max values must be finite, so the FMU publishes the largest finite double.
@@ -88,32 +88,10 @@ macro_rules! variable_table {
     };
 }
 
-/// Units of joint `i`: (position, velocity, acceleration, effort, effort rate, damping).
-fn joint_units(i: usize) -> [Option<&'static str>; 6] {
-    match JOINT_TYPES[i] {
-        JointType::Revolute => [
-            Some("rad"),
-            Some("rad/s"),
-            Some("rad/s2"),
-            Some("N.m"),
-            Some("N.m/s"),
-            Some("N.m.s/rad"),
-        ],
-        JointType::Prismatic => [
-            Some("m"),
-            Some("m/s"),
-            Some("m/s2"),
-            Some("N"),
-            None,
-            Some("N.s/m"),
-        ],
-    }
+/// Units of joint `i`.
+fn joint_units(i: usize) -> JointUnits {
+    JOINT_TYPES[i].units()
 }
-
-const POSITION: usize = 0;
-const VELOCITY: usize = 1;
-const EFFORT: usize = 3;
-const EFFORT_RATE: usize = 4;
 
 /// Task axis names (x, y, z, rx, ry, rz) for descriptions.
 const TASK_AXES: [&str; 6] = ["x", "y", "z", "rotation x", "rotation y", "rotation z"];
@@ -179,9 +157,9 @@ pub fn start_params() -> Params<DOF> {
 variable_table! {
     with (params, inputs, outputs);
     /// Input joint positions.
-    q: real_array(Role::Input, "Measured joint position", &inputs.q, |i| (joint_suffix(i), joint_units(i)[POSITION]), None, None);
+    q: real_array(Role::Input, "Measured joint position", &inputs.q, |i| (joint_suffix(i), Some(joint_units(i).position)), None, None);
     /// Input joint velocities.
-    dq: real_array(Role::Input, "Measured joint velocity", &inputs.dq, |i| (joint_suffix(i), joint_units(i)[VELOCITY]), None, None);
+    dq: real_array(Role::Input, "Measured joint velocity", &inputs.dq, |i| (joint_suffix(i), Some(joint_units(i).velocity)), None, None);
     /// Input desired position.
     p_d: real_array(Role::Input, "Desired tip position in the base frame (reference = 0)", &inputs.p_d, |i| (axis_suffix(i), Some("m")), None, None);
     /// Input desired orientation (w, x, y, z).
@@ -191,7 +169,7 @@ variable_table! {
     /// Input desired acceleration (linear, angular).
     a_d: real_array(Role::Input, "Desired tip acceleration, feed-forward (reference = 0)", &inputs.a_d, |i| (axis_suffix(i), task_unit(i, "m/s2", "rad/s2")), None, None);
     /// Input posture target.
-    q_null: real_array(Role::Input, "Posture target of the nullspace task (when use_q_null_input)", &inputs.q_null, |i| (joint_suffix(i), joint_units(i)[POSITION]), None, None);
+    q_null: real_array(Role::Input, "Posture target of the nullspace task (when use_q_null_input)", &inputs.q_null, |i| (joint_suffix(i), Some(joint_units(i).position)), None, None);
     /// Integer slot of `law`.
     law: integer(Role::Structural, "Control law: 0 joint PD + g, 1 joint computed torque, 2 Cartesian PD + g, 3 Cartesian PD + g with joint damping, 4 operational-space inverse dynamics, 5 resolved acceleration", law_index(params.law), Some((0, 5)));
     /// Integer slot of `task`.
@@ -239,9 +217,9 @@ variable_table! {
     /// DLS maximum damping.
     dls_lambda_max: real_scalar(Role::Tunable, "Damped-least-squares damping at sigma_min = 0", None, params.dls_lambda_max, NON_NEGATIVE, None);
     /// Torque saturation.
-    tau_max: real_array(Role::Tunable, "Torque saturation (default: URDF effort limit; 1.7976931348623157e308: none)", &params.tau_max.map(limit_to_fmu), |i| (joint_suffix(i), joint_units(i)[EFFORT]), NON_NEGATIVE, None);
+    tau_max: real_array(Role::Tunable, "Torque saturation (default: URDF effort limit; 1.7976931348623157e308: none)", &params.tau_max.map(limit_to_fmu), |i| (joint_suffix(i), Some(joint_units(i).effort)), NON_NEGATIVE, None);
     /// Torque-rate limit.
-    tau_rate_max: real_array(Role::Tunable, "Torque-rate limit (1.7976931348623157e308: none)", &params.tau_rate_max.map(limit_to_fmu), |i| (joint_suffix(i), joint_units(i)[EFFORT_RATE]), NON_NEGATIVE, None);
+    tau_rate_max: real_array(Role::Tunable, "Torque-rate limit (1.7976931348623157e308: none)", &params.tau_rate_max.map(limit_to_fmu), |i| (joint_suffix(i), joint_units(i).effort_rate), NON_NEGATIVE, None);
     /// Position error clip.
     err_clip_pos: real_scalar(Role::Tunable, "Largest position error fed to the law", Some("m"), limit_to_fmu(params.err_clip_pos), NON_NEGATIVE, None);
     /// Orientation error clip.
@@ -257,7 +235,7 @@ variable_table! {
     /// Boolean slot of `use_q_null_input`.
     use_q_null_input: boolean(Role::Tunable, "Posture target from the q_null inputs (true) or q at the first step (false)", params.use_q_null_input);
     /// Output joint torques.
-    tau: real_array(Role::Output, "Joint torque command", &outputs.tau, |i| (joint_suffix(i), joint_units(i)[EFFORT]), None, None);
+    tau: real_array(Role::Output, "Joint torque command", &outputs.tau, |i| (joint_suffix(i), Some(joint_units(i).effort)), None, None);
     /// Output tip position.
     p: real_array(Role::Output, "Measured tip position p(q) in the base frame", &outputs.p, |i| (axis_suffix(i), Some("m")), None, None);
     /// Output tip orientation.

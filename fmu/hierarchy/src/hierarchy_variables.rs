@@ -6,7 +6,7 @@
 use crate::robot::{DOF, JOINT_LIMITS, JOINT_NAMES, JOINT_TYPES};
 use control::{HierarchySpec, TaskSpace, TaskSpec};
 use fmu::{BaseType, Causality, Role, SlotRange, TableBuilder, VariableTable};
-use robot_model::JointType;
+use robot_model::JointUnits;
 
 /// The value standing for "no limit" (FMI start values must be finite).
 pub const NO_LIMIT: f64 = f64::MAX;
@@ -113,17 +113,9 @@ impl TaskSlots {
     }
 }
 
-fn units(i: usize) -> [Option<&'static str>; 5] {
-    match JOINT_TYPES[i] {
-        JointType::Revolute => [
-            Some("rad"),
-            Some("rad/s"),
-            Some("rad/s2"),
-            Some("N.m"),
-            Some("N.m/s"),
-        ],
-        JointType::Prismatic => [Some("m"), Some("m/s"), Some("m/s2"), Some("N"), None],
-    }
+/// Units of joint `i`.
+fn units(i: usize) -> JointUnits {
+    JOINT_TYPES[i].units()
 }
 
 const AXES: [&str; 6] = ["x", "y", "z", "rotation x", "rotation y", "rotation z"];
@@ -233,7 +225,13 @@ fn task_inputs(b: &mut TableBuilder, task: &TaskSpec, what: &str) -> TaskSlots {
                     Role::Input,
                     &format!("{quantity} of task {what}"),
                     &vec![0.0; joints.len()],
-                    |k| (suffix(k), units(joints[k])[derivative]),
+                    |k| {
+                        let u = units(joints[k]);
+                        (
+                            suffix(k),
+                            Some([u.position, u.velocity, u.acceleration][derivative]),
+                        )
+                    },
                     None,
                     None,
                 ));
@@ -375,8 +373,8 @@ impl HierarchyVariables {
         let joint = |i: usize| format!(", joint {}", JOINT_NAMES[i]);
         let zeros = [0.0; DOF];
         fmu::table_rows! { b;
-            q: real_array(Role::Input, "Measured joint position", &zeros, |i| (joint(i), units(i)[0]), None, None);
-            dq: real_array(Role::Input, "Measured joint velocity", &zeros, |i| (joint(i), units(i)[1]), None, None);
+            q: real_array(Role::Input, "Measured joint position", &zeros, |i| (joint(i), Some(units(i).position)), None, None);
+            dq: real_array(Role::Input, "Measured joint velocity", &zeros, |i| (joint(i), Some(units(i).velocity)), None, None);
         }
         let mut tasks = Vec::new();
         for (level, level_tasks) in spec.levels.iter().enumerate() {
@@ -397,15 +395,15 @@ impl HierarchyVariables {
         let tau_max_start: Vec<f64> = (0..DOF).map(effort).collect();
         let damping = crate::spec::DAMPING;
         fmu::table_rows! { b;
-            tau_max: real_array(Role::Tunable, "Torque saturation |tau| <= tau_max", &tau_max_start, |i| (joint(i), units(i)[3]), Some(0.0), None);
-            tau_rate_max: real_array(Role::Tunable, "Torque-rate limit", &[NO_LIMIT; DOF], |i| (joint(i), units(i)[4]), Some(0.0), None);
+            tau_max: real_array(Role::Tunable, "Torque saturation |tau| <= tau_max", &tau_max_start, |i| (joint(i), Some(units(i).effort)), Some(0.0), None);
+            tau_rate_max: real_array(Role::Tunable, "Torque-rate limit", &[NO_LIMIT; DOF], |i| (joint(i), units(i).effort_rate), Some(0.0), None);
             err_clip_pos: real_scalar(Role::Tunable, "Position error clip of every frame task", Some("m"), NO_LIMIT, Some(0.0), None);
             err_clip_ori: real_scalar(Role::Tunable, "Orientation error clip of every frame task", Some("rad"), NO_LIMIT, Some(0.0), None);
             dls_sigma_threshold: real_scalar(Role::Tunable, "Damped least squares: a level is damped below this sigma_min (of L^-1 J_k|prec^T)", None, damping.sigma_threshold, Some(0.0), None);
             dls_lambda_max: real_scalar(Role::Tunable, "Damped least squares: damping lambda at sigma_min = 0", None, damping.lambda_max, Some(0.0), None);
             gravity_comp: boolean(Role::Tunable, "Add gravity compensation g(q)", true);
             coriolis_comp: boolean(Role::Tunable, "Add Coriolis compensation c(q, dq)", true);
-            tau: real_array(Role::Output, "Commanded joint torque", &zeros, |i| (joint(i), units(i)[3]), None, None);
+            tau: real_array(Role::Output, "Commanded joint torque", &zeros, |i| (joint(i), Some(units(i).effort)), None, None);
         }
         for (slots, task) in tasks.iter_mut().zip(spec.tasks()) {
             task_outputs(&mut b, task, slots);

@@ -2,7 +2,7 @@
 
 use crate::robot::{DOF, JOINT_LIMITS, JOINT_NAMES, JOINT_TYPES};
 use fmu::{Attributes, BaseType, Causality, Initial, SlotRange, Variability, VariableTable};
-use robot_model::JointType;
+use robot_model::{JointType, JointUnits};
 
 /// The table and where each variable lives in the storage.
 #[derive(Debug)]
@@ -59,11 +59,9 @@ pub struct PlantVariables {
     pub inertia_scale: SlotRange,
 }
 
-fn joint_units(i: usize) -> (&'static str, &'static str, &'static str, &'static str) {
-    match JOINT_TYPES[i] {
-        JointType::Revolute => ("rad", "rad/s", "N.m", "N.m.s/rad"),
-        JointType::Prismatic => ("m", "m/s", "N", "N.s/m"),
-    }
+/// Units of joint `i`.
+fn joint_units(i: usize) -> JointUnits {
+    JOINT_TYPES[i].units()
 }
 
 /// Unit of the armature (reflected inertia) of joint i.
@@ -145,7 +143,7 @@ impl PlantVariables {
                 min: None,
                 ..Attributes::default()
             },
-            |i| joint_units(i).2,
+            |i| joint_units(i).effort,
         );
         let q = joint_array(
             &mut t,
@@ -159,7 +157,7 @@ impl PlantVariables {
                 min: None,
                 ..Attributes::default()
             },
-            |i| joint_units(i).0,
+            |i| joint_units(i).position,
         );
         let dq = joint_array(
             &mut t,
@@ -173,7 +171,7 @@ impl PlantVariables {
                 min: None,
                 ..Attributes::default()
             },
-            |i| joint_units(i).1,
+            |i| joint_units(i).velocity,
         );
         let out = |d: &str, u| Attributes {
             description: d.to_owned(),
@@ -210,7 +208,7 @@ impl PlantVariables {
                 min: None,
                 ..Attributes::default()
             },
-            |i| joint_units(i).0,
+            |i| joint_units(i).position,
         );
         let dq0 = joint_array(
             &mut t,
@@ -224,7 +222,7 @@ impl PlantVariables {
                 min: None,
                 ..Attributes::default()
             },
-            |i| joint_units(i).1,
+            |i| joint_units(i).velocity,
         );
         let param = |d: &str, u, min| Attributes {
             description: d.to_owned(),
@@ -259,7 +257,7 @@ impl PlantVariables {
                 min: Some(0.0),
                 ..Attributes::default()
             },
-            |i| joint_units(i).3,
+            |i| joint_units(i).damping,
         );
         let integrator_step = t.add_real(
             "integrator_step",
@@ -297,7 +295,7 @@ impl PlantVariables {
             Variability::Tunable,
             [0.0; DOF],
             &tunable("Coulomb friction and stiction level: a joint at rest stays put while the torque holding it is below it; a moving joint feels -coulomb*sign(dq)"),
-            |i| joint_units(i).2,
+            |i| joint_units(i).effort,
         );
         let tau_limit = joint_array(
             &mut t,
@@ -306,7 +304,7 @@ impl PlantVariables {
             Variability::Tunable,
             std::array::from_fn(default_tau_limit),
             &tunable("Actuator saturation: the applied torque is clamped to +-tau_limit (default: URDF effort)"),
-            |i| joint_units(i).2,
+            |i| joint_units(i).effort,
         );
         let hard_stop_stiffness = t.add_real(
             "hard_stop_stiffness",
@@ -337,7 +335,7 @@ impl PlantVariables {
             Variability::Tunable,
             [0.0; DOF],
             &tunable("Standard deviation of the Gaussian noise added to the q output"),
-            |i| joint_units(i).0,
+            |i| joint_units(i).position,
         );
         let noise_dq_std = joint_array(
             &mut t,
@@ -346,7 +344,7 @@ impl PlantVariables {
             Variability::Tunable,
             [0.0; DOF],
             &tunable("Standard deviation of the Gaussian noise added to the dq output"),
-            |i| joint_units(i).1,
+            |i| joint_units(i).velocity,
         );
         let noise_seed = t.add_integer(
             "noise_seed",
@@ -367,7 +365,7 @@ impl PlantVariables {
             Variability::Tunable,
             [0.0; DOF],
             &tunable("Encoder quantum: the q output is rounded to a multiple of it after the noise (0: no quantisation)"),
-            |i| joint_units(i).0,
+            |i| joint_units(i).position,
         );
         let max_delay = crate::delay_line::MAX_DELAY_STEPS as i32;
         let output_delay_steps = t.add_integer(
