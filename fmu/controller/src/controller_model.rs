@@ -18,7 +18,9 @@ use crate::controller_variables::{start_params, ControllerVariables};
 use crate::robot::{Model, DOF};
 use crate::signal_mapping::{read_inputs, read_params, write_outputs};
 use control::{ControlError, Controller, ControllerState, Outputs};
-use fmu::{FmuModel, ModelError, ModelInfo, Values, VariableTable};
+use fmu::{
+    ControllerClock, FmuModel, LazyController, ModelError, ModelInfo, Values, VariableTable,
+};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::sync::LazyLock;
@@ -67,14 +69,9 @@ pub struct ControllerModel {
     committed: ControllerState<DOF>,
     /// Outputs of the last evaluation.
     outputs: Outputs<DOF>,
-    /// Whether `controller` holds the evaluation of the current values at `time`.
-    evaluated: bool,
-    /// Current communication time as far as the model knows it [s].
-    time: f64,
-    /// False until the first `fmi2DoStep` tells the model the real start time.
-    time_known: bool,
-    /// Size of the last communication step (the rate limit's dt) [s].
-    last_step: f64,
+    /// Communication time, last step and whether `controller` holds the evaluation of
+    /// the current values at that time.
+    clock: ControllerClock,
     /// The parameter values `controller` was configured from: an evaluation with the same
     /// values neither reads nor validates them again (they change rarely, inputs every step).
     configured_from: Option<ParameterValues>,
@@ -170,16 +167,19 @@ pub struct ControllerModelState {
     pub controller: ControllerState<DOF>,
 }
 
-impl ControllerModel {
-    /// One control step at `self.time` from the committed state; control errors other
-    /// than invalid parameters are published through `status` (τ held), not raised.
+impl LazyController for ControllerModel {
+    fn clock_mut(&mut self) -> &mut ControllerClock {
+        &mut self.clock
+    }
+
+    /// One control step at the clock's time from the committed state; control errors
+    /// other than invalid parameters are published through `status` (τ held), not raised.
     ///
     /// The parameters are set before the committed state is restored: `reference` and
     /// `ref_*` are fixed variables, so a committed reference motion always belongs to the
     /// current parameters (also after deserialization into a fresh controller).
-    fn evaluate(&mut self, values: &mut Values) -> Result<(), ModelError> {
+    fn evaluate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let v = controller_variables();
-        self.evaluated = false;
         if !self
             .configured_from
             .as_ref()
@@ -195,15 +195,22 @@ impl ControllerModel {
         let inputs = read_inputs(v, values);
         self.controller.restore(&self.committed);
         LAW_EVALUATIONS.with(|count| count.set(count.get() + 1));
-        let result = self
-            .controller
-            .step(self.time, self.last_step, &inputs, &mut self.outputs);
+        let result = self.controller.step(
+            self.clock.time,
+            self.clock.last_step,
+            &inputs,
+            &mut self.outputs,
+        );
         if let Err(error @ ControlError::InvalidParameter { .. }) = result {
             return Err(model_error(error));
         }
         write_outputs(v, values, &self.outputs);
-        self.evaluated = true;
         Ok(())
+    }
+
+    /// Keeps the previous torque, start posture and reference start of the evaluation.
+    fn commit(&mut self) {
+        self.committed = self.controller.state();
     }
 }
 
@@ -223,58 +230,22 @@ impl FmuModel for ControllerModel {
             committed: controller.state(),
             controller,
             outputs: Outputs::default(),
-            evaluated: false,
-            time: 0.0,
-            time_known: false,
-            last_step: DEFAULT_STEP_SIZE,
+            clock: ControllerClock::new(DEFAULT_STEP_SIZE),
             configured_from: None,
         }
     }
 
-    /// Outputs from the parameters and inputs set so far (nothing is committed).
-    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.evaluate(values)
-    }
-
-    /// τ(t) and the other outputs for the inputs just set (nothing is committed).
-    fn calculate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.evaluate(values)
-    }
-
-    /// Commits the evaluation at `time` (evaluating first if the values changed since the
-    /// last one) and advances to `time + step`; the outputs there are evaluated lazily.
-    fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
-        if !self.time_known {
-            // The first step tells the start time (fmi2SetupExperiment is not passed on).
-            self.time_known = true;
-            if time != self.time {
-                self.time = time;
-                self.evaluated = false;
-            }
-        }
-        if !self.evaluated {
-            self.evaluate(values)?;
-        }
-        self.committed = self.controller.state();
-        self.time = time + step;
-        self.last_step = step;
-        self.evaluated = false;
-        Ok(())
-    }
-
-    /// The outputs at `time + step` wait for the layer's next `calculate_outputs`.
-    fn outputs_deferred_after_step(&self) -> bool {
-        true
-    }
+    // initialize, calculate_outputs (τ(t) for the inputs just set), do_step (commit, advance).
+    fmu::lazy_controller_steps!();
 
     type State = ControllerModelState;
 
     /// The time fields and the committed controller state.
     fn state(&self) -> ControllerModelState {
         ControllerModelState {
-            time: self.time,
-            time_known: self.time_known,
-            last_step: self.last_step,
+            time: self.clock.time,
+            time_known: self.clock.time_known,
+            last_step: self.clock.last_step,
             controller: self.committed,
         }
     }
@@ -295,9 +266,9 @@ impl FmuModel for ControllerModel {
         }
         *self = ControllerModel::new();
         self.committed = state.controller;
-        self.time = state.time;
-        self.time_known = state.time_known;
-        self.last_step = state.last_step;
+        self.clock.time = state.time;
+        self.clock.time_known = state.time_known;
+        self.clock.last_step = state.last_step;
         Ok(())
     }
 }
@@ -359,8 +330,16 @@ mod tests {
         assert_eq!(restored.committed, model.committed);
         assert_ne!(restored.committed, ControllerModel::new().committed);
         assert_eq!(
-            (restored.time, restored.time_known, restored.last_step),
-            (model.time, model.time_known, model.last_step)
+            (
+                restored.clock.time,
+                restored.clock.time_known,
+                restored.clock.last_step
+            ),
+            (
+                model.clock.time,
+                model.clock.time_known,
+                model.clock.last_step
+            )
         );
     }
 

@@ -5,8 +5,8 @@
 
 use crate::robot::{DOF, JOINT_LIMITS, JOINT_NAMES, JOINT_TYPES};
 use control::{Inputs, Law, NullProjector, Outputs, Params, ReferenceKind, TaskKind};
-use fmu::{Attributes, BaseType, Causality, Initial, SlotRange, Variability, VariableTable};
-use robot_model::JointType;
+use fmu::{BaseType, Causality, Role, SlotRange, TableBuilder, VariableTable};
+use robot_model::JointUnits;
 
 /// The value standing for "no limit" (`f64::INFINITY` in `control::Params`): FMI start,
 /// min and max values must be finite, so the FMU publishes the largest finite double.
@@ -51,9 +51,9 @@ macro_rules! slot_type {
 }
 
 /// The table, declared once: each row `field: kind(arguments);` is a field of
-/// [`ControllerVariables`] (its slot, `slot_type!(kind)`) and one call of the
-/// [`TableBuilder`] method `kind` with the variable name `stringify!(field)` and the
-/// arguments, in row order (the value-reference order). Start values come from the
+/// [`ControllerVariables`] (its slot, `slot_type!(kind)`) and one row of
+/// [`fmu::table_rows!`]: the [`TableBuilder`] method `kind` with the variable name
+/// `stringify!(field)` and the arguments, in row order (the value-reference order). Start values come from the
 /// identifiers bound by `with (params, inputs, outputs)`: `start_params()`,
 /// `Inputs::default()` and `Outputs::default()`.
 macro_rules! variable_table {
@@ -75,10 +75,8 @@ macro_rules! variable_table {
                 let $params = start_params();
                 let $inputs = Inputs::<DOF>::default();
                 let $outputs = Outputs::<DOF>::default();
-                let mut builder = TableBuilder {
-                    table: VariableTable::new(),
-                };
-                $( let $field = builder.$kind(stringify!($field), $($arg),*); )*
+                let mut builder = TableBuilder::new();
+                fmu::table_rows! { builder; $( $field: $kind($($arg),*); )* }
                 let mut variables = ControllerVariables {
                     table: builder.table,
                     $( $field, )*
@@ -90,218 +88,13 @@ macro_rules! variable_table {
     };
 }
 
-/// Units of joint `i`: (position, velocity, acceleration, effort, effort rate, damping).
-fn joint_units(i: usize) -> [Option<&'static str>; 6] {
-    match JOINT_TYPES[i] {
-        JointType::Revolute => [
-            Some("rad"),
-            Some("rad/s"),
-            Some("rad/s2"),
-            Some("N.m"),
-            Some("N.m/s"),
-            Some("N.m.s/rad"),
-        ],
-        JointType::Prismatic => [
-            Some("m"),
-            Some("m/s"),
-            Some("m/s2"),
-            Some("N"),
-            None,
-            Some("N.s/m"),
-        ],
-    }
+/// Units of joint `i`.
+fn joint_units(i: usize) -> JointUnits {
+    JOINT_TYPES[i].units()
 }
-
-const POSITION: usize = 0;
-const VELOCITY: usize = 1;
-const EFFORT: usize = 3;
-const EFFORT_RATE: usize = 4;
 
 /// Task axis names (x, y, z, rx, ry, rz) for descriptions.
 const TASK_AXES: [&str; 6] = ["x", "y", "z", "rotation x", "rotation y", "rotation z"];
-
-/// Builds the table row by row, keeping each row's first slot.
-struct TableBuilder {
-    table: VariableTable,
-}
-
-/// Causality, variability and (for parameters) `initial="exact"` of one row kind.
-#[derive(Clone, Copy)]
-enum Role {
-    Input,
-    Structural,
-    Tunable,
-    Output,
-}
-
-impl Role {
-    fn causality(self) -> Causality {
-        match self {
-            Role::Input => Causality::Input,
-            Role::Structural | Role::Tunable => Causality::Parameter,
-            Role::Output => Causality::Output,
-        }
-    }
-    fn variability(self, base_type: BaseType) -> Variability {
-        match self {
-            Role::Input => Variability::Continuous,
-            Role::Structural => Variability::Fixed,
-            Role::Tunable => Variability::Tunable,
-            Role::Output if base_type == BaseType::Real => Variability::Continuous,
-            Role::Output => Variability::Discrete,
-        }
-    }
-    fn initial(self) -> Option<Initial> {
-        match self {
-            Role::Input => None,
-            Role::Structural | Role::Tunable => Some(Initial::Exact),
-            Role::Output => Some(Initial::Calculated),
-        }
-    }
-}
-
-/// Name, description, unit and range of one Real row.
-struct RealRow {
-    name: String,
-    description: String,
-    unit: Option<&'static str>,
-    min: Option<f64>,
-    max: Option<f64>,
-    start: f64,
-    role: Role,
-}
-
-impl TableBuilder {
-    fn real(&mut self, row: RealRow) -> usize {
-        let attributes = Attributes {
-            description: row.description,
-            unit: row.unit,
-            min: row.min,
-            max: row.max,
-            initial: row.role.initial(),
-        };
-        self.table.add_real(
-            &row.name,
-            row.role.causality(),
-            row.role.variability(BaseType::Real),
-            row.start,
-            &attributes,
-        )
-    }
-
-    /// `name[1..=starts.len()]` with per-element description suffix and unit.
-    #[allow(clippy::too_many_arguments)]
-    fn real_array(
-        &mut self,
-        name: &str,
-        role: Role,
-        description: &str,
-        starts: &[f64],
-        element: impl Fn(usize) -> (String, Option<&'static str>),
-        min: Option<f64>,
-        max: Option<f64>,
-    ) -> SlotRange {
-        let first = self.table.slot_counts().0;
-        for (i, &start) in starts.iter().enumerate() {
-            let (suffix, unit) = element(i);
-            self.real(RealRow {
-                name: format!("{name}[{}]", i + 1),
-                description: format!("{description}{suffix}"),
-                unit,
-                min,
-                max,
-                start,
-                role,
-            });
-        }
-        SlotRange {
-            start: first,
-            len: starts.len(),
-        }
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn real_scalar(
-        &mut self,
-        name: &str,
-        role: Role,
-        description: &str,
-        unit: Option<&'static str>,
-        start: f64,
-        min: Option<f64>,
-        max: Option<f64>,
-    ) -> usize {
-        self.real(RealRow {
-            name: name.to_owned(),
-            description: description.to_owned(),
-            unit,
-            min,
-            max,
-            start,
-            role,
-        })
-    }
-
-    fn integer(
-        &mut self,
-        name: &str,
-        role: Role,
-        description: &str,
-        start: i32,
-        range: Option<(i32, i32)>,
-    ) -> usize {
-        self.table.add_integer(
-            name,
-            role.causality(),
-            role.variability(BaseType::Integer),
-            start,
-            range,
-            &Attributes {
-                description: description.to_owned(),
-                initial: role.initial(),
-                ..Attributes::default()
-            },
-        )
-    }
-
-    /// `name[1..=starts.len()]` with per-element description suffix.
-    fn boolean_array(
-        &mut self,
-        name: &str,
-        role: Role,
-        description: &str,
-        starts: &[bool],
-        suffix: impl Fn(usize) -> String,
-    ) -> SlotRange {
-        let first = self.table.slot_counts().2;
-        for (i, &start) in starts.iter().enumerate() {
-            self.boolean(
-                &format!("{name}[{}]", i + 1),
-                role,
-                &format!("{description}{}", suffix(i)),
-                start,
-            );
-        }
-        SlotRange {
-            start: first,
-            len: starts.len(),
-        }
-    }
-
-    fn boolean(&mut self, name: &str, role: Role, description: &str, start: bool) -> usize {
-        self.table.add_boolean(
-            name,
-            role.causality(),
-            role.variability(BaseType::Boolean),
-            start,
-            &Attributes {
-                description: description.to_owned(),
-                initial: role.initial(),
-                ..Attributes::default()
-            },
-        )
-    }
-}
 
 fn joint_suffix(i: usize) -> String {
     format!(", joint {}", JOINT_NAMES[i])
@@ -364,9 +157,9 @@ pub fn start_params() -> Params<DOF> {
 variable_table! {
     with (params, inputs, outputs);
     /// Input joint positions.
-    q: real_array(Role::Input, "Measured joint position", &inputs.q, |i| (joint_suffix(i), joint_units(i)[POSITION]), None, None);
+    q: real_array(Role::Input, "Measured joint position", &inputs.q, |i| (joint_suffix(i), Some(joint_units(i).position)), None, None);
     /// Input joint velocities.
-    dq: real_array(Role::Input, "Measured joint velocity", &inputs.dq, |i| (joint_suffix(i), joint_units(i)[VELOCITY]), None, None);
+    dq: real_array(Role::Input, "Measured joint velocity", &inputs.dq, |i| (joint_suffix(i), Some(joint_units(i).velocity)), None, None);
     /// Input desired position.
     p_d: real_array(Role::Input, "Desired tip position in the base frame (reference = 0)", &inputs.p_d, |i| (axis_suffix(i), Some("m")), None, None);
     /// Input desired orientation (w, x, y, z).
@@ -376,7 +169,7 @@ variable_table! {
     /// Input desired acceleration (linear, angular).
     a_d: real_array(Role::Input, "Desired tip acceleration, feed-forward (reference = 0)", &inputs.a_d, |i| (axis_suffix(i), task_unit(i, "m/s2", "rad/s2")), None, None);
     /// Input posture target.
-    q_null: real_array(Role::Input, "Posture target of the nullspace task (when use_q_null_input)", &inputs.q_null, |i| (joint_suffix(i), joint_units(i)[POSITION]), None, None);
+    q_null: real_array(Role::Input, "Posture target of the nullspace task (when use_q_null_input)", &inputs.q_null, |i| (joint_suffix(i), Some(joint_units(i).position)), None, None);
     /// Integer slot of `law`.
     law: integer(Role::Structural, "Control law: 0 joint PD + g, 1 joint computed torque, 2 Cartesian PD + g, 3 Cartesian PD + g with joint damping, 4 operational-space inverse dynamics, 5 resolved acceleration", law_index(params.law), Some((0, 5)));
     /// Integer slot of `task`.
@@ -424,9 +217,9 @@ variable_table! {
     /// DLS maximum damping.
     dls_lambda_max: real_scalar(Role::Tunable, "Damped-least-squares damping at sigma_min = 0", None, params.dls_lambda_max, NON_NEGATIVE, None);
     /// Torque saturation.
-    tau_max: real_array(Role::Tunable, "Torque saturation (default: URDF effort limit; 1.7976931348623157e308: none)", &params.tau_max.map(limit_to_fmu), |i| (joint_suffix(i), joint_units(i)[EFFORT]), NON_NEGATIVE, None);
+    tau_max: real_array(Role::Tunable, "Torque saturation (default: URDF effort limit; 1.7976931348623157e308: none)", &params.tau_max.map(limit_to_fmu), |i| (joint_suffix(i), Some(joint_units(i).effort)), NON_NEGATIVE, None);
     /// Torque-rate limit.
-    tau_rate_max: real_array(Role::Tunable, "Torque-rate limit (1.7976931348623157e308: none)", &params.tau_rate_max.map(limit_to_fmu), |i| (joint_suffix(i), joint_units(i)[EFFORT_RATE]), NON_NEGATIVE, None);
+    tau_rate_max: real_array(Role::Tunable, "Torque-rate limit (1.7976931348623157e308: none)", &params.tau_rate_max.map(limit_to_fmu), |i| (joint_suffix(i), joint_units(i).effort_rate), NON_NEGATIVE, None);
     /// Position error clip.
     err_clip_pos: real_scalar(Role::Tunable, "Largest position error fed to the law", Some("m"), limit_to_fmu(params.err_clip_pos), NON_NEGATIVE, None);
     /// Orientation error clip.
@@ -442,7 +235,7 @@ variable_table! {
     /// Boolean slot of `use_q_null_input`.
     use_q_null_input: boolean(Role::Tunable, "Posture target from the q_null inputs (true) or q at the first step (false)", params.use_q_null_input);
     /// Output joint torques.
-    tau: real_array(Role::Output, "Joint torque command", &outputs.tau, |i| (joint_suffix(i), joint_units(i)[EFFORT]), None, None);
+    tau: real_array(Role::Output, "Joint torque command", &outputs.tau, |i| (joint_suffix(i), Some(joint_units(i).effort)), None, None);
     /// Output tip position.
     p: real_array(Role::Output, "Measured tip position p(q) in the base frame", &outputs.p, |i| (axis_suffix(i), Some("m")), None, None);
     /// Output tip orientation.
@@ -480,13 +273,7 @@ fn declare_dependencies(s: &mut ControllerVariables) {
         .iter()
         .flat_map(|&slots| vrs(t, slots))
         .collect();
-    let parameters: Vec<u32> = t
-        .variables()
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Parameter)
-        .filter_map(|(i, _)| u32::try_from(i).ok())
-        .collect();
+    let parameters = t.value_references_of(Causality::Parameter);
     let with_parameters = |inputs: &[u32]| -> Vec<u32> {
         inputs
             .iter()

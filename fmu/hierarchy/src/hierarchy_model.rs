@@ -14,7 +14,10 @@ use control::{
     ControlError, LevelDamping, MultiTaskController, MultiTaskOutputs, MultiTaskParams,
     MultiTaskState, TaskGains, TaskSpace,
 };
-use fmu::{read_real_array, FmuModel, ModelError, ModelInfo, Values, VariableTable};
+use fmu::{
+    read_real_array, ControllerClock, FmuModel, LazyController, ModelError, ModelInfo, Values,
+    VariableTable,
+};
 use serde::{Deserialize, Serialize};
 use std::sync::LazyLock;
 
@@ -87,10 +90,8 @@ pub struct HierarchyModel {
     /// The committed controller state, every evaluation starts from it.
     committed: MultiTaskState<DOF>,
     outputs: MultiTaskOutputs<DOF>,
-    evaluated: bool,
-    time: f64,
-    time_known: bool,
-    last_step: f64,
+    /// Communication time, last step and whether the outputs are current.
+    clock: ControllerClock,
 }
 
 fn limit_from_fmu(value: f64) -> f64 {
@@ -252,12 +253,17 @@ impl HierarchyModel {
         values.boolean[v.damped] = out.damped;
         values.integer[v.status] = out.status;
     }
+}
 
-    /// One step at `self.time` from the committed state; control errors other than
+impl LazyController for HierarchyModel {
+    fn clock_mut(&mut self) -> &mut ControllerClock {
+        &mut self.clock
+    }
+
+    /// One step at the clock's time from the committed state; control errors other than
     /// invalid parameters are published through `status` (torque held), not raised.
-    fn evaluate(&mut self, values: &mut Values) -> Result<(), ModelError> {
+    fn evaluate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let v = hierarchy_variables();
-        self.evaluated = false;
         self.apply_parameters(values)?;
         self.apply_inputs(values);
         self.controller
@@ -267,13 +273,17 @@ impl HierarchyModel {
         let dq: [f64; DOF] = read_real_array(values, v.dq);
         let result = self
             .controller
-            .step(self.last_step, &q, &dq, &mut self.outputs);
+            .step(self.clock.last_step, &q, &dq, &mut self.outputs);
         if let Err(error @ ControlError::InvalidParameter { .. }) = result {
             return Err(model_error(error));
         }
         self.write_outputs(values);
-        self.evaluated = true;
         Ok(())
+    }
+
+    /// Keeps the previous torque and the σ_min warm starts of the evaluation.
+    fn commit(&mut self) {
+        self.controller.state_into(&mut self.committed);
     }
 }
 
@@ -313,50 +323,20 @@ impl FmuModel for HierarchyModel {
             controller,
             params,
             committed,
-            evaluated: false,
-            time: 0.0,
-            time_known: false,
-            last_step: DEFAULT_STEP_SIZE,
+            clock: ControllerClock::new(DEFAULT_STEP_SIZE),
         }
     }
 
-    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.evaluate(values)
-    }
-
-    fn calculate_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        self.evaluate(values)
-    }
-
-    fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
-        if !self.time_known {
-            self.time_known = true;
-            if time != self.time {
-                self.time = time;
-                self.evaluated = false;
-            }
-        }
-        if !self.evaluated {
-            self.evaluate(values)?;
-        }
-        self.controller.state_into(&mut self.committed);
-        self.time = time + step;
-        self.last_step = step;
-        self.evaluated = false;
-        Ok(())
-    }
-
-    fn outputs_deferred_after_step(&self) -> bool {
-        true
-    }
+    // initialize, calculate_outputs (τ(t) for the inputs just set), do_step (commit, advance).
+    fmu::lazy_controller_steps!();
 
     type State = HierarchyModelState;
 
     fn state(&self) -> HierarchyModelState {
         HierarchyModelState {
-            time: self.time,
-            time_known: self.time_known,
-            last_step: self.last_step,
+            time: self.clock.time,
+            time_known: self.clock.time_known,
+            last_step: self.clock.last_step,
             controller: self.committed.clone(),
         }
     }
@@ -380,9 +360,9 @@ impl FmuModel for HierarchyModel {
             .restore(&state.controller)
             .map_err(|e| ModelError::InvalidState(e.to_string()))?;
         fresh.committed = state.controller;
-        fresh.time = state.time;
-        fresh.time_known = state.time_known;
-        fresh.last_step = state.last_step;
+        fresh.clock.time = state.time;
+        fresh.clock.time_known = state.time_known;
+        fresh.clock.last_step = state.last_step;
         *self = fresh;
         Ok(())
     }
