@@ -44,6 +44,27 @@ impl ControllerClock {
         }
     }
 
+    /// The clock of a restored FMU state (not evaluated), after checking its fields: the
+    /// time must be finite and the last step positive and finite.
+    pub fn restored(time: f64, time_known: bool, last_step: f64) -> Result<Self, ModelError> {
+        if !time.is_finite() {
+            return Err(ModelError::InvalidState(format!(
+                "controller time {time} is not finite"
+            )));
+        }
+        if !(last_step.is_finite() && last_step > 0.0) {
+            return Err(ModelError::InvalidState(format!(
+                "controller last_step {last_step} is not positive and finite"
+            )));
+        }
+        Ok(ControllerClock {
+            time,
+            time_known,
+            last_step,
+            evaluated: false,
+        })
+    }
+
     /// The outputs for the values set so far (`initialize`, `calculate_outputs`): nothing
     /// is committed; after an error the model counts as not evaluated.
     pub fn evaluate<M: LazyController>(

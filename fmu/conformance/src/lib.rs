@@ -70,6 +70,30 @@ macro_rules! layer_conformance_tests {
     };
 }
 
+/// The FMU-state checks of an FMU crate's `tests/c_api.rs` (with the same `library()`
+/// and `guid()` as [`layer_conformance_tests!`]): `fmi2GetFMUstate`/`fmi2SetFMUstate` and
+/// serialization continue bit for bit after `$inputs` (a slice of (value reference,
+/// value)) and 30 steps, reading `$outputs`; each of the 14 corrupted serialized states
+/// is refused by name and changes nothing.
+#[macro_export]
+macro_rules! state_conformance_tests {
+    ($inputs:expr, $outputs:expr) => {
+        #[test]
+        fn fmu_state_rollback_and_serialization_continue_identically() {
+            $crate::check_fmu_state_rollback(&library(), guid(), &$inputs, &$outputs).unwrap();
+        }
+
+        #[test]
+        fn corrupt_serialized_states_are_refused_by_name_and_change_nothing() {
+            let run =
+                $crate::check_corrupted_serialized_states(&library(), guid(), &$inputs, &$outputs)
+                    .unwrap();
+            assert!(run.contains(&"a model array one short"), "{run:?}");
+            assert_eq!(run.len(), 14, "{run:?}");
+        }
+    };
+}
+
 /// One message received by the test logger.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LogRecord {

@@ -252,23 +252,10 @@ impl FmuModel for ControllerModel {
 
     /// Continues from `state`; the next evaluation starts from its committed state.
     fn restore_state(&mut self, state: ControllerModelState) -> Result<(), ModelError> {
-        if !state.time.is_finite() {
-            return Err(ModelError::InvalidState(format!(
-                "controller time {} is not finite",
-                state.time
-            )));
-        }
-        if !(state.last_step.is_finite() && state.last_step > 0.0) {
-            return Err(ModelError::InvalidState(format!(
-                "controller last_step {} is not positive and finite",
-                state.last_step
-            )));
-        }
+        let clock = ControllerClock::restored(state.time, state.time_known, state.last_step)?;
         *self = ControllerModel::new();
         self.committed = state.controller;
-        self.clock.time = state.time;
-        self.clock.time_known = state.time_known;
-        self.clock.last_step = state.last_step;
+        self.clock = clock;
         Ok(())
     }
 }

@@ -30,6 +30,7 @@ fn outputs() -> Vec<u32> {
 }
 
 fmu_conformance::layer_conformance_tests!();
+fmu_conformance::state_conformance_tests!(home_inputs(0.05, 0.1), outputs());
 
 #[test]
 fn non_finite_inputs_are_rejected_with_a_log_line_and_finite_torques() {
@@ -240,25 +241,6 @@ fn serialized_state_continues_bit_for_bit_in_another_instance() {
             assert_eq!(row[sigma] < threshold, damped, "σ_min {}", row[sigma]);
         }
     }
-}
-
-#[test]
-fn fmu_state_rollback_passes_the_layer_conformance_check() {
-    conformance::check_fmu_state_rollback(&library(), guid(), &home_inputs(0.05, 0.1), &outputs())
-        .unwrap();
-}
-
-#[test]
-fn corrupt_serialized_states_are_refused_by_name_and_change_nothing() {
-    let run = conformance::check_corrupted_serialized_states(
-        &library(),
-        guid(),
-        &home_inputs(0.05, 0.1),
-        &outputs(),
-    )
-    .unwrap();
-    assert!(run.contains(&"a model array one short"), "{run:?}");
-    assert_eq!(run.len(), 14, "{run:?}");
 }
 
 #[test]

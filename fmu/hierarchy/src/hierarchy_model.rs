@@ -342,27 +342,14 @@ impl FmuModel for HierarchyModel {
     }
 
     fn restore_state(&mut self, state: HierarchyModelState) -> Result<(), ModelError> {
-        if !state.time.is_finite() {
-            return Err(ModelError::InvalidState(format!(
-                "controller time {} is not finite",
-                state.time
-            )));
-        }
-        if !(state.last_step.is_finite() && state.last_step > 0.0) {
-            return Err(ModelError::InvalidState(format!(
-                "controller last_step {} is not positive and finite",
-                state.last_step
-            )));
-        }
+        let clock = ControllerClock::restored(state.time, state.time_known, state.last_step)?;
         let mut fresh = HierarchyModel::new();
         fresh
             .controller
             .restore(&state.controller)
             .map_err(|e| ModelError::InvalidState(e.to_string()))?;
         fresh.committed = state.controller;
-        fresh.clock.time = state.time;
-        fresh.clock.time_known = state.time_known;
-        fresh.clock.last_step = state.last_step;
+        fresh.clock = clock;
         *self = fresh;
         Ok(())
     }

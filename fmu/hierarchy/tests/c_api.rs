@@ -60,6 +60,7 @@ fn outputs() -> Vec<u32> {
 }
 
 fmu_conformance::layer_conformance_tests!();
+fmu_conformance::state_conformance_tests!(home_inputs(0.05, 0.1), outputs());
 
 #[test]
 fn non_finite_inputs_are_rejected_with_a_log_line_and_finite_torques() {
@@ -92,24 +93,6 @@ fn reset_reproduces_the_first_run_and_restores_start_values() {
         &outputs(),
     )
     .unwrap();
-}
-
-#[test]
-fn fmu_state_rollback_passes_the_layer_conformance_check() {
-    conformance::check_fmu_state_rollback(&library(), guid(), &home_inputs(0.05, 0.1), &outputs())
-        .unwrap();
-}
-
-#[test]
-fn corrupt_serialized_states_are_refused_by_name_and_change_nothing() {
-    let run = conformance::check_corrupted_serialized_states(
-        &library(),
-        guid(),
-        &home_inputs(0.05, 0.1),
-        &outputs(),
-    )
-    .unwrap();
-    assert_eq!(run.len(), 14, "{run:?}");
 }
 
 #[test]

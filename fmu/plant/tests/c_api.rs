@@ -39,6 +39,7 @@ fn table() -> &'static fmu::VariableTable {
 }
 
 fmu_conformance::layer_conformance_tests!();
+fmu_conformance::state_conformance_tests!(torques(0.5), outputs());
 
 #[test]
 fn non_finite_inputs_are_rejected() {
@@ -64,23 +65,6 @@ fn reset_reproduces_the_first_run() {
         .expect("friction[1]");
     conformance::check_reset_rerun(&library(), guid(), &[(vr, 0.7)], &torques(0.5), &outputs())
         .unwrap();
-}
-
-#[test]
-fn corrupt_serialized_states_are_refused_by_name_and_change_nothing() {
-    let run = conformance::check_corrupted_serialized_states(
-        &library(),
-        guid(),
-        &torques(0.5),
-        &outputs(),
-    )
-    .unwrap();
-    assert_eq!(run.len(), 14, "{run:?}");
-}
-
-#[test]
-fn fmu_state_rollback_and_serialization_continue_identically() {
-    conformance::check_fmu_state_rollback(&library(), guid(), &torques(0.5), &outputs()).unwrap();
 }
 
 #[test]
