@@ -193,6 +193,37 @@ PYTHON_MODULE_TERMS = (("p", "pos"), ("R", "rot"), ("J", "J"), ("J̇q̇", "jdqd"
 PYTHON_MODULE_MODELS = (("panda_tcp", "python module vs pinocchio"), ("ur5", "python module vs pinocchio"),
                         ("arm7", "python module vs pinocchio"), ("tiago_tree", "python module vs pinocchio (tree)"))
 
+MIL_PHYSICS = "mil payload and stiffness"
+# docs/campaigns.md "Tests": one row per campaign test; the figures are those test_mil_physics.py records.
+CAMPAIGN_TESTS_ROWS = (
+    (('`tests/test_mil_campaign_file.py`',),
+     ('26 malformed campaign files (unknown key, wrong type, NaN, negative mass, empty sweep, unknown frame'
+      ' and metric, duplicate sweep variable, unreachable scheduler, missing FMU, TOML syntax, …): one '
+      'message naming the key and the line, exit code 2, nothing written; the sweep expansion is seeded, '
+      'deterministic and respects each distribution',)),
+    (('`tests/test_mil_native.py`',),
+     ('native loop = FMPy master to 1e-12 (toy closed loop; arm7 with external inputs, payload and '
+      "friction; arm7 internal circle); FMU errors come back with the FMU's message",)),
+    (('`tests/test_mil_dask.py`',),
+     ('real `dask scheduler` + two `dask worker` processes; a 40-run campaign with one worker SIGKILLed '
+      'mid-run: every result once, identical to a one-worker run, each surviving worker having loaded each '
+      'FMU once; the CLI on that scheduler; Ctrl-C (exit 130) then `--resume` recomputes none of the '
+      'finished runs (counted)',)),
+    (('`tests/test_mil_scenarios.py`',),
+     ('minimum-jerk ends at home + offset and settles; circle and figure-eight start at the home tip with '
+      'the right extent and are tracked to < 1 mm; a CSV line is fed as given (position and velocity); a '
+      "run the FMU rejects is a failed run with the FMU's message; a campaign from a URDF builds its FMUs",)),
+    (("`tests/test_mil_physics.py`",),
+     ("an unmodelled 1 kg payload raises the RMS error (arm7, regulation, K_P 400) from ",
+      fig(MIL_PHYSICS, "arm7", "rms_pos_without_m", floor=POSITION_FLOOR_M, kp=400.0), " m to ",
+      fig(MIL_PHYSICS, "arm7", "rms_pos_payload_m", 3, scale=1e3, kp=400.0), " mm; ×4 K_P cuts it to ",
+      fig(MIL_PHYSICS, "arm7", "rms_pos_payload_m", 3, scale=1e3, kp=1600.0), " mm, ",
+      fig(MIL_PHYSICS, "arm7", "rms_ratio", 3, kp=1600.0), " of that (about a quarter: e = Λ̂⁻¹F / K_P)")),
+    (('`tests/test_mil_report.py`',),
+     ('the report in headless Chromium: verdict, table, plots drawn (pixels checked in the screenshot), no '
+      'console message; the console capture itself catches a `console.error`',)),
+)
+
 TABLES = (
     Table(
         "pinocchio-agreement", "validation.md", ("tests/test_pinocchio_agreement.py",),
@@ -267,6 +298,8 @@ TABLES = (
         tuple(((model,), *((fig(scenario, model, "worst_scaled_error", floor=SCALED_ERROR_FLOOR, term=term),)
                            for _, term in PYTHON_MODULE_TERMS))
               for model, scenario in PYTHON_MODULE_MODELS)),
+    Table("campaign-tests", "campaigns.md", ("tests/test_mil_physics.py",), ("test", "what it shows"),
+          CAMPAIGN_TESTS_ROWS),
 )
 TABLES_BY_ID = {table.id: table for table in TABLES}
 
