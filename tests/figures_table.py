@@ -224,6 +224,19 @@ CAMPAIGN_TESTS_ROWS = (
       'console message; the console capture itself catches a `console.error`',)),
 )
 
+TOOLCHAIN_PROGRAMS = ("C arm7 static + ur5 shared", "C arm7 shared + ur5 static", "C arm7 static + ur5 static",
+                      "C++ (g++) arm7 shared + ur5 static", "C++ (clang++) arm7 shared + ur5 static",
+                      "C99 source arm7 + ur5")
+TOOLCHAIN_GRAVITY_PROGRAMS = ("CMake consumer (arm7_model::arm7_model)", "pkg-config consumer")
+C99_ROBOTS = ("arm7", "panda_link8", "ur5", "chain12")
+C99_COMPILERS = ("gcc", "clang")
+
+TREE_QUANTITIES = (("p", "position"), ("R", "rotation"), ("J", "jacobian"), ("J̇q̇", "jacobian_dot_qdot"),
+                   ("p (frame 0)", "position (frame 0)"), ("J̇ (frame 0)", "jacobian_derivative (frame 0)"),
+                   ("M", "mass_matrix"), ("c", "coriolis"), ("g", "gravity"), ("ID", "inverse_dynamics"),
+                   ("FD (norm-wise)", "forward_dynamics (norm-wise)"))
+TREE_ROBOTS = ("baxter_tree", "icub_tree", "talos_tree", "tiago_tree", "allegro_tree", "spatial_tree")
+
 TABLES = (
     Table(
         "pinocchio-agreement", "validation.md", ("tests/test_pinocchio_agreement.py",),
@@ -298,6 +311,33 @@ TABLES = (
         tuple(((model,), *((fig(scenario, model, "worst_scaled_error", floor=SCALED_ERROR_FLOOR, term=term),)
                            for _, term in PYTHON_MODULE_TERMS))
               for model, scenario in PYTHON_MODULE_MODELS)),
+    Table(
+        "c-toolchains", "validation.md", ("tests/test_c_toolchains.py",),
+        ("program", "arm7", "UR5"),
+        (*(((program,), (fig("toolchains", program, "worst_scaled_error_arm7", floor=SCALED_ERROR_FLOOR),),
+            (fig("toolchains", program, "worst_scaled_error_ur5", floor=SCALED_ERROR_FLOOR),))
+           for program in TOOLCHAIN_PROGRAMS),
+         *(((f"{program}, g(q) only",), (fig("toolchains", program, "worst_scaled_error", floor=SCALED_ERROR_FLOOR),),
+            ("—",))
+           for program in TOOLCHAIN_GRAVITY_PROGRAMS))),
+    Table(
+        "c99-source", "validation.md", ("tests/test_c_toolchains.py",),
+        ("robot", "C99 = Rust: fraction of outputs bit-identical (gcc / clang)",
+         "C99 vs Rust: worst relative difference (gcc / clang)", "C99 vs Pinocchio: worst scaled error (gcc / clang)"),
+        tuple(((robot,),
+               joined(*(fig("C99 vs Rust", robot, "bit_identical_fraction", 3, compiler=c) for c in C99_COMPILERS)),
+               joined(*(fig("C99 vs Rust", robot, "worst_relative_difference", floor=SCALED_ERROR_FLOOR, compiler=c)
+                        for c in C99_COMPILERS)),
+               joined(*(fig("C99 vs Pinocchio", robot, "worst_scaled_error", floor=SCALED_ERROR_FLOOR, compiler=c)
+                        for c in C99_COMPILERS)))
+              for robot in C99_ROBOTS)),
+    Table(
+        "pinocchio-tree-agreement", "codegen.md", ("tests/test_pinocchio_tree_agreement.py",),
+        ("tree", *(symbol for symbol, _ in TREE_QUANTITIES)),
+        tuple(((tree,), *((fig("pinocchio tree agreement", tree, "worst_scaled_error", floor=SCALED_ERROR_FLOOR,
+                              quantity=quantity),)
+                          for _, quantity in TREE_QUANTITIES))
+              for tree in TREE_ROBOTS)),
     Table("campaign-tests", "campaigns.md", ("tests/test_mil_physics.py",), ("test", "what it shows"),
           CAMPAIGN_TESTS_ROWS),
 )
@@ -480,6 +520,15 @@ def documented(scenario: str, robot: str, field: str, **keys) -> float:
     if figure.key() not in values:
         raise KeyError(f"no generated docs table shows {figure.describe()} (tests/figures_table.py TABLES)")
     return values[figure.key()]
+
+
+def assert_within_documented(measured: float, scenario: str, robot: str, field: str, *,
+                             factor: float = TOLERANCE_FACTOR, floor: float = 0.0, **keys) -> None:
+    """Asserts measured ≤ factor × the value docs/ shows for the figure (values at most `floor`,
+    round-off, always pass): a test's hold on its own documented figure."""
+    shown = documented(scenario, robot, field, **keys)
+    assert measured <= max(factor * shown, floor), (
+        f"{scenario} / {robot}: {field} {measured:.3g} is more than {factor:g}× the documented {shown:.3g}")
 
 
 # --- check and write ------------------------------------------------------------------

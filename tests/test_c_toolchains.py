@@ -41,6 +41,8 @@ from generated_model import (
 from pinocchio_oracle import PinocchioChain
 from repo_paths import GENERATED_CRATES_DIR, GENERATED_TARGET_DIR, REPO_ROOT
 from robot_catalog import CHAINS
+import figures_table
+from figures_table import SCALED_ERROR_FLOOR
 from tracking_metrics import report
 
 RTOL, ATOL = 1e-9, 1e-10
@@ -52,10 +54,17 @@ CASES = {case.name: case for case in CHAINS}
 C99_ROBOTS = ["arm7", "panda_link8", "ur5", "chain12"]
 C99_STATES = 1000
 PINOCCHIO_STATES = 100
-# Worst scaled errors against Pinocchio quoted in docs/validation.md; asserted within 10×.
-DOCUMENTED_WORST = {"arm7": 1.5e-13, "panda_link8": 9.1e-14, "ur5": 9.3e-10, "chain12": 1.6e-13}
+# Every worst scaled error against Pinocchio is recorded and asserted within this factor of
+# its cell of the generated tables c-toolchains and c99-source of docs/validation.md
+# (tests/figures_table.py), read from the docs themselves.
+DOCUMENTED_FACTOR = 10.0
 FUNCTIONS = ["forward_kinematics", "jacobian", "jacobian_derivative", "jacobian_dot_qdot",
              "mass_matrix", "coriolis", "gravity", "terms"]
+
+
+def assert_within_documented(measured: float, scenario: str, robot_name: str, field: str, **keys) -> None:
+    figures_table.assert_within_documented(measured, scenario, robot_name, field, factor=DOCUMENTED_FACTOR,
+                                           floor=SCALED_ERROR_FLOOR, **keys)
 
 
 def run(command: list[str], **kwargs) -> subprocess.CompletedProcess:
@@ -126,9 +135,10 @@ def two_robot_program(executable: Path, label: str) -> None:
     values = [np.array([float(x) for x in line.split()]) for line in output]
     worst_arm7 = check_terms_against_pinocchio(arm7, arm7_states, values[0::2], f"{label} arm7")
     worst_ur5 = check_terms_against_pinocchio(ur5, ur5_states, values[1::2], f"{label} ur5")
-    assert worst_arm7 <= 10 * DOCUMENTED_WORST["arm7"] and worst_ur5 <= 10 * DOCUMENTED_WORST["ur5"]
     report("toolchains", label, worst_scaled_error_arm7=worst_arm7, worst_scaled_error_ur5=worst_ur5,
            states=len(lines))
+    assert_within_documented(worst_arm7, "toolchains", label, "worst_scaled_error_arm7")
+    assert_within_documented(worst_ur5, "toolchains", label, "worst_scaled_error_ur5")
 
 
 def include_flags() -> list[str]:
@@ -185,6 +195,7 @@ def arm7_gravity_program_agrees(executable: Path, label: str) -> None:
         np.testing.assert_allclose(ours, expected, rtol=RTOL, atol=ATOL, err_msg=label)
         worst = max(worst, worst_scaled_error(ours, expected))
     report("toolchains", label, worst_scaled_error=worst)
+    assert_within_documented(worst, "toolchains", label, "worst_scaled_error")
 
 
 def test_cmake_consumer_finds_the_package():
@@ -303,7 +314,7 @@ def test_c99_source_equals_the_rust_code(c99):
                 total += ours.size
         report("C99 vs Rust", c99.robot.name, compiler=compiler, worst_relative_difference=worst,
                bit_identical_fraction=identical / total, states=len(states))
-        # docs/ says bit for bit (x86-64: same libm, no FMA contraction).
+        # docs/validation.md (table c99-source) says bit for bit (x86-64: same libm, no FMA contraction).
         assert identical == total, f"{compiler}: {total - identical} of {total} outputs differ in the last bits"
 
 
@@ -316,7 +327,7 @@ def test_c99_source_agrees_with_pinocchio(c99):
             np.testing.assert_allclose(model.jacobian_derivative(q, dq), c99.robot.oracle.terms(q, dq).jacobian_derivative,
                                        rtol=RTOL, atol=ATOL)
         report("C99 vs Pinocchio", c99.robot.name, compiler=compiler, worst_scaled_error=worst, states=len(states))
-        assert worst <= 10 * DOCUMENTED_WORST[c99.robot.name]
+        assert_within_documented(worst, "C99 vs Pinocchio", c99.robot.name, "worst_scaled_error", compiler=compiler)
 
 
 def test_c99_source_refuses_null_pointers(c99):

@@ -22,6 +22,8 @@ import zlib
 import numpy as np
 import pytest
 
+import figures_table
+from figures_table import SCALED_ERROR_FLOOR
 from generated_model import GeneratedModel, build_crate, generate_crate, joint_names_of_crate
 from pinocchio_oracle import PinocchioTree
 from robot_catalog import TREES
@@ -29,17 +31,15 @@ from tracking_metrics import report
 
 STATES = 100
 RTOL, ATOL = 1e-9, 1e-10
-# Worst figures docs/codegen.md quotes for the trees (every robot, 100 states, default
-# snapping): forward dynamics vs aba 5.0e-11 (iCub; TIAGo 1.6e-11: cond(M) ~ 5e6), every
-# other term 3.5e-13 (TIAGo's c). Each is asserted within 10× of its documented value.
-DOCUMENTED_WORST = {"forward_dynamics (norm-wise)": 5.0e-11}
-DOCUMENTED_WORST_OTHER_TERMS = 3.5e-13
+# Each worst scaled error is recorded and asserted within 10× of its cell of the generated
+# table pinocchio-tree-agreement of docs/codegen.md (tests/figures_table.py), read from the
+# docs themselves.
+DOCUMENTED_FACTOR = 10.0
 
 
-def assert_within_documented(quantity: str, value: float) -> None:
-    documented = DOCUMENTED_WORST.get(quantity, DOCUMENTED_WORST_OTHER_TERMS)
-    assert value <= 10.0 * documented, (
-        f"{quantity}: worst scaled error {value:.2e} is more than 10× the documented {documented:.1e}")
+def assert_within_documented(tree: str, quantity: str, value: float) -> None:
+    figures_table.assert_within_documented(value, "pinocchio tree agreement", tree, "worst_scaled_error",
+                                           factor=DOCUMENTED_FACTOR, floor=SCALED_ERROR_FLOOR, quantity=quantity)
 
 
 class TreePair:
@@ -98,7 +98,7 @@ def test_every_frame_agrees_with_pinocchio(tree):
         report("pinocchio tree agreement", tree.name, quantity=quantity, worst_scaled_error=value,
                states=len(tree.states))
     for quantity, value in worst.items():
-        assert_within_documented(quantity, value)
+        assert_within_documented(tree.name, quantity, value)
 
 
 def test_dynamics_agree_with_pinocchio(tree):
@@ -123,7 +123,7 @@ def test_dynamics_agree_with_pinocchio(tree):
         report("pinocchio tree agreement", tree.name, quantity=quantity, worst_scaled_error=value,
                states=len(tree.states))
     for quantity, value in worst.items():
-        assert_within_documented(quantity, value)
+        assert_within_documented(tree.name, quantity, value)
 
 
 def test_mass_matrix_has_structural_zeros_between_branches(tree):
