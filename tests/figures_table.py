@@ -147,7 +147,9 @@ def parse_number(text: str) -> float:
 # --- the tables -----------------------------------------------------------------------
 
 PINOCCHIO_QUANTITIES = (("p", "position"), ("R", "rotation"), ("J", "jacobian"), ("J̇", "jacobian_derivative"),
-                        ("J̇q̇", "jacobian_dot_qdot"), ("M", "mass_matrix"), ("c", "coriolis"), ("g", "gravity"))
+                        ("J̇q̇", "jacobian_dot_qdot"), ("M", "mass_matrix"), ("c", "coriolis"), ("g", "gravity"),
+                        ("ID", "inverse_dynamics"), ("FD (norm-wise)", "forward_dynamics (norm-wise)"),
+                        ("FD residual", "forward_dynamics residual"))
 PINOCCHIO_CHAINS = (("panda_link8", 7), ("panda_tcp", 7), ("ur5", 6), ("ur10", 6), ("kinova", 6), ("two_link", 2),
                     ("planar_4dof", 4), ("arm7", 7), ("chain12", 12))
 

@@ -4,8 +4,8 @@ For every chain of robot_catalog.CHAINS: generate the crate with the `codegen` C
 build it, and compare FK (p, R), J, J̇, J̇q̇, M, c, g and the fused `<name>_terms` on
 100 random states (q within the finite joint limits or ±π, q̇ ∈ [−2, 2]), elementwise
 |ours − pinocchio| ≤ 1e-10 + 1e-9·|pinocchio|. Joints are matched by name. Every chain
-must also sit ≥ 1000× inside that bound (worst scaled error ≤ 1e-12, within 10× of the
-worst figure docs/validation.md §1 reports, 1.5e-13): a model that is
+must also sit ≥ 1000× inside that bound (worst scaled error ≤ 1e-12) and within 10× of
+its own cell of the generated table of docs/validation.md §1: a model that is
 merely "within tolerance" hides a modelling change such as over-eager constant snapping
 (UR5's gravity was only 1.3× inside with the former 1e-9 snapping tolerance).
 """
@@ -17,6 +17,7 @@ import zlib
 import numpy as np
 import pytest
 
+from figures_table import SCALED_ERROR_FLOOR, assert_within_documented
 from generated_model import GeneratedModel, build_crate, generate_crate, joint_names_of_crate
 from pinocchio_oracle import PinocchioChain
 from robot_catalog import CHAINS
@@ -83,6 +84,13 @@ def test_function_agrees_with_pinocchio(pair, quantity):
         worst = max(worst, worst_relative_error(ours, reference))
     report("pinocchio agreement", pair.name, quantity=quantity, worst_scaled_error=worst, states=len(pair.states))
     assert worst <= RTOL / MARGIN, f"{quantity}: worst scaled error {worst:.2e} is not {MARGIN:g}× inside {RTOL:g}"
+    assert_documented(pair.name, quantity, worst)
+
+
+def assert_documented(chain: str, quantity: str, value: float) -> None:
+    """Within 10× of the chain's cell of the generated table pinocchio-agreement (docs/validation.md §1)."""
+    assert_within_documented(value, "pinocchio agreement", chain, "worst_scaled_error", floor=SCALED_ERROR_FLOOR,
+                             quantity=quantity)
 
 
 def test_fused_terms_agree_with_pinocchio(pair):
@@ -109,7 +117,7 @@ def test_inverse_and_forward_dynamics_agree_with_rnea_and_aba(pair):
     wrists), and by its residual in Pinocchio's equation of motion,
     max|rnea(q, q̇, FD(τ)) − τ| ≤ 1e-9·max(1, max|τ|). Since constants are snapped only
     within 1e-13 (the default), the generated robot is Pinocchio's robot and the direct
-    comparison holds: worst 1.3e-13 (Kinova), docs/codegen.md."""
+    comparison holds: each figure is in the generated table of docs/validation.md §1."""
     rng = np.random.default_rng(zlib.crc32(pair.name.encode()) + 1)
     worst = {"inverse_dynamics": 0.0, "forward_dynamics (norm-wise)": 0.0}
     for q, dq in pair.states:
@@ -132,3 +140,4 @@ def test_inverse_and_forward_dynamics_agree_with_rnea_and_aba(pair):
     for quantity, value in worst.items():
         # As for the kinematic terms: ≥ MARGIN inside the tolerance (docs/codegen.md: ≤ 1.3e-13).
         assert value <= RTOL / MARGIN, f"{quantity}: worst scaled error {value:.2e} is not {MARGIN:g}× inside {RTOL:g}"
+        assert_documented(pair.name, quantity, value)
