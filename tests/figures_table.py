@@ -77,6 +77,8 @@ SCALED_ERROR_FLOOR = 1e-15  # ≈ 4.5 ε of a relative error
 POSITION_FLOOR_UM = 1e-6  # 1 pm
 ORIENTATION_FLOOR_RAD = 1e-12
 POSITION_FLOOR_M = 1e-12
+# Baxter's right arm is decoupled from the task: its drift is pure round-off.
+BRANCH_DRIFT_FLOOR_RAD = 1e-17
 
 
 # A table cell: a tuple of parts, each literal text (str) or a Figure, rendered in order.
@@ -239,6 +241,10 @@ TREE_QUANTITIES = (("p", "position"), ("R", "rotation"), ("J", "jacobian"), ("J�
                    ("FD (norm-wise)", "forward_dynamics (norm-wise)"))
 TREE_ROBOTS = ("baxter_tree", "icub_tree", "talos_tree", "tiago_tree", "allegro_tree", "spatial_tree")
 
+INDEPENDENT_PLANT = "controller FMU on a Pinocchio ABA plant, circle"
+INDEPENDENT_TORQUE = "full OSID torque vs independent Pinocchio implementation"
+LIBCOSIM_ROBOTS = ("arm7", "panda")
+
 TABLES = (
     Table(
         "pinocchio-agreement", "validation.md", ("tests/test_pinocchio_agreement.py",),
@@ -269,7 +275,8 @@ TABLES = (
          tracking_row("regulation, Cartesian PD + g, error in [3.5, 4] s", ("arm7", "panda", "ur5"), "regulation",
                       law=PD))),
     Table(
-        "cosim-other-scenarios", "validation.md", ("tests/test_cosim_scenarios.py", "tests/test_reference_osid.py"),
+        "cosim-other-scenarios", "validation.md",
+        ("tests/test_cosim_scenarios.py", "tests/test_cosim_tree_single_task.py", "tests/test_reference_osid.py"),
         ("scenario", "robot", "figures"),
         (nullspace_row("nullspace posture change (`q_null[1]` +0.5 rad)", "arm7"),
          nullspace_row("nullspace posture change (`q_null[1]` +0.5 rad)", "panda"),
@@ -279,6 +286,10 @@ TABLES = (
           ("RMS offset ", fig("gain change", "arm7", "offset_before_um", 3, scale=1e-3), " mm → ",
            fig("gain change", "arm7", "offset_after_um", 3, scale=1e-3), " mm (ratio ",
            fig("gain change", "arm7", "ratio", 3), "; 1/4 expected from e = a/K_P)")),
+         (("right arm while the left gripper tracks the circle (single-task FMU on the whole tree)",), ("baxter",),
+          ("max joint drift from its start ",
+           fig("circle", "baxter", "right_arm_drift_rad", floor=BRANCH_DRIFT_FLOOR_RAD),
+           " rad (another branch: M block diagonal between the arms)")),
          (("Python reference OSID on a Pinocchio plant (`test_reference_osid.py`)",), (" / ".join(REFERENCE_ROBOTS),),
           ("circle RMS ", *joined(*(fig("reference OSID circle", r, "rms_pos_um", 3) for r in REFERENCE_ROBOTS)),
            " µm, figure-eight ",
@@ -340,6 +351,29 @@ TABLES = (
                               quantity=quantity),)
                           for _, quantity in TREE_QUANTITIES))
               for tree in TREE_ROBOTS)),
+    Table(
+        "independent-plant", "validation.md", ("tests/test_independent_plant.py",),
+        ("robot", "circle RMS / max, FMU on a Pinocchio plant (µm)", "same loop, plain Python law: RMS (µm)",
+         "tip paths apart (m)", "full OSID torque vs independent implementation (relative)"),
+        tuple(((robot,),
+               (fig(INDEPENDENT_PLANT, robot, "rms_pos_um", 3), " / ", fig(INDEPENDENT_PLANT, robot, "max_pos_um", 3)),
+               (fig(INDEPENDENT_PLANT, robot, "plain_law_rms_pos_um", 3),),
+               (fig(INDEPENDENT_PLANT, robot, "max_path_difference_m", floor=POSITION_FLOOR_M),),
+               (fig(INDEPENDENT_TORQUE, robot, "worst_relative", floor=SCALED_ERROR_FLOOR),))
+              for robot in ("arm7", "ur5"))),
+    Table(
+        "libcosim", "validation.md", ("tests/test_libcosim.py",),
+        ("robot", "libcosim vs FMPy (same Jacobi scheme): worst relative, every output", "τ", "q",
+         "Gauss–Seidel vs libcosim: q difference (relative)", "RMS position error over [0.5, 1] s: libcosim / "
+         "Gauss–Seidel (mm)"),
+        tuple(((robot,),
+               (fig("libcosim vs fmpy", robot, "worst_all outputs", floor=SCALED_ERROR_FLOOR),),
+               (fig("libcosim vs fmpy", robot, "worst_tau", floor=SCALED_ERROR_FLOOR),),
+               (fig("libcosim vs fmpy", robot, "worst_q", floor=SCALED_ERROR_FLOOR),),
+               (fig("libcosim vs gauss-seidel", robot, "q_difference"),),
+               (fig("libcosim vs gauss-seidel", robot, "rms_err_pos_libcosim", 3, scale=1e3), " / ",
+                fig("libcosim vs gauss-seidel", robot, "rms_err_pos_gauss_seidel", 3, scale=1e3)))
+              for robot in LIBCOSIM_ROBOTS)),
     Table("campaign-tests", "campaigns.md", ("tests/test_mil_physics.py",), ("test", "what it shows"),
           CAMPAIGN_TESTS_ROWS),
 )

@@ -16,7 +16,7 @@ import re
 import numpy as np
 from fmpy import read_model_description
 
-from figures_table import documented
+from figures_table import assert_within_documented, documented
 from test_cosim_scenarios import DOCUMENTED_FACTOR
 from scenarios import ScenarioRobot, assert_finite, periodic_path, run_tracking
 from tracking_metrics import figures_dict, report, tracking_figures
@@ -24,9 +24,9 @@ from tracking_metrics import figures_dict, report, tracking_figures
 # The arms bent in front of the body, as tests/test_cosim_hierarchy.py (at s1 = 0.3 the
 # shoulders hold 28 of their 50 N·m against gravity).
 HOME = {"left_s1": 0.3, "left_e1": 1.6, "left_w1": 0.5, "right_s1": 0.3, "right_e1": 1.6, "right_w1": 0.5}
-# docs/validation.md §4: the right arm's largest deviation from its start, 2.9e-18 rad
-# (round-off), asserted within 10×.
-RIGHT_ARM_DRIFT_BOUND = 2.9e-17
+# The right arm's largest deviation from its start (round-off) is asserted within 10× of the
+# `baxter` row of the generated table cosim-other-scenarios of docs/validation.md §4.
+RIGHT_ARM_DRIFT_FACTOR = 10.0
 
 
 def baxter() -> tuple[ScenarioRobot, list[str]]:
@@ -65,4 +65,4 @@ def test_left_gripper_tracks_a_circle_on_the_whole_tree():
     assert len(right) == 7
     drift = np.max(np.abs(q[:, right] - np.asarray(robot.home)[right]))
     report("circle", "baxter", right_arm_drift_rad=float(drift))
-    assert drift <= RIGHT_ARM_DRIFT_BOUND, drift
+    assert_within_documented(float(drift), "circle", "baxter", "right_arm_drift_rad", factor=RIGHT_ARM_DRIFT_FACTOR)

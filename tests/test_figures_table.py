@@ -118,10 +118,12 @@ def test_a_row_typed_into_a_generated_table_fails_the_check(copy):
 def test_a_table_without_its_markers_fails_the_check(copy):
     docs, figures = copy
     page = docs / "validation.md"
-    page.write_text(page.read_text().replace("<!-- END GENERATED TABLE plant-effects-closed-loop -->\n", ""))
+    last = [table.id for table in TABLES if table.page == "validation.md"]
+    last.sort(key=lambda table_id: page.read_text().index(f"<!-- END GENERATED TABLE {table_id} -->"))
+    page.write_text(page.read_text().replace(f"<!-- END GENERATED TABLE {last[-1]} -->\n", ""))
     result = run_check(docs, figures)
     assert result.returncode != 0
-    assert "plant-effects-closed-loop has no END marker" in result.stderr, result.stderr
+    assert f"{last[-1]} has no END marker" in result.stderr, result.stderr
 
 
 @pytest.mark.parametrize(("value", "digits", "text"), [

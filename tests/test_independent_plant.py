@@ -25,6 +25,7 @@ from references import TaskReference
 from repo_paths import MODELS_DIR, example_robot_data_dir, fmu_path
 from rotations import quaternion_from_axis_angle, quaternion_multiply
 from scenarios import PANDA_READY, ROBOTS, periodic_path_at
+from figures_table import POSITION_FLOOR_M, SCALED_ERROR_FLOOR, assert_within_documented
 from tracking_metrics import report
 
 CHAINS = {
@@ -136,6 +137,12 @@ def test_controller_fmu_tracks_a_circle_on_a_pinocchio_plant(robot_name):
     # "The FMUs reproduce a plain implementation of the law" (docs/validation.md §4), asserted.
     assert abs(rms - plain_rms) <= 0.01 * plain_rms
     assert apart <= MAX_PATH_DIFFERENCE
+    # Each figure within 10× of its cell of the generated table independent-plant (docs/validation.md §8).
+    scenario = "controller FMU on a Pinocchio ABA plant, circle"
+    assert_within_documented(rms * 1e6, scenario, robot_name, "rms_pos_um")
+    assert_within_documented(float(position_error.max() * 1e6), scenario, robot_name, "max_pos_um")
+    assert_within_documented(plain_rms * 1e6, scenario, robot_name, "plain_law_rms_pos_um")
+    assert_within_documented(apart, scenario, robot_name, "max_path_difference_m", floor=POSITION_FLOOR_M)
 
 
 def random_reference(rng: np.random.Generator, position: np.ndarray, quaternion: np.ndarray) -> TaskReference:
@@ -190,6 +197,8 @@ def test_full_osid_torque_equals_an_independent_implementation(robot_name):
     report("full OSID torque vs independent Pinocchio implementation", robot_name, states=50,
            worst_relative=worst, median_tau_norm=float(np.median(sizes)))
     assert worst <= 1e-9
+    assert_within_documented(worst, "full OSID torque vs independent Pinocchio implementation", robot_name,
+                             "worst_relative", floor=SCALED_ERROR_FLOOR)
 
 
 def pose_of(oracle: PinocchioChain, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

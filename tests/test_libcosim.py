@@ -25,6 +25,7 @@ import pytest
 from mil.cosim import CoSimulation
 from libcosim_master import run_fmpy_jacobi, run_libcosim, worst_relative_difference
 from repo_paths import fmu_path
+from figures_table import SCALED_ERROR_FLOOR, assert_within_documented
 from tracking_metrics import report
 
 STOP_TIME, STEP = 1.0, 1e-3
@@ -67,6 +68,9 @@ def test_libcosim_closed_loop_equals_fmpy(loops):
     q = libcosim.plant_vector("q", n)
     assert np.max(np.abs(q[-1] - q[0])) > 0.05
     report("libcosim vs fmpy", robot, steps=len(libcosim.time), **{f"worst_{k}": v for k, v in worst.items()})
+    # Within 10× of the generated table libcosim of docs/validation.md.
+    for label in ("all outputs", "tau", "q"):
+        assert_within_documented(worst[label], "libcosim vs fmpy", robot, f"worst_{label}", floor=SCALED_ERROR_FLOOR)
 
 
 def test_gauss_seidel_master_differs_but_tracks_alike(loops):
@@ -85,6 +89,8 @@ def test_gauss_seidel_master_differs_but_tracks_alike(loops):
     report("libcosim vs gauss-seidel", robot, q_difference=shift, rms_err_pos_libcosim=rms_libcosim,
            rms_err_pos_gauss_seidel=rms_gs)
     assert rms_libcosim <= 2.0 * rms_gs + 1e-5
+    for field, value in (("rms_err_pos_libcosim", rms_libcosim), ("rms_err_pos_gauss_seidel", rms_gs)):
+        assert_within_documented(value, "libcosim vs gauss-seidel", robot, field)
 
 
 def fmutool_check(path: Path) -> tuple[int, str]:
