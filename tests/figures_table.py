@@ -77,6 +77,8 @@ SCALED_ERROR_FLOOR = 1e-15  # ≈ 4.5 ε of a relative error
 POSITION_FLOOR_UM = 1e-6  # 1 pm
 ORIENTATION_FLOOR_RAD = 1e-12
 POSITION_FLOOR_M = 1e-12
+# One unit in the last place of 1.0: the urdf-model vs Pinocchio chain data agree to it.
+ULP_OF_ONE_FLOOR = 2.3e-16
 # Baxter's right arm is decoupled from the task: its drift is pure round-off.
 BRANCH_DRIFT_FLOOR_RAD = 1e-17
 
@@ -374,6 +376,26 @@ TABLES = (
                (fig("libcosim vs gauss-seidel", robot, "rms_err_pos_libcosim", 3, scale=1e3), " / ",
                 fig("libcosim vs gauss-seidel", robot, "rms_err_pos_gauss_seidel", 3, scale=1e3)))
               for robot in LIBCOSIM_ROBOTS)),
+    Table(
+        "fmu-interop", "validation.md", ("tests/test_fmu_interop.py",),
+        ("check (FMPy)", "arm7", "panda"),
+        (*(((f"plant alone (`simulate_fmu`, τ = 0, {label}) vs Pinocchio RK4: max abs Δq at 0.2 s (rad)",),
+            *((fig("plant alone vs pinocchio rk4", robot, "max_q_difference_rad", floor=1e-15, variant=variant),
+               " (fell ", fig("plant alone vs pinocchio rk4", robot, "fall_rad", 3, variant=variant), " rad)")
+              for robot in ("arm7", "panda")))
+           for variant, label in (("bare", "bare"), ("payload", "1 kg payload"), ("friction", "viscous friction"))),
+         (("controller alone (`simulate_fmu`) at home at rest: max abs(τ − g) (N·m)",),
+          *((fig("controller alone holds gravity", robot, "max_tau_minus_g_nm", floor=1e-15),)
+            for robot in ("arm7", "panda"))),
+         (("FMPy SSP master, minimum-jerk move: final position error (µm)",),
+          (fig("ssp minimum-jerk", "arm7", "final_error_m", scale=1e6, floor=POSITION_FLOOR_M), " after ",
+           fig("ssp minimum-jerk", "arm7", "move_m", 3, scale=1e3), " mm"), ("—",)))),
+    Table(
+        "urdf-chain-crosscheck", "validation.md", ("tests/test_urdf_chain_crosscheck.py",),
+        ("chain", "joints", "max abs difference (placements, axes, masses, COMs, inertias, tip frame)"),
+        tuple(((chain,), (str(dof),),
+               (fig("chain vs pinocchio reduced model", chain, "max_abs_difference", floor=ULP_OF_ONE_FLOOR),))
+              for chain, dof in PINOCCHIO_CHAINS)),
     Table("campaign-tests", "campaigns.md", ("tests/test_mil_physics.py",), ("test", "what it shows"),
           CAMPAIGN_TESTS_ROWS),
 )

@@ -9,6 +9,7 @@ from fmpy.validation import validate_fmu
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import Parameter, ParameterSet
 
+from figures_table import POSITION_FLOOR_M, assert_within_documented
 from mil.cosim import vector_names
 from pinocchio_oracle import PinocchioChain
 from repo_paths import MODELS_DIR, example_robot_data_dir, fmu_path
@@ -16,7 +17,11 @@ from rk4 import integrate_joint_dynamics
 from rotations import rotation_angle_between
 from scenarios import ROBOTS
 from ssp_system import write_ssp
+from tracking_metrics import report
 
+# Every figure recorded here is asserted within 10× of its cell of the generated table
+# fmu-interop of docs/validation.md §3 (tests/figures_table.py); below 1e-15 (rad, N·m) is round-off.
+ROUND_OFF = 1e-15
 ALL_FMUS = [(robot, role) for robot in ("arm7", "panda", "ur5") for role in ("controller", "plant")]
 # Pinocchio models of the plants (URDF, base, tip) for the free-fall cross-check.
 PLANT_MODELS = {
@@ -61,8 +66,13 @@ def test_plant_alone_with_simulate_fmu_falls_like_pinocchio(robot_name, variant)
     q_reference, _ = integrate_joint_dynamics(oracle, home, np.zeros(dof), duration, integrator_step, viscous)
     print(f"free fall {robot_name} ({variant}): |Δq| = {np.linalg.norm(q_reference - np.asarray(robot.home)):.3f} rad, "
           f"FMU vs Pinocchio max {np.max(np.abs(q_fmu - q_reference)):.2e} rad")
-    assert np.linalg.norm(q_reference - np.asarray(robot.home)) > 1e-2  # it really fell
+    fall, difference = float(np.linalg.norm(q_reference - home)), float(np.max(np.abs(q_fmu - q_reference)))
+    report("plant alone vs pinocchio rk4", robot_name, variant=variant, fall_rad=fall,
+           max_q_difference_rad=difference)
+    assert fall > 1e-2  # it really fell
     np.testing.assert_allclose(q_fmu, q_reference, atol=1e-8)
+    assert_within_documented(difference, "plant alone vs pinocchio rk4", robot_name, "max_q_difference_rad",
+                             floor=ROUND_OFF, variant=variant)
 
 
 @pytest.mark.parametrize("robot_name", ["arm7"])
@@ -86,8 +96,11 @@ def test_ssp_coupling_with_fmpy_master_reaches_the_goal(robot_name, tmp_path):
     print(f"SSP {robot_name}: final position error {final_error * 1e6:.3g} µm after moving {np.linalg.norm(goal - position) * 1e3:.1f} mm")
     assert np.all(np.isfinite(p))
     assert np.linalg.norm(p[-1] - position) > 0.05  # it really moved
+    report("ssp minimum-jerk", robot_name, move_m=float(np.linalg.norm(goal - position)),
+           final_error_m=float(final_error))
     assert final_error <= 1e-3
     assert rotation_angle_between(quaternion, quat[-1])[0] <= 1e-2
+    assert_within_documented(float(final_error), "ssp minimum-jerk", robot_name, "final_error_m", floor=POSITION_FLOOR_M)
 
 
 @pytest.mark.parametrize("robot_name", list(PLANT_MODELS))
@@ -114,3 +127,7 @@ def test_controller_alone_with_simulate_fmu_holds_gravity(robot_name):
     assert np.all(result["status"] == 0)
     assert np.max(result["err_pos"]) < 1e-9 and np.max(result["err_ori"]) < 1e-9
     np.testing.assert_allclose(tau, np.broadcast_to(gravity, tau.shape), rtol=1e-9, atol=1e-9)
+    worst = float(np.max(np.abs(tau - gravity)))
+    report("controller alone holds gravity", robot_name, max_tau_minus_g_nm=worst)
+    assert_within_documented(worst, "controller alone holds gravity", robot_name, "max_tau_minus_g_nm",
+                             floor=ROUND_OFF)

@@ -5,7 +5,8 @@ For every chain of robot_catalog.CHAINS, `cargo run -p urdf-model --example insp
 rotation), axis, and lumped body (mass, COM, inertia about the COM), and the tip frame.
 Pinocchio's `buildModelFromUrdf` + `buildReducedModel` (joints off the chain locked at
 the neutral configuration) must give the same numbers: max abs difference ≤ 2e-15
-(measured 2.2e-16 at most, docs/validation.md §1). Axis canonicalisation is off
+and within 10× of the chain's cell of the generated table urdf-chain-crosscheck of
+docs/validation.md §1 (values of one ulp of 1.0 or less always pass). Axis canonicalisation is off
 (`--raw-axes`) so the frames are the URDF's own.
 """
 
@@ -17,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from figures_table import ULP_OF_ONE_FLOOR, assert_within_documented
 from repo_paths import REPO_ROOT, MissingDependency
 from robot_catalog import CHAINS
 from tracking_metrics import report
@@ -71,3 +73,5 @@ def test_chain_equals_pinocchio_reduced_model(case):
                 np.abs(vector(tip[2]).reshape(3, 3) - tip_in_last_joint.rotation).max())
     report("chain vs pinocchio reduced model", case.name, joints=len(joints), max_abs_difference=float(worst))
     assert worst <= TOLERANCE
+    assert_within_documented(float(worst), "chain vs pinocchio reduced model", case.name, "max_abs_difference",
+                             floor=ULP_OF_ONE_FLOOR)
