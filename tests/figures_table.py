@@ -396,6 +396,15 @@ TABLES = (
         tuple(((chain,), (str(dof),),
                (fig("chain vs pinocchio reduced model", chain, "max_abs_difference", floor=ULP_OF_ONE_FLOOR),))
               for chain, dof in PINOCCHIO_CHAINS)),
+    Table(
+        "plant-effects-open-loop", "validation.md", ("tests/test_plant_effects.py",),
+        ("effect", "FMU vs Pinocchio: max abs Δq (rad)", "the effect itself: change of q (rad)"),
+        ((("armature, 0.5 s from q̇₀ ≠ 0",),
+          (fig("armature free motion vs pinocchio", "arm7", "max_q_difference_rad", floor=1e-15),),
+          (fig("armature free motion vs pinocchio", "arm7", "effect_rad"),)),
+         (("mass/inertia scaling, free fall 0.2 s",),
+          (fig("scaled bodies free fall vs pinocchio", "arm7", "max_q_difference_rad", floor=1e-15),),
+          (fig("scaled bodies free fall vs pinocchio", "arm7", "effect_rad"),)))),
     Table("campaign-tests", "campaigns.md", ("tests/test_mil_physics.py",), ("test", "what it shows"),
           CAMPAIGN_TESTS_ROWS),
 )

@@ -15,7 +15,7 @@ import pytest
 from fmpy import simulate_fmu
 
 from mil.cosim import vector_names
-from figures_table import documented
+from figures_table import assert_within_documented, documented
 from pinocchio_oracle import PinocchioChain
 from references import PoseHold
 from repo_paths import MODELS_DIR
@@ -68,8 +68,13 @@ def test_armature_free_motion_equals_pinocchio_aba_with_model_armature():
     error = np.max(np.abs(q_fmu - q_ref))
     print(f"armature free motion 0.5 s: FMU vs Pinocchio max {error:.2e} rad; "
           f"armature changes q by {np.max(np.abs(q_ref - q_no_armature)):.3f} rad")
-    assert np.max(np.abs(q_ref - q_no_armature)) > 1e-2  # the armature matters
+    effect = float(np.max(np.abs(q_ref - q_no_armature)))
+    report("armature free motion vs pinocchio", "arm7", max_q_difference_rad=float(error), effect_rad=effect)
+    assert effect > 1e-2  # the armature matters
     assert error <= 1e-7
+    # Within 10× of the generated table plant-effects-open-loop (docs/validation.md §5).
+    assert_within_documented(float(error), "armature free motion vs pinocchio", "arm7", "max_q_difference_rad",
+                             floor=1e-15)
 
 
 def test_mass_and_inertia_scaling_equal_pinocchio_with_the_same_scaled_inertias():
@@ -93,8 +98,12 @@ def test_mass_and_inertia_scaling_equal_pinocchio_with_the_same_scaled_inertias(
     error = np.max(np.abs(q_fmu - q_ref))
     print(f"scaled bodies free fall 0.2 s: FMU vs Pinocchio max {error:.2e} rad; "
           f"scaling changes q by {np.max(np.abs(q_ref - q_nominal)):.2e} rad")
-    assert np.max(np.abs(q_ref - q_nominal)) > 1e-3
+    effect = float(np.max(np.abs(q_ref - q_nominal)))
+    report("scaled bodies free fall vs pinocchio", "arm7", max_q_difference_rad=float(error), effect_rad=effect)
+    assert effect > 1e-3
     assert error <= 1e-8
+    assert_within_documented(float(error), "scaled bodies free fall vs pinocchio", "arm7", "max_q_difference_rad",
+                             floor=1e-15)
 
 
 def hold(offset: np.ndarray, stop_time: float, law: int = 4, controller: dict | None = None,
