@@ -405,6 +405,13 @@ TABLES = (
          (("mass/inertia scaling, free fall 0.2 s",),
           (fig("scaled bodies free fall vs pinocchio", "arm7", "max_q_difference_rad", floor=1e-15),),
           (fig("scaled bodies free fall vs pinocchio", "arm7", "effect_rad"),)))),
+    Table(
+        "mil-native", "validation.md", ("tests/test_mil_native.py",),
+        ("run", "native loop vs FMPy master: worst relative difference over every signal and step"),
+        tuple(((run,),
+               (fig("native loop vs fmpy", run, "worst_relative_difference", floor=SCALED_ERROR_FLOOR),))
+              for run in ("toy closed loop", "arm7 regulation, external inputs, payload, friction",
+                          "arm7 internal circle"))),
     Table("campaign-tests", "campaigns.md", ("tests/test_mil_physics.py",), ("test", "what it shows"),
           CAMPAIGN_TESTS_ROWS),
 )

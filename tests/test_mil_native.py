@@ -7,19 +7,30 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from figures_table import SCALED_ERROR_FLOOR, assert_within_documented
 from mil.cosim import CoSimulation, CoSimulationError, ExternalTable, read_plant_pose, vector_names
 from repo_paths import fmu_path
 from scenarios import PANDA_READY
 from toy_fmu.build_toy_fmus import build_toy_fmu
+from tracking_metrics import report
+
+SCENARIO = "native loop vs fmpy"
 
 
-def assert_same(native, reference, tolerance=1e-12):
+def assert_same(native, reference, run: str, tolerance=1e-12):
+    """Every signal within `tolerance` (relative to max(1, its range)); the worst relative
+    difference is recorded as `run` and held within 10× of the generated table mil-native of
+    docs/validation.md §2 (round-off below 1e-15 always passes)."""
     assert list(native.signals) == list(reference.signals)
     np.testing.assert_array_equal(native.time, reference.time)
+    worst = 0.0
     for key in reference.signals:
         scale = max(1.0, float(np.max(np.abs(reference.signals[key]))))
         difference = float(np.max(np.abs(native.signals[key] - reference.signals[key])))
         assert difference <= tolerance * scale, f"{key}: native and FMPy differ by {difference:.3e}"
+        worst = max(worst, difference / scale)
+    report(SCENARIO, run, signals=len(reference.signals), steps=len(reference.time), worst_relative_difference=worst)
+    assert_within_documented(worst, SCENARIO, run, "worst_relative_difference", floor=SCALED_ERROR_FLOOR)
 
 
 def both(**kwargs):
@@ -33,7 +44,7 @@ def test_toy_closed_loop_agrees(tmp_path):
     native, reference = both(controller_fmu=controller, plant_fmu=plant, stop_time=0.5, step=1e-3,
                              controller_parameters={"kp[1]": 100.0},
                              plant_parameters={"q0[1]": 0.3, "mass": 2.0}, external_inputs=table)
-    assert_same(native, reference)
+    assert_same(native, reference, "toy closed loop")
     assert np.ptp(native.signal("plant.q[1]")) > 0.1  # it moved
 
 
@@ -50,7 +61,7 @@ def test_arm7_regulation_with_external_inputs_agrees():
     native, reference = both(controller_fmu=fmu_path("arm7", "controller"), plant_fmu=fmu_path("arm7", "plant"),
                              stop_time=0.4, step=1e-3, controller_parameters={"law": 4, "reference": 0},
                              plant_parameters=plant, external_inputs=ExternalTable(names, np.tile(row, (401, 1))))
-    assert_same(native, reference)
+    assert_same(native, reference, "arm7 regulation, external inputs, payload, friction")
     assert np.linalg.norm(native.vector("plant.p", 3)[-1] - position) > 0.01  # it moved toward the target
 
 
@@ -64,7 +75,7 @@ def test_arm7_internal_circle_agrees_and_callable_inputs_are_sampled():
     native, reference = both(controller_fmu=fmu_path("arm7", "controller"), plant_fmu=fmu_path("arm7", "plant"),
                              stop_time=0.3, step=2e-3, controller_parameters=controller, plant_parameters=plant,
                              external_inputs=lambda t: dict(zip(vector_names("q_null", 7), PANDA_READY)))
-    assert_same(native, reference)
+    assert_same(native, reference, "arm7 internal circle")
 
 
 def test_native_backend_reports_bad_set_ups():
