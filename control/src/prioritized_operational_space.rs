@@ -96,8 +96,10 @@ pub struct PrioritizedOperationalSpace<const N: usize> {
     sigma_direction: Vec<f64>,
     /// Whether each level's direction is warm.
     sigma_warm: Vec<bool>,
-    /// Torque of each level τ_k (for tests and telemetry).
-    level_torque: Vec<SVector<f64, N>>,
+    /// Whitened torque L⁻¹ τ_k of each level (τ_k on request, for tests and telemetry).
+    level_whitened: Vec<[f64; N]>,
+    /// The factor of M of the last solve (so τ_k = L (L⁻¹ τ_k) can be given on request).
+    last_mass: Option<CholeskyFactor<N>>,
     /// σ_min and λ² of each level.
     reports: Vec<LevelReport>,
 }
@@ -255,7 +257,8 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
                 .flat_map(|&rows| std::iter::repeat_n(1.0 / (rows as f64).sqrt(), rows))
                 .collect(),
             sigma_warm: vec![false; level_rows.len()],
-            level_torque: vec![SVector::zeros(); level_rows.len()],
+            level_whitened: vec![[0.0; N]; level_rows.len()],
+            last_mass: None,
             reports: vec![LevelReport::default(); level_rows.len()],
         })
     }
@@ -275,9 +278,12 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
         self.level_start[level]..self.level_start[level + 1]
     }
 
-    /// τ_k of the last solve (0-based level).
-    pub fn level_torque(&self, level: usize) -> &SVector<f64, N> {
-        &self.level_torque[level]
+    /// τ_k of the last solve (0-based level; zero before the first).
+    pub fn level_torque(&self, level: usize) -> SVector<f64, N> {
+        match &self.last_mass {
+            Some(mass) => mass.factor_times(&SVector::from(self.level_whitened[level])),
+            None => SVector::zeros(),
+        }
     }
 
     /// σ_min and damping of every level of the last solve.
@@ -297,30 +303,39 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
         }
     }
 
-    /// Flat σ_min warm-start state (directions, then warm flags), for controller snapshots.
-    pub fn write_state(&self, out: &mut Vec<f64>) {
-        out.extend_from_slice(&self.sigma_direction);
-        out.extend(self.sigma_warm.iter().map(|&w| if w { 1.0 } else { 0.0 }));
+    /// The σ_min warm starts, for controller snapshots: the inverse-iteration direction of
+    /// every stacked row and whether each level's direction is warm.
+    pub fn warm_start(&self) -> (&[f64], &[bool]) {
+        (&self.sigma_direction, &self.sigma_warm)
     }
 
-    /// Number of values [`PrioritizedOperationalSpace::write_state`] writes.
-    pub fn state_len(&self) -> usize {
-        self.sigma_direction.len() + self.sigma_warm.len()
-    }
-
-    /// Restore what [`PrioritizedOperationalSpace::write_state`] wrote.
-    pub fn read_state(&mut self, values: &[f64]) -> Result<(), ControlError> {
-        if values.len() != self.state_len() {
-            return Err(ControlError::InvalidState("wrong length"));
+    /// Put back what [`PrioritizedOperationalSpace::warm_start`] returned. Lengths must
+    /// match this hierarchy (one direction value per stacked row, one flag per level) and
+    /// every direction value be finite; on error nothing changes.
+    pub fn restore_warm_start(
+        &mut self,
+        directions: &[f64],
+        warm: &[bool],
+    ) -> Result<(), ControlError> {
+        if directions.len() != self.sigma_direction.len() {
+            return Err(ControlError::StateLength {
+                field: "sigma_direction",
+                expected: self.sigma_direction.len(),
+                found: directions.len(),
+            });
         }
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(ControlError::InvalidState("non-finite value"));
+        if warm.len() != self.sigma_warm.len() {
+            return Err(ControlError::StateLength {
+                field: "sigma_warm",
+                expected: self.sigma_warm.len(),
+                found: warm.len(),
+            });
         }
-        let (directions, warm) = values.split_at(self.sigma_direction.len());
+        if directions.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::NonFiniteState("sigma_direction"));
+        }
         self.sigma_direction.copy_from_slice(directions);
-        for (flag, &value) in self.sigma_warm.iter_mut().zip(warm) {
-            *flag = value != 0.0;
-        }
+        self.sigma_warm.copy_from_slice(warm);
         Ok(())
     }
 
@@ -412,8 +427,9 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             for j in 0..N {
                 whitened_torque[j] += level_whitened[j];
             }
-            self.level_torque[level] = mass.factor_times(&SVector::from(level_whitened));
+            self.level_whitened[level] = level_whitened;
         }
+        self.last_mass = Some(*mass);
         let tau = mass.factor_times(&SVector::from(whitened_torque));
         if !tau.iter().all(|v| v.is_finite()) {
             return Err(ControlError::NonFiniteModel("hierarchy torque"));
