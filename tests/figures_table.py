@@ -77,6 +77,10 @@ SCALED_ERROR_FLOOR = 1e-15  # ≈ 4.5 ε of a relative error
 POSITION_FLOOR_UM = 1e-6  # 1 pm
 ORIENTATION_FLOOR_RAD = 1e-12
 POSITION_FLOOR_M = 1e-12
+# One unit in the last place of 1.0: the urdf-model vs Pinocchio chain data agree to it.
+ULP_OF_ONE_FLOOR = 2.3e-16
+# Baxter's right arm is decoupled from the task: its drift is pure round-off.
+BRANCH_DRIFT_FLOOR_RAD = 1e-17
 
 
 # A table cell: a tuple of parts, each literal text (str) or a Figure, rendered in order.
@@ -147,7 +151,9 @@ def parse_number(text: str) -> float:
 # --- the tables -----------------------------------------------------------------------
 
 PINOCCHIO_QUANTITIES = (("p", "position"), ("R", "rotation"), ("J", "jacobian"), ("J̇", "jacobian_derivative"),
-                        ("J̇q̇", "jacobian_dot_qdot"), ("M", "mass_matrix"), ("c", "coriolis"), ("g", "gravity"))
+                        ("J̇q̇", "jacobian_dot_qdot"), ("M", "mass_matrix"), ("c", "coriolis"), ("g", "gravity"),
+                        ("ID", "inverse_dynamics"), ("FD (norm-wise)", "forward_dynamics (norm-wise)"),
+                        ("FD residual", "forward_dynamics residual"))
 PINOCCHIO_CHAINS = (("panda_link8", 7), ("panda_tcp", 7), ("ur5", 6), ("ur10", 6), ("kinova", 6), ("two_link", 2),
                     ("planar_4dof", 4), ("arm7", 7), ("chain12", 12))
 
@@ -193,6 +199,54 @@ PYTHON_MODULE_TERMS = (("p", "pos"), ("R", "rot"), ("J", "J"), ("J̇q̇", "jdqd"
 PYTHON_MODULE_MODELS = (("panda_tcp", "python module vs pinocchio"), ("ur5", "python module vs pinocchio"),
                         ("arm7", "python module vs pinocchio"), ("tiago_tree", "python module vs pinocchio (tree)"))
 
+MIL_PHYSICS = "mil payload and stiffness"
+# docs/campaigns.md "Tests": one row per campaign test; the figures are those test_mil_physics.py records.
+CAMPAIGN_TESTS_ROWS = (
+    (('`tests/test_mil_campaign_file.py`',),
+     ('26 malformed campaign files (unknown key, wrong type, NaN, negative mass, empty sweep, unknown frame'
+      ' and metric, duplicate sweep variable, unreachable scheduler, missing FMU, TOML syntax, …): one '
+      'message naming the key and the line, exit code 2, nothing written; the sweep expansion is seeded, '
+      'deterministic and respects each distribution',)),
+    (('`tests/test_mil_native.py`',),
+     ('native loop = FMPy master to 1e-12 (toy closed loop; arm7 with external inputs, payload and '
+      "friction; arm7 internal circle); FMU errors come back with the FMU's message",)),
+    (('`tests/test_mil_dask.py`',),
+     ('real `dask scheduler` + two `dask worker` processes; a 40-run campaign with one worker SIGKILLed '
+      'mid-run: every result once, identical to a one-worker run, each surviving worker having loaded each '
+      'FMU once; the CLI on that scheduler; Ctrl-C (exit 130) then `--resume` recomputes none of the '
+      'finished runs (counted)',)),
+    (('`tests/test_mil_scenarios.py`',),
+     ('minimum-jerk ends at home + offset and settles; circle and figure-eight start at the home tip with '
+      'the right extent and are tracked to < 1 mm; a CSV line is fed as given (position and velocity); a '
+      "run the FMU rejects is a failed run with the FMU's message; a campaign from a URDF builds its FMUs",)),
+    (("`tests/test_mil_physics.py`",),
+     ("an unmodelled 1 kg payload raises the RMS error (arm7, regulation, K_P 400) from ",
+      fig(MIL_PHYSICS, "arm7", "rms_pos_without_m", floor=POSITION_FLOOR_M, kp=400.0), " m to ",
+      fig(MIL_PHYSICS, "arm7", "rms_pos_payload_m", 3, scale=1e3, kp=400.0), " mm; ×4 K_P cuts it to ",
+      fig(MIL_PHYSICS, "arm7", "rms_pos_payload_m", 3, scale=1e3, kp=1600.0), " mm, ",
+      fig(MIL_PHYSICS, "arm7", "rms_ratio", 3, kp=1600.0), " of that (about a quarter: e = Λ̂⁻¹F / K_P)")),
+    (('`tests/test_mil_report.py`',),
+     ('the report in headless Chromium: verdict, table, plots drawn (pixels checked in the screenshot), no '
+      'console message; the console capture itself catches a `console.error`',)),
+)
+
+TOOLCHAIN_PROGRAMS = ("C arm7 static + ur5 shared", "C arm7 shared + ur5 static", "C arm7 static + ur5 static",
+                      "C++ (g++) arm7 shared + ur5 static", "C++ (clang++) arm7 shared + ur5 static",
+                      "C99 source arm7 + ur5")
+TOOLCHAIN_GRAVITY_PROGRAMS = ("CMake consumer (arm7_model::arm7_model)", "pkg-config consumer")
+C99_ROBOTS = ("arm7", "panda_link8", "ur5", "chain12")
+C99_COMPILERS = ("gcc", "clang")
+
+TREE_QUANTITIES = (("p", "position"), ("R", "rotation"), ("J", "jacobian"), ("J̇q̇", "jacobian_dot_qdot"),
+                   ("p (frame 0)", "position (frame 0)"), ("J̇ (frame 0)", "jacobian_derivative (frame 0)"),
+                   ("M", "mass_matrix"), ("c", "coriolis"), ("g", "gravity"), ("ID", "inverse_dynamics"),
+                   ("FD (norm-wise)", "forward_dynamics (norm-wise)"))
+TREE_ROBOTS = ("baxter_tree", "icub_tree", "talos_tree", "tiago_tree", "allegro_tree", "spatial_tree")
+
+INDEPENDENT_PLANT = "controller FMU on a Pinocchio ABA plant, circle"
+INDEPENDENT_TORQUE = "full OSID torque vs independent Pinocchio implementation"
+LIBCOSIM_ROBOTS = ("arm7", "panda")
+
 TABLES = (
     Table(
         "pinocchio-agreement", "validation.md", ("tests/test_pinocchio_agreement.py",),
@@ -223,7 +277,8 @@ TABLES = (
          tracking_row("regulation, Cartesian PD + g, error in [3.5, 4] s", ("arm7", "panda", "ur5"), "regulation",
                       law=PD))),
     Table(
-        "cosim-other-scenarios", "validation.md", ("tests/test_cosim_scenarios.py", "tests/test_reference_osid.py"),
+        "cosim-other-scenarios", "validation.md",
+        ("tests/test_cosim_scenarios.py", "tests/test_cosim_tree_single_task.py", "tests/test_reference_osid.py"),
         ("scenario", "robot", "figures"),
         (nullspace_row("nullspace posture change (`q_null[1]` +0.5 rad)", "arm7"),
          nullspace_row("nullspace posture change (`q_null[1]` +0.5 rad)", "panda"),
@@ -233,6 +288,10 @@ TABLES = (
           ("RMS offset ", fig("gain change", "arm7", "offset_before_um", 3, scale=1e-3), " mm → ",
            fig("gain change", "arm7", "offset_after_um", 3, scale=1e-3), " mm (ratio ",
            fig("gain change", "arm7", "ratio", 3), "; 1/4 expected from e = a/K_P)")),
+         (("right arm while the left gripper tracks the circle (single-task FMU on the whole tree)",), ("baxter",),
+          ("max joint drift from its start ",
+           fig("circle", "baxter", "right_arm_drift_rad", floor=BRANCH_DRIFT_FLOOR_RAD),
+           " rad (another branch: M block diagonal between the arms)")),
          (("Python reference OSID on a Pinocchio plant (`test_reference_osid.py`)",), (" / ".join(REFERENCE_ROBOTS),),
           ("circle RMS ", *joined(*(fig("reference OSID circle", r, "rms_pos_um", 3) for r in REFERENCE_ROBOTS)),
            " µm, figure-eight ",
@@ -267,6 +326,94 @@ TABLES = (
         tuple(((model,), *((fig(scenario, model, "worst_scaled_error", floor=SCALED_ERROR_FLOOR, term=term),)
                            for _, term in PYTHON_MODULE_TERMS))
               for model, scenario in PYTHON_MODULE_MODELS)),
+    Table(
+        "c-toolchains", "validation.md", ("tests/test_c_toolchains.py",),
+        ("program", "arm7", "UR5"),
+        (*(((program,), (fig("toolchains", program, "worst_scaled_error_arm7", floor=SCALED_ERROR_FLOOR),),
+            (fig("toolchains", program, "worst_scaled_error_ur5", floor=SCALED_ERROR_FLOOR),))
+           for program in TOOLCHAIN_PROGRAMS),
+         *(((f"{program}, g(q) only",), (fig("toolchains", program, "worst_scaled_error", floor=SCALED_ERROR_FLOOR),),
+            ("—",))
+           for program in TOOLCHAIN_GRAVITY_PROGRAMS))),
+    Table(
+        "c99-source", "validation.md", ("tests/test_c_toolchains.py",),
+        ("robot", "C99 = Rust: fraction of outputs bit-identical (gcc / clang)",
+         "C99 vs Rust: worst relative difference (gcc / clang)", "C99 vs Pinocchio: worst scaled error (gcc / clang)"),
+        tuple(((robot,),
+               joined(*(fig("C99 vs Rust", robot, "bit_identical_fraction", 3, compiler=c) for c in C99_COMPILERS)),
+               joined(*(fig("C99 vs Rust", robot, "worst_relative_difference", floor=SCALED_ERROR_FLOOR, compiler=c)
+                        for c in C99_COMPILERS)),
+               joined(*(fig("C99 vs Pinocchio", robot, "worst_scaled_error", floor=SCALED_ERROR_FLOOR, compiler=c)
+                        for c in C99_COMPILERS)))
+              for robot in C99_ROBOTS)),
+    Table(
+        "pinocchio-tree-agreement", "codegen.md", ("tests/test_pinocchio_tree_agreement.py",),
+        ("tree", *(symbol for symbol, _ in TREE_QUANTITIES)),
+        tuple(((tree,), *((fig("pinocchio tree agreement", tree, "worst_scaled_error", floor=SCALED_ERROR_FLOOR,
+                              quantity=quantity),)
+                          for _, quantity in TREE_QUANTITIES))
+              for tree in TREE_ROBOTS)),
+    Table(
+        "independent-plant", "validation.md", ("tests/test_independent_plant.py",),
+        ("robot", "circle RMS / max, FMU on a Pinocchio plant (µm)", "same loop, plain Python law: RMS (µm)",
+         "tip paths apart (m)", "full OSID torque vs independent implementation (relative)"),
+        tuple(((robot,),
+               (fig(INDEPENDENT_PLANT, robot, "rms_pos_um", 3), " / ", fig(INDEPENDENT_PLANT, robot, "max_pos_um", 3)),
+               (fig(INDEPENDENT_PLANT, robot, "plain_law_rms_pos_um", 3),),
+               (fig(INDEPENDENT_PLANT, robot, "max_path_difference_m", floor=POSITION_FLOOR_M),),
+               (fig(INDEPENDENT_TORQUE, robot, "worst_relative", floor=SCALED_ERROR_FLOOR),))
+              for robot in ("arm7", "ur5"))),
+    Table(
+        "libcosim", "validation.md", ("tests/test_libcosim.py",),
+        ("robot", "libcosim vs FMPy (same Jacobi scheme): worst relative, every output", "τ", "q",
+         "Gauss–Seidel vs libcosim: q difference (relative)", "RMS position error over [0.5, 1] s: libcosim / "
+         "Gauss–Seidel (mm)"),
+        tuple(((robot,),
+               (fig("libcosim vs fmpy", robot, "worst_all outputs", floor=SCALED_ERROR_FLOOR),),
+               (fig("libcosim vs fmpy", robot, "worst_tau", floor=SCALED_ERROR_FLOOR),),
+               (fig("libcosim vs fmpy", robot, "worst_q", floor=SCALED_ERROR_FLOOR),),
+               (fig("libcosim vs gauss-seidel", robot, "q_difference"),),
+               (fig("libcosim vs gauss-seidel", robot, "rms_err_pos_libcosim", 3, scale=1e3), " / ",
+                fig("libcosim vs gauss-seidel", robot, "rms_err_pos_gauss_seidel", 3, scale=1e3)))
+              for robot in LIBCOSIM_ROBOTS)),
+    Table(
+        "fmu-interop", "validation.md", ("tests/test_fmu_interop.py",),
+        ("check (FMPy)", "arm7", "panda"),
+        (*(((f"plant alone (`simulate_fmu`, τ = 0, {label}) vs Pinocchio RK4: max abs Δq at 0.2 s (rad)",),
+            *((fig("plant alone vs pinocchio rk4", robot, "max_q_difference_rad", floor=1e-15, variant=variant),
+               " (fell ", fig("plant alone vs pinocchio rk4", robot, "fall_rad", 3, variant=variant), " rad)")
+              for robot in ("arm7", "panda")))
+           for variant, label in (("bare", "bare"), ("payload", "1 kg payload"), ("friction", "viscous friction"))),
+         (("controller alone (`simulate_fmu`) at home at rest: max abs(τ − g) (N·m)",),
+          *((fig("controller alone holds gravity", robot, "max_tau_minus_g_nm", floor=1e-15),)
+            for robot in ("arm7", "panda"))),
+         (("FMPy SSP master, minimum-jerk move: final position error (µm)",),
+          (fig("ssp minimum-jerk", "arm7", "final_error_m", scale=1e6, floor=POSITION_FLOOR_M), " after ",
+           fig("ssp minimum-jerk", "arm7", "move_m", 3, scale=1e3), " mm"), ("—",)))),
+    Table(
+        "urdf-chain-crosscheck", "validation.md", ("tests/test_urdf_chain_crosscheck.py",),
+        ("chain", "joints", "max abs difference (placements, axes, masses, COMs, inertias, tip frame)"),
+        tuple(((chain,), (str(dof),),
+               (fig("chain vs pinocchio reduced model", chain, "max_abs_difference", floor=ULP_OF_ONE_FLOOR),))
+              for chain, dof in PINOCCHIO_CHAINS)),
+    Table(
+        "plant-effects-open-loop", "validation.md", ("tests/test_plant_effects.py",),
+        ("effect", "FMU vs Pinocchio: max abs Δq (rad)", "the effect itself: change of q (rad)"),
+        ((("armature, 0.5 s from q̇₀ ≠ 0",),
+          (fig("armature free motion vs pinocchio", "arm7", "max_q_difference_rad", floor=1e-15),),
+          (fig("armature free motion vs pinocchio", "arm7", "effect_rad"),)),
+         (("mass/inertia scaling, free fall 0.2 s",),
+          (fig("scaled bodies free fall vs pinocchio", "arm7", "max_q_difference_rad", floor=1e-15),),
+          (fig("scaled bodies free fall vs pinocchio", "arm7", "effect_rad"),)))),
+    Table(
+        "mil-native", "validation.md", ("tests/test_mil_native.py",),
+        ("run", "native loop vs FMPy master: worst relative difference over every signal and step"),
+        tuple(((run,),
+               (fig("native loop vs fmpy", run, "worst_relative_difference", floor=SCALED_ERROR_FLOOR),))
+              for run in ("toy closed loop", "arm7 regulation, external inputs, payload, friction",
+                          "arm7 internal circle"))),
+    Table("campaign-tests", "campaigns.md", ("tests/test_mil_physics.py",), ("test", "what it shows"),
+          CAMPAIGN_TESTS_ROWS),
 )
 TABLES_BY_ID = {table.id: table for table in TABLES}
 
@@ -447,6 +594,15 @@ def documented(scenario: str, robot: str, field: str, **keys) -> float:
     if figure.key() not in values:
         raise KeyError(f"no generated docs table shows {figure.describe()} (tests/figures_table.py TABLES)")
     return values[figure.key()]
+
+
+def assert_within_documented(measured: float, scenario: str, robot: str, field: str, *,
+                             factor: float = TOLERANCE_FACTOR, floor: float = 0.0, **keys) -> None:
+    """Asserts measured ≤ factor × the value docs/ shows for the figure (values at most `floor`,
+    round-off, always pass): a test's hold on its own documented figure."""
+    shown = documented(scenario, robot, field, **keys)
+    assert measured <= max(factor * shown, floor), (
+        f"{scenario} / {robot}: {field} {measured:.3g} is more than {factor:g}× the documented {shown:.3g}")
 
 
 # --- check and write ------------------------------------------------------------------
