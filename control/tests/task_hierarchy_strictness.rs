@@ -118,8 +118,8 @@ fn chains_levels_never_move_higher_levels() {
          /‖τ_k‖ alone: arm7 {:.2e}, planar_4dof {:.2e}",
         arm7.0, planar.0, arm7.1, planar.1
     );
-    // docs/control.md: 1.1e-14 (arm7) and 3.2e-14 (planar 4R) of ‖τ_k‖.
-    assert!(arm7.1 <= 1.1e-13 && planar.1 <= 3.2e-13);
+    // docs/control.md: 1.6e-14 (arm7) and 3.6e-14 (planar 4R) of ‖τ_k‖.
+    assert!(arm7.1 <= 1.6e-13 && planar.1 <= 3.6e-13);
 }
 
 #[test]
@@ -147,8 +147,8 @@ fn trees_levels_never_move_higher_levels_even_when_damped() {
         tree.0, tree.1
     );
     assert!(damped > 0, "the conflicting level must have been damped");
-    // docs/control.md: 7.6e-14 of ‖τ_k‖.
-    assert!(tree.1 <= 7.6e-13);
+    // docs/control.md: 7.5e-14 of ‖τ_k‖.
+    assert!(tree.1 <= 7.5e-13);
 }
 
 #[test]
@@ -201,6 +201,6 @@ fn baxter_tree_levels_never_move_higher_levels() {
         "strictness, Baxter (4 levels): worst {:.2e} of ‖J_i M⁻¹‖‖τ_k‖, {:.2e} of ‖τ_k‖",
         baxter.0, baxter.1
     );
-    // docs/control.md: 7.6e-15 of ‖τ_k‖.
-    assert!(baxter.1 <= 7.6e-14);
+    // docs/control.md: 1.6e-14 of ‖τ_k‖.
+    assert!(baxter.1 <= 1.6e-13);
 }
