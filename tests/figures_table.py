@@ -1,7 +1,8 @@
 """The docs tables of measured correctness figures, written from build/validation/figures.jsonl.
 
 Every test that measures a figure appends a record to build/validation/figures.jsonl
-(`tracking_metrics.report`): {"scenario": …, "robot": …, <keys such as law, quantity,
+(`tracking_metrics.report` in pytest, `fmu_conformance::figures::record_figures` in the
+Rust tests): {"scenario": …, "robot": …, <keys such as law, quantity,
 step_ms>, <figure>: value, …}. The tables of TABLES below are generated from those records:
 in the docs each sits between
 
@@ -16,8 +17,8 @@ and nothing inside those markers is typed by hand.
                                              records would render, each figure within 10×
 
 A figure comes from the latest record (last line) that has its keys and its field, so a
-partial pytest run followed by `--write` updates what that run measured. `--check` is run
-by tests/run_all.sh after pytest, which starts from an empty figures.jsonl, so there it
+partial test run followed by `--write` updates what that run measured. `--check` is run
+by tests/run_all.sh after cargo test and pytest, which start from an empty figures.jsonl, so there it
 compares the docs with that run only: it fails if a documented figure is not within
 TOLERANCE_FACTOR of the fresh measurement (in either direction), if a marked table names a
 figure the run did not record (no stale rows), and if a marked table's text, rows or
@@ -117,7 +118,11 @@ class Table:
                 if isinstance(part, Figure)]
 
     def command(self) -> str:
-        return f"{PYTEST} {' '.join(self.producers)}"
+        """The command(s) recording the figures: one pytest run of the Python producers
+        (paths under tests/), then each `cargo test …` producer as given."""
+        python = [producer for producer in self.producers if not producer.startswith("cargo ")]
+        cargo = [producer for producer in self.producers if producer.startswith("cargo ")]
+        return "; ".join(([f"{PYTEST} {' '.join(python)}"] if python else []) + cargo)
 
 
 # --- number format --------------------------------------------------------------------
@@ -242,6 +247,16 @@ TREE_QUANTITIES = (("p", "position"), ("R", "rotation"), ("J", "jacobian"), ("J�
                    ("M", "mass_matrix"), ("c", "coriolis"), ("g", "gravity"), ("ID", "inverse_dynamics"),
                    ("FD (norm-wise)", "forward_dynamics (norm-wise)"))
 TREE_ROBOTS = ("baxter_tree", "icub_tree", "talos_tree", "tiago_tree", "allegro_tree", "spatial_tree")
+
+FMI_CRATE_LOOP = "fmi-crate closed loop, minimum jerk 5 cm"
+COULOMB = "plant coulomb friction"
+# A joint held by Coulomb friction does not move at all (0 rad); 1 prad is still "held".
+HELD_JOINT_FLOOR_RAD = 1e-12
+# Counts that are 0 (leaked bytes, controller errors) agree only with 0.
+COUNT_FLOOR = 0.5
+# Resident memory moves in pages and allocator arenas: growth below 100 kB is "flat"
+# (the soak test asserts ≤ 1 MB).
+RESIDENT_FLOOR_KB = 100.0
 
 INDEPENDENT_PLANT = "controller FMU on a Pinocchio ABA plant, circle"
 INDEPENDENT_TORQUE = "full OSID torque vs independent Pinocchio implementation"
@@ -414,6 +429,52 @@ TABLES = (
                           "arm7 internal circle"))),
     Table("campaign-tests", "campaigns.md", ("tests/test_mil_physics.py",), ("test", "what it shows"),
           CAMPAIGN_TESTS_ROWS),
+    Table(
+        "fmu-interop-rust", "validation.md", ("cargo test --release -p fmu-interop-tests",),
+        ("check (crates.io `fmi` 0.8 importer)", "arm7"),
+        ((("closed loop through the `fmi` crate's API (minimum-jerk 5 cm in 1 s, 2 s at 1 ms): the "
+           "controller's final `err_pos`",), (fig(FMI_CRATE_LOOP, "arm7", "final_err_pos_m", floor=POSITION_FLOOR_M),
+                                             " m")),
+         (("the same run: the plant's tip from the target",),
+          (fig(FMI_CRATE_LOOP, "arm7", "final_plant_error_m", floor=POSITION_FLOOR_M), " m")))),
+    Table(
+        "plant-effects-rust", "validation.md", ("cargo test --release -p fmu-plant --test real_robot",),
+        ("effect", "check", "measured"),
+        ((("numeric model",),
+          ("CRBA/RNEA on the exported bodies at scale 1 vs the generated M, c + g (20 random states, with and "
+           "without a 1.3 kg payload): max relative difference",),
+          (fig("plant numeric model vs generated", "arm7", "worst_relative_difference", floor=SCALED_ERROR_FLOOR),)),
+         (("Coulomb, below the level",),
+          ("joint 4 at `coulomb` = 2 N·m under exact gravity compensation plus 0.9 × 2 N·m for 1 s: largest joint motion",),
+          (fig(COULOMB, "arm7", "held_max_dq_rad", floor=HELD_JOINT_FLOOR_RAD), " rad (without friction it moves ",
+           fig(COULOMB, "arm7", "free_dq_rad"), " rad)")),
+         (("Coulomb, above the level",),
+          ("1.5 × 2 N·m: Δq(20 ms) against ½ (M⁻¹)₄₄ · 1 N·m · t²",),
+          (fig(COULOMB, "arm7", "slide_dq_rad", 4), " rad, relative error ",
+           fig(COULOMB, "arm7", "slide_relative_error"))),
+         (("sensor noise",),
+          ("10⁴ steps at `noise_q_std` = 1e-3 rad, `noise_dq_std` = 2e-2 rad/s: worst relative error of a "
+           "joint's sample standard deviation",),
+          (fig("plant sensor noise", "arm7", "worst_std_relative_error"),)),
+         (("hard stops",),
+          ("from 0.01 rad below its upper limit, joint 1 pushed with 20 N·m into it (k = 1e4 N·m/rad, d = 50): past the "
+           "limit after 1 s",),
+          (fig("plant hard stop", "arm7", "past_limit_rad"), " rad (τ/k = 2e-3 plus the other joints' reaction; "
+           "without stops ", fig("plant hard stop", "arm7", "past_limit_without_rad", 3), " rad)")))),
+    Table(
+        "fmi-fuzz-soak", "validation.md",
+        ("cargo test --release -p fmu-controller --test fmi_fuzz", "cargo test --release -p fmu-controller --test soak"),
+        ("run", "measured"),
+        ((("fuzz: seeded random calls of all 34 functions against the state-machine model",),
+          (fig("fmi fuzz", "arm7", "calls", 3, scale=1e-3), " thousand calls, ", fig("fmi fuzz", "arm7", "ok", 5), " Ok, ",
+           fig("fmi fuzz", "arm7", "successful_steps", 4), " successful steps, ",
+           fig("fmi fuzz", "arm7", "controller_errors", floor=COUNT_FLOOR), " controller errors; after freeing "
+           "everything ", fig("fmi fuzz", "arm7", "leaked_bytes", floor=COUNT_FLOOR), " bytes leaked")),
+         (("soak: one instance, set q, set q̇ → `fmi2DoStep` → get τ",),
+          (fig("fmi soak", "arm7", "steps", scale=1e-6), " million steps: resident memory grew by ",
+           fig("fmi soak", "arm7", "resident_growth_kb", floor=RESIDENT_FLOOR_KB), " kB after the warm-up, live heap by ",
+           fig("fmi soak", "arm7", "live_heap_growth_bytes", floor=COUNT_FLOOR), " bytes; largest τ component ",
+           fig("fmi soak", "arm7", "max_abs_tau_nm"), " N·m")))),
 )
 TABLES_BY_ID = {table.id: table for table in TABLES}
 

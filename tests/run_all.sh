@@ -37,13 +37,14 @@ bash tests/fmu_builds.sh arm7 panda ur5 baxter
 export FMU_DIR="$repo_root/build/fmus/arm7"
 
 stage "cargo test"
+# This run's figures (the Rust tests' and then pytest's) start from an empty file, so the
+# check below compares the docs with this run alone (the previous run's records are kept
+# beside it).
+figures=build/validation/figures.jsonl
+if [ -f "$figures" ]; then mv -f "$figures" "$figures.previous"; fi
 cargo test --workspace --release
 
 stage "pytest"
-# This run's figures start from an empty file, so the check below compares the docs with
-# this run alone (the previous run's records are kept beside it).
-figures=build/validation/figures.jsonl
-if [ -f "$figures" ]; then mv -f "$figures" "$figures.previous"; fi
 "$python" -m pytest -q tests/
 
 stage "docs tables vs this run's figures"

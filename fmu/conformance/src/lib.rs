@@ -9,6 +9,8 @@
 //! `fmi2CallbackLogger` type: this is ABI-compatible for pointer arguments on the x86-64 and
 //! AArch64 System V ABIs (Linux), and the FMU always passes exactly `"%s", message`.
 
+pub mod figures;
+
 use fmu::fmi2_types::*;
 use fmu::{BaseType, Causality, VariableTable, FMI2_CS_FUNCTIONS};
 use libloading::Library;

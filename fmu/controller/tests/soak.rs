@@ -184,6 +184,16 @@ fn ten_million_control_steps_keep_memory_flat() {
         elapsed.as_secs_f64() * 1e6 / steps as f64,
         resident.len()
     );
+    fmu_conformance::figures::record_figures(
+        "fmi soak",
+        "arm7",
+        &[
+            ("steps", steps as f64),
+            ("resident_growth_kb", (high - low) as f64),
+            ("live_heap_growth_bytes", live_growth as f64),
+            ("max_abs_tau_nm", max_torque),
+        ],
+    );
     assert!(
         high - low <= 1024,
         "resident memory grew by {} kB",

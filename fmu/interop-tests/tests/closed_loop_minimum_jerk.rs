@@ -96,5 +96,13 @@ fn controller_drives_the_plant_to_a_minimum_jerk_target_5_cm_away() -> TestResul
         "plant tip {final_p:?} is {plant_error} m from the target {:?}",
         master.target
     );
+    fmu_conformance::figures::record_figures(
+        "fmi-crate closed loop, minimum jerk 5 cm",
+        "arm7",
+        &[
+            ("final_err_pos_m", err_pos),
+            ("final_plant_error_m", plant_error),
+        ],
+    );
     master.terminate()
 }

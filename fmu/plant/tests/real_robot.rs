@@ -7,6 +7,7 @@ use fmu::fmi2_types::{Fmi2CallbackFunctions, Fmi2Status};
 use fmu::instance::Instance;
 use fmu::logger::Logger;
 use fmu::FmuModel;
+use fmu_conformance::figures::record_figures;
 use fmu_conformance::{callbacks_with_sink, LogSink};
 use fmu_plant::body_parameters::scaled_bodies;
 use fmu_plant::forward_dynamics::{mass_matrix_and_forces, Payload};
@@ -191,6 +192,11 @@ fn numeric_crba_and_rnea_on_the_exported_bodies_equal_the_generated_model() {
         }
     }
     println!("numeric CRBA/RNEA vs generated: max relative difference {worst:.2e}");
+    record_figures(
+        "plant numeric model vs generated",
+        "arm7",
+        &[("worst_relative_difference", worst)],
+    );
     assert!(worst < 1e-12, "numeric model differs by {worst:e}");
 }
 
@@ -219,6 +225,7 @@ fn coulomb_friction_holds_below_the_level_and_slides_above() {
     let moved_free = (free_q[j] - q0[j]).abs();
     println!("Coulomb {level} N·m, torque 0.9×level for 1 s: max |Δq| {moved:.2e} rad (without friction {moved_free:.3} rad)");
     assert!(moved < 1e-3, "held joint moved {moved:e} rad");
+    let held_moved = moved;
     assert!(moved_free > 1e-2, "without friction the joint should move");
     // Above: 1.5 × level; compare the 20 ms displacement with ½ (M⁻¹)ⱼⱼ (0.5 level) t².
     let mut tau = g;
@@ -235,6 +242,19 @@ fn coulomb_friction_holds_below_the_level_and_slides_above() {
     let expected = 0.5 * inverse[(j, j)] * 0.5 * level * 0.02f64.powi(2);
     let moved = q[j] - q0[j];
     println!("Coulomb {level} N·m, torque 1.5×level: Δq(20 ms) {moved:.4e} rad, expected {expected:.4e} rad");
+    record_figures(
+        "plant coulomb friction",
+        "arm7",
+        &[
+            ("held_max_dq_rad", held_moved),
+            ("free_dq_rad", moved_free),
+            ("slide_dq_rad", moved),
+            (
+                "slide_relative_error",
+                ((moved - expected) / expected).abs(),
+            ),
+        ],
+    );
     assert!(
         ((moved - expected) / expected).abs() < 0.05,
         "{moved} vs {expected}"
@@ -268,6 +288,7 @@ fn sensor_noise_is_seeded_and_has_the_set_standard_deviation() {
     );
     let q0 = start_configuration();
     let samples = noisy_run(7, 1e-3, 2e-2, 10_000);
+    let mut worst: f64 = 0.0;
     for (i, q0_i) in q0.iter().enumerate() {
         for (column, centre, std) in [(i, *q0_i, 1e-3), (DOF + i, 0.0, 2e-2)] {
             let x: Vec<f64> = samples.iter().map(|s| s[column] - centre).collect();
@@ -278,8 +299,14 @@ fn sensor_noise_is_seeded_and_has_the_set_standard_deviation() {
                 ((sample_std - std) / std).abs() < 0.05,
                 "output {column}: sample std {sample_std:e} vs {std:e}"
             );
+            worst = worst.max(((sample_std - std) / std).abs());
         }
     }
+    record_figures(
+        "plant sensor noise",
+        "arm7",
+        &[("worst_std_relative_error", worst)],
+    );
 }
 
 #[test]
@@ -386,6 +413,14 @@ fn hard_stops_keep_a_joint_driven_into_its_limit_near_it() {
         q[0] - upper
     );
     assert!(q_free[0] - upper > 0.1, "without stops it passes the limit");
+    record_figures(
+        "plant hard stop",
+        "arm7",
+        &[
+            ("past_limit_rad", q[0] - upper),
+            ("past_limit_without_rad", q_free[0] - upper),
+        ],
+    );
 }
 
 #[test]
