@@ -211,7 +211,8 @@ impl TableBuilder {
 
 /// Rows of a [`TableBuilder`] declared once, one per line: `field: kind(arguments);`
 /// binds `field` to the slot(s) of `builder.kind(stringify!(field), arguments)`, in row
-/// order (the value-reference order). The rows of every FMU's table are written so.
+/// order (the value-reference order). The plant's and hierarchy's rows are written so (the
+/// controller's `variable_table!` adds each row's codec and inserts the start value).
 #[macro_export]
 macro_rules! table_rows {
     ($builder:ident; $( $field:ident: $kind:ident($($arg:expr),* $(,)?); )*) => {

@@ -14,9 +14,10 @@
 //! σ_min tracker), so a restored FMU continues bit for bit in every output.
 
 use crate::config;
-use crate::controller_variables::{start_params, ControllerVariables};
+use crate::controller_variables::{
+    read_inputs, read_params, start_params, write_outputs, ControllerVariables,
+};
 use crate::robot::{Model, DOF};
-use crate::signal_mapping::{read_inputs, read_params, write_outputs};
 use control::{ControlError, Controller, ControllerState, Outputs};
 use fmu::{
     ControllerClock, FmuModel, LazyController, ModelError, ModelInfo, Values, VariableTable,

@@ -1,7 +1,7 @@
 //! Controller FMU: the task-space controller of crate `control` on the robot model
 //! generated from the URDF (build.rs), exported as an FMI 2.0 Co-Simulation FMU through
 //! the `fmu` layer. This crate is only the variable table ([`controller_variables`]),
-//! the mapping between FMU values and `control` types ([`signal_mapping`]), and the
+//! the codecs mapping FMU values to `control` types ([`signal_mapping`]), and the
 //! model that evaluates the controller at communication points ([`controller_model`]),
 //! whose FMU state is the controller's own `control::ControllerState`.
 

@@ -1,10 +1,15 @@
-//! The 1:1 mapping between the FMU's stored values and `control::Params` / `Inputs` /
-//! `Outputs` (slot layout in [`crate::controller_variables`]); allocation-free.
+//! How a row of the variable table maps its stored value to a field of `control::Params`
+//! / `Inputs` / `Outputs`: each row names a [`Codec`] ([`Plain`], [`Limit`] or
+//! [`Enumerated`]) and `variable_table!` (in [`crate::controller_variables`]) generates
+//! `read_params`, `read_inputs`, `write_outputs` (and their inverses) and every start
+//! value from it; allocation-free.
 
-use crate::controller_variables::{ControllerVariables, NO_LIMIT};
-use crate::robot::DOF;
-use control::{Inputs, Law, NullProjector, Outputs, Params, ReferenceKind, TaskKind};
-use fmu::{read_real_array, write_real_array, ModelError, Values};
+use crate::controller_variables::{
+    law_index, limit_to_fmu, null_projector_index, reference_index, task_index, NO_LIMIT,
+};
+use control::{Law, NullProjector, ReferenceKind, TaskKind};
+use fmu::{read_real_array, write_real_array, ModelError, SlotRange, Values};
+use std::convert::Infallible;
 
 /// An FMU limit as a `control::Params` limit: [`NO_LIMIT`] (or more) becomes infinity.
 pub fn limit_from_fmu(value: f64) -> f64 {
@@ -15,106 +20,220 @@ pub fn limit_from_fmu(value: f64) -> f64 {
     }
 }
 
-fn invalid(name: &str, value: i32) -> ModelError {
-    ModelError::InvalidParameter {
-        name: name.to_owned(),
-        reason: format!("{value} is not one of the enumerated values"),
+/// A value as held in [`Values`]: a Real, Integer or Boolean slot, or a run of slots.
+pub trait Stored: Copy {
+    /// Where the value lives: one slot or a [`SlotRange`].
+    type Slot: Copy;
+    /// The stored value (NaN, 0 or false for a slot outside the storage).
+    fn load(values: &Values, slot: Self::Slot) -> Self;
+    /// Stores the value (slots outside the storage are ignored).
+    fn store(self, values: &mut Values, slot: Self::Slot);
+}
+
+impl Stored for f64 {
+    type Slot = usize;
+    fn load(values: &Values, slot: usize) -> Self {
+        values.real.get(slot).copied().unwrap_or(f64::NAN)
     }
-}
-
-fn integer(values: &Values, slot: usize) -> i32 {
-    values.integer.get(slot).copied().unwrap_or(0)
-}
-
-fn boolean(values: &Values, slot: usize) -> bool {
-    values.boolean.get(slot).copied().unwrap_or(false)
-}
-
-fn real(values: &Values, slot: usize) -> f64 {
-    values.real.get(slot).copied().unwrap_or(f64::NAN)
-}
-
-/// The controller parameters held in `values` (range checks are `Params::validate`'s).
-pub fn read_params(v: &ControllerVariables, values: &Values) -> Result<Params<DOF>, ModelError> {
-    let law_value = integer(values, v.law);
-    let task_value = integer(values, v.task);
-    let reference_value = integer(values, v.reference);
-    let projector_value = integer(values, v.null_projector);
-    let mut axis_mask = [true; 6];
-    for (i, selected) in axis_mask.iter_mut().enumerate() {
-        *selected = boolean(values, v.axis_mask.start + i);
-    }
-    Ok(Params {
-        law: Law::from_index(law_value).ok_or_else(|| invalid("law", law_value))?,
-        task: TaskKind::from_index(task_value).ok_or_else(|| invalid("task", task_value))?,
-        axis_mask,
-        reference: ReferenceKind::from_index(reference_value)
-            .ok_or_else(|| invalid("reference", reference_value))?,
-        ref_p: read_real_array(values, v.ref_p),
-        ref_quat: read_real_array(values, v.ref_quat),
-        ref_duration: real(values, v.ref_duration),
-        ref_center: read_real_array(values, v.ref_center),
-        ref_radius: real(values, v.ref_radius),
-        ref_frequency: real(values, v.ref_frequency),
-        ref_ori_amplitude: real(values, v.ref_ori_amplitude),
-        kp: read_real_array(values, v.kp),
-        kd: read_real_array(values, v.kd),
-        zeta: read_real_array(values, v.zeta),
-        use_damping_ratio: boolean(values, v.use_damping_ratio),
-        kp_joint: read_real_array(values, v.kp_joint),
-        kd_joint: read_real_array(values, v.kd_joint),
-        kp_null: real(values, v.kp_null),
-        kd_null: real(values, v.kd_null),
-        null_projector: NullProjector::from_index(projector_value)
-            .ok_or_else(|| invalid("null_projector", projector_value))?,
-        tau_null_max: limit_from_fmu(real(values, v.tau_null_max)),
-        dls_sigma_threshold: limit_from_fmu(real(values, v.dls_sigma_threshold)),
-        dls_lambda_max: real(values, v.dls_lambda_max),
-        tau_max: read_real_array::<DOF>(values, v.tau_max).map(limit_from_fmu),
-        tau_rate_max: read_real_array::<DOF>(values, v.tau_rate_max).map(limit_from_fmu),
-        err_clip_pos: limit_from_fmu(real(values, v.err_clip_pos)),
-        err_clip_ori: limit_from_fmu(real(values, v.err_clip_ori)),
-        gravity_comp: boolean(values, v.gravity_comp),
-        coriolis_comp: boolean(values, v.coriolis_comp),
-        joint_limit_gain: real(values, v.joint_limit_gain),
-        joint_limit_margin: real(values, v.joint_limit_margin),
-        use_q_null_input: boolean(values, v.use_q_null_input),
-    })
-}
-
-/// The controller inputs held in `values`.
-pub fn read_inputs(v: &ControllerVariables, values: &Values) -> Inputs<DOF> {
-    Inputs {
-        q: read_real_array(values, v.q),
-        dq: read_real_array(values, v.dq),
-        p_d: read_real_array(values, v.p_d),
-        quat_d: read_real_array(values, v.quat_d),
-        v_d: read_real_array(values, v.v_d),
-        a_d: read_real_array(values, v.a_d),
-        q_null: read_real_array(values, v.q_null),
-    }
-}
-
-/// Stores the controller outputs into `values`.
-pub fn write_outputs(v: &ControllerVariables, values: &mut Values, out: &Outputs<DOF>) {
-    write_real_array(values, v.tau, &out.tau);
-    write_real_array(values, v.p, &out.p);
-    write_real_array(values, v.quat, &out.quat);
-    write_real_array(values, v.p_ref, &out.p_ref);
-    write_real_array(values, v.quat_ref, &out.quat_ref);
-    for (slot, value) in [
-        (v.err_pos, out.err_pos),
-        (v.err_ori, out.err_ori),
-        (v.sigma_min, out.sigma_min),
-    ] {
+    fn store(self, values: &mut Values, slot: usize) {
         if let Some(stored) = values.real.get_mut(slot) {
-            *stored = value;
+            *stored = self;
         }
     }
-    if let Some(stored) = values.boolean.get_mut(v.saturated) {
-        *stored = out.saturated;
+}
+
+impl<const N: usize> Stored for [f64; N] {
+    type Slot = SlotRange;
+    fn load(values: &Values, slots: SlotRange) -> Self {
+        read_real_array(values, slots)
     }
-    if let Some(stored) = values.integer.get_mut(v.status) {
-        *stored = out.status;
+    fn store(self, values: &mut Values, slots: SlotRange) {
+        write_real_array(values, slots, &self);
     }
+}
+
+impl Stored for i32 {
+    type Slot = usize;
+    fn load(values: &Values, slot: usize) -> Self {
+        values.integer.get(slot).copied().unwrap_or(0)
+    }
+    fn store(self, values: &mut Values, slot: usize) {
+        if let Some(stored) = values.integer.get_mut(slot) {
+            *stored = self;
+        }
+    }
+}
+
+impl Stored for bool {
+    type Slot = usize;
+    fn load(values: &Values, slot: usize) -> Self {
+        values.boolean.get(slot).copied().unwrap_or(false)
+    }
+    fn store(self, values: &mut Values, slot: usize) {
+        if let Some(stored) = values.boolean.get_mut(slot) {
+            *stored = self;
+        }
+    }
+}
+
+impl<const N: usize> Stored for [bool; N] {
+    type Slot = SlotRange;
+    fn load(values: &Values, slots: SlotRange) -> Self {
+        let mut out = [false; N];
+        for (i, element) in out.iter_mut().enumerate() {
+            *element = bool::load(values, slots.start + i);
+        }
+        out
+    }
+    fn store(self, values: &mut Values, slots: SlotRange) {
+        for (i, element) in self.iter().take(slots.len).enumerate() {
+            element.store(values, slots.start + i);
+        }
+    }
+}
+
+/// A stored integer that names no value of the enumeration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NotEnumerated(pub i32);
+
+/// A decoding error as the [`ModelError`] of the variable `name`.
+pub trait DecodeError {
+    /// The error of variable `name`.
+    fn for_variable(self, name: &str) -> ModelError;
+}
+
+impl DecodeError for Infallible {
+    fn for_variable(self, _: &str) -> ModelError {
+        match self {}
+    }
+}
+
+impl DecodeError for NotEnumerated {
+    fn for_variable(self, name: &str) -> ModelError {
+        ModelError::InvalidParameter {
+            name: name.to_owned(),
+            reason: format!("{} is not one of the enumerated values", self.0),
+        }
+    }
+}
+
+/// How a field of type `T` is stored: `encode` gives the stored value (also the start
+/// value of the row), `decode` its inverse.
+pub trait Codec<T> {
+    /// The stored form.
+    type Fmu: Stored;
+    /// Why a stored value may not decode ([`Infallible`] when every value does).
+    type Error: DecodeError;
+    /// The stored value of `value`.
+    fn encode(value: &T) -> Self::Fmu;
+    /// The field value of `stored`.
+    fn decode(stored: Self::Fmu) -> Result<T, Self::Error>;
+}
+
+/// The field is stored as it is (Reals, Booleans, Integers and arrays of them).
+pub struct Plain;
+
+impl<T: Stored> Codec<T> for Plain {
+    type Fmu = T;
+    type Error = Infallible;
+    fn encode(value: &T) -> T {
+        *value
+    }
+    fn decode(stored: T) -> Result<T, Infallible> {
+        Ok(stored)
+    }
+}
+
+/// A limit (scalar or per element): infinity is stored as [`NO_LIMIT`]
+/// ([`limit_to_fmu`], [`limit_from_fmu`]).
+pub struct Limit;
+
+impl Codec<f64> for Limit {
+    type Fmu = f64;
+    type Error = Infallible;
+    fn encode(value: &f64) -> f64 {
+        limit_to_fmu(*value)
+    }
+    fn decode(stored: f64) -> Result<f64, Infallible> {
+        Ok(limit_from_fmu(stored))
+    }
+}
+
+impl<const N: usize> Codec<[f64; N]> for Limit {
+    type Fmu = [f64; N];
+    type Error = Infallible;
+    fn encode(value: &[f64; N]) -> [f64; N] {
+        value.map(limit_to_fmu)
+    }
+    fn decode(stored: [f64; N]) -> Result<[f64; N], Infallible> {
+        Ok(stored.map(limit_from_fmu))
+    }
+}
+
+/// An enumeration stored as its FMU integer.
+pub trait FmuEnum: Sized {
+    /// The value of an FMU integer; `None` when out of range.
+    fn from_index(index: i32) -> Option<Self>;
+    /// The FMU integer (inverse of `from_index`).
+    fn index(&self) -> i32;
+}
+
+/// Implements [`FmuEnum`] from the enumeration's `from_index` and an index function.
+macro_rules! fmu_enum {
+    ($($enumeration:ty => $index:path;)*) => {$(
+        impl FmuEnum for $enumeration {
+            fn from_index(index: i32) -> Option<Self> {
+                <$enumeration>::from_index(index)
+            }
+            fn index(&self) -> i32 {
+                $index(*self)
+            }
+        }
+    )*};
+}
+
+fmu_enum! {
+    Law => law_index;
+    TaskKind => task_index;
+    ReferenceKind => reference_index;
+    NullProjector => null_projector_index;
+}
+
+/// The field is an [`FmuEnum`] stored as an Integer; other integers are [`NotEnumerated`].
+pub struct Enumerated;
+
+impl<E: FmuEnum> Codec<E> for Enumerated {
+    type Fmu = i32;
+    type Error = NotEnumerated;
+    fn encode(value: &E) -> i32 {
+        value.index()
+    }
+    fn decode(stored: i32) -> Result<E, NotEnumerated> {
+        E::from_index(stored).ok_or(NotEnumerated(stored))
+    }
+}
+
+/// The field of variable `name` stored at `slot` (decoding errors name the variable).
+pub fn read_field<T, C: Codec<T>>(
+    values: &Values,
+    slot: <C::Fmu as Stored>::Slot,
+    name: &str,
+) -> Result<T, ModelError> {
+    C::decode(C::Fmu::load(values, slot)).map_err(|error| error.for_variable(name))
+}
+
+/// The field stored at `slot` by a codec that decodes every stored value.
+pub fn read_total<T, C: Codec<T, Error = Infallible>>(
+    values: &Values,
+    slot: <C::Fmu as Stored>::Slot,
+) -> T {
+    match C::decode(C::Fmu::load(values, slot)) {
+        Ok(value) => value,
+        Err(never) => match never {},
+    }
+}
+
+/// Stores `value` at `slot`.
+pub fn write_field<T, C: Codec<T>>(values: &mut Values, slot: <C::Fmu as Stored>::Slot, value: &T) {
+    C::encode(value).store(values, slot);
 }
