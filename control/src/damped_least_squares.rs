@@ -259,6 +259,7 @@ mod tests {
         }
         // Where the two smallest eigenvalues nearly cross, inverse iteration converges
         // slowly; on this path that costs at most ~0.1 % (measured 0.09 %).
+        println!("σ_min tracker: worst relative over-estimate along the path {worst:.2e}");
         assert!(worst < 2e-3, "worst relative over-estimate of σ {worst:e}");
     }
 }

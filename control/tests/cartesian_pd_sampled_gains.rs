@@ -136,4 +136,37 @@ fn cartesian_pd_defaults_do_not_settle_on_arm7_at_1khz_and_the_documented_gains_
     );
     assert!(settled(law2_tuned));
     assert!(settled(law3_tuned));
+    // docs/control.md quotes these figures; each is held within 10× of its value
+    // (the unsettled ones from both sides, so a change of the failure shows too).
+    within_ten_times(law2_default, (0.23, 0.10), "law 2 defaults");
+    within_ten_times(law3_default, (5.8e-3, 2.5e-2), "law 3 defaults");
+    below_ten_times(law2_tuned, (1.7e-7, 1.2e-5), "law 2 tuned");
+    below_ten_times(law3_tuned, (1.3e-6, 4e-8), "law 3 tuned");
+}
+
+/// Panics unless the final (position, orientation) error is within 10× of `documented`
+/// from above and below.
+fn within_ten_times(result: Option<(f64, f64, f64)>, documented: (f64, f64), run: &str) {
+    let Some((pos, ori, _)) = result else {
+        panic!("{run} diverged")
+    };
+    for (value, doc) in [(pos, documented.0), (ori, documented.1)] {
+        assert!(
+            value <= 10.0 * doc && value >= doc / 10.0,
+            "{run}: {value:e} is not within 10× of the documented {doc:e}"
+        );
+    }
+}
+
+/// Panics unless the final (position, orientation) error is at most 10× `documented`.
+fn below_ten_times(result: Option<(f64, f64, f64)>, documented: (f64, f64), run: &str) {
+    let Some((pos, ori, _)) = result else {
+        panic!("{run} diverged")
+    };
+    for (value, doc) in [(pos, documented.0), (ori, documented.1)] {
+        assert!(
+            value <= 10.0 * doc,
+            "{run}: {value:e} is above 10× the documented {doc:e}"
+        );
+    }
 }

@@ -48,6 +48,7 @@ fn projected_posture_torque_gives_no_task_acceleration_on_4r() {
     let model = four_link();
     let selection = [1.0, 1.0, 0.0, 0.0, 0.0, 1.0];
     let mut worst_kinematic: f64 = 0.0;
+    let mut worst_dynamic: f64 = 0.0;
     for k in 0..50 {
         let x = k as f64;
         let q = [
@@ -59,8 +60,15 @@ fn projected_posture_torque_gives_no_task_acceleration_on_4r() {
         let tau0 = [(3.0 * x).sin() * 10.0, 5.0, -(x).cos() * 7.0, 2.0];
         let (dynamic, kinematic) = task_acceleration_ratio(&model, &q, &selection, &tau0);
         assert!(dynamic <= 1e-9, "config {k}: {dynamic:e}");
+        worst_dynamic = worst_dynamic.max(dynamic);
         worst_kinematic = worst_kinematic.max(kinematic);
     }
+    println!(
+        "4R: task acceleration of the projected posture torque / |tau0|: dynamically consistent \
+         {worst_dynamic:.2e}, kinematic {worst_kinematic:.2e}"
+    );
+    // docs/control.md: 1.5e-14.
+    assert!(worst_dynamic <= 1.5e-13, "{worst_dynamic:e}");
     // The kinematic projector is *not* dynamically consistent: this shows the test can fail.
     assert!(
         worst_kinematic > 1e-3,
@@ -143,6 +151,7 @@ fn posture_moves_while_end_effector_holds_on_4r() {
 #[test]
 fn projected_posture_torque_gives_no_task_acceleration_on_arm7() {
     let model = robots::arm7::Model;
+    let mut worst_dynamic: f64 = 0.0;
     for k in 0..50 {
         let x = k as f64;
         let q: [f64; 7] =
@@ -150,7 +159,11 @@ fn projected_posture_torque_gives_no_task_acceleration_on_arm7() {
         let tau0: [f64; 7] = std::array::from_fn(|i| 10.0 * ((i as f64) * 1.3 + x).cos());
         let (dynamic, _) = task_acceleration_ratio(&model, &q, &[1.0; 6], &tau0);
         assert!(dynamic <= 1e-9, "config {k}: {dynamic:e}");
+        worst_dynamic = worst_dynamic.max(dynamic);
     }
+    println!("arm7: task acceleration of the projected posture torque / |tau0| {worst_dynamic:.2e}");
+    // docs/control.md: 8.8e-14.
+    assert!(worst_dynamic <= 8.8e-13, "{worst_dynamic:e}");
 }
 
 const HOME: [f64; 7] = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];

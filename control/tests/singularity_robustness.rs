@@ -197,7 +197,8 @@ fn damped_law_equals_undamped_law_away_from_singularities() {
     }
     println!("damped vs undamped OSID on {checked} regular configurations: max relative difference {worst:.2e}");
     assert!(checked > 100);
-    assert!(worst <= 1e-12);
+    // docs/control.md: 3.7e-14 on 4R.
+    assert!(worst <= 3.7e-13, "{worst:e}");
 }
 
 #[test]
@@ -355,5 +356,6 @@ fn arm7_damped_law_equals_undamped_law_away_from_singularities() {
     }
     println!("arm7 damped vs undamped OSID on {checked} regular configurations: max relative difference {worst:.2e}");
     assert!(checked > 100);
-    assert!(worst <= 1e-12);
+    // docs/control.md: 5.6e-14 on arm7.
+    assert!(worst <= 5.6e-13, "{worst:e}");
 }

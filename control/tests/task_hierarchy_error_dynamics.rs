@@ -112,9 +112,16 @@ fn four_feasible_levels_on_a_tree_each_follow_their_error_dynamics() {
         smallest_sigma[2],
         smallest_sigma[3]
     );
-    // Acceptance: within 0.5 %; docs/control.md quotes the measured figures.
-    for (level, deviation) in worst.iter().enumerate() {
+    // Acceptance: within 0.5 %; docs/control.md quotes the measured figures, each held
+    // within 10× here.
+    let documented = [9.6e-11, 4.0e-11, 2.0e-10, 6.4e-11];
+    for (level, (deviation, doc)) in worst.iter().zip(documented).enumerate() {
         assert!(*deviation <= 5e-3, "level {}: {deviation:e}", level + 1);
+        assert!(
+            *deviation <= 10.0 * doc,
+            "level {}: {deviation:e} above 10× the documented {doc:e}",
+            level + 1
+        );
     }
     let _ = <Tree as RobotModel<N>>::NAME;
 }

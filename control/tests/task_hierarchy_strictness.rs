@@ -120,6 +120,8 @@ fn chains_levels_never_move_higher_levels() {
     );
     // docs/control.md: 1.6e-14 (arm7) and 3.6e-14 (planar 4R) of ‖τ_k‖.
     assert!(arm7.1 <= 1.6e-13 && planar.1 <= 3.6e-13);
+    // docs/control.md: ≤ 6.3e-15 of ‖J_i M⁻¹‖ ‖τ_k‖.
+    assert!(arm7.0 <= 6.3e-14 && planar.0 <= 6.3e-14);
 }
 
 #[test]
@@ -149,6 +151,7 @@ fn trees_levels_never_move_higher_levels_even_when_damped() {
     assert!(damped > 0, "the conflicting level must have been damped");
     // docs/control.md: 7.5e-14 of ‖τ_k‖.
     assert!(tree.1 <= 7.5e-13);
+    assert!(tree.0 <= 6.3e-14);
 }
 
 #[test]
@@ -203,4 +206,5 @@ fn baxter_tree_levels_never_move_higher_levels() {
     );
     // docs/control.md: 1.6e-14 of ‖τ_k‖.
     assert!(baxter.1 <= 1.6e-13);
+    assert!(baxter.0 <= 6.3e-14);
 }

@@ -202,7 +202,7 @@ fn the_solver_equals_the_textbook_recursion_on_random_tree_states() {
                 let ours = DVector::from_column_slice(solver.level_torque(k).as_slice());
                 let level_error = (ours - torque).norm() / total.norm();
                 assert!(
-                    level_error <= 1e-9,
+                    level_error <= 4.4e-10,
                     "level {} off by {level_error:e}",
                     k + 1
                 );
@@ -216,5 +216,6 @@ fn the_solver_equals_the_textbook_recursion_on_random_tree_states() {
         }
     }
     println!("hierarchy vs textbook recursion: worst |tau - tau_textbook| / |tau| = {worst:.2e}");
-    assert!(worst <= 1e-9, "worst relative error {worst:e}");
+    // docs/control.md: 4.4e-11.
+    assert!(worst <= 4.4e-10, "worst relative error {worst:e}");
 }

@@ -170,8 +170,11 @@ fn arm7_path_through_wrist_singularity_keeps_torque_bounded_and_recovers() {
     assert!(damped.q6_min < 0.05, "the arm must flatten its wrist");
     assert!(damped.min_sigma < 0.01, "σ_min must be reported small");
     assert!(damped.worst_sigma_ratio < 1.01);
-    assert!(damped.max_torque < 100.0);
-    // docs/control.md: 8.3e-13 after recovery.
+    // docs/control.md: σ_min 1.3e-3, max |τ| 9.4 N·m, position error 3.0e-4 m while damped
+    // (1.7e-5 m undamped), 8.3e-13 after recovery; each held within 10×.
+    assert!(damped.max_torque < 94.0);
+    assert!(damped.max_error_in_damped_region <= 3.0e-3);
+    assert!(undamped.max_error_in_damped_region <= 1.7e-4);
     assert!(damped.settled < 5e-12);
     // The damping is engaged: it trades tracking accuracy near the singularity.
     assert!(damped.max_error_in_damped_region > 2.0 * undamped.max_error_in_damped_region);
