@@ -161,7 +161,9 @@ fn projected_posture_torque_gives_no_task_acceleration_on_arm7() {
         assert!(dynamic <= 1e-9, "config {k}: {dynamic:e}");
         worst_dynamic = worst_dynamic.max(dynamic);
     }
-    println!("arm7: task acceleration of the projected posture torque / |tau0| {worst_dynamic:.2e}");
+    println!(
+        "arm7: task acceleration of the projected posture torque / |tau0| {worst_dynamic:.2e}"
+    );
     // docs/control.md: 8.8e-14.
     assert!(worst_dynamic <= 8.8e-13, "{worst_dynamic:e}");
 }
