@@ -38,6 +38,7 @@ fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
 fn aba_equals_the_mass_matrix_factorisation_on_random_chains_and_trees() {
     let mut rng = Rng::new(0xABA);
     let mut worst = 0.0_f64;
+    let mut worst_id = 0.0_f64;
     for case in 0..60 {
         let dof = 1 + case % 12;
         let chain = if case % 2 == 0 {
@@ -58,14 +59,18 @@ fn aba_equals_the_mass_matrix_factorisation_on_random_chains_and_trees() {
             worst = worst.max(relative_difference(&aba, &ltdl));
             // And the equation of motion: ID(q, q̇, ABA(q, q̇, τ)) = τ.
             let tau_back = inverse_dynamics(&config, &dq, &aba, gravity).expect("lengths");
-            assert!(
-                relative_difference(&tau_back, &tau) < 1e-10,
-                "ID∘ABA ≠ id on {dof} DOF"
-            );
+            let id_error = relative_difference(&tau_back, &tau);
+            assert!(id_error < 1e-10, "ID∘ABA ≠ id on {dof} DOF");
+            worst_id = worst_id.max(id_error);
         }
     }
-    println!("ABA vs LᵀDL, 300 random states: worst relative difference {worst:.2e}");
-    assert!(worst < 1e-10, "ABA vs LᵀDL: {worst:.2e}");
+    println!(
+        "ABA vs LᵀDL, 300 random states: worst relative difference {worst:.2e}; \
+         ID(ABA(τ)) vs τ {worst_id:.2e}"
+    );
+    // docs/codegen.md quotes both figures; each is held within 10×.
+    assert!(worst < 1.4e-12, "ABA vs LᵀDL: {worst:.2e}");
+    assert!(worst_id < 3.9e-13, "ID∘ABA: {worst_id:.2e}");
 }
 
 #[test]
