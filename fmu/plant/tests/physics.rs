@@ -134,13 +134,14 @@ fn energy_is_conserved_at_the_default_integrator_step() {
     let fmu::variable::VariableKind::Real { start: h, .. } = variable.kind else {
         panic!("integrator_step is not Real")
     };
-    for (integrator, h_try) in [
-        (Integrator::Rk4, 1e-3),
-        (Integrator::Rk4, 5e-4),
-        (Integrator::Rk4, 1e-3 / 3.0),
-        (Integrator::Rk4, 2.5e-4),
-        (Integrator::DormandPrince, 1e-3),
-        (Integrator::DormandPrince, 5e-4),
+    // The table of docs/benchmarks.md (and docs/fmu.md): each drift within 10× of its entry.
+    for (integrator, h_try, documented) in [
+        (Integrator::Rk4, 1e-3, 7.8e-7),
+        (Integrator::Rk4, 5e-4, 5.0e-8),
+        (Integrator::Rk4, 1e-3 / 3.0, 1.005e-8),
+        (Integrator::Rk4, 2.5e-4, 3.2e-9),
+        (Integrator::DormandPrince, 1e-3, 4.0e-10),
+        (Integrator::DormandPrince, 5e-4, 1.2e-11),
     ] {
         let e = energies(
             integrator,
@@ -150,9 +151,11 @@ fn energy_is_conserved_at_the_default_integrator_step() {
             h_try,
             0.5,
         );
-        println!(
-            "energy drift over 0.5 s, {integrator:?} at h = {h_try:e}: {:.3e} J",
-            max_drift(&e)
+        let drift = max_drift(&e);
+        println!("energy drift over 0.5 s, {integrator:?} at h = {h_try:e}: {drift:.3e} J");
+        assert!(
+            drift <= 10.0 * documented,
+            "{integrator:?} at h = {h_try:e}: drift {drift:e} J above 10× the documented {documented:e} J"
         );
     }
     let e = energies(
@@ -165,8 +168,9 @@ fn energy_is_conserved_at_the_default_integrator_step() {
     );
     let drift = max_drift(&e);
     println!("energy drift over 0.5 s with the plant's integrator at its default h = {h:e}: {drift:.3e} J");
+    // docs/fmu.md: 4.0e-10 J at the default h.
     assert!(
-        drift < 1e-8,
+        drift < 4.0e-9,
         "energy drift {drift:e} J at the default h = {h:e}"
     );
 }

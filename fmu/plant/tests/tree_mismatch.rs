@@ -93,5 +93,6 @@ fn scaled_tree_mass_matrix_and_bias_equal_the_generator_algorithms() {
     }
     println!("scaled tree: numeric CRBA/RNEA vs generator algorithms {worst:.2e}; scaling moves M by {changed:.2e}");
     assert!(changed > 1e-2);
-    assert!(worst < 1e-12, "{worst:e}");
+    // docs/fmu.md: 3.7e-16.
+    assert!(worst < 3.7e-15, "{worst:e}");
 }
