@@ -174,10 +174,13 @@ def test_two_hands_track_two_circles_at_priorities_1_and_2(two_arms, plant):
     result = two_circles(two_arms, plant)
     assert_finite(result)
     left, right = rms_after(result, "controller.left.err_pos"), rms_after(result, "controller.right.err_pos")
+    left_orientation = rms_after(result, "controller.left.err_ori")
     print(f"Baxter two circles: RMS position error left {left * 1e6:.2f} µm, right {right * 1e6:.2f} µm; "
-          f"orientation RMS left {rms_after(result, 'controller.left.err_ori'):.2e} rad")
-    # Acceptance: ≤ 20 µm each (docs/fmu.md quotes the measured figures).
+          f"orientation RMS left {left_orientation:.2e} rad")
+    # Acceptance: ≤ 20 µm each (docs/fmu.md quotes the measured figures: 4.23 µm, 4.11 µm,
+    # 2.0e-5 rad, each held within 10× here).
     assert left <= 20e-6 and right <= 20e-6
+    assert left_orientation <= 2.0e-4
     assert np.all(result.signal("controller.status") == 0)
     # Levels 1 and 2 were never damped (feasible all along).
     assert np.all(result.signal("controller.level_damped[1]") == 0)
@@ -201,6 +204,8 @@ def test_a_level_3_task_pulling_the_level_1_hand_away_leaves_level_1_on_its_circ
           f"{pull_error * 1e3:.1f} mm (RMS) from its target")
     assert left <= 20e-6
     assert pull_error > 0.05, "the pulling task must really conflict"
+    # docs/fmu.md: the pull stays 0.21 m (RMS) from its target.
+    assert pull_error <= 2.1
     assert np.all(result.signal("controller.level_damped[1]") == 0)
 
 
