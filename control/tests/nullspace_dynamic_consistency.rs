@@ -69,9 +69,10 @@ fn projected_posture_torque_gives_no_task_acceleration_on_4r() {
     );
     // docs/control.md: 1.5e-14.
     assert!(worst_dynamic <= 1.5e-13, "{worst_dynamic:e}");
-    // The kinematic projector is *not* dynamically consistent: this shows the test can fail.
+    // The kinematic projector is *not* dynamically consistent: this shows the test can fail
+    // (docs/control.md: 17, held within 10× from below).
     assert!(
-        worst_kinematic > 1e-3,
+        worst_kinematic > 1.7,
         "kinematic projector ratio {worst_kinematic:e}"
     );
 }
