@@ -21,7 +21,7 @@ use crate::transform_algebra::{compose, from_parts};
 /// constant snap (full-precision π/2 = `1.5707963267948966`), so a URDF rounded to 11–12
 /// digits (UR5's `1.57079632679`, Kinova's `3.14159265359`) is taken as written, as
 /// Pinocchio takes it. At 1e-12 Kinova's rounded π still snapped and moved its gravity
-/// by 3.4e-11 relative (docs/validation.md §1).
+/// away from Pinocchio's (the history is in docs/validation.md §1).
 pub const DEFAULT_SNAP_TOLERANCE: f64 = 1e-13;
 
 /// A task frame to model: a link, with an optional tool offset on it.

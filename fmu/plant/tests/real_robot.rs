@@ -197,7 +197,8 @@ fn numeric_crba_and_rnea_on_the_exported_bodies_equal_the_generated_model() {
         "arm7",
         &[("worst_relative_difference", worst)],
     );
-    assert!(worst < 1e-12, "numeric model differs by {worst:e}");
+    // 10× the documented 4.3e-16 (docs/validation.md §5, "numeric model").
+    assert!(worst < 4.3e-15, "numeric model differs by {worst:e}");
 }
 
 /// Below its Coulomb level a joint under gravity compensation stays put; above, it starts

@@ -226,7 +226,8 @@ fn floor_non_negative(v: f64) -> f64 {
 
 impl<const L: usize> Lanes<L> {
     /// `(sin, cos)` of every lane: Cody–Waite reduction to an octant and the Cephes
-    /// polynomials, ≤ 2.3e-16 absolute error for |x| ≤ 1e5 (else `f64::sin_cos`). The
+    /// polynomials for |x| ≤ 1e5 (else `f64::sin_cos`); the terms built on it are checked
+    /// against Pinocchio by tests/test_python_module.py. The
     /// same IEEE operations in every lane, so every lane's result depends on its own
     /// input only, whatever the vector width.
     #[inline(always)]
