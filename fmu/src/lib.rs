@@ -16,6 +16,7 @@ pub mod export_macro;
 pub mod fmi2_types;
 pub mod fmu_state_serialization;
 pub mod instance;
+pub mod limit_values;
 pub mod logger;
 pub mod model;
 pub mod model_description;
@@ -26,6 +27,7 @@ pub mod variable;
 
 pub use controller_clock::{ControllerClock, LazyController};
 pub use export_macro::FMI2_CS_FUNCTIONS;
+pub use limit_values::{limit_from_fmu, limit_to_fmu, NO_LIMIT};
 pub use model::{read_real_array, write_real_array, FmuModel, ModelError, ModelInfo};
 pub use table_builder::{Role, TableBuilder};
 pub use variable::{

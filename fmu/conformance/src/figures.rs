@@ -13,40 +13,22 @@ pub fn figures_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../build/validation/figures.jsonl")
 }
 
-/// A JSON string literal of `text` (quotes, backslashes and control characters escaped).
-fn json_string(text: &str) -> String {
-    let mut out = String::with_capacity(text.len() + 2);
-    out.push('"');
-    for c in text.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
 /// Print the figures and append them as one record (one `write` call per line, so tests
 /// running in parallel do not interleave). Panics on a non-finite figure or when the file
 /// cannot be written: a figure the docs are checked against must not go missing silently.
 pub fn record_figures(scenario: &str, robot: &str, figures: &[(&str, f64)]) {
-    let mut line = format!(
-        "{{\"scenario\": {}, \"robot\": {}",
-        json_string(scenario),
-        json_string(robot)
-    );
+    let mut record = serde_json::Map::new();
+    record.insert("scenario".into(), scenario.into());
+    record.insert("robot".into(), robot.into());
     for (name, value) in figures {
         assert!(
             value.is_finite(),
             "{scenario} / {robot}: {name} = {value} is not finite"
         );
-        // `{:?}` is the shortest representation that reads back exactly, valid JSON for finite values.
-        line.push_str(&format!(", {}: {value:?}", json_string(name)));
+        record.insert((*name).into(), (*value).into());
     }
-    line.push_str("}\n");
+    // serde_json writes the shortest representation that reads back exactly.
+    let line = format!("{}\n", serde_json::Value::Object(record));
     println!("[{scenario} / {robot}] {}", line.trim_end());
     let path = figures_path();
     if let Some(parent) = path.parent() {
@@ -64,15 +46,17 @@ pub fn record_figures(scenario: &str, robot: &str, figures: &[(&str, f64)]) {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     #[test]
-    fn strings_are_escaped_and_numbers_read_back() {
-        assert_eq!(json_string("a \"b\" \\ c"), "\"a \\\"b\\\" \\\\ c\"");
-        assert_eq!(json_string("x\ny"), "\"x\\u000ay\"");
+    fn a_record_is_one_json_line_that_reads_back_exactly() {
+        let mut record = serde_json::Map::new();
+        record.insert("scenario".into(), "a \"b\" \\ c\nd".into());
         for value in [8.706e-4, 1e-300, 0.0, -3.5e-3, 14.7] {
-            let text = format!("{value:?}");
-            assert_eq!(text.parse::<f64>().ok(), Some(value), "{text}");
+            record.insert("x".into(), value.into());
+            let line = serde_json::Value::Object(record.clone()).to_string();
+            assert!(!line.contains('\n'), "{line}");
+            let back: serde_json::Value = serde_json::from_str(&line).unwrap_or_default();
+            assert_eq!(back["x"].as_f64(), Some(value), "{line}");
+            assert_eq!(back["scenario"], "a \"b\" \\ c\nd");
         }
     }
 }

@@ -11,18 +11,8 @@ use control::{Inputs, Law, NullProjector, Outputs, Params, ReferenceKind, TaskKi
 use fmu::{BaseType, Causality, ModelError, Role, SlotRange, TableBuilder, Values, VariableTable};
 use robot_model::JointUnits;
 
-/// The value standing for "no limit" (`f64::INFINITY` in `control::Params`): FMI start,
-/// min and max values must be finite, so the FMU publishes the largest finite double.
-pub const NO_LIMIT: f64 = f64::MAX;
-
-/// A limit of `control::Params` as an FMU value: infinity becomes [`NO_LIMIT`].
-pub fn limit_to_fmu(value: f64) -> f64 {
-    if value == f64::INFINITY {
-        NO_LIMIT
-    } else {
-        value
-    }
-}
+/// "No limit" of `control::Params` (infinity) as an FMU value, from the runtime.
+pub use fmu::{limit_to_fmu, NO_LIMIT};
 
 /// Largest task and joint stiffness accepted by the table.
 pub const MAX_STIFFNESS: f64 = 1e8;

@@ -4,21 +4,12 @@
 //! `read_params`, `read_inputs`, `write_outputs` (and their inverses) and every start
 //! value from it; allocation-free.
 
-use crate::controller_variables::{
-    law_index, limit_to_fmu, null_projector_index, reference_index, task_index, NO_LIMIT,
-};
+use crate::controller_variables::{law_index, null_projector_index, reference_index, task_index};
 use control::{Law, NullProjector, ReferenceKind, TaskKind};
-use fmu::{read_real_array, write_real_array, ModelError, SlotRange, Values};
+/// An FMU limit as a `control::Params` limit (`NO_LIMIT` becomes infinity), from the runtime.
+pub use fmu::limit_from_fmu;
+use fmu::{limit_to_fmu, read_real_array, write_real_array, ModelError, SlotRange, Values};
 use std::convert::Infallible;
-
-/// An FMU limit as a `control::Params` limit: [`NO_LIMIT`] (or more) becomes infinity.
-pub fn limit_from_fmu(value: f64) -> f64 {
-    if value >= NO_LIMIT {
-        f64::INFINITY
-    } else {
-        value
-    }
-}
 
 /// A value as held in [`Values`]: a Real, Integer or Boolean slot, or a run of slots.
 pub trait Stored: Copy {
@@ -144,7 +135,7 @@ impl<T: Stored> Codec<T> for Plain {
     }
 }
 
-/// A limit (scalar or per element): infinity is stored as [`NO_LIMIT`]
+/// A limit (scalar or per element): infinity is stored as [`fmu::NO_LIMIT`]
 /// ([`limit_to_fmu`], [`limit_from_fmu`]).
 pub struct Limit;
 

@@ -7,13 +7,14 @@
 //! the committed controller state, so a restored FMU continues bit for bit.
 
 use crate::config;
-use crate::hierarchy_variables::{describe_space, HierarchyVariables, NO_LIMIT};
+use crate::hierarchy_variables::{describe_space, HierarchyVariables};
 use crate::robot::{Model, DOF, FRAMES};
 use control::quaternion::{from_column_major_rotation, to_wxyz_positive_w};
 use control::{
     ControlError, LevelDamping, MultiTaskController, MultiTaskOutputs, MultiTaskParams,
     MultiTaskState, TaskGains, TaskSpace,
 };
+use fmu::limit_from_fmu;
 use fmu::{
     read_real_array, ControllerClock, FmuModel, LazyController, ModelError, ModelInfo, Values,
     VariableTable,
@@ -92,14 +93,6 @@ pub struct HierarchyModel {
     outputs: MultiTaskOutputs<DOF>,
     /// Communication time, last step and whether the outputs are current.
     clock: ControllerClock,
-}
-
-fn limit_from_fmu(value: f64) -> f64 {
-    if value >= NO_LIMIT {
-        f64::INFINITY
-    } else {
-        value
-    }
 }
 
 fn real(values: &Values, slot: usize) -> f64 {

@@ -8,8 +8,8 @@ use control::{HierarchySpec, TaskSpace, TaskSpec};
 use fmu::{BaseType, Causality, Role, SlotRange, TableBuilder, VariableTable};
 use robot_model::JointUnits;
 
-/// The value standing for "no limit" (FMI start values must be finite).
-pub const NO_LIMIT: f64 = f64::MAX;
+/// "No limit" as an FMU value (FMI start values must be finite), from the runtime.
+pub use fmu::NO_LIMIT;
 
 /// Where one task's variables live (Real slots unless noted).
 #[derive(Clone, Debug)]
