@@ -141,8 +141,15 @@ int main(int argc, char **argv) {
       worst_fd = std::max(worst_fd, std::abs(out[i] - data.ddq[order[i]]) / fd_scale);
   }
   std::printf("check: generated vs pinocchio, M %.1e, FD %.1e (relative, 8 states)\n", worst_m, worst_fd);
-  // Written as !(x < bound) so that NaN fails too.
-  if (!(worst_m < 1e-9) || !(worst_fd < 1e-9)) { std::fprintf(stderr, "the two sides disagree\n"); return 1; }
+  // 10× the agreement docs/benchmarks.md documents ("checks before timing": Panda M 6.9e-16,
+  // FD 1.1e-15; iCub M 1.3e-15, FD 1.4e-14). Written as !(x < bound) so that NaN fails too.
+  const double m_bound = prefix == "icub" ? 1.3e-14 : 6.9e-15;
+  const double fd_bound = prefix == "icub" ? 1.4e-13 : 1.1e-14;
+  if (!(worst_m < m_bound) || !(worst_fd < fd_bound)) {
+    std::fprintf(stderr, "the two sides disagree by more than 10x the documented M %.1e, FD %.1e\n", m_bound / 10,
+                 fd_bound / 10);
+    return 1;
+  }
 
   if (mode == "fd") {
     double ours = best_ns([&](int k) { int s = k % states; fd(q[s].data(), v[s].data(), u[s].data(), out.data()); }, calls);
@@ -189,7 +196,8 @@ int main(int argc, char **argv) {
     data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
     double worst = (Eigen::Map<Eigen::MatrixXd>(results[0].data(), dof, dof) - data.M).cwiseAbs().maxCoeff();
     std::printf("check: casadi vs pinocchio M %.1e\n", worst);
-    if (!(worst < 1e-9)) { std::fprintf(stderr, "the CasADi code disagrees\n"); return 1; }
+    // 10× the documented 1.4e-17 (docs/benchmarks.md, "checks before timing").
+    if (!(worst < 1.4e-16)) { std::fprintf(stderr, "the CasADi code disagrees by more than 10x 1.4e-17\n"); return 1; }
     double generated = best_ns(
         [&](int k) {
           int s = k % states;
