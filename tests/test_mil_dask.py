@@ -180,9 +180,12 @@ def test_ctrl_c_keeps_finished_runs_and_resume_recomputes_none_of_them(tmp_path)
     env = {**os.environ, "MIL_FLUSH_EVERY_RUNS": "1"}
     # Its own process group, signalled as a whole: what Ctrl-C in a terminal does (the local
     # cluster's worker processes get the SIGINT too and must leave the stopping to the client).
+    # SIGINT at its default disposition, as in a terminal: a test runner started in the
+    # background of a non-interactive shell (`… &`) inherits SIGINT ignored, and so would mil.
     process = subprocess.Popen([str(VENV_BIN / "mil"), "campaign", "run", str(path), "--workers", "2", "--out",
                                 str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-                               start_new_session=True)
+                               start_new_session=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 180
     while len(list((out / "parts").glob("part-*.parquet"))) < 3:
         assert process.poll() is None, process.communicate()
