@@ -979,6 +979,43 @@ pub fn check_reset_rerun(
     )
 }
 
+/// The bytes of `state` (fmi2SerializedFMUstateSize, fmi2SerializeFMUstate), which is then
+/// freed (fmi2FreeFMUstate) and must come back NULL.
+///
+/// # Safety
+/// `state` must be a live FMU state of `instance`'s live component.
+unsafe fn serialize_and_free(
+    instance: &TestInstance,
+    state: &mut Fmi2FmuState,
+) -> Result<Vec<Fmi2Byte>, String> {
+    let api = instance.api;
+    let mut size = 0usize;
+    // SAFETY: the caller's live component and state; `size` and the buffer of `size` bytes
+    // are valid for writes for the duration of the calls.
+    unsafe {
+        expect_ok(
+            "fmi2SerializedFMUstateSize",
+            (api.serialized_fmu_state_size)(instance.component, *state, &mut size),
+            instance,
+        )?;
+        let mut bytes = vec![0 as Fmi2Byte; size];
+        expect_ok(
+            "fmi2SerializeFMUstate",
+            (api.serialize_fmu_state)(instance.component, *state, bytes.as_mut_ptr(), size),
+            instance,
+        )?;
+        expect_ok(
+            "fmi2FreeFMUstate",
+            (api.free_fmu_state)(instance.component, state),
+            instance,
+        )?;
+        ensure(state.is_null(), || {
+            "fmi2FreeFMUstate did not set the state to NULL".to_owned()
+        })?;
+        Ok(bytes)
+    }
+}
+
 /// get/set FMU state and serialize/deserialize (also into another instance) continue identically.
 pub fn check_fmu_state_rollback(
     library: &FmuLibrary,
@@ -1008,26 +1045,8 @@ pub fn check_fmu_state_rollback(
             inst.run(0.030, 0.001, 50, inputs, observed)? == continuation,
             || "continuation after fmi2SetFMUstate differs".to_owned(),
         )?;
-        let mut size = 0usize;
-        expect_ok(
-            "fmi2SerializedFMUstateSize",
-            (api.serialized_fmu_state_size)(inst.component, state, &mut size),
-            &inst,
-        )?;
-        let mut bytes = vec![0 as Fmi2Byte; size];
-        expect_ok(
-            "fmi2SerializeFMUstate",
-            (api.serialize_fmu_state)(inst.component, state, bytes.as_mut_ptr(), size),
-            &inst,
-        )?;
-        expect_ok(
-            "fmi2FreeFMUstate",
-            (api.free_fmu_state)(inst.component, &mut state),
-            &inst,
-        )?;
-        ensure(state.is_null(), || {
-            "fmi2FreeFMUstate did not set the state to NULL".to_owned()
-        })?;
+        let bytes = serialize_and_free(&inst, &mut state)?;
+        let size = bytes.len();
         let other = TestInstance::new(library, "other", guid)?;
         let mut restored: Fmi2FmuState = null_mut();
         expect_ok(
@@ -1155,7 +1174,6 @@ pub fn check_corrupted_serialized_states(
     source.initialize(&[])?;
     source.run(0.0, 0.001, 30, inputs, observed)?;
     let mut state: Fmi2FmuState = null_mut();
-    let mut size = 0usize;
     // SAFETY: live components, valid state pointers and buffers throughout.
     unsafe {
         expect_ok(
@@ -1163,24 +1181,9 @@ pub fn check_corrupted_serialized_states(
             (api.get_fmu_state)(source.component, &mut state),
             &source,
         )?;
-        expect_ok(
-            "fmi2SerializedFMUstateSize",
-            (api.serialized_fmu_state_size)(source.component, state, &mut size),
-            &source,
-        )?;
-        let mut buffer = vec![0 as Fmi2Byte; size];
-        expect_ok(
-            "fmi2SerializeFMUstate",
-            (api.serialize_fmu_state)(source.component, state, buffer.as_mut_ptr(), size),
-            &source,
-        )?;
-        expect_ok(
-            "fmi2FreeFMUstate",
-            (api.free_fmu_state)(source.component, &mut state),
-            &source,
-        )?;
+        let buffer = serialize_and_free(&source, &mut state)?;
         let good: Vec<u8> = buffer.iter().map(|&b| b as u8).collect();
-        println!("serialized FMU state of {guid}: {size} bytes");
+        println!("serialized FMU state of {guid}: {} bytes", good.len());
         let continuation = bits(&source.run(0.030, 0.001, 20, inputs, observed)?);
 
         let target = TestInstance::new(library, "target", guid)?;
