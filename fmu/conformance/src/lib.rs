@@ -979,6 +979,30 @@ pub fn check_reset_rerun(
     )
 }
 
+/// An initialized instance after 30 steps of 1 ms with `inputs`, and its FMU state then
+/// (fmi2GetFMUstate): where the state checks start.
+fn stepped_with_state<'lib>(
+    library: &'lib FmuLibrary,
+    name: &str,
+    guid: &str,
+    inputs: &[(u32, f64)],
+    observed: &[u32],
+) -> Result<(TestInstance<'lib>, Fmi2FmuState), String> {
+    let instance = TestInstance::new(library, name, guid)?;
+    instance.initialize(&[])?;
+    instance.run(0.0, 0.001, 30, inputs, observed)?;
+    let mut state: Fmi2FmuState = null_mut();
+    // SAFETY: a live, initialized component and a valid slot for the state.
+    unsafe {
+        expect_ok(
+            "fmi2GetFMUstate",
+            (instance.api.get_fmu_state)(instance.component, &mut state),
+            &instance,
+        )?;
+    }
+    Ok((instance, state))
+}
+
 /// The bytes of `state` (fmi2SerializedFMUstateSize, fmi2SerializeFMUstate), which is then
 /// freed (fmi2FreeFMUstate) and must come back NULL.
 ///
@@ -1023,18 +1047,10 @@ pub fn check_fmu_state_rollback(
     inputs: &[(u32, f64)],
     observed: &[u32],
 ) -> Result<(), String> {
-    let inst = TestInstance::new(library, "state", guid)?;
+    let (inst, mut state) = stepped_with_state(library, "state", guid, inputs, observed)?;
     let api = inst.api;
-    inst.initialize(&[])?;
-    inst.run(0.0, 0.001, 30, inputs, observed)?;
-    let mut state: Fmi2FmuState = null_mut();
     // SAFETY: live component, valid state pointers throughout.
     unsafe {
-        expect_ok(
-            "fmi2GetFMUstate",
-            (api.get_fmu_state)(inst.component, &mut state),
-            &inst,
-        )?;
         let continuation = inst.run(0.030, 0.001, 50, inputs, observed)?;
         expect_ok(
             "fmi2SetFMUstate",
@@ -1169,18 +1185,10 @@ pub fn check_corrupted_serialized_states(
     inputs: &[(u32, f64)],
     observed: &[u32],
 ) -> Result<Vec<&'static str>, String> {
-    let source = TestInstance::new(library, "source", guid)?;
+    let (source, mut state) = stepped_with_state(library, "source", guid, inputs, observed)?;
     let api = source.api;
-    source.initialize(&[])?;
-    source.run(0.0, 0.001, 30, inputs, observed)?;
-    let mut state: Fmi2FmuState = null_mut();
     // SAFETY: live components, valid state pointers and buffers throughout.
     unsafe {
-        expect_ok(
-            "fmi2GetFMUstate",
-            (api.get_fmu_state)(source.component, &mut state),
-            &source,
-        )?;
         let buffer = serialize_and_free(&source, &mut state)?;
         let good: Vec<u8> = buffer.iter().map(|&b| b as u8).collect();
         println!("serialized FMU state of {guid}: {} bytes", good.len());
