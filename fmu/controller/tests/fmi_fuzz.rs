@@ -1247,8 +1247,12 @@ fn random_calls_follow_the_fmi_state_machine_and_leak_nothing() {
     );
     let functions_called = tally.by_function.len();
     let least_called = tally.by_function.values().copied().min().unwrap_or(0);
-    let (successful_steps, model_errors) = (tally.successful_steps, tally.model_errors);
-    let (tally_calls, tally_ok) = (tally.calls, tally.ok);
+    let (calls_made, ok, successful_steps, model_errors) = (
+        tally.calls,
+        tally.ok,
+        tally.successful_steps,
+        tally.model_errors,
+    );
     let live_handles = ep::live_handles::<M>();
     let before = live_bytes();
     drop(tally);
@@ -1259,8 +1263,8 @@ fn random_calls_follow_the_fmi_state_machine_and_leak_nothing() {
         "fmi fuzz",
         "arm7",
         &[
-            ("calls", tally_calls as f64),
-            ("ok", tally_ok as f64),
+            ("calls", calls_made as f64),
+            ("ok", ok as f64),
             ("successful_steps", successful_steps as f64),
             ("controller_errors", model_errors as f64),
             ("leaked_bytes", leaked as f64),

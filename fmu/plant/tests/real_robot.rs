@@ -220,13 +220,12 @@ fn coulomb_friction_holds_below_the_level_and_slides_above() {
         held_q = held.step(&tau);
         free_q = free.step(&tau);
     }
-    let moved = (0..DOF)
+    let held_moved = (0..DOF)
         .map(|i| (held_q[i] - q0[i]).abs())
         .fold(0.0, f64::max);
     let moved_free = (free_q[j] - q0[j]).abs();
-    println!("Coulomb {level} N·m, torque 0.9×level for 1 s: max |Δq| {moved:.2e} rad (without friction {moved_free:.3} rad)");
-    assert!(moved < 1e-3, "held joint moved {moved:e} rad");
-    let held_moved = moved;
+    println!("Coulomb {level} N·m, torque 0.9×level for 1 s: max |Δq| {held_moved:.2e} rad (without friction {moved_free:.3} rad)");
+    assert!(held_moved < 1e-3, "held joint moved {held_moved:e} rad");
     assert!(moved_free > 1e-2, "without friction the joint should move");
     // Above: 1.5 × level; compare the 20 ms displacement with ½ (M⁻¹)ⱼⱼ (0.5 level) t².
     let mut tau = g;
@@ -242,6 +241,7 @@ fn coulomb_friction_holds_below_the_level_and_slides_above() {
     let inverse = m.try_inverse().expect("M invertible");
     let expected = 0.5 * inverse[(j, j)] * 0.5 * level * 0.02f64.powi(2);
     let moved = q[j] - q0[j];
+    let slide_error = ((moved - expected) / expected).abs();
     println!("Coulomb {level} N·m, torque 1.5×level: Δq(20 ms) {moved:.4e} rad, expected {expected:.4e} rad");
     record_figures(
         "plant coulomb friction",
@@ -250,16 +250,10 @@ fn coulomb_friction_holds_below_the_level_and_slides_above() {
             ("held_max_dq_rad", held_moved),
             ("free_dq_rad", moved_free),
             ("slide_dq_rad", moved),
-            (
-                "slide_relative_error",
-                ((moved - expected) / expected).abs(),
-            ),
+            ("slide_relative_error", slide_error),
         ],
     );
-    assert!(
-        ((moved - expected) / expected).abs() < 0.05,
-        "{moved} vs {expected}"
-    );
+    assert!(slide_error < 0.05, "{moved} vs {expected}");
 }
 
 fn noisy_run(seed: i32, std_q: f64, std_dq: f64, steps: usize) -> Vec<Vec<f64>> {
