@@ -18,7 +18,7 @@
 //!   motion reads M(q) q̈ + c(q, q̇) + g(q) = τ.
 
 mod sincos;
-pub use sincos::{sin_cos, REDUCTION_LIMIT};
+pub use sincos::{sin_cos, sin_cos_n, REDUCTION_LIMIT};
 
 /// Position and velocity/effort limits of one joint, as read from the URDF `<limit>`.
 ///

@@ -76,6 +76,132 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
+/// (sin xᵢ, cos xᵢ) of every element, bit for bit [`sin_cos`] of each: two elements at a time
+/// in the two lanes of an SSE2 register on x86-64 (the same IEEE operations in the same
+/// order, so the same results), the last odd element and any lane outside the reduction
+/// range (or NaN) by [`sin_cos`] itself.
+pub fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let mut sines = [0.0; N];
+    let mut cosines = [0.0; N];
+    let mut i = 0;
+    while i + 1 < N {
+        let ((s0, c0), (s1, c1)) = sin_cos_pair(x[i], x[i + 1]);
+        (sines[i], cosines[i], sines[i + 1], cosines[i + 1]) = (s0, c0, s1, c1);
+        i += 2;
+    }
+    if i < N {
+        (sines[i], cosines[i]) = sin_cos(x[i]);
+    }
+    (sines, cosines)
+}
+
+/// [`sin_cos`] of two arguments at once (portable fallback: one after the other).
+#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+#[inline]
+fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    (sin_cos(a), sin_cos(b))
+}
+
+/// [`sin_cos`] of two arguments at once, in the lanes of SSE2 registers (every x86-64 CPU
+/// has SSE2; the operations are those of [`sin_cos`], so each lane is bit for bit its
+/// result).
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+#[inline]
+fn sin_cos_pair(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    // SAFETY: the function only needs SSE2, which this build enables statically (the cfg
+    // above; every x86-64 CPU has it).
+    unsafe { sin_cos_pair_sse2(a, b) }
+}
+
+/// The body of [`sin_cos_pair`] on x86-64.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+#[target_feature(enable = "sse2")]
+fn sin_cos_pair_sse2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    use core::arch::x86_64::{
+        __m128d, _mm_add_epi64, _mm_add_pd, _mm_and_pd, _mm_and_si128, _mm_andnot_si128,
+        _mm_castpd_si128, _mm_castsi128_pd, _mm_cmple_pd, _mm_cvtsd_f64, _mm_movemask_pd,
+        _mm_mul_pd, _mm_or_si128, _mm_set1_epi64x, _mm_set1_pd, _mm_set_pd, _mm_setzero_si128,
+        _mm_slli_epi64, _mm_sub_epi64, _mm_sub_pd, _mm_unpackhi_pd, _mm_xor_si128,
+    };
+    let splat = |v: f64| _mm_set1_pd(v);
+    let add = |p: __m128d, q: __m128d| _mm_add_pd(p, q);
+    let sub = |p: __m128d, q: __m128d| _mm_sub_pd(p, q);
+    let mul = |p: __m128d, q: __m128d| _mm_mul_pd(p, q);
+    let x = _mm_set_pd(b, a);
+    let magnitude = _mm_and_pd(x, _mm_castsi128_pd(_mm_set1_epi64x(i64::MAX)));
+    // Both lanes in range (a NaN lane compares false): otherwise take the scalar path,
+    // which sends that lane to libm.
+    if _mm_movemask_pd(_mm_cmple_pd(magnitude, splat(REDUCTION_LIMIT))) != 0b11 {
+        return (sin_cos(a), sin_cos(b));
+    }
+    let shifted = add(mul(magnitude, splat(TWO_OVER_PI)), splat(ROUNDING_SHIFT));
+    let quadrant = _mm_and_si128(_mm_castpd_si128(shifted), _mm_set1_epi64x(3));
+    let n = sub(shifted, splat(ROUNDING_SHIFT));
+    // reduce(): the same steps as the scalar function.
+    let r = sub(magnitude, mul(n, splat(PIO2_1)));
+    let p2 = mul(n, splat(PIO2_2));
+    let s = sub(r, p2);
+    let back = sub(s, r);
+    let e = sub(sub(r, sub(s, back)), add(p2, back));
+    let lo = sub(sub(e, mul(n, splat(PIO2_3))), mul(n, splat(PIO2_3_TAIL)));
+    let hi = add(s, lo);
+    let lo = sub(lo, sub(hi, s));
+    // kernel_sin(hi, lo).
+    let z = mul(hi, hi);
+    let v = mul(z, hi);
+    let r = add(
+        splat(S2),
+        mul(
+            z,
+            add(
+                splat(S3),
+                mul(z, add(splat(S4), mul(z, add(splat(S5), mul(z, splat(S6)))))),
+            ),
+        ),
+    );
+    let sine = sub(
+        hi,
+        sub(
+            sub(mul(z, sub(mul(splat(0.5), lo), mul(v, r))), lo),
+            mul(v, splat(S1)),
+        ),
+    );
+    // kernel_cos(hi, lo).
+    let w = mul(z, z);
+    let r = add(
+        mul(z, add(splat(C1), mul(z, add(splat(C2), mul(z, splat(C3)))))),
+        mul(
+            mul(w, w),
+            add(splat(C4), mul(z, add(splat(C5), mul(z, splat(C6))))),
+        ),
+    );
+    let hz = mul(splat(0.5), z);
+    let w = sub(splat(1.0), hz);
+    let cosine = add(
+        w,
+        add(sub(sub(splat(1.0), w), hz), sub(mul(z, r), mul(hi, lo))),
+    );
+    // The quadrant's swap and signs, as in the scalar function.
+    let (s, c) = (_mm_castpd_si128(sine), _mm_castpd_si128(cosine));
+    let one = _mm_set1_epi64x(1);
+    let two = _mm_set1_epi64x(2);
+    let swap = _mm_sub_epi64(_mm_setzero_si128(), _mm_and_si128(quadrant, one));
+    let first = _mm_or_si128(_mm_andnot_si128(swap, s), _mm_and_si128(c, swap));
+    let second = _mm_or_si128(_mm_andnot_si128(swap, c), _mm_and_si128(s, swap));
+    let first_sign = _mm_slli_epi64::<62>(_mm_and_si128(quadrant, two));
+    let second_sign = _mm_slli_epi64::<62>(_mm_and_si128(_mm_add_epi64(quadrant, one), two));
+    let x_sign = _mm_and_si128(_mm_castpd_si128(x), _mm_set1_epi64x(i64::MIN));
+    let sines = _mm_castsi128_pd(_mm_xor_si128(_mm_xor_si128(first, first_sign), x_sign));
+    let cosines = _mm_castsi128_pd(_mm_xor_si128(second, second_sign));
+    (
+        (_mm_cvtsd_f64(sines), _mm_cvtsd_f64(cosines)),
+        (
+            _mm_cvtsd_f64(_mm_unpackhi_pd(sines, sines)),
+            _mm_cvtsd_f64(_mm_unpackhi_pd(cosines, cosines)),
+        ),
+    )
+}
+
 /// y = x − n·π/2 as hi + lo, for 0 ≤ x ≤ [`REDUCTION_LIMIT`] and n = round(x·2/π).
 #[inline(always)]
 fn reduce(x: f64, n: f64) -> (f64, f64) {

@@ -112,3 +112,73 @@ fn signed_zero_tiny_arguments_nan_and_infinity_behave_as_libm() {
         assert!(s.is_nan() && c.is_nan(), "x = {x}");
     }
 }
+
+/// `sin_cos_n` must give every element's `sin_cos` bit for bit (its two-lane path runs the
+/// same operations), whatever the element's position and the other lane's value.
+fn assert_same_bits_as_scalar<const N: usize>(x: [f64; N]) {
+    let (sines, cosines) = robot_model::sin_cos_n(x);
+    for (i, &xi) in x.iter().enumerate() {
+        let (s, c) = sin_cos(xi);
+        assert_eq!(
+            (sines[i].to_bits(), cosines[i].to_bits()),
+            (s.to_bits(), c.to_bits()),
+            "element {i} of {N}: x = {xi:e}"
+        );
+    }
+}
+
+#[test]
+fn sin_cos_n_equals_sin_cos_bit_for_bit() {
+    let mut next = uniform(0x2545_f491_4f6c_dd1d);
+    for _ in 0..200_000 {
+        let pair = [
+            (next() * 2.0 - 1.0) * 4.0 * PI,
+            (next() * 2.0 - 1.0) * 4.0 * PI,
+        ];
+        assert_same_bits_as_scalar(pair);
+    }
+    for _ in 0..10_000 {
+        let mut seven = [0.0; 7];
+        for x in &mut seven {
+            *x = (next() * 2.0 - 1.0) * 1e3;
+        }
+        assert_same_bits_as_scalar(seven);
+    }
+    // Edges: quadrant boundaries, signed zeros, tiny values, the reduction limit, and
+    // lanes that leave the two-lane path (NaN, ±∞, beyond the limit) next to ordinary ones.
+    let edges = [
+        0.0,
+        -0.0,
+        1e-300,
+        -1e-20,
+        FRAC_PI_2,
+        -FRAC_PI_2,
+        PI,
+        -PI,
+        3.0 * FRAC_PI_2,
+        REDUCTION_LIMIT,
+        -REDUCTION_LIMIT,
+        f64::from_bits(REDUCTION_LIMIT.to_bits() + 1),
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        1e300,
+        0.5,
+    ];
+    for &a in &edges {
+        for &b in &edges {
+            let (sines, cosines) = robot_model::sin_cos_n([a, b]);
+            for (k, &x) in [a, b].iter().enumerate() {
+                let (s, c) = sin_cos(x);
+                let same =
+                    |p: f64, q: f64| p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan());
+                assert!(
+                    same(sines[k], s) && same(cosines[k], c),
+                    "lane {k} of ({a:e}, {b:e})"
+                );
+            }
+        }
+    }
+    assert_same_bits_as_scalar::<0>([]);
+    assert_same_bits_as_scalar([1.0]);
+}

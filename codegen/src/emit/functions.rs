@@ -8,7 +8,7 @@
 
 use symbolic::{Expr, Graph};
 
-use super::straight_line::{straight_line_body, Dialect, StraightLineBody};
+use super::straight_line::{group_sin_cos, straight_line_body, Dialect, StraightLineBody};
 use super::{EmitError, FunctionInterface, ModuleMeta, OutputBuffer, OutputField};
 use crate::ModelExprs;
 
@@ -559,7 +559,10 @@ pub(crate) fn checked_body(
             id: foreign.id(),
         });
     }
-    let body = straight_line_body(graph, &plan.targets(dialect), dialect);
+    let mut body = straight_line_body(graph, &plan.targets(dialect), dialect);
+    if dialect == Dialect::Rust {
+        group_sin_cos(&mut body);
+    }
     let inputs = &plan.interface.inputs;
     let mut used = vec![false; inputs.len()];
     for variable in &body.variables {

@@ -6,7 +6,7 @@
 //! `sin`/`cos` calls and statements depends on the [`Dialect`]. So the Rust module and
 //! the C99 source evaluate the same operations in the same order.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 use symbolic::{Expr, ExprMap, Graph, Node, OpCount};
 
@@ -40,6 +40,20 @@ pub(crate) enum Statement {
         cosine: String,
         arg: String,
     },
+    /// The sines and cosines of up to [`SIN_COS_GROUP`] input arguments from one
+    /// `robot_model::sin_cos_n` call (Rust only, made by [`group_sin_cos`]): pair `k` is
+    /// (sin, cos) of `args[k]`, bit for bit what [`Statement::SinCos`] gives.
+    SinCosGroup {
+        /// Distinguishes the groups of one body (`sin_q{group}`, `cos_q{group}`).
+        group: usize,
+        /// (sine, cosine) names, one pair per argument.
+        pairs: Vec<(String, String)>,
+        /// Per pair, the derivation step it was computed in when that is not the step of
+        /// the statements around the group (written as a comment above the pair).
+        labels: Vec<Option<String>>,
+        /// The arguments joined by ", " (the text the statement reads).
+        args: String,
+    },
     /// An output assignment `target = value`.
     Write { target: String, value: String },
     /// A value defined in an earlier part, read back from the scratch array.
@@ -56,6 +70,10 @@ impl Statement {
         match self {
             Statement::Let { name, .. } | Statement::Load { name, .. } => vec![name],
             Statement::SinCos { sine, cosine, .. } => vec![sine, cosine],
+            Statement::SinCosGroup { pairs, .. } => pairs
+                .iter()
+                .flat_map(|(sine, cosine)| [sine.as_str(), cosine.as_str()])
+                .collect(),
             Statement::Write { .. } | Statement::Store { .. } | Statement::Comment { .. } => {
                 Vec::new()
             }
@@ -67,6 +85,7 @@ impl Statement {
         match self {
             Statement::Let { value, .. } | Statement::Write { value, .. } => value,
             Statement::SinCos { arg, .. } => arg,
+            Statement::SinCosGroup { args, .. } => args,
             Statement::Load { .. } | Statement::Comment { .. } => "",
             Statement::Store { name, .. } => name,
         }
@@ -85,6 +104,35 @@ impl Statement {
             (Statement::SinCos { sine, cosine, arg }, Dialect::C) => {
                 format!("double {sine}, {cosine}; {SIN_COS_C}({arg}, &{sine}, &{cosine});")
             }
+            (
+                Statement::SinCosGroup {
+                    group,
+                    pairs,
+                    labels,
+                    args,
+                },
+                Dialect::Rust,
+            ) => {
+                let mut text =
+                    format!("let (sin_q{group}, cos_q{group}) = robot_model::sin_cos_n([{args}]);");
+                for (k, (sine, cosine)) in pairs.iter().enumerate() {
+                    if let Some(Some(label)) = labels.get(k) {
+                        text.push_str(&format!("\n    // {label}"));
+                    }
+                    text.push_str(&format!(
+                        "\n    let ({sine}, {cosine}) = (sin_q{group}[{k}], cos_q{group}[{k}]);"
+                    ));
+                }
+                text
+            }
+            (Statement::SinCosGroup { pairs, args, .. }, Dialect::C) => pairs
+                .iter()
+                .zip(args.split(", "))
+                .map(|((sine, cosine), arg)| {
+                    format!("double {sine}, {cosine}; {SIN_COS_C}({arg}, &{sine}, &{cosine});")
+                })
+                .collect::<Vec<_>>()
+                .join("\n    "),
             (Statement::Write { target, value }, _) => format!("{target} = {value};"),
             (Statement::Load { name, slot }, Dialect::Rust) => format!("let {name} = w[{slot}];"),
             (Statement::Load { name, slot }, Dialect::C) => {
@@ -95,6 +143,118 @@ impl Statement {
             (Statement::Comment { text }, Dialect::C) => format!("/* {text} */"),
         }
     }
+}
+
+/// Width of the group's call line without its arguments:
+/// `    let (sin_qG, cos_qG) = robot_model::sin_cos_n([…]);` with a two-digit G.
+const SIN_COS_GROUP_LINE: usize = 4 + "let (sin_q00, cos_q00) = robot_model::sin_cos_n([]);".len();
+
+/// The members (statement indices, with their argument texts) cut into groups whose
+/// call line fits rustfmt's 100 columns; a full group has an even size (the two lanes of
+/// `robot_model::sin_cos_n`), a lone last member is left out (it gains nothing).
+fn sin_cos_groups(members: &[(usize, &str)]) -> Vec<Vec<usize>> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut rest = members;
+    while rest.len() >= 2 {
+        let mut width = SIN_COS_GROUP_LINE;
+        let mut size = 0;
+        for (k, (_, arg)) in rest.iter().enumerate() {
+            let added = arg.len() + if k > 0 { 2 } else { 0 };
+            if width + added > super::rustfmt_layout::MAX_WIDTH {
+                break;
+            }
+            width += added;
+            size += 1;
+        }
+        if size < rest.len() && size % 2 == 1 && size > 1 {
+            size -= 1;
+        }
+        if size < 2 {
+            break;
+        }
+        groups.push(rest[..size].iter().map(|(index, _)| *index).collect());
+        rest = &rest[size..];
+    }
+    groups
+}
+
+/// Replaces the [`Statement::SinCos`] of the body's inputs (arguments no statement
+/// defines, such as `q[3]`) by [`Statement::SinCosGroup`]s, in their order, each where
+/// its first member was: `robot_model::sin_cos_n` computes two joints at a time with the
+/// same operations, so every value is unchanged. For the Rust back-end only; the C
+/// source keeps one call per joint.
+pub(crate) fn group_sin_cos(body: &mut StraightLineBody) {
+    let defined: BTreeSet<String> = body
+        .lets
+        .iter()
+        .flat_map(|s| s.defined_names().into_iter().map(str::to_owned))
+        .collect();
+    let candidates: Vec<(usize, &str)> = body
+        .lets
+        .iter()
+        .enumerate()
+        .filter_map(|(index, statement)| match statement {
+            Statement::SinCos { arg, .. } if !defined.contains(arg) => Some((index, arg.as_str())),
+            _ => None,
+        })
+        .collect();
+    let chunks = sin_cos_groups(&candidates);
+    if chunks.is_empty() {
+        return;
+    }
+    let members: Vec<usize> = chunks.iter().flatten().copied().collect();
+    let mut groups: BTreeMap<usize, Statement> = BTreeMap::new();
+    for (group, chunk) in chunks.iter().enumerate() {
+        let mut pairs = Vec::with_capacity(chunk.len());
+        let mut labels = Vec::with_capacity(chunk.len());
+        let mut args = Vec::with_capacity(chunk.len());
+        for (k, &index) in chunk.iter().enumerate() {
+            if let Statement::SinCos { sine, cosine, arg } = &body.lets[index] {
+                pairs.push((sine.clone(), cosine.clone()));
+                args.push(arg.clone());
+            }
+            // The first pair stays under the comment in front of the group.
+            let label = match index.checked_sub(1).map(|i| &body.lets[i]) {
+                Some(Statement::Comment { text }) if k > 0 => Some(text.clone()),
+                _ => None,
+            };
+            labels.push(label);
+        }
+        groups.insert(
+            chunk[0],
+            Statement::SinCosGroup {
+                group,
+                pairs,
+                labels,
+                args: args.join(", "),
+            },
+        );
+    }
+    let members: BTreeSet<usize> = members.into_iter().collect();
+    let lets = std::mem::take(&mut body.lets);
+    let moved: Vec<Statement> = lets
+        .into_iter()
+        .enumerate()
+        .filter_map(|(index, statement)| match groups.remove(&index) {
+            Some(group) => Some(group),
+            None if members.contains(&index) => None,
+            None => Some(statement),
+        })
+        .collect();
+    // A comment whose statements all moved into a group now heads nothing: drop it.
+    let mut kept: Vec<Statement> = Vec::with_capacity(moved.len());
+    for statement in moved {
+        if matches!(statement, Statement::Comment { .. })
+            && matches!(kept.last(), Some(Statement::Comment { .. }))
+        {
+            kept.pop();
+        }
+        kept.push(statement);
+    }
+    if matches!(kept.last(), Some(Statement::Comment { .. })) {
+        kept.pop();
+    }
+    body.lets = kept;
 }
 
 /// `label` as the text of a one-line comment in Rust and C (no line breaks, no `*/`).
@@ -501,5 +661,70 @@ mod tests {
                 "{r:?} vs {c:?}"
             );
         }
+    }
+
+    #[test]
+    fn input_sines_and_cosines_are_grouped_and_derived_ones_are_not() {
+        let mut graph = Graph::new();
+        let q: Vec<Expr> = (0..9).map(|i| graph.variable(&format!("q[{i}]"))).collect();
+        let outputs = with_graph(&mut graph, || {
+            let mut outputs: Vec<(String, Expr)> = q
+                .iter()
+                .enumerate()
+                .map(|(i, &qi)| (format!("out[{i}]"), qi.sin() * qi.cos()))
+                .collect();
+            let derived = q[0] * q[1];
+            outputs.push(("out[9]".to_owned(), derived.sin() + derived.cos()));
+            outputs
+        });
+        let mut body = straight_line_body(&graph, &outputs, Dialect::Rust);
+        let before: Vec<String> = body.lets.iter().map(|s| s.render(Dialect::Rust)).collect();
+        group_sin_cos(&mut body);
+        let groups: Vec<&Statement> = body
+            .lets
+            .iter()
+            .filter(|s| matches!(s, Statement::SinCosGroup { .. }))
+            .collect();
+        // Nine input arguments: groups within 100 columns, even-sized but the last.
+        let sizes: Vec<usize> = groups
+            .iter()
+            .map(|s| match s {
+                Statement::SinCosGroup { pairs, .. } => pairs.len(),
+                _ => 0,
+            })
+            .collect();
+        assert_eq!(sizes.iter().sum::<usize>(), 9, "{sizes:?}");
+        assert!(
+            sizes[..sizes.len() - 1].iter().all(|n| n % 2 == 0),
+            "{sizes:?}"
+        );
+        for group in &groups {
+            let text = group.render(Dialect::Rust);
+            assert!(text.lines().all(|line| line.len() + 4 <= 100), "{text}");
+        }
+        // The derived argument keeps its own call; every name is still defined once.
+        let after: Vec<String> = body.lets.iter().map(|s| s.render(Dialect::Rust)).collect();
+        assert_eq!(
+            after
+                .iter()
+                .filter(|t| t.contains("robot_model::sin_cos("))
+                .count(),
+            1,
+            "{after:?}"
+        );
+        let names = |statements: &[Statement]| {
+            let mut names: Vec<String> = statements
+                .iter()
+                .flat_map(|s| s.defined_names().into_iter().map(str::to_owned))
+                .collect();
+            names.sort();
+            names
+        };
+        let original = straight_line_body(&graph, &outputs, Dialect::Rust);
+        assert_eq!(names(&body.lets), names(&original.lets), "{before:?}");
+        // Each pair reads its own lane: pair k of a group is argument k.
+        let first = groups[0].render(Dialect::Rust);
+        assert!(first.contains("sin_cos_n([q[0], q[1]"), "{first}");
+        assert!(first.contains("= (sin_q0[1], cos_q0[1]);"), "{first}");
     }
 }

@@ -108,6 +108,38 @@ fn lanes_sin_cos_call(text: &str) -> std::borrow::Cow<'_, str> {
     ))
 }
 
+/// The argument lists of the body's `robot_model::sin_cos_n` groups
+/// (`let (sin_qG, cos_qG) = robot_model::sin_cos_n([a, b, …]);` followed by
+/// `let (s, c) = (sin_qG[k], cos_qG[k]);` per argument), so that each pair becomes
+/// `let (s, c) = robot_model::sin_cos(arg);` again before the `Lanes` rewrite.
+#[derive(Default)]
+struct SinCosGroups {
+    args: std::collections::BTreeMap<String, Vec<String>>,
+}
+
+impl SinCosGroups {
+    /// `Some(None)`: a group call, recorded and dropped; `Some(Some(text))`: the statement
+    /// to rewrite (a group member turned back into its `sin_cos` call); `None`: a group
+    /// statement that does not parse.
+    fn expand(&mut self, text: &str) -> Option<Option<String>> {
+        const CALL: &str = ") = robot_model::sin_cos_n([";
+        if let Some((names, rest)) = text.split_once(CALL) {
+            let group = names.strip_prefix("let (sin_q")?.split_once(',')?.0;
+            let args = rest.strip_suffix("]);")?;
+            let args = args.split(", ").map(str::to_owned).collect();
+            self.args.insert(group.to_owned(), args);
+            return Some(None);
+        }
+        let Some((names, value)) = text.split_once(" = (sin_q") else {
+            return Some(Some(text.to_owned()));
+        };
+        let (group, rest) = value.split_once('[')?;
+        let index: usize = rest.split_once(']')?.0.parse().ok()?;
+        let arg = self.args.get(group)?.get(index)?;
+        Some(Some(format!("{names} = robot_model::sin_cos({arg});")))
+    }
+}
+
 /// One statement of the body over `Lanes`, or `None` if it is not supported.
 fn rewrite_statement(text: &str) -> Option<String> {
     let text = &*lanes_sin_cos_call(text);
@@ -133,6 +165,7 @@ fn lanes_body(code: &str, header: &str) -> Option<String> {
     lines.find(|line| *line == header)?;
     let mut body = String::new();
     let mut statement = String::new();
+    let mut groups = SinCosGroups::default();
     for line in lines {
         let trimmed = line.trim();
         if line == "}" {
@@ -148,7 +181,11 @@ fn lanes_body(code: &str, header: &str) -> Option<String> {
         }
         statement.push_str(trimmed);
         if trimmed.ends_with(';') {
-            let rewritten = rewrite_statement(&std::mem::take(&mut statement))?;
+            let statement = std::mem::take(&mut statement);
+            let Some(statement) = groups.expand(&statement)? else {
+                continue;
+            };
+            let rewritten = rewrite_statement(&statement)?;
             body.push_str("    ");
             body.push_str(&rewritten);
             body.push('\n');
@@ -497,13 +534,25 @@ mod tests {
             .skip_while(|line| *line != TERMS_HEADER)
             .take_while(|line| *line != "}")
             .filter(|line| line.trim_start().starts_with("let "))
+            .filter(|line| !line.contains("robot_model::sin_cos_n("))
             .count();
         assert!(lets > 100, "{lets}");
+        // The joints' sines and cosines come in sin_cos_n groups in the module and one
+        // `Lanes::sin_cos` per joint in the kernel.
+        assert!(generated
+            .code
+            .contains("robot_model::sin_cos_n([q[0], q[1],"));
         let body = lanes
             .split("fn terms_body")
             .nth(1)
             .expect("the body is there");
         assert_eq!(body.matches("\n    let ").count(), lets);
         assert!(lanes.contains("out.mass_matrix[6][6] = Lanes::from("));
+        for joint in 0..7 {
+            assert!(
+                body.contains(&format!(" = q[{joint}].sin_cos();")),
+                "joint {joint}"
+            );
+        }
     }
 }
