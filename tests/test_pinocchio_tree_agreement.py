@@ -17,6 +17,8 @@ algorithms differ by about cond(M)·ε in the smallest entries of q̈.
 
 from __future__ import annotations
 
+import ctypes
+import re
 import zlib
 
 import numpy as np
@@ -48,6 +50,7 @@ class TreePair:
         urdf = case.urdf()
         crate_dir = generate_crate(urdf, case.name, case.base, None, case.frames)
         names = joint_names_of_crate(crate_dir)
+        self.crate_dir = crate_dir
         self.ours = GeneratedModel(build_crate(crate_dir), names, case.name)
         self.oracle = PinocchioTree(urdf, case.resolved_base(), list(case.frames), names)
         rng = np.random.default_rng(zlib.crc32(case.name.encode()))
@@ -124,6 +127,46 @@ def test_dynamics_agree_with_pinocchio(tree):
                states=len(tree.states))
     for quantity, value in worst.items():
         assert_within_documented(tree.name, quantity, value)
+
+
+def tree_terms_offsets(header: str, prefix: str) -> dict[str, int]:
+    """`<PREFIX>_TREE_TERMS_<FIELD>` offsets (in doubles) declared by the C header."""
+    pattern = rf"#define {prefix.upper()}_TREE_TERMS_([A-Z_0-9]+) (\d+)"
+    return {field.lower(): int(offset) for field, offset in re.findall(pattern, header)}
+
+
+def test_fused_c_tree_terms_match_the_separate_functions_at_the_header_offsets(tree):
+    """`<prefix>_tree_terms` writes the caller's buffer in the layout its header declares:
+    every field, read at its `#define` offset, equals the separate C functions bit for bit
+    (the layout is robot_model::TreeTerms' own, so the Rust library writes it in place)."""
+    header = (tree.crate_dir / "include" / f"{tree.name}.h").read_text()
+    offsets = tree_terms_offsets(header, tree.name)
+    n, frames = tree.ours.dof, tree.ours.frames
+    assert offsets["size"] == frames * (12 + 6 * n + 6) + n * n + 2 * n
+    function = getattr(tree.ours.library, f"{tree.name}_tree_terms")
+    function.restype = ctypes.c_int
+    function.argtypes = [ctypes.POINTER(ctypes.c_double)] * 3
+    pointer = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))  # noqa: E731
+    for q, dq in tree.states[:10]:
+        flat = np.full(offsets["size"], np.nan)
+        assert function(pointer(q), pointer(dq), pointer(flat)) == 0
+        field = lambda name, size: flat[offsets[name] : offsets[name] + size]  # noqa: E731
+        positions, rotations = tree.ours.frames_forward_kinematics(q)
+        jacobians = tree.ours.frames_jacobian(q)
+        accelerations = tree.ours.frames_jacobian_dot_qdot(q, dq)
+        for f in range(frames):
+            assert np.array_equal(field(f"position_{f}", 3), positions[f])
+            assert np.array_equal(field(f"rotation_{f}", 9), rotations[f].ravel(order="F"))
+            assert np.array_equal(field(f"jacobian_{f}", 6 * n), jacobians[f].ravel(order="F"))
+            assert np.array_equal(field(f"jacobian_dot_qdot_{f}", 6), accelerations[f])
+        assert np.array_equal(field("mass_matrix", n * n), tree.ours.mass_matrix(q).ravel(order="F"))
+        assert np.array_equal(field("coriolis", n), tree.ours.coriolis(q, dq))
+        assert np.array_equal(field("gravity", n), tree.ours.gravity(q))
+        # Misaligned output: refused, nothing written.
+        raw = np.full(offsets["size"] + 1, np.nan)
+        misaligned = ctypes.cast(raw.ctypes.data + 4, ctypes.POINTER(ctypes.c_double))
+        assert function(pointer(q), pointer(dq), misaligned) == -1
+        assert np.all(np.isnan(raw))
 
 
 def test_mass_matrix_has_structural_zeros_between_branches(tree):

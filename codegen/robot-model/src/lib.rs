@@ -86,7 +86,11 @@ impl JointType {
 }
 
 /// Pose of the tip frame in the base frame: p and R (column-major, `rotation[col][row]`).
+///
+/// `repr(C)`: 12 consecutive doubles, position then rotation (part of the C layout of
+/// [`TreeTerms`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Pose {
     /// Position of the tip frame origin in the base frame [m].
     pub position: [f64; 3],

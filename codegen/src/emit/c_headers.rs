@@ -139,8 +139,9 @@ pub(crate) fn c_header(meta: &ModuleMeta, module: &EmittedModule) -> String {
          \x20* Conventions: joints base -> tip; SI units; every pointer is to a double array;\n\
          \x20* matrices are column-major (element (row, col) of an R-row matrix at [col*R + row]);\n\
          \x20* the Jacobian is the geometric Jacobian of the tip origin in the base frame, linear\n\
-         \x20* rows first. Every function returns 0 on success and -1 if a pointer is NULL; inputs\n\
-         \x20* are read before outputs are written, so buffers may overlap. No function allocates\n\
+         \x20* rows first. Every function returns 0 on success and -1 if a pointer is NULL (the\n\
+         \x20* Rust libraries also if an output pointer is not aligned for double); inputs are\n\
+         \x20* read before outputs are written, so buffers may overlap. No function allocates\n\
          \x20* or keeps state: all are thread-safe.\n\
          \x20*/\n\
          #ifndef {prefix}_MODEL_H\n\

@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::c_headers::{c_header, c_symbol, cpp_header};
-use super::{EmitError, EmittedModule, ModuleMeta};
+use super::{EmitError, EmittedModule, FunctionInterface, ModuleMeta};
 
 /// Absolute path of the `robot-model` crate the generated crate depends on.
 pub(super) const ROBOT_MODEL_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/robot-model");
@@ -105,8 +105,48 @@ unsafe fn write(target: *mut f64, values: &[f64]) {
 }
 "#;
 
+/// The Rust output types whose memory (`repr(C)`, `f64` arrays only) is the C buffer's
+/// layout when their fields are listed in declaration order (`functions::plans` does).
+const REPR_C_OUTPUTS: &[&str] = &["robot_model::Terms<", "robot_model::TreeTerms<"];
+
+/// The Rust type of `function`'s output as spelled in `capi.rs` (where `FRAMES` is
+/// `model::FRAMES`), if the C function can hand the caller's buffer to the model function
+/// directly: one buffer whose fields follow each other from offset 0 in the type's own
+/// memory order (the whole array, its elements `out[0]`, `out[1]`, … in turn, or a
+/// [`REPR_C_OUTPUTS`] struct).
+fn direct_output_type(function: &FunctionInterface) -> Option<String> {
+    let [buffer] = function.buffers.as_slice() else {
+        return None;
+    };
+    let (binding, rust_type) = function.rust_output_param.split_once(": &mut ")?;
+    let mut offset = 0;
+    for field in &buffer.fields {
+        if field.offset != offset {
+            return None;
+        }
+        offset += field.rows * field.cols;
+    }
+    let whole = matches!(buffer.fields.as_slice(), [field] if field.rust_path == binding);
+    let elements = buffer
+        .fields
+        .iter()
+        .enumerate()
+        .all(|(k, field)| field.rust_path == format!("{binding}[{k}]"));
+    let struct_type = REPR_C_OUTPUTS.iter().any(|t| rust_type.starts_with(t));
+    if !(rust_type.starts_with('[') && (whole || elements) || struct_type) {
+        return None;
+    }
+    Some(
+        rust_type
+            .replace(", FRAMES>", ", { model::FRAMES }>")
+            .replace("; FRAMES]", "; model::FRAMES]"),
+    )
+}
+
 /// `capi.rs`: one `extern "C"` wrapper per generated function, named
-/// `<module>_<function>`, copying inputs in and each output field out.
+/// `<module>_<function>`: inputs copied in, then the model function writes into the
+/// caller's buffer (when its layout is the Rust value's, [`direct_output_type`]) or into
+/// a local value copied out field by field.
 fn capi_rs(meta: &ModuleMeta, module: &EmittedModule) -> String {
     let header = format!("{}.h", meta.module_name);
     let mut text = format!(
@@ -115,8 +155,9 @@ fn capi_rs(meta: &ModuleMeta, module: &EmittedModule) -> String {
          //! program.\n\
          //!\n\
          //! Every array is a `double` array, matrices column-major; each function returns 0\n\
-         //! on success and -1 if any pointer is NULL. Inputs are copied before outputs are\n\
-         //! written, so input and output buffers may overlap.\n",
+         //! on success and -1 if any pointer is NULL or an output pointer is not aligned for\n\
+         //! `double`. Inputs are copied before outputs are written, so input and output\n\
+         //! buffers may overlap.\n",
         prefix = meta.module_name
     );
     text.push_str(CAPI_PRELUDE);
@@ -180,6 +221,55 @@ fn capi_rs(meta: &ModuleMeta, module: &EmittedModule) -> String {
             .map(|i| format!("&{i}"))
             .chain(std::iter::once("&mut result".to_owned()))
             .collect();
+        if let (Some(rust_type), [buffer]) =
+            (direct_output_type(function), function.buffers.as_slice())
+        {
+            let call_args: Vec<String> = function
+                .inputs
+                .iter()
+                .map(|i| format!("&{i}"))
+                .chain(std::iter::once("result".to_owned()))
+                .collect();
+            let _ = write!(
+                text,
+                "\n/// {doc}\n\
+                 ///\n\
+                 /// # Safety\n\
+                 /// {inputs} must be readable for N doubles each; writable: {sizes} doubles.\n\
+                 #[no_mangle]\n\
+                 pub unsafe extern \"C\" fn {symbol}({params}) -> c_int {{\n\
+                 \x20   if {null_checks} {{\n\
+                 \x20       return -1;\n\
+                 \x20   }}\n\
+                 \x20   const {{ assert!(size_of::<{rust_type}>() == {len} * size_of::<f64>()) }};\n\
+                 \x20   if !{out}.cast::<{rust_type}>().is_aligned() {{\n\
+                 \x20       return -1;\n\
+                 \x20   }}\n\
+                 \x20   // SAFETY: non-NULL, sizes guaranteed by the caller.\n\
+                 \x20   let {read_pattern} = unsafe {{ {read_values} }};\n\
+                 \x20   // SAFETY: `{out}` is non-NULL, aligned (checked above) and writable for\n\
+                 \x20   // {len} doubles (the caller's guarantee): exactly one value of the output\n\
+                 \x20   // type (asserted above; `repr(C)` or an array, of f64 only, laid out as the C\n\
+                 \x20   // buffer). Zeroed first, so the reference points at initialized doubles.\n\
+                 \x20   let result = unsafe {{\n\
+                 \x20       core::ptr::write_bytes({out}, 0, {len});\n\
+                 \x20       &mut *{out}.cast::<{rust_type}>()\n\
+                 \x20   }};\n\
+                 \x20   model::{name}({call_args});\n\
+                 \x20   0\n\
+                 }}\n",
+                doc = function.doc,
+                inputs = inputs.join(", "),
+                sizes = sizes.join(", "),
+                params = params.join(", "),
+                null_checks = null_checks.join(" || "),
+                out = buffer.name,
+                len = buffer.len(),
+                name = function.name,
+                call_args = call_args.join(", "),
+            );
+            continue;
+        }
         let _ = write!(
             text,
             "\n/// {doc}\n\

@@ -259,7 +259,8 @@ pub(crate) fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
             &format!("out[{f}]"),
             &frame.jacobian_dot_qdot,
         );
-        // Frame after frame: pose, J, J̇q̇ (the order the Rust emitter writes them).
+        // The memory order of robot_model::TreeTerms (repr(C)), so that the C function
+        // writes into the caller's buffer directly: every pose, then every J, every J̇q̇.
         tree_terms = tree_terms
             .vector(
                 &format!("position_{f}"),
@@ -271,18 +272,22 @@ pub(crate) fn plans(exprs: &ModelExprs<Expr>) -> Vec<FunctionPlan> {
                 &format!("out.poses[{f}].rotation"),
                 true,
                 &frame.rotation,
-            )
-            .field(
-                &format!("jacobian_{f}"),
-                &format!("out.jacobians[{f}]"),
-                true,
-                &frame.jacobian,
-            )
-            .vector(
-                &format!("jacobian_dot_qdot_{f}"),
-                &format!("out.jacobian_dot_qdot[{f}]"),
-                &frame.jacobian_dot_qdot,
             );
+    }
+    for (f, frame) in frames.iter().enumerate() {
+        tree_terms = tree_terms.field(
+            &format!("jacobian_{f}"),
+            &format!("out.jacobians[{f}]"),
+            true,
+            &frame.jacobian,
+        );
+    }
+    for (f, frame) in frames.iter().enumerate() {
+        tree_terms = tree_terms.vector(
+            &format!("jacobian_dot_qdot_{f}"),
+            &format!("out.jacobian_dot_qdot[{f}]"),
+            &frame.jacobian_dot_qdot,
+        );
     }
     let tree_terms = tree_terms
         .field("mass_matrix", "out.mass_matrix", true, &exprs.mass_matrix)
