@@ -10,7 +10,8 @@
 //! lane's result depends on its own state only and is the same in every lane, with or
 //! without AVX2. The Python module's single `terms` call runs this kernel too, so a batch
 //! row equals the single call bit for bit. Compiled with AVX2 enabled (chosen at run
-//! time), four lanes are one `ymm` register.
+//! time), four lanes are one `ymm` register; the single call's one-lane kernel is
+//! compiled with AVX2 too (the same scalar operations, faster).
 //!
 //! The rewrite accepts only the statements listed above; on anything else (for example
 //! a body split into parts with a scratch array) it returns `None` and the batch uses
@@ -393,8 +394,31 @@ pub fn terms(q: &[[f64; DOF]; LANES], dq: &[[f64; DOF]; LANES]) -> LaneTerms<LAN
 }
 
 /// The terms of one state: the same operations as every lane of [`terms`], so the
-/// result equals any lane of a [`terms`] call on that state bit for bit.
+/// result equals any lane of a [`terms`] call on that state bit for bit; with AVX2 if
+/// the CPU has it (scalar IEEE operations round the same in any encoding, and the wider
+/// registers and VEX forms make the call about a fifth faster).
 pub fn terms_one(q: &[f64; DOF], dq: &[f64; DOF]) -> robot_model::Terms<DOF> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { terms_one_avx2(q, dq) };
+    }
+    terms_one_lane(q, dq)
+}
+
+/// [`terms_one_lane`] compiled with AVX2.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn terms_one_avx2(q: &[f64; DOF], dq: &[f64; DOF]) -> robot_model::Terms<DOF> {
+    terms_one_lane(q, dq)
+}
+
+/// The terms of one state in a single lane.
+#[inline(always)]
+fn terms_one_lane(q: &[f64; DOF], dq: &[f64; DOF]) -> robot_model::Terms<DOF> {
     let lanes = terms_lanes::<1>(&[*q], &[*dq]);
     let mut value = robot_model::Terms::<DOF>::default();
     let lane = |x: &Lanes<1>| x.0[0];
