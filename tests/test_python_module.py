@@ -153,6 +153,28 @@ def test_terms_accepts_sequences_and_strided_arrays(robot):
             np.testing.assert_array_equal(got[key], expected[key])
 
 
+def test_terms_reads_any_float64_vector_layout(robot):
+    """Reversed (negative stride), unaligned, a float64 dtype with metadata (an equivalent
+    descriptor that is another object) and a read-only array give the contiguous result."""
+    q, dq = robot.states[2]
+    expected = robot.module.terms(q, dq)
+    buffer = np.zeros(8 * len(q) + 1, dtype=np.uint8)
+    unaligned = buffer[1:].view(np.float64)
+    unaligned[:] = q
+    assert not unaligned.flags.aligned
+    with_metadata = q.astype(np.dtype(np.float64, metadata={"unit": "rad"}))
+    assert with_metadata.dtype.metadata
+    read_only = q.copy()
+    read_only.flags.writeable = False
+    reversed_q = q[::-1].copy()[::-1]
+    assert reversed_q.strides[0] < 0
+    for q_layout in [reversed_q, unaligned, with_metadata, read_only]:
+        np.testing.assert_array_equal(q_layout, q)
+        got = robot.module.terms(q_layout, dq)
+        for key in expected:
+            np.testing.assert_array_equal(got[key], expected[key])
+
+
 TAKES_DQ = ("terms", "jacobian_derivative", "jacobian_dot_qdot", "coriolis", "frames_terms")
 TAKES_THREE = ("inverse_dynamics", "forward_dynamics")
 

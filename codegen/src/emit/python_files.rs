@@ -474,8 +474,44 @@ fn float64_array<'a, 'py>(
         .map_err(|e| value_error(format!("{name}: {e}")))
 }
 
+/// `value` if it is a 1-d array of N native float64 values (any strides), all finite,
+/// read straight through its data pointer; `None` for anything else, which [`state`]
+/// then checks (and explains) the slow way. Skipping rust-numpy's dtype objects and
+/// borrow checks saves ~70 ns per argument (docs/benchmarks.md, "Python module").
+#[inline]
+fn state_fast(value: &Bound<'_, PyAny>) -> Option<[f64; DOF]> {
+    let array = value.cast::<PyUntypedArray>().ok()?;
+    if array.ndim() != 1 || array.shape()[0] != DOF {
+        return None;
+    }
+    // SAFETY: a live NumPy array (checked by the cast above), the GIL held: its fields
+    // are readable and its descriptor pointer is set.
+    let (descr, data) = unsafe {
+        let fields = numpy::npyffi::_PyArray_GET_ITEM_DATA(array.as_array_ptr());
+        ((*fields).descr, (*fields).data as *const u8)
+    };
+    // Native float64 is one builtin descriptor; an equivalent one that is a different
+    // object (with metadata, say) takes the slow path, which accepts it too.
+    if descr != numpy::dtype::<f64>(value.py()).as_dtype_ptr() {
+        return None;
+    }
+    let stride = array.strides()[0];
+    let mut out = [0.0; DOF];
+    for (i, slot) in out.iter_mut().enumerate() {
+        // SAFETY: element i of a 1-d array of DOF float64 values lies at data + i·stride
+        // bytes (NumPy's layout, for any stride, negative too); read unaligned in case
+        // the array is not aligned. The GIL is held and this module never holds a Rust
+        // borrow of a caller's array, so nothing writes the data while it is copied.
+        *slot = unsafe { (data.offset(i as isize * stride) as *const f64).read_unaligned() };
+    }
+    out.iter().all(|x| x.is_finite()).then_some(out)
+}
+
 /// One joint-space vector (`q` or `dq`): a float64 array or a sequence of N finite floats.
 fn state(name: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; DOF]> {
+    if let Some(out) = state_fast(value) {
+        return Ok(out);
+    }
     let mut out = [0.0; DOF];
     if value.cast::<PyUntypedArray>().is_ok() {
         let array = float64_array(name, value, 1)?;
