@@ -219,6 +219,18 @@ def test_batch_equals_single_calls_bit_for_bit(robot, function):
     assert_batch_equals_single_calls(robot.module, function, robot.Q, robot.DQ, robot.DDQ)
 
 
+def test_large_fresh_batch_equals_single_calls(robot):
+    """A fresh batch whose outputs are 1 MiB or more (prefaulted with MADV_POPULATE_WRITE on
+    Linux) is still written entirely: every row equals the single call bit for bit."""
+    rng = np.random.default_rng(7)
+    B = 4000  # M: 4000·N²·8 bytes ≥ 1 MiB for N ≥ 6
+    assert B * robot.module.DOF ** 2 * 8 >= 1 << 20
+    rows = rng.integers(0, len(robot.Q), B)
+    Q = robot.Q[rows] + rng.uniform(-0.01, 0.01, (B, robot.module.DOF))
+    DQ = robot.DQ[rows]
+    assert_batch_equals_single_calls(robot.module, "terms", Q, DQ, Q)  # X unused by terms
+
+
 def test_dynamics_agree_with_pinocchio(robot):
     """inverse_dynamics vs rnea elementwise; forward_dynamics vs aba norm-wise (at the τ that
     rnea gives for q̈ ∈ [−5, 5]), max|ours − aba| ≤ 1e-9·max(1, max|aba|)."""

@@ -653,6 +653,59 @@ fn out_array<'py>(
     Ok(array)
 }
 
+/// Asks Linux (5.14 or later) to map every page of `data`, a new batch output about to be
+/// written entirely, in one call (`MADV_POPULATE_WRITE`) instead of one page fault per
+/// page as the batch loop reaches it: those faults cost more than the terms of a
+/// fresh 10,000-state batch (docs/benchmarks.md, "Python module"). Outputs under 1 MiB
+/// (already mapped heap memory, usually) are left alone; on an error (EINVAL before
+/// 5.14) the pages fault in as before. Contents are unchanged.
+#[cfg(target_os = "linux")]
+fn prefault(data: &mut [f64]) {
+    const MIN_BYTES: usize = 1 << 20;
+    let bytes = std::mem::size_of_val(data);
+    if bytes < MIN_BYTES {
+        return;
+    }
+    // SAFETY: sysconf only reads a system constant.
+    let page = match usize::try_from(unsafe { libc::sysconf(libc::_SC_PAGESIZE) }) {
+        Ok(page) if page > 0 => page,
+        _ => return,
+    };
+    let begin = data.as_mut_ptr() as usize;
+    let start = begin.next_multiple_of(page);
+    let end = (begin + bytes) / page * page;
+    if end > start {
+        // SAFETY: [start, end) lies inside `data`, which this module owns exclusively until
+        // the call returns; MADV_POPULATE_WRITE only maps the pages, it never changes their
+        // contents, and its result is ignored on purpose (advice only).
+        let _ = unsafe {
+            libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_POPULATE_WRITE)
+        };
+    }
+}
+
+/// Elsewhere the pages fault in as the batch writes them.
+#[cfg(not(target_os = "linux"))]
+fn prefault(_data: &mut [f64]) {}
+
+/// A new dict of `keys` in that order (values None, replaced by the caller), copied from
+/// a template built once in `template`: copying a dict of the final size clones its key
+/// table, ~30 ns cheaper than growing a new dict to seven keys (docs/benchmarks.md).
+fn dict_with_keys<'py>(
+    py: Python<'py>,
+    template: &pyo3::sync::PyOnceLock<Py<PyDict>>,
+    keys: &[&str],
+) -> PyResult<Bound<'py, PyDict>> {
+    let template = template.get_or_try_init(py, || -> PyResult<Py<PyDict>> {
+        let dict = PyDict::new(py);
+        for key in keys {
+            dict.set_item(pyo3::types::PyString::intern(py, key), py.None())?;
+        }
+        Ok(dict.unbind())
+    })?;
+    template.bind(py).copy()
+}
+
 /// Copies `blocks` consecutive column-major `rows` × `cols` matrices (`cols` = 1: vectors)
 /// to `out`, each row-major.
 #[inline]
@@ -847,7 +900,17 @@ fn return_expression(binding: &Binding, arrays: &[String]) -> String {
                 .join(", ")
         ),
         Returns::Dict => {
-            let mut text = String::from("{\n        let out = PyDict::new(py);\n");
+            let keys: Vec<String> = binding
+                .outputs
+                .iter()
+                .map(|o| format!("{:?}", o.key))
+                .collect();
+            let mut text = format!(
+                "{{\n        \
+                     static KEYS: pyo3::sync::PyOnceLock<Py<PyDict>> = pyo3::sync::PyOnceLock::new();\n        \
+                     let out = dict_with_keys(py, &KEYS, &[{}])?;\n",
+                keys.join(", ")
+            );
             for (output, array) in binding.outputs.iter().zip(arrays) {
                 let _ = writeln!(
                     text,
@@ -1010,6 +1073,9 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
              let data_{k} = guard_{k}\n        \
                  .as_slice_mut()\n        \
                  .map_err(|e| value_error(format!(\"{label}: {{e}}\")))?;\n    \
+             if out.is_none() {{\n        \
+                 prefault(data_{k});\n    \
+             }}\n    \
              let size_{k} = {blocks} * {rows} * {cols};",
             dims = dims.join(", "),
             item = match binding.returns {
@@ -1238,6 +1304,10 @@ fn cargo_toml(meta: &ModuleMeta) -> String {
          # abi3-py39: one wheel for every CPython >= 3.9.\n\
          pyo3 = {{ version = \"0.30\", features = [\"extension-module\", \"abi3-py39\"] }}\n\
          numpy = \"0.30\"\n\
+         \n\
+         # madvise(MADV_POPULATE_WRITE) for fresh batch outputs (already a dependency of numpy).\n\
+         [target.'cfg(target_os = \"linux\")'.dependencies]\n\
+         libc = \"0.2\"\n\
          \n\
          # A standalone crate, not part of any enclosing workspace.\n\
          [workspace]\n\
