@@ -2,7 +2,7 @@
 //! module `<module_name>_model` (abi3, CPython ≥ 3.9) whose functions return NumPy
 //! arrays, with type stubs. See `docs/python.md`.
 //!
-//! Files: `pyproject.toml` (maturin backend), `Cargo.toml` (pyo3 + numpy, path
+//! Files: `pyproject.toml` (maturin backend), `Cargo.toml` (pyo3 + numpy, libc on Linux, path
 //! dependency on `robot-model`), `src/model.rs` (the module), `src/lib.rs` (the
 //! bindings), `<module>_model.pyi` (stubs, packaged by maturin with `py.typed`).
 //!
