@@ -153,6 +153,28 @@ def test_terms_accepts_sequences_and_strided_arrays(robot):
             np.testing.assert_array_equal(got[key], expected[key])
 
 
+def test_terms_reads_any_float64_vector_layout(robot):
+    """Reversed (negative stride), unaligned, a float64 dtype with metadata (an equivalent
+    descriptor that is another object) and a read-only array give the contiguous result."""
+    q, dq = robot.states[2]
+    expected = robot.module.terms(q, dq)
+    buffer = np.zeros(8 * len(q) + 1, dtype=np.uint8)
+    unaligned = buffer[1:].view(np.float64)
+    unaligned[:] = q
+    assert not unaligned.flags.aligned
+    with_metadata = q.astype(np.dtype(np.float64, metadata={"unit": "rad"}))
+    assert with_metadata.dtype.metadata
+    read_only = q.copy()
+    read_only.flags.writeable = False
+    reversed_q = q[::-1].copy()[::-1]
+    assert reversed_q.strides[0] < 0
+    for q_layout in [reversed_q, unaligned, with_metadata, read_only]:
+        np.testing.assert_array_equal(q_layout, q)
+        got = robot.module.terms(q_layout, dq)
+        for key in expected:
+            np.testing.assert_array_equal(got[key], expected[key])
+
+
 TAKES_DQ = ("terms", "jacobian_derivative", "jacobian_dot_qdot", "coriolis", "frames_terms")
 TAKES_THREE = ("inverse_dynamics", "forward_dynamics")
 
@@ -195,6 +217,18 @@ def assert_batch_equals_single_calls(m, function: str, Q, DQ, X) -> None:
 @pytest.mark.parametrize("function", FUNCTIONS)
 def test_batch_equals_single_calls_bit_for_bit(robot, function):
     assert_batch_equals_single_calls(robot.module, function, robot.Q, robot.DQ, robot.DDQ)
+
+
+def test_large_fresh_batch_equals_single_calls(robot):
+    """A fresh batch whose outputs are 1 MiB or more (prefaulted with MADV_POPULATE_WRITE on
+    Linux) is still written entirely: every row equals the single call bit for bit."""
+    rng = np.random.default_rng(7)
+    B = 4000  # M: 4000·N²·8 bytes ≥ 1 MiB for N ≥ 6
+    assert B * robot.module.DOF ** 2 * 8 >= 1 << 20
+    rows = rng.integers(0, len(robot.Q), B)
+    Q = robot.Q[rows] + rng.uniform(-0.01, 0.01, (B, robot.module.DOF))
+    DQ = robot.DQ[rows]
+    assert_batch_equals_single_calls(robot.module, "terms", Q, DQ, Q)  # X unused by terms
 
 
 def test_dynamics_agree_with_pinocchio(robot):

@@ -2,7 +2,7 @@
 //! module `<module_name>_model` (abi3, CPython ≥ 3.9) whose functions return NumPy
 //! arrays, with type stubs. See `docs/python.md`.
 //!
-//! Files: `pyproject.toml` (maturin backend), `Cargo.toml` (pyo3 + numpy, path
+//! Files: `pyproject.toml` (maturin backend), `Cargo.toml` (pyo3 + numpy, libc on Linux, path
 //! dependency on `robot-model`), `src/model.rs` (the module), `src/lib.rs` (the
 //! bindings), `<module>_model.pyi` (stubs, packaged by maturin with `py.typed`).
 //!
@@ -474,8 +474,44 @@ fn float64_array<'a, 'py>(
         .map_err(|e| value_error(format!("{name}: {e}")))
 }
 
+/// `value` if it is a 1-d array of N native float64 values (any strides), all finite,
+/// read straight through its data pointer; `None` for anything else, which [`state`]
+/// then checks (and explains) the slow way. Skipping rust-numpy's dtype objects and
+/// borrow checks saves ~70 ns per argument (docs/benchmarks.md, "Python module").
+#[inline]
+fn state_fast(value: &Bound<'_, PyAny>) -> Option<[f64; DOF]> {
+    let array = value.cast::<PyUntypedArray>().ok()?;
+    if array.ndim() != 1 || array.shape()[0] != DOF {
+        return None;
+    }
+    // SAFETY: a live NumPy array (checked by the cast above), the GIL held: its fields
+    // are readable and its descriptor pointer is set.
+    let (descr, data) = unsafe {
+        let fields = numpy::npyffi::_PyArray_GET_ITEM_DATA(array.as_array_ptr());
+        ((*fields).descr, (*fields).data as *const u8)
+    };
+    // Native float64 is one builtin descriptor; an equivalent one that is a different
+    // object (with metadata, say) takes the slow path, which accepts it too.
+    if descr != numpy::dtype::<f64>(value.py()).as_dtype_ptr() {
+        return None;
+    }
+    let stride = array.strides()[0];
+    let mut out = [0.0; DOF];
+    for (i, slot) in out.iter_mut().enumerate() {
+        // SAFETY: element i of a 1-d array of DOF float64 values lies at data + i·stride
+        // bytes (NumPy's layout, for any stride, negative too); read unaligned in case
+        // the array is not aligned. The GIL is held and this module never holds a Rust
+        // borrow of a caller's array, so nothing writes the data while it is copied.
+        *slot = unsafe { (data.offset(i as isize * stride) as *const f64).read_unaligned() };
+    }
+    out.iter().all(|x| x.is_finite()).then_some(out)
+}
+
 /// One joint-space vector (`q` or `dq`): a float64 array or a sequence of N finite floats.
 fn state(name: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; DOF]> {
+    if let Some(out) = state_fast(value) {
+        return Ok(out);
+    }
     let mut out = [0.0; DOF];
     if value.cast::<PyUntypedArray>().is_ok() {
         let array = float64_array(name, value, 1)?;
@@ -615,6 +651,59 @@ fn out_array<'py>(
         return Err(value_error(format!("{name} must be C-contiguous")));
     }
     Ok(array)
+}
+
+/// Asks Linux (5.14 or later) to map every page of `data`, a new batch output about to be
+/// written entirely, in one call (`MADV_POPULATE_WRITE`) instead of one page fault per
+/// page as the batch loop reaches it: those faults cost more than the terms of a
+/// fresh 10,000-state batch (docs/benchmarks.md, "Python module"). Outputs under 1 MiB
+/// (already mapped heap memory, usually) are left alone; on an error (EINVAL before
+/// 5.14) the pages fault in as before. Contents are unchanged.
+#[cfg(target_os = "linux")]
+fn prefault(data: &mut [f64]) {
+    const MIN_BYTES: usize = 1 << 20;
+    let bytes = std::mem::size_of_val(data);
+    if bytes < MIN_BYTES {
+        return;
+    }
+    // SAFETY: sysconf only reads a system constant.
+    let page = match usize::try_from(unsafe { libc::sysconf(libc::_SC_PAGESIZE) }) {
+        Ok(page) if page > 0 => page,
+        _ => return,
+    };
+    let begin = data.as_mut_ptr() as usize;
+    let start = begin.next_multiple_of(page);
+    let end = (begin + bytes) / page * page;
+    if end > start {
+        // SAFETY: [start, end) lies inside `data`, which this module owns exclusively until
+        // the call returns; MADV_POPULATE_WRITE only maps the pages, it never changes their
+        // contents, and its result is ignored on purpose (advice only).
+        let _ = unsafe {
+            libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_POPULATE_WRITE)
+        };
+    }
+}
+
+/// Elsewhere the pages fault in as the batch writes them.
+#[cfg(not(target_os = "linux"))]
+fn prefault(_data: &mut [f64]) {}
+
+/// A new dict of `keys` in that order (values None, replaced by the caller), copied from
+/// a template built once in `template`: copying a dict of the final size clones its key
+/// table, ~30 ns cheaper than growing a new dict to seven keys (docs/benchmarks.md).
+fn dict_with_keys<'py>(
+    py: Python<'py>,
+    template: &pyo3::sync::PyOnceLock<Py<PyDict>>,
+    keys: &[&str],
+) -> PyResult<Bound<'py, PyDict>> {
+    let template = template.get_or_try_init(py, || -> PyResult<Py<PyDict>> {
+        let dict = PyDict::new(py);
+        for key in keys {
+            dict.set_item(pyo3::types::PyString::intern(py, key), py.None())?;
+        }
+        Ok(dict.unbind())
+    })?;
+    template.bind(py).copy()
 }
 
 /// Copies `blocks` consecutive column-major `rows` × `cols` matrices (`cols` = 1: vectors)
@@ -811,7 +900,17 @@ fn return_expression(binding: &Binding, arrays: &[String]) -> String {
                 .join(", ")
         ),
         Returns::Dict => {
-            let mut text = String::from("{\n        let out = PyDict::new(py);\n");
+            let keys: Vec<String> = binding
+                .outputs
+                .iter()
+                .map(|o| format!("{:?}", o.key))
+                .collect();
+            let mut text = format!(
+                "{{\n        \
+                     static KEYS: pyo3::sync::PyOnceLock<Py<PyDict>> = pyo3::sync::PyOnceLock::new();\n        \
+                     let out = dict_with_keys(py, &KEYS, &[{}])?;\n",
+                keys.join(", ")
+            );
             for (output, array) in binding.outputs.iter().zip(arrays) {
                 let _ = writeln!(
                     text,
@@ -974,6 +1073,9 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
              let data_{k} = guard_{k}\n        \
                  .as_slice_mut()\n        \
                  .map_err(|e| value_error(format!(\"{label}: {{e}}\")))?;\n    \
+             if out.is_none() {{\n        \
+                 prefault(data_{k});\n    \
+             }}\n    \
              let size_{k} = {blocks} * {rows} * {cols};",
             dims = dims.join(", "),
             item = match binding.returns {
@@ -1202,6 +1304,10 @@ fn cargo_toml(meta: &ModuleMeta) -> String {
          # abi3-py39: one wheel for every CPython >= 3.9.\n\
          pyo3 = {{ version = \"0.30\", features = [\"extension-module\", \"abi3-py39\"] }}\n\
          numpy = \"0.30\"\n\
+         \n\
+         # madvise(MADV_POPULATE_WRITE) for fresh batch outputs (already a dependency of numpy).\n\
+         [target.'cfg(target_os = \"linux\")'.dependencies]\n\
+         libc = \"0.2\"\n\
          \n\
          # A standalone crate, not part of any enclosing workspace.\n\
          [workspace]\n\
