@@ -9,6 +9,7 @@ cd "$repo_root"
 command -v valgrind >/dev/null || { echo "bench_instructions: valgrind is not installed" >&2; exit 2; }
 cargo build --release -q -p control --example step_timing --example hierarchy_steps
 cargo build --release -q -p fmu-controller --lib --example exchange_instructions
+cargo build --release -q -p robots --example terms_instructions
 
 instructions() {
     valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 \
@@ -20,6 +21,13 @@ per_step() {
     long=$(instructions "$@" 11000)
     echo $(( (long - short) / 10000 ))
 }
+# The generated model functions (the Panda and iCub with EXAMPLE_ROBOT_DATA_DIR at build
+# time, else arm7; iCub's tree_terms only then).
+model_functions="terms forward_dynamics"
+if [ -n "${EXAMPLE_ROBOT_DATA_DIR:-}" ]; then model_functions="$model_functions tree_terms"; fi
+for function in $model_functions; do
+    echo "model $function: $(per_step target/release/examples/terms_instructions "$function") instructions"
+done
 for law in osid resolved_acceleration cartesian_pd joint_computed_torque; do
     echo "control step arm7 $law: $(per_step target/release/examples/step_timing "$law") instructions"
 done
