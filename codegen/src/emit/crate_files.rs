@@ -215,61 +215,19 @@ fn capi_rs(meta: &ModuleMeta, module: &EmittedModule) -> String {
                 format!("({})", reads.join(", ")),
             )
         };
+        let direct = direct_output_type(function).zip(function.buffers.first());
+        let result_arg = if direct.is_some() {
+            "result"
+        } else {
+            "&mut result"
+        };
         let call_args: Vec<String> = function
             .inputs
             .iter()
             .map(|i| format!("&{i}"))
-            .chain(std::iter::once("&mut result".to_owned()))
+            .chain(std::iter::once(result_arg.to_owned()))
             .collect();
-        if let (Some(rust_type), [buffer]) =
-            (direct_output_type(function), function.buffers.as_slice())
-        {
-            let call_args: Vec<String> = function
-                .inputs
-                .iter()
-                .map(|i| format!("&{i}"))
-                .chain(std::iter::once("result".to_owned()))
-                .collect();
-            let _ = write!(
-                text,
-                "\n/// {doc}\n\
-                 ///\n\
-                 /// # Safety\n\
-                 /// {inputs} must be readable for N doubles each; writable: {sizes} doubles.\n\
-                 #[no_mangle]\n\
-                 pub unsafe extern \"C\" fn {symbol}({params}) -> c_int {{\n\
-                 \x20   if {null_checks} {{\n\
-                 \x20       return -1;\n\
-                 \x20   }}\n\
-                 \x20   const {{ assert!(size_of::<{rust_type}>() == {len} * size_of::<f64>()) }};\n\
-                 \x20   if !{out}.cast::<{rust_type}>().is_aligned() {{\n\
-                 \x20       return -1;\n\
-                 \x20   }}\n\
-                 \x20   // SAFETY: non-NULL, sizes guaranteed by the caller.\n\
-                 \x20   let {read_pattern} = unsafe {{ {read_values} }};\n\
-                 \x20   // SAFETY: `{out}` is non-NULL, aligned (checked above) and writable for\n\
-                 \x20   // {len} doubles (the caller's guarantee): exactly one value of the output\n\
-                 \x20   // type (asserted above; `repr(C)` or an array, of f64 only, laid out as the C\n\
-                 \x20   // buffer). Zeroed first, so the reference points at initialized doubles.\n\
-                 \x20   let result = unsafe {{\n\
-                 \x20       core::ptr::write_bytes({out}, 0, {len});\n\
-                 \x20       &mut *{out}.cast::<{rust_type}>()\n\
-                 \x20   }};\n\
-                 \x20   model::{name}({call_args});\n\
-                 \x20   0\n\
-                 }}\n",
-                doc = function.doc,
-                inputs = inputs.join(", "),
-                sizes = sizes.join(", "),
-                params = params.join(", "),
-                null_checks = null_checks.join(" || "),
-                out = buffer.name,
-                len = buffer.len(),
-                name = function.name,
-                call_args = call_args.join(", "),
-            );
-            continue;
-        }
+        // Shared head: documentation, signature, NULL checks.
         let _ = write!(
             text,
             "\n/// {doc}\n\
@@ -280,22 +238,51 @@ fn capi_rs(meta: &ModuleMeta, module: &EmittedModule) -> String {
              pub unsafe extern \"C\" fn {symbol}({params}) -> c_int {{\n\
              \x20   if {null_checks} {{\n\
              \x20       return -1;\n\
-             \x20   }}\n\
-             \x20   // SAFETY: non-NULL, sizes guaranteed by the caller.\n\
-             \x20   let {read_pattern} = unsafe {{ {read_values} }};\n\
-             \x20   let mut result = {init};\n\
-             \x20   model::{name}({call_args});\n\
-             \x20   // SAFETY: non-NULL, sizes guaranteed by the caller; every offset plus its\n\
-             \x20   // length stays within its buffer's size.\n\
-             \x20   unsafe {{\n",
+             \x20   }}\n",
             doc = function.doc,
             inputs = inputs.join(", "),
             sizes = sizes.join(", "),
             params = params.join(", "),
             null_checks = null_checks.join(" || "),
+        );
+        let read_inputs = format!(
+            "    // SAFETY: non-NULL, sizes guaranteed by the caller.\n    \
+             let {read_pattern} = unsafe {{ {read_values} }};\n"
+        );
+        let call = format!("    model::{}({});\n", function.name, call_args.join(", "));
+        if let Some((rust_type, buffer)) = direct {
+            let _ = write!(
+                text,
+                "\x20   const {{ assert!(size_of::<{rust_type}>() == {len} * size_of::<f64>()) }};\n\
+                 \x20   if !{out}.cast::<{rust_type}>().is_aligned() {{\n\
+                 \x20       return -1;\n\
+                 \x20   }}\n\
+                 {read_inputs}\
+                 \x20   // SAFETY: `{out}` is non-NULL, aligned (checked above) and writable for\n\
+                 \x20   // {len} doubles (the caller's guarantee): exactly one value of the output\n\
+                 \x20   // type (asserted above; `repr(C)` or an array, of f64 only, laid out as the C\n\
+                 \x20   // buffer). Zeroed first, so the reference points at initialized doubles.\n\
+                 \x20   let result = unsafe {{\n\
+                 \x20       core::ptr::write_bytes({out}, 0, {len});\n\
+                 \x20       &mut *{out}.cast::<{rust_type}>()\n\
+                 \x20   }};\n\
+                 {call}\
+                 \x20   0\n\
+                 }}\n",
+                out = buffer.name,
+                len = buffer.len(),
+            );
+            continue;
+        }
+        let _ = write!(
+            text,
+            "{read_inputs}\
+             \x20   let mut result = {init};\n\
+             {call}\
+             \x20   // SAFETY: non-NULL, sizes guaranteed by the caller; every offset plus its\n\
+             \x20   // length stays within its buffer's size.\n\
+             \x20   unsafe {{\n",
             init = function.rust_output_init,
-            name = function.name,
-            call_args = call_args.join(", "),
         );
         for buffer in &function.buffers {
             for field in &buffer.fields {
