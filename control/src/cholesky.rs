@@ -34,12 +34,25 @@ impl<const D: usize> CholeskyFactor<D> {
     // compiler unroll it for each (measured −8 % per control step).
     #[inline(always)]
     pub fn new(a: &SMatrix<f64, D, D>) -> Option<Self> {
+        Self::factor_dense(|i, j| a[(i, j)])
+    }
+
+    /// [`Self::new`] of the matrix whose column j is `columns[j]` (the generated mass
+    /// matrix's layout): the same arithmetic, with the dense factor's fixed-length loops
+    /// (a serial chain's envelope is the whole lower triangle).
+    #[inline(always)]
+    pub fn from_columns(columns: &[[f64; D]; D]) -> Option<Self> {
+        Self::factor_dense(|i, j| columns[j][i])
+    }
+
+    #[inline(always)]
+    fn factor_dense(a: impl Fn(usize, usize) -> f64) -> Option<Self> {
         let mut u = [[0.0; D]; D];
         // scaled[i][k] = U_ik e_k, the products every later column reuses.
         let mut scaled = [[0.0; D]; D];
         let mut inverse_pivot = [0.0; D];
         for j in 0..D {
-            let mut pivot = a[(j, j)];
+            let mut pivot = a(j, j);
             for k in 0..j {
                 pivot -= u[j][k] * scaled[j][k];
             }
@@ -50,7 +63,7 @@ impl<const D: usize> CholeskyFactor<D> {
             let inverse = 1.0 / pivot;
             inverse_pivot[j] = inverse;
             for i in (j + 1)..D {
-                let mut value = a[(i, j)];
+                let mut value = a(i, j);
                 for k in 0..j {
                     value -= u[i][k] * scaled[j][k];
                 }

@@ -251,16 +251,38 @@ pub struct MultiTaskController<R: TreeModel<N, F>, const N: usize, const F: usiz
 }
 
 fn check_finite(values: &[f64], name: &'static str) -> Result<(), ControlError> {
-    if values.iter().all(|v| v.is_finite()) {
+    if finite_residue(values) == 0.0 {
         Ok(())
     } else {
         Err(ControlError::NonFiniteInput(name))
     }
 }
 
+/// Σ (v − v) over `values`: exactly 0 when every value is finite, NaN otherwise (one
+/// branch-free pass instead of a test per value).
+#[inline]
+fn finite_residue(values: &[f64]) -> f64 {
+    values.iter().fold(0.0, |sum, v| sum + (v - v))
+}
+
 fn check_model<const N: usize, const F: usize>(
     terms: &TreeTerms<N, F>,
 ) -> Result<(), ControlError> {
+    // Every term finite (the common case) in one pass; only a failing step looks for
+    // the term to name.
+    let mut residue = finite_residue(terms.mass_matrix.as_flattened())
+        + finite_residue(&terms.coriolis)
+        + finite_residue(&terms.gravity)
+        + finite_residue(terms.jacobian_dot_qdot.as_flattened());
+    for frame in 0..F {
+        let pose = &terms.poses[frame];
+        residue += finite_residue(&pose.position)
+            + finite_residue(pose.rotation.as_flattened())
+            + finite_residue(terms.jacobians[frame].as_flattened());
+    }
+    if residue == 0.0 {
+        return Ok(());
+    }
     let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
     for pose in &terms.poses {
         if !finite(&pose.position) || !pose.rotation.iter().all(|c| finite(c)) {
@@ -315,6 +337,29 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
             row += task.space.rows();
         }
         let rows = hierarchy.rows();
+        let mut jacobian_rows = vec![0.0; rows * N];
+        let mut active = vec![false; rows];
+        // Where each row's nonzeros can be: a joint task's row at its joint, a frame
+        // task's anywhere.
+        let mut row_supports = vec![(0, N); rows];
+        for task in &tasks {
+            if let TaskSpace::JointPosture { joints }
+            | TaskSpace::JointLimitAvoidance { joints, .. } = &task.space
+            {
+                for (offset, &joint) in joints.iter().enumerate() {
+                    let row = task.first_row + offset;
+                    row_supports[row] = (joint, joint + 1);
+                    if matches!(task.space, TaskSpace::JointPosture { .. }) {
+                        jacobian_rows[row * N + joint] = task.row_scale;
+                        active[row] = true;
+                    }
+                }
+            }
+        }
+        let mut hierarchy = hierarchy;
+        hierarchy
+            .set_row_supports(&row_supports)
+            .map_err(|_| HierarchyError::NoLevels)?; // unreachable: one support per row
         Ok(MultiTaskController {
             model,
             references: vec![TaskReference::default(); tasks.len()],
@@ -324,9 +369,9 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
             hierarchy,
             terms: TreeTerms::default(),
             mass_envelope: CholeskyFactor::<N>::tree_envelope(&R::JOINT_PARENTS),
-            jacobian_rows: vec![0.0; rows * N],
+            jacobian_rows,
             rhs: vec![0.0; rows],
-            active: vec![false; rows],
+            active,
             previous_tau: None,
         })
     }
@@ -526,13 +571,12 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
                     }
                 }
                 TaskSpace::JointPosture { joints } => {
+                    // The rows (√weight at the joint) and their activity are constant: set
+                    // once by `new`.
                     let mut squared = 0.0;
                     for &joint in joints {
                         let error = reference.joint_position[joint] - q[joint];
                         squared += error * error;
-                        let jacobian_row = &mut self.jacobian_rows[row * N..(row + 1) * N];
-                        jacobian_row.iter_mut().for_each(|v| *v = 0.0);
-                        jacobian_row[joint] = scale;
                         let command = reference.joint_acceleration[joint]
                             + task.gains.kd[0] * (reference.joint_velocity[joint] - dq[joint])
                             + task.gains.kp[0] * error;
@@ -540,7 +584,6 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
                             return Err(ControlError::NonFiniteInput("q_d"));
                         }
                         self.rhs[row] = scale * command;
-                        self.active[row] = true;
                         row += 1;
                     }
                     report.joints = squared.sqrt();
@@ -608,9 +651,14 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         check_model(&self.terms)?;
         self.task_rows(q, dq, out)?;
         // Factored inside M's envelope: branches that meet at the fixed base cost nothing.
-        let mass_cholesky =
+        // A chain's envelope is dense: the dense factor's fixed loops are cheaper and
+        // give the same bits (the same sums in the same order).
+        let mass_cholesky = if self.mass_envelope == [0; N] {
+            CholeskyFactor::from_columns(&self.terms.mass_matrix)
+        } else {
             CholeskyFactor::from_columns_in_envelope(&self.terms.mass_matrix, &self.mass_envelope)
-                .ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
+        }
+        .ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
         let task_torque = self.hierarchy.solve(
             &mass_cholesky,
             &self.jacobian_rows,

@@ -102,6 +102,8 @@ pub struct PrioritizedOperationalSpace<const N: usize> {
     last_mass: Option<CholeskyFactor<N>>,
     /// σ_min and λ² of each level.
     reports: Vec<LevelReport>,
+    /// Joints `lo..hi` outside which each stacked row is zero (all joints unless told).
+    row_support: Vec<Support>,
 }
 
 /// Half-open range of joints `lo..hi` outside which a whitened vector is exactly zero:
@@ -260,7 +262,27 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             level_whitened: vec![[0.0; N]; level_rows.len()],
             last_mass: None,
             reports: vec![LevelReport::default(); level_rows.len()],
+            row_support: vec![(0, N); total],
         })
+    }
+
+    /// Declare that stacked row r is zero outside joints `supports[r].0..supports[r].1`
+    /// (a joint task's row at its joint), so the solve skips the rest. One range per
+    /// row, within 0..N; a row nonzero outside its range would be solved wrongly.
+    pub(crate) fn set_row_supports(
+        &mut self,
+        supports: &[(usize, usize)],
+    ) -> Result<(), ControlError> {
+        if supports.len() != self.row_support.len()
+            || supports.iter().any(|&(lo, hi)| lo > hi || hi > N)
+        {
+            return Err(ControlError::InvalidParameter {
+                name: "hierarchy",
+                reason: "one joint range within the joints per stacked row",
+            });
+        }
+        self.row_support.copy_from_slice(supports);
+        Ok(())
     }
 
     /// Number of levels.
@@ -791,7 +813,8 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             let jacobian_row = &jacobian_rows[row * N..(row + 1) * N];
             let mut right = rhs[row];
             let mut reduced = SVector::<f64, D>::zeros();
-            for j in 0..N {
+            let (row_lo, row_hi) = self.row_support[row];
+            for j in row_lo..row_hi {
                 let value = jacobian_row[j];
                 if value != 0.0 {
                     right -= value * coupling[j];
