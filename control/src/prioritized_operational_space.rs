@@ -125,11 +125,40 @@ fn union(a: Support, b: Support) -> Support {
 /// a · b over the joints `lo..hi` (enough when either vector is zero outside them).
 #[inline]
 fn dot_over<const N: usize>(a: &[f64; N], b: &[f64; N], (lo, hi): Support) -> f64 {
+    let hi = hi.max(lo);
     let mut sum = 0.0;
-    for j in lo..hi {
-        sum += a[j] * b[j];
+    if lo == 0 && hi == N {
+        // All joints (every chain direction): the fixed-length loop unrolls.
+        for j in 0..N {
+            sum += a[j] * b[j];
+        }
+    } else {
+        // Slices: no bounds test per joint.
+        for (x, y) in a[lo..hi].iter().zip(&b[lo..hi]) {
+            sum += x * y;
+        }
     }
     sum
+}
+
+/// x ← x − coefficient z over the joints `lo..hi` (z is zero outside them).
+#[inline]
+fn subtract_over<const N: usize>(
+    x: &mut [f64; N],
+    coefficient: f64,
+    z: &[f64; N],
+    (lo, hi): Support,
+) {
+    let hi = hi.max(lo);
+    if lo == 0 && hi == N {
+        for j in 0..N {
+            x[j] -= coefficient * z[j];
+        }
+    } else {
+        for (x, z) in x[lo..hi].iter_mut().zip(&z[lo..hi]) {
+            *x -= coefficient * z;
+        }
+    }
 }
 
 /// x ← P x = x − Z (Zᵀ x), one direction of Z after the other (modified Gram–Schmidt),
@@ -148,9 +177,7 @@ fn project_out<const N: usize>(
         }
         let coefficient = dot_over(z, x, overlap);
         if coefficient != 0.0 {
-            for j in z_support.0..z_support.1 {
-                x[j] -= coefficient * z[j];
-            }
+            subtract_over(x, coefficient, z, z_support);
             *support = union(*support, z_support);
         }
     }
@@ -173,10 +200,8 @@ fn free_space_basis<const N: usize>(
     basis: &mut [[f64; N]],
 ) -> usize {
     let mut diagonal = [1.0; N];
-    for (z, &(lo, hi)) in taken.iter().zip(taken_support) {
-        for j in lo..hi {
-            diagonal[j] -= z[j] * z[j];
-        }
+    for (z, &support) in taken.iter().zip(taken_support) {
+        subtract_over(&mut diagonal, 1.0, &z.map(|v| v * v), support);
     }
     let mut count = 0;
     while count + taken.len() < N {
@@ -193,12 +218,10 @@ fn free_space_basis<const N: usize>(
         // Column `pivot` of P minus what the basis already spans, scaled to unit length.
         let mut column = [0.0; N];
         column[pivot] = 1.0;
-        for (z, &(lo, hi)) in taken.iter().zip(taken_support) {
+        for (z, &support) in taken.iter().zip(taken_support) {
             let coefficient = z[pivot];
             if coefficient != 0.0 {
-                for j in lo..hi {
-                    column[j] -= coefficient * z[j];
-                }
+                subtract_over(&mut column, coefficient, z, support);
             }
         }
         for b in &basis[..count] {
