@@ -108,6 +108,67 @@ impl<const D: usize> CholeskyFactor<D> {
         Self::factor_in_envelope(|i, j| columns[j][i], envelope_start)
     }
 
+    /// [`Self::from_columns_in_envelope`] for a tree's envelope
+    /// ([`Self::tree_envelope`]): M is block diagonal, one dense block per subtree on the
+    /// base, each factored at a compile-time size (up to 8 joints, else by the envelope
+    /// loops) — the same sums in the same order as the envelope loops, without their
+    /// run-time bounds. An envelope that is not block diagonal takes the envelope loops.
+    pub fn from_columns_in_tree_envelope(
+        columns: &[[f64; D]; D],
+        envelope_start: &[usize; D],
+    ) -> Option<Self> {
+        let block_diagonal = (0..D).all(|i| {
+            let start = envelope_start[i].min(i);
+            start == i || (i > 0 && envelope_start[i - 1].min(i - 1) == start)
+        });
+        if !block_diagonal {
+            return Self::from_columns_in_envelope(columns, envelope_start);
+        }
+        let envelope_start: [usize; D] = std::array::from_fn(|i| envelope_start[i].min(i));
+        let mut u = [[0.0; D]; D];
+        let mut inverse_pivot = [0.0; D];
+        let mut start = 0;
+        while start < D {
+            let mut end = start + 1;
+            while end < D && envelope_start[end] == start {
+                end += 1;
+            }
+            let block = (columns, &mut u, &mut inverse_pivot, start);
+            let factored = match end - start {
+                1 => factor_block::<D, 1>(block),
+                2 => factor_block::<D, 2>(block),
+                3 => factor_block::<D, 3>(block),
+                4 => factor_block::<D, 4>(block),
+                5 => factor_block::<D, 5>(block),
+                6 => factor_block::<D, 6>(block),
+                7 => factor_block::<D, 7>(block),
+                8 => factor_block::<D, 8>(block),
+                _ => {
+                    // A larger subtree: the envelope loops over the whole matrix.
+                    return Self::from_columns_in_envelope(columns, &envelope_start);
+                }
+            };
+            if !factored {
+                return None;
+            }
+            start = end;
+        }
+        let inverse_diagonal = inverse_pivot.map(f64::sqrt);
+        let column_end = std::array::from_fn(|j| {
+            (j + 1..D)
+                .rev()
+                .find(|&k| envelope_start[k] <= j)
+                .map_or(j + 1, |k| k + 1)
+        });
+        Some(CholeskyFactor {
+            u,
+            inverse_pivot,
+            inverse_diagonal,
+            envelope_start,
+            column_end,
+        })
+    }
+
     #[inline(always)]
     fn factor_in_envelope(
         a: impl Fn(usize, usize) -> f64,
@@ -410,6 +471,48 @@ impl<const D: usize> CholeskyFactor<D> {
     pub fn inverse(&self) -> SMatrix<f64, D, D> {
         self.solve_columns(&SMatrix::<f64, D, D>::identity())
     }
+}
+
+/// One dense diagonal block `start..start + B` of a block-diagonal matrix (columns
+/// `columns`) factored into `u` and `inverse_pivot` (U E Uᵀ, the envelope loops'
+/// arithmetic at a fixed size); false unless the block is positive definite.
+#[inline(always)]
+fn factor_block<const D: usize, const B: usize>(
+    (columns, u, inverse_pivot, start): (&[[f64; D]; D], &mut [[f64; D]; D], &mut [f64; D], usize),
+) -> bool {
+    let mut a = [[0.0; B]; B];
+    for j in 0..B {
+        for i in j..B {
+            a[i][j] = columns[start + j][start + i];
+        }
+    }
+    let mut block = [[0.0; B]; B];
+    let mut scaled = [[0.0; B]; B];
+    let mut inverse = [0.0; B];
+    for i in 0..B {
+        for j in 0..i {
+            let mut value = a[i][j];
+            for k in 0..j {
+                value -= block[i][k] * scaled[j][k];
+            }
+            scaled[i][j] = value;
+            block[i][j] = value * inverse[j];
+        }
+        let mut pivot = a[i][i];
+        for k in 0..i {
+            pivot -= block[i][k] * scaled[i][k];
+        }
+        // Rejects zero, negative and NaN pivots.
+        if pivot.is_nan() || pivot <= 0.0 || pivot.is_infinite() {
+            return false;
+        }
+        inverse[i] = 1.0 / pivot;
+    }
+    for i in 0..B {
+        inverse_pivot[start + i] = inverse[i];
+        u[start + i][start..start + i].copy_from_slice(&block[i][..i]);
+    }
+    true
 }
 
 #[cfg(test)]

@@ -656,7 +656,10 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         let mass_cholesky = if self.mass_envelope == [0; N] {
             CholeskyFactor::from_columns(&self.terms.mass_matrix)
         } else {
-            CholeskyFactor::from_columns_in_envelope(&self.terms.mass_matrix, &self.mass_envelope)
+            CholeskyFactor::from_columns_in_tree_envelope(
+                &self.terms.mass_matrix,
+                &self.mass_envelope,
+            )
         }
         .ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
         let task_torque = self.hierarchy.solve(
