@@ -122,42 +122,28 @@ fn union(a: Support, b: Support) -> Support {
     }
 }
 
-/// a · b over the joints `lo..hi` (enough when either vector is zero outside them).
+/// a · b, where either vector is zero outside `_support`: over every joint, as the
+/// fixed-length loop (unrolled, no bounds tests) costs less than a run-time range at these
+/// sizes, and the zero terms change no bit of the sum.
 #[inline]
-fn dot_over<const N: usize>(a: &[f64; N], b: &[f64; N], (lo, hi): Support) -> f64 {
-    let hi = hi.max(lo);
+fn dot_over<const N: usize>(a: &[f64; N], b: &[f64; N], _support: Support) -> f64 {
     let mut sum = 0.0;
-    if lo == 0 && hi == N {
-        // All joints (every chain direction): the fixed-length loop unrolls.
-        for j in 0..N {
-            sum += a[j] * b[j];
-        }
-    } else {
-        // Slices: no bounds test per joint.
-        for (x, y) in a[lo..hi].iter().zip(&b[lo..hi]) {
-            sum += x * y;
-        }
+    for j in 0..N {
+        sum += a[j] * b[j];
     }
     sum
 }
 
-/// x ← x − coefficient z over the joints `lo..hi` (z is zero outside them).
+/// x ← x − coefficient z, z zero outside `_support` (over every joint, as [`dot_over`]).
 #[inline]
 fn subtract_over<const N: usize>(
     x: &mut [f64; N],
     coefficient: f64,
     z: &[f64; N],
-    (lo, hi): Support,
+    _support: Support,
 ) {
-    let hi = hi.max(lo);
-    if lo == 0 && hi == N {
-        for j in 0..N {
-            x[j] -= coefficient * z[j];
-        }
-    } else {
-        for (x, z) in x[lo..hi].iter_mut().zip(&z[lo..hi]) {
-            *x -= coefficient * z;
-        }
+    for j in 0..N {
+        x[j] -= coefficient * z[j];
     }
 }
 
