@@ -608,6 +608,25 @@ mod tests {
         let from_columns =
             CholeskyFactor::from_columns_in_envelope(&columns, &[0, 1, 1, 3, 3, 3]).expect("SPD");
         assert_eq!(from_columns, sparse);
+        // Block by block at fixed sizes: the same factor (the same sums in the same order).
+        let by_blocks =
+            CholeskyFactor::from_columns_in_tree_envelope(&columns, &[0, 1, 1, 3, 3, 3]);
+        assert_eq!(by_blocks, Some(sparse));
+        // An envelope that is not block diagonal takes the envelope loops.
+        let not_blocks = [0, 0, 1, 3, 3, 3];
+        assert_eq!(
+            CholeskyFactor::from_columns_in_tree_envelope(&columns, &not_blocks),
+            CholeskyFactor::from_columns_in_envelope(&columns, &not_blocks)
+        );
+        // One dense block (a chain), and the dense factor read from columns.
+        let dense_columns: [[f64; 6]; 6] =
+            std::array::from_fn(|j| std::array::from_fn(|i| spd()[(i, j)]));
+        let chain = CholeskyFactor::new(&spd());
+        assert_eq!(CholeskyFactor::from_columns(&dense_columns), chain);
+        assert_eq!(
+            CholeskyFactor::from_columns_in_tree_envelope(&dense_columns, &[0; 6]),
+            chain
+        );
         let b = Vector6::new(1.0, -2.0, 0.5, 3.0, -1.0, 0.25);
         let mut x_dense = b;
         let mut x_sparse = b;

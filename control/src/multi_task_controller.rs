@@ -704,3 +704,55 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_one_pass_finiteness_check_names_the_same_term() {
+        let mut terms = TreeTerms::<3, 2>::default();
+        terms.poses[1].rotation[2][1] = 0.5;
+        terms.mass_matrix[1][2] = 2.0;
+        assert_eq!(check_model(&terms), Ok(()));
+        let named = |mutate: &dyn Fn(&mut TreeTerms<3, 2>)| {
+            let mut bad = terms;
+            mutate(&mut bad);
+            check_model(&bad)
+        };
+        let model = |name| Err(ControlError::NonFiniteModel(name));
+        assert_eq!(
+            named(&|t| t.poses[1].position[0] = f64::NAN),
+            model("forward_kinematics")
+        );
+        assert_eq!(
+            named(&|t| t.poses[0].rotation[1][1] = f64::INFINITY),
+            model("forward_kinematics")
+        );
+        assert_eq!(
+            named(&|t| t.jacobians[1][2][5] = f64::NEG_INFINITY),
+            model("jacobian")
+        );
+        assert_eq!(
+            named(&|t| t.jacobian_dot_qdot[0][3] = f64::NAN),
+            model("jacobian")
+        );
+        assert_eq!(
+            named(&|t| t.mass_matrix[2][0] = f64::NAN),
+            model("mass_matrix")
+        );
+        assert_eq!(
+            named(&|t| t.coriolis[1] = f64::INFINITY),
+            model("coriolis/gravity")
+        );
+        assert_eq!(
+            named(&|t| t.gravity[2] = f64::NAN),
+            model("coriolis/gravity")
+        );
+        assert_eq!(check_finite(&[1.0, -0.0, 1e308], "q"), Ok(()));
+        assert_eq!(
+            check_finite(&[1.0, f64::INFINITY], "q"),
+            Err(ControlError::NonFiniteInput("q"))
+        );
+    }
+}
