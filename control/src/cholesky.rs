@@ -133,16 +133,15 @@ impl<const D: usize> CholeskyFactor<D> {
             while end < D && envelope_start[end] == start {
                 end += 1;
             }
-            let block = (columns, &mut u, &mut inverse_pivot, start);
             let factored = match end - start {
-                1 => factor_block::<D, 1>(block),
-                2 => factor_block::<D, 2>(block),
-                3 => factor_block::<D, 3>(block),
-                4 => factor_block::<D, 4>(block),
-                5 => factor_block::<D, 5>(block),
-                6 => factor_block::<D, 6>(block),
-                7 => factor_block::<D, 7>(block),
-                8 => factor_block::<D, 8>(block),
+                1 => factor_block::<D, 1>(columns, &mut u, &mut inverse_pivot, start),
+                2 => factor_block::<D, 2>(columns, &mut u, &mut inverse_pivot, start),
+                3 => factor_block::<D, 3>(columns, &mut u, &mut inverse_pivot, start),
+                4 => factor_block::<D, 4>(columns, &mut u, &mut inverse_pivot, start),
+                5 => factor_block::<D, 5>(columns, &mut u, &mut inverse_pivot, start),
+                6 => factor_block::<D, 6>(columns, &mut u, &mut inverse_pivot, start),
+                7 => factor_block::<D, 7>(columns, &mut u, &mut inverse_pivot, start),
+                8 => factor_block::<D, 8>(columns, &mut u, &mut inverse_pivot, start),
                 _ => {
                     // A larger subtree: the envelope loops over the whole matrix.
                     return Self::from_columns_in_envelope(columns, &envelope_start);
@@ -478,7 +477,10 @@ impl<const D: usize> CholeskyFactor<D> {
 /// arithmetic at a fixed size); false unless the block is positive definite.
 #[inline(always)]
 fn factor_block<const D: usize, const B: usize>(
-    (columns, u, inverse_pivot, start): (&[[f64; D]; D], &mut [[f64; D]; D], &mut [f64; D], usize),
+    columns: &[[f64; D]; D],
+    u: &mut [[f64; D]; D],
+    inverse_pivot: &mut [f64; D],
+    start: usize,
 ) -> bool {
     let mut a = [[0.0; B]; B];
     for j in 0..B {

@@ -258,11 +258,11 @@ fn check_finite(values: &[f64], name: &'static str) -> Result<(), ControlError> 
     }
 }
 
-/// Σ (v − v) over `values`: exactly 0 when every value is finite, NaN otherwise (one
-/// branch-free pass instead of a test per value).
+/// Σ 0·v over `values`: exactly ±0 when every value is finite, NaN otherwise (0·∞ and
+/// 0·NaN are NaN): one branch-free pass instead of a test per value.
 #[inline]
 fn finite_residue(values: &[f64]) -> f64 {
-    values.iter().fold(0.0, |sum, v| sum + (v - v))
+    values.iter().fold(0.0, |sum, v| sum + v * 0.0)
 }
 
 fn check_model<const N: usize, const F: usize>(
