@@ -108,6 +108,101 @@ impl<const D: usize> CholeskyFactor<D> {
         Self::factor_in_envelope(|i, j| columns[j][i], envelope_start)
     }
 
+    /// The factor of the identity with a tree's envelope ([`Self::tree_envelope`]), the
+    /// storage [`Self::refactor_from_columns`] rewrites in place every step.
+    pub(crate) fn identity_in_envelope(envelope_start: &[usize; D]) -> Self {
+        let mut identity = [[0.0; D]; D];
+        for (i, column) in identity.iter_mut().enumerate() {
+            column[i] = 1.0;
+        }
+        // Unreachable fallback: the identity is positive definite.
+        Self::from_columns_in_envelope(&identity, envelope_start).unwrap_or(CholeskyFactor {
+            u: [[0.0; D]; D],
+            inverse_pivot: [1.0; D],
+            inverse_diagonal: [1.0; D],
+            envelope_start: std::array::from_fn(|i| envelope_start[i].min(i)),
+            column_end: [D; D],
+        })
+    }
+
+    /// Refactor in place the matrix whose column j is `columns[j]`, inside this factor's
+    /// envelope (set by [`Self::identity_in_envelope`]): the same factor as
+    /// [`Self::from_columns_in_tree_envelope`], without building and copying a new one
+    /// per step. False unless positive definite (the factor is then unspecified).
+    pub(crate) fn refactor_from_columns(&mut self, columns: &[[f64; D]; D]) -> bool {
+        if self.envelope_start == [0; D] {
+            return self.refactor_dense(columns);
+        }
+        let mut start = 0;
+        while start < D {
+            let mut end = start + 1;
+            while end < D && self.envelope_start[end] == start {
+                end += 1;
+            }
+            if end < D && self.envelope_start[end] != end {
+                // Not block diagonal (or a block's row reaching before it).
+                return self.refactor_by_envelope(columns);
+            }
+            let (u, inverse_pivot) = (&mut self.u, &mut self.inverse_pivot);
+            let factored = match end - start {
+                1 => factor_block::<D, 1>(columns, u, inverse_pivot, start),
+                2 => factor_block::<D, 2>(columns, u, inverse_pivot, start),
+                3 => factor_block::<D, 3>(columns, u, inverse_pivot, start),
+                4 => factor_block::<D, 4>(columns, u, inverse_pivot, start),
+                5 => factor_block::<D, 5>(columns, u, inverse_pivot, start),
+                6 => factor_block::<D, 6>(columns, u, inverse_pivot, start),
+                7 => factor_block::<D, 7>(columns, u, inverse_pivot, start),
+                8 => factor_block::<D, 8>(columns, u, inverse_pivot, start),
+                _ => return self.refactor_by_envelope(columns),
+            };
+            if !factored {
+                return false;
+            }
+            start = end;
+        }
+        self.inverse_diagonal = self.inverse_pivot.map(f64::sqrt);
+        true
+    }
+
+    /// [`Self::refactor_from_columns`] by the envelope loops.
+    fn refactor_by_envelope(&mut self, columns: &[[f64; D]; D]) -> bool {
+        match Self::from_columns_in_envelope(columns, &self.envelope_start) {
+            Some(factor) => {
+                *self = factor;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// [`Self::from_columns`] into this factor (dense envelope): the same arithmetic.
+    #[inline(always)]
+    fn refactor_dense(&mut self, columns: &[[f64; D]; D]) -> bool {
+        let mut scaled = [[0.0; D]; D];
+        for j in 0..D {
+            let mut pivot = columns[j][j];
+            for k in 0..j {
+                pivot -= self.u[j][k] * scaled[j][k];
+            }
+            // Rejects zero, negative and NaN pivots.
+            if pivot.is_nan() || pivot <= 0.0 || pivot.is_infinite() {
+                return false;
+            }
+            let inverse = 1.0 / pivot;
+            self.inverse_pivot[j] = inverse;
+            for i in (j + 1)..D {
+                let mut value = columns[j][i];
+                for k in 0..j {
+                    value -= self.u[i][k] * scaled[j][k];
+                }
+                scaled[i][j] = value;
+                self.u[i][j] = value * inverse;
+            }
+        }
+        self.inverse_diagonal = self.inverse_pivot.map(f64::sqrt);
+        true
+    }
+
     /// [`Self::from_columns_in_envelope`] for a tree's envelope
     /// ([`Self::tree_envelope`]): M is block diagonal, one dense block per subtree on the
     /// base, each factored at a compile-time size (up to 8 joints, else by the envelope
@@ -620,6 +715,18 @@ mod tests {
             CholeskyFactor::from_columns_in_tree_envelope(&columns, &not_blocks),
             CholeskyFactor::from_columns_in_envelope(&columns, &not_blocks)
         );
+        // Refactored in place, also after a failed (indefinite) step.
+        let mut indefinite = columns;
+        indefinite[4][4] = -1.0;
+        for envelope in [[0, 1, 1, 3, 3, 3], not_blocks] {
+            let mut in_place = CholeskyFactor::identity_in_envelope(&envelope);
+            assert!(!in_place.refactor_from_columns(&indefinite));
+            assert!(in_place.refactor_from_columns(&columns));
+            assert_eq!(
+                Some(in_place),
+                CholeskyFactor::from_columns_in_envelope(&columns, &envelope)
+            );
+        }
         // One dense block (a chain), and the dense factor read from columns.
         let dense_columns: [[f64; 6]; 6] =
             std::array::from_fn(|j| std::array::from_fn(|i| spd()[(i, j)]));
@@ -629,6 +736,9 @@ mod tests {
             CholeskyFactor::from_columns_in_tree_envelope(&dense_columns, &[0; 6]),
             chain
         );
+        let mut in_place = CholeskyFactor::identity_in_envelope(&[0; 6]);
+        assert!(in_place.refactor_from_columns(&dense_columns));
+        assert_eq!(Some(in_place), chain);
         let b = Vector6::new(1.0, -2.0, 0.5, 3.0, -1.0, 0.25);
         let mut x_dense = b;
         let mut x_sparse = b;

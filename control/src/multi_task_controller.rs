@@ -242,8 +242,8 @@ pub struct MultiTaskController<R: TreeModel<N, F>, const N: usize, const F: usiz
     references: Vec<TaskReference<N>>,
     hierarchy: PrioritizedOperationalSpace<N>,
     terms: TreeTerms<N, F>,
-    /// First nonzero column of each row of M (from the tree's parents).
-    mass_envelope: [usize; N],
+    /// The factor of M, refactored in place every step inside the tree's envelope.
+    mass_factor: CholeskyFactor<N>,
     jacobian_rows: Vec<f64>,
     rhs: Vec<f64>,
     active: Vec<bool>,
@@ -368,7 +368,9 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
             params,
             hierarchy,
             terms: TreeTerms::default(),
-            mass_envelope: CholeskyFactor::<N>::tree_envelope(&R::JOINT_PARENTS),
+            mass_factor: CholeskyFactor::identity_in_envelope(&CholeskyFactor::<N>::tree_envelope(
+                &R::JOINT_PARENTS,
+            )),
             jacobian_rows,
             rhs: vec![0.0; rows],
             active,
@@ -651,19 +653,17 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         check_model(&self.terms)?;
         self.task_rows(q, dq, out)?;
         // Factored inside M's envelope: branches that meet at the fixed base cost nothing.
-        // A chain's envelope is dense: the dense factor's fixed loops are cheaper and
-        // give the same bits (the same sums in the same order).
-        let mass_cholesky = if self.mass_envelope == [0; N] {
-            CholeskyFactor::from_columns(&self.terms.mass_matrix)
-        } else {
-            CholeskyFactor::from_columns_in_tree_envelope(
-                &self.terms.mass_matrix,
-                &self.mass_envelope,
-            )
+        // Refactored in place inside M's envelope (a chain: dense; a tree: block by block
+        // at fixed sizes), so branches that meet at the fixed base cost nothing between
+        // them and no factor is copied.
+        if !self
+            .mass_factor
+            .refactor_from_columns(&self.terms.mass_matrix)
+        {
+            return Err(ControlError::MassMatrixNotPositiveDefinite);
         }
-        .ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
         let task_torque = self.hierarchy.solve(
-            &mass_cholesky,
+            &self.mass_factor,
             &self.jacobian_rows,
             &self.rhs,
             &self.active,
