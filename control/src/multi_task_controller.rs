@@ -250,6 +250,7 @@ pub struct MultiTaskController<R: TreeModel<N, F>, const N: usize, const F: usiz
     previous_tau: Option<[f64; N]>,
 }
 
+#[inline]
 fn check_finite(values: &[f64], name: &'static str) -> Result<(), ControlError> {
     if finite_residue(values) == 0.0 {
         Ok(())
