@@ -242,25 +242,48 @@ pub struct MultiTaskController<R: TreeModel<N, F>, const N: usize, const F: usiz
     references: Vec<TaskReference<N>>,
     hierarchy: PrioritizedOperationalSpace<N>,
     terms: TreeTerms<N, F>,
-    /// First nonzero column of each row of M (from the tree's parents).
-    mass_envelope: [usize; N],
+    /// The factor of M, refactored in place every step inside the tree's envelope.
+    mass_factor: CholeskyFactor<N>,
     jacobian_rows: Vec<f64>,
     rhs: Vec<f64>,
     active: Vec<bool>,
     previous_tau: Option<[f64; N]>,
 }
 
+#[inline]
 fn check_finite(values: &[f64], name: &'static str) -> Result<(), ControlError> {
-    if values.iter().all(|v| v.is_finite()) {
+    if finite_residue(values) == 0.0 {
         Ok(())
     } else {
         Err(ControlError::NonFiniteInput(name))
     }
 }
 
+/// Σ 0·v over `values`: exactly ±0 when every value is finite, NaN otherwise (0·∞ and
+/// 0·NaN are NaN): one branch-free pass instead of a test per value.
+#[inline]
+fn finite_residue(values: &[f64]) -> f64 {
+    values.iter().fold(0.0, |sum, v| sum + v * 0.0)
+}
+
 fn check_model<const N: usize, const F: usize>(
     terms: &TreeTerms<N, F>,
 ) -> Result<(), ControlError> {
+    // Every term finite (the common case) in one pass; only a failing step looks for
+    // the term to name.
+    let mut residue = finite_residue(terms.mass_matrix.as_flattened())
+        + finite_residue(&terms.coriolis)
+        + finite_residue(&terms.gravity)
+        + finite_residue(terms.jacobian_dot_qdot.as_flattened());
+    for frame in 0..F {
+        let pose = &terms.poses[frame];
+        residue += finite_residue(&pose.position)
+            + finite_residue(pose.rotation.as_flattened())
+            + finite_residue(terms.jacobians[frame].as_flattened());
+    }
+    if residue == 0.0 {
+        return Ok(());
+    }
     let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
     for pose in &terms.poses {
         if !finite(&pose.position) || !pose.rotation.iter().all(|c| finite(c)) {
@@ -315,6 +338,29 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
             row += task.space.rows();
         }
         let rows = hierarchy.rows();
+        let mut jacobian_rows = vec![0.0; rows * N];
+        let mut active = vec![false; rows];
+        // Where each row's nonzeros can be: a joint task's row at its joint, a frame
+        // task's anywhere.
+        let mut row_supports = vec![(0, N); rows];
+        for task in &tasks {
+            if let TaskSpace::JointPosture { joints }
+            | TaskSpace::JointLimitAvoidance { joints, .. } = &task.space
+            {
+                for (offset, &joint) in joints.iter().enumerate() {
+                    let row = task.first_row + offset;
+                    row_supports[row] = (joint, joint + 1);
+                    if matches!(task.space, TaskSpace::JointPosture { .. }) {
+                        jacobian_rows[row * N + joint] = task.row_scale;
+                        active[row] = true;
+                    }
+                }
+            }
+        }
+        let mut hierarchy = hierarchy;
+        hierarchy
+            .set_row_supports(&row_supports)
+            .map_err(|_| HierarchyError::NoLevels)?; // unreachable: one support per row
         Ok(MultiTaskController {
             model,
             references: vec![TaskReference::default(); tasks.len()],
@@ -323,10 +369,12 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
             params,
             hierarchy,
             terms: TreeTerms::default(),
-            mass_envelope: CholeskyFactor::<N>::tree_envelope(&R::JOINT_PARENTS),
-            jacobian_rows: vec![0.0; rows * N],
+            mass_factor: CholeskyFactor::identity_in_envelope(&CholeskyFactor::<N>::tree_envelope(
+                &R::JOINT_PARENTS,
+            )),
+            jacobian_rows,
             rhs: vec![0.0; rows],
-            active: vec![false; rows],
+            active,
             previous_tau: None,
         })
     }
@@ -526,13 +574,12 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
                     }
                 }
                 TaskSpace::JointPosture { joints } => {
+                    // The rows (√weight at the joint) and their activity are constant: set
+                    // once by `new`.
                     let mut squared = 0.0;
                     for &joint in joints {
                         let error = reference.joint_position[joint] - q[joint];
                         squared += error * error;
-                        let jacobian_row = &mut self.jacobian_rows[row * N..(row + 1) * N];
-                        jacobian_row.iter_mut().for_each(|v| *v = 0.0);
-                        jacobian_row[joint] = scale;
                         let command = reference.joint_acceleration[joint]
                             + task.gains.kd[0] * (reference.joint_velocity[joint] - dq[joint])
                             + task.gains.kp[0] * error;
@@ -540,7 +587,6 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
                             return Err(ControlError::NonFiniteInput("q_d"));
                         }
                         self.rhs[row] = scale * command;
-                        self.active[row] = true;
                         row += 1;
                     }
                     report.joints = squared.sqrt();
@@ -608,11 +654,17 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         check_model(&self.terms)?;
         self.task_rows(q, dq, out)?;
         // Factored inside M's envelope: branches that meet at the fixed base cost nothing.
-        let mass_cholesky =
-            CholeskyFactor::from_columns_in_envelope(&self.terms.mass_matrix, &self.mass_envelope)
-                .ok_or(ControlError::MassMatrixNotPositiveDefinite)?;
+        // Refactored in place inside M's envelope (a chain: dense; a tree: block by block
+        // at fixed sizes), so branches that meet at the fixed base cost nothing between
+        // them and no factor is copied.
+        if !self
+            .mass_factor
+            .refactor_from_columns(&self.terms.mass_matrix)
+        {
+            return Err(ControlError::MassMatrixNotPositiveDefinite);
+        }
         let task_torque = self.hierarchy.solve(
-            &mass_cholesky,
+            &self.mass_factor,
             &self.jacobian_rows,
             &self.rhs,
             &self.active,
@@ -651,5 +703,57 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         out.saturated = saturated || rate_limited;
         self.previous_tau = Some(tau);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_one_pass_finiteness_check_names_the_same_term() {
+        let mut terms = TreeTerms::<3, 2>::default();
+        terms.poses[1].rotation[2][1] = 0.5;
+        terms.mass_matrix[1][2] = 2.0;
+        assert_eq!(check_model(&terms), Ok(()));
+        let named = |mutate: &dyn Fn(&mut TreeTerms<3, 2>)| {
+            let mut bad = terms;
+            mutate(&mut bad);
+            check_model(&bad)
+        };
+        let model = |name| Err(ControlError::NonFiniteModel(name));
+        assert_eq!(
+            named(&|t| t.poses[1].position[0] = f64::NAN),
+            model("forward_kinematics")
+        );
+        assert_eq!(
+            named(&|t| t.poses[0].rotation[1][1] = f64::INFINITY),
+            model("forward_kinematics")
+        );
+        assert_eq!(
+            named(&|t| t.jacobians[1][2][5] = f64::NEG_INFINITY),
+            model("jacobian")
+        );
+        assert_eq!(
+            named(&|t| t.jacobian_dot_qdot[0][3] = f64::NAN),
+            model("jacobian")
+        );
+        assert_eq!(
+            named(&|t| t.mass_matrix[2][0] = f64::NAN),
+            model("mass_matrix")
+        );
+        assert_eq!(
+            named(&|t| t.coriolis[1] = f64::INFINITY),
+            model("coriolis/gravity")
+        );
+        assert_eq!(
+            named(&|t| t.gravity[2] = f64::NAN),
+            model("coriolis/gravity")
+        );
+        assert_eq!(check_finite(&[1.0, -0.0, 1e308], "q"), Ok(()));
+        assert_eq!(
+            check_finite(&[1.0, f64::INFINITY], "q"),
+            Err(ControlError::NonFiniteInput("q"))
+        );
     }
 }

@@ -102,6 +102,8 @@ pub struct PrioritizedOperationalSpace<const N: usize> {
     last_mass: Option<CholeskyFactor<N>>,
     /// σ_min and λ² of each level.
     reports: Vec<LevelReport>,
+    /// Joints `lo..hi` outside which each stacked row is zero (all joints unless told).
+    row_support: Vec<Support>,
 }
 
 /// Half-open range of joints `lo..hi` outside which a whitened vector is exactly zero:
@@ -120,14 +122,29 @@ fn union(a: Support, b: Support) -> Support {
     }
 }
 
-/// a · b over the joints `lo..hi` (enough when either vector is zero outside them).
+/// a · b, where either vector is zero outside `_support`: over every joint, as the
+/// fixed-length loop (unrolled, no bounds tests) costs less than a run-time range at these
+/// sizes, and the zero terms change no bit of the sum.
 #[inline]
-fn dot_over<const N: usize>(a: &[f64; N], b: &[f64; N], (lo, hi): Support) -> f64 {
+fn dot_over<const N: usize>(a: &[f64; N], b: &[f64; N], _support: Support) -> f64 {
     let mut sum = 0.0;
-    for j in lo..hi {
+    for j in 0..N {
         sum += a[j] * b[j];
     }
     sum
+}
+
+/// x ← x − coefficient z, z zero outside `_support` (over every joint, as [`dot_over`]).
+#[inline]
+fn subtract_over<const N: usize>(
+    x: &mut [f64; N],
+    coefficient: f64,
+    z: &[f64; N],
+    _support: Support,
+) {
+    for j in 0..N {
+        x[j] -= coefficient * z[j];
+    }
 }
 
 /// x ← P x = x − Z (Zᵀ x), one direction of Z after the other (modified Gram–Schmidt),
@@ -146,9 +163,7 @@ fn project_out<const N: usize>(
         }
         let coefficient = dot_over(z, x, overlap);
         if coefficient != 0.0 {
-            for j in z_support.0..z_support.1 {
-                x[j] -= coefficient * z[j];
-            }
+            subtract_over(x, coefficient, z, z_support);
             *support = union(*support, z_support);
         }
     }
@@ -171,10 +186,8 @@ fn free_space_basis<const N: usize>(
     basis: &mut [[f64; N]],
 ) -> usize {
     let mut diagonal = [1.0; N];
-    for (z, &(lo, hi)) in taken.iter().zip(taken_support) {
-        for j in lo..hi {
-            diagonal[j] -= z[j] * z[j];
-        }
+    for (z, &support) in taken.iter().zip(taken_support) {
+        subtract_over(&mut diagonal, 1.0, &z.map(|v| v * v), support);
     }
     let mut count = 0;
     while count + taken.len() < N {
@@ -191,12 +204,10 @@ fn free_space_basis<const N: usize>(
         // Column `pivot` of P minus what the basis already spans, scaled to unit length.
         let mut column = [0.0; N];
         column[pivot] = 1.0;
-        for (z, &(lo, hi)) in taken.iter().zip(taken_support) {
+        for (z, &support) in taken.iter().zip(taken_support) {
             let coefficient = z[pivot];
             if coefficient != 0.0 {
-                for j in lo..hi {
-                    column[j] -= coefficient * z[j];
-                }
+                subtract_over(&mut column, coefficient, z, support);
             }
         }
         for b in &basis[..count] {
@@ -260,7 +271,27 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             level_whitened: vec![[0.0; N]; level_rows.len()],
             last_mass: None,
             reports: vec![LevelReport::default(); level_rows.len()],
+            row_support: vec![(0, N); total],
         })
+    }
+
+    /// Declare that stacked row r is zero outside joints `supports[r].0..supports[r].1`
+    /// (a joint task's row at its joint), so the solve skips the rest. One range per
+    /// row, within 0..N; a row nonzero outside its range would be solved wrongly.
+    pub(crate) fn set_row_supports(
+        &mut self,
+        supports: &[(usize, usize)],
+    ) -> Result<(), ControlError> {
+        if supports.len() != self.row_support.len()
+            || supports.iter().any(|&(lo, hi)| lo > hi || hi > N)
+        {
+            return Err(ControlError::InvalidParameter {
+                name: "hierarchy",
+                reason: "one joint range within the joints per stacked row",
+            });
+        }
+        self.row_support.copy_from_slice(supports);
+        Ok(())
     }
 
     /// Number of levels.
@@ -791,7 +822,8 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             let jacobian_row = &jacobian_rows[row * N..(row + 1) * N];
             let mut right = rhs[row];
             let mut reduced = SVector::<f64, D>::zeros();
-            for j in 0..N {
+            let (row_lo, row_hi) = self.row_support[row];
+            for j in row_lo..row_hi {
                 let value = jacobian_row[j];
                 if value != 0.0 {
                     right -= value * coupling[j];
