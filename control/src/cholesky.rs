@@ -208,59 +208,13 @@ impl<const D: usize> CholeskyFactor<D> {
     /// base, each factored at a compile-time size (up to 8 joints, else by the envelope
     /// loops) — the same sums in the same order as the envelope loops, without their
     /// run-time bounds. An envelope that is not block diagonal takes the envelope loops.
+    /// A new factor refactored once by [`Self::refactor_from_columns`].
     pub fn from_columns_in_tree_envelope(
         columns: &[[f64; D]; D],
         envelope_start: &[usize; D],
     ) -> Option<Self> {
-        let block_diagonal = (0..D).all(|i| {
-            let start = envelope_start[i].min(i);
-            start == i || (i > 0 && envelope_start[i - 1].min(i - 1) == start)
-        });
-        if !block_diagonal {
-            return Self::from_columns_in_envelope(columns, envelope_start);
-        }
-        let envelope_start: [usize; D] = std::array::from_fn(|i| envelope_start[i].min(i));
-        let mut u = [[0.0; D]; D];
-        let mut inverse_pivot = [0.0; D];
-        let mut start = 0;
-        while start < D {
-            let mut end = start + 1;
-            while end < D && envelope_start[end] == start {
-                end += 1;
-            }
-            let factored = match end - start {
-                1 => factor_block::<D, 1>(columns, &mut u, &mut inverse_pivot, start),
-                2 => factor_block::<D, 2>(columns, &mut u, &mut inverse_pivot, start),
-                3 => factor_block::<D, 3>(columns, &mut u, &mut inverse_pivot, start),
-                4 => factor_block::<D, 4>(columns, &mut u, &mut inverse_pivot, start),
-                5 => factor_block::<D, 5>(columns, &mut u, &mut inverse_pivot, start),
-                6 => factor_block::<D, 6>(columns, &mut u, &mut inverse_pivot, start),
-                7 => factor_block::<D, 7>(columns, &mut u, &mut inverse_pivot, start),
-                8 => factor_block::<D, 8>(columns, &mut u, &mut inverse_pivot, start),
-                _ => {
-                    // A larger subtree: the envelope loops over the whole matrix.
-                    return Self::from_columns_in_envelope(columns, &envelope_start);
-                }
-            };
-            if !factored {
-                return None;
-            }
-            start = end;
-        }
-        let inverse_diagonal = inverse_pivot.map(f64::sqrt);
-        let column_end = std::array::from_fn(|j| {
-            (j + 1..D)
-                .rev()
-                .find(|&k| envelope_start[k] <= j)
-                .map_or(j + 1, |k| k + 1)
-        });
-        Some(CholeskyFactor {
-            u,
-            inverse_pivot,
-            inverse_diagonal,
-            envelope_start,
-            column_end,
-        })
+        let mut factor = Self::identity_in_envelope(envelope_start);
+        factor.refactor_from_columns(columns).then_some(factor)
     }
 
     #[inline(always)]
