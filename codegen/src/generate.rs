@@ -353,6 +353,16 @@ fn module_meta(
                 format!(" ({})", report.canonicalized_joints.join(", "))
             }
         ),
+        {
+            let reduced = urdf_model::reduce_body_frames(chain);
+            format!(
+                "Body-frame reduction: {} body frames turned about and {} slid along their joint axes, \
+                 {} joint angle offsets (docs/codegen.md)",
+                reduced.turned_frames,
+                reduced.slid_frames,
+                reduced.angle_offsets.iter().flatten().count()
+            )
+        },
     ];
     chain_module_meta(chain, module_name, options.gravity, header_lines)
 }

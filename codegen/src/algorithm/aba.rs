@@ -6,7 +6,7 @@
 
 use super::chain_model::Configuration;
 use super::crba::motion_subspace;
-use super::joint_transform::{axis_rotation, coordinate_axis};
+use super::joint_transform::{axis_rotation, coordinate_axis, joint_sin_cos};
 use super::spatial::{Force, Mat3, Motion, SpatialInertia, SymMat3, Transform, Vec3};
 use super::{check_length, AlgorithmError};
 use crate::Scalar;
@@ -249,7 +249,7 @@ fn to_parent<S: Scalar>(
 ) -> (ArticulatedInertia<S>, Force<S>) {
     match joint.kind {
         ChainJointKind::Revolute => {
-            let (sin, cos) = (q.sin(), q.cos());
+            let (sin, cos) = joint_sin_cos(joint, q);
             let motion = Transform {
                 rotation: axis_rotation(joint.axis_value, sin, cos),
                 translation: Vec3::zero(),

@@ -4,7 +4,7 @@ use super::joint_transform::joint_transform;
 use super::spatial::{SpatialInertia, SymMat3, Transform, Vec3};
 use super::{check_length, AlgorithmError};
 use crate::Scalar;
-use urdf_model::{Chain, ChainJointKind};
+use urdf_model::{reduce_body_frames, Chain, ChainJointKind};
 
 /// One joint of the chain with its constants converted to scalars.
 #[derive(Clone, Debug)]
@@ -32,6 +32,9 @@ pub struct JointModel<S> {
     pub prefer_centre_of_mass_form: bool,
     /// Whether the fixed rotation is a signed permutation (entries 0, ±1 only).
     pub fixed_rotation_is_permutation: bool,
+    /// (cos θ, sin θ) of the joint's angle offset from the body-frame reduction: the
+    /// joint turns by q + θ about its axis. `None`: no offset.
+    pub angle_offset: Option<[f64; 2]>,
 }
 
 /// A task frame's constants as scalars.
@@ -53,12 +56,18 @@ pub struct ChainModel<S> {
 }
 
 impl<S: Scalar> ChainModel<S> {
-    /// Converts the chain's f64 data to scalar constants.
+    /// Converts the chain's f64 data to scalar constants, after the body-frame reduction
+    /// ([`reduce_body_frames`]: body frames turned about their joint axes and joint
+    /// angle offsets that give the constant rotations exact zeros; same kinematics and
+    /// dynamics).
     pub fn new(chain: &Chain) -> Self {
+        let reduced = reduce_body_frames(chain);
+        let chain = &reduced.chain;
         let joints = chain
             .joints
             .iter()
-            .map(|j| JointModel {
+            .zip(&reduced.angle_offsets)
+            .map(|(j, &angle_offset)| JointModel {
                 body_name: j.child_link.clone(),
                 parent: j.parent,
                 kind: j.kind,
@@ -76,6 +85,7 @@ impl<S: Scalar> ChainModel<S> {
                     .iter()
                     .flatten()
                     .all(|&x| x == 0.0 || x.abs() == 1.0),
+                angle_offset,
             })
             .collect();
         let frames = chain

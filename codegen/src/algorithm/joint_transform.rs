@@ -10,15 +10,30 @@ pub fn joint_transform<S: Scalar>(joint: &JointModel<S>, q: S) -> Transform<S> {
     let fixed = &joint.parent_to_joint;
     match joint.kind {
         ChainJointKind::Revolute => Transform {
-            rotation: fixed
-                .rotation
-                .mul_mat(&axis_rotation(joint.axis_value, q.sin(), q.cos())),
+            rotation: fixed.rotation.mul_mat(&{
+                let (sin, cos) = joint_sin_cos(joint, q);
+                axis_rotation(joint.axis_value, sin, cos)
+            }),
             translation: fixed.translation,
         },
         ChainJointKind::Prismatic => Transform {
             rotation: fixed.rotation,
             translation: fixed.translation + fixed.rotation.mul_vec(joint.axis).scale(q),
         },
+    }
+}
+
+/// (sin, cos) of the joint's rotation angle q + θ: those of q when it has no angle
+/// offset θ, otherwise sin(q + θ) = sin q cos θ + cos q sin θ and
+/// cos(q + θ) = cos q cos θ − sin q sin θ (the same sin/cos of q feed every term).
+pub fn joint_sin_cos<S: Scalar>(joint: &JointModel<S>, q: S) -> (S, S) {
+    let (sin, cos) = (q.sin(), q.cos());
+    match joint.angle_offset {
+        None => (sin, cos),
+        Some([cos_offset, sin_offset]) => {
+            let (c, s) = (S::constant(cos_offset), S::constant(sin_offset));
+            (sin * c + cos * s, cos * c - sin * s)
+        }
     }
 }
 
@@ -77,7 +92,7 @@ pub fn inertia_to_parent<S: Scalar>(
     let axis = coordinate_axis(joint.axis_value);
     match (joint.kind, axis) {
         (ChainJointKind::Revolute, Some((k, positive))) if joint.fixed_rotation_is_permutation => {
-            let (sin, cos) = (q.sin(), q.cos());
+            let (sin, cos) = joint_sin_cos(joint, q);
             let motion = Transform {
                 rotation: axis_rotation(joint.axis_value, sin, cos),
                 translation: Vec3::zero(),

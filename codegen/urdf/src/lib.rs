@@ -15,6 +15,7 @@ pub mod chain;
 mod chain_report;
 mod chain_selection;
 mod error;
+mod frame_reduction;
 mod inertia_validation;
 mod lumping;
 mod model;
@@ -32,6 +33,7 @@ pub use chain::{
 pub use chain_report::{ChainReport, LumpedBody, SnapReport};
 pub use chain_selection::{ChainOptions, FrameOption, LockedJoint, DEFAULT_SNAP_TOLERANCE};
 pub use error::UrdfError;
+pub use frame_reduction::{reduce_body_frames, rotation_about, ReducedFrames, RESIDUE};
 pub use inertia_validation::{
     principal_moments, INERTIA_ABSOLUTE_TOLERANCE, INERTIA_NEGATIVE_WARNING,
     INERTIA_RELATIVE_TOLERANCE,
