@@ -180,32 +180,49 @@ fn candidate_angles(f: impl Fn(f64, f64) -> Matrix3<f64>) -> Vec<[f64; 2]> {
 /// that offset: ((cos θ, sin θ), A) with `rotation` = A · Rot(u, θ), when an offset
 /// lowers the cost.
 fn best_angle_offset(rotation: &Matrix3<f64>, axis: &[f64; 3]) -> Option<([f64; 2], Matrix3<f64>)> {
-    let without = rotation_cost(rotation);
-    let mut best: Option<(usize, [f64; 2], Matrix3<f64>)> = None;
+    let (as_is, best) = angle_offset_costs(rotation, axis);
+    best.filter(|(cost, _, _)| *cost < as_is)
+        .map(|(_, cos_sin, reduced)| (cos_sin, reduced))
+}
+
+/// An angle offset: its cost, (cos θ, sin θ) and the constant rotation A it leaves.
+type OffsetChoice = (usize, [f64; 2], Matrix3<f64>);
+
+/// The cost of a joint's constant rotation as it is, and its cheapest angle offset.
+fn angle_offset_costs(rotation: &Matrix3<f64>, axis: &[f64; 3]) -> (usize, Option<OffsetChoice>) {
+    let mut best: Option<OffsetChoice> = None;
     // A = R · Rot(u, −θ) for Rot(u, −θ) = (c, s): θ has (cos θ, sin θ) = (c, −s).
     for [c, s] in candidate_angles(|c, s| rotation * rotation_about(axis, c, s)) {
         let reduced = clean_matrix(rotation * rotation_about(axis, c, s));
         let cost = rotation_cost(&reduced) + ANGLE_OFFSET_COST;
         // Equal costs: the smaller offset (larger cos θ) keeps the signs of sin and cos.
-        let better = |(b, [b_cos, _], _): &(usize, [f64; 2], Matrix3<f64>)| {
-            cost < *b || (cost == *b && c > *b_cos)
-        };
-        if cost < without && best.as_ref().is_none_or(better) {
+        let better = |(b, [b_cos, _], _): &OffsetChoice| cost < *b || (cost == *b && c > *b_cos);
+        if best.as_ref().is_none_or(better) {
             best = Some((cost, [c, -s], reduced));
         }
     }
-    best.map(|(_, cos_sin, reduced)| (cos_sin, reduced))
+    // A permutation times a small turn about the joint's own axis whose cosine rounds to
+    // ±1 (UR5's `1.57079632679`: two entries ±4.9e-12, the rest exact) already costs
+    // what an offset costs: its product with Rot(u, q) forms ε·cos q ± sin q directly.
+    let own_axis_turn = best
+        .as_ref()
+        .is_some_and(|(_, _, reduced)| rotation_cost(reduced) == 0)
+        && rotation_cost(rotation) <= 2 * ROTATION_ENTRY_COST;
+    let as_is = if own_axis_turn {
+        ANGLE_OFFSET_COST
+    } else {
+        rotation_cost(rotation)
+    };
+    (as_is, best)
 }
 
 /// A joint's rotation cost after its best angle offset (revolute), or as it is.
 fn own_rotation_cost(rotation: &Matrix3<f64>, axis: &[f64; 3], kind: ChainJointKind) -> usize {
-    let as_is = rotation_cost(rotation);
     if kind != ChainJointKind::Revolute {
-        return as_is;
+        return rotation_cost(rotation);
     }
-    best_angle_offset(rotation, axis).map_or(as_is, |(_, reduced)| {
-        rotation_cost(&reduced) + ANGLE_OFFSET_COST
-    })
+    let (as_is, best) = angle_offset_costs(rotation, axis);
+    best.map_or(as_is, |(cost, _, _)| cost.min(as_is))
 }
 
 /// What turning body `k`'s frame by `turn` (G) costs: its own rotation R_k G (after its

@@ -207,22 +207,33 @@ fn the_reduction_keeps_world_poses_and_inertias_and_gives_rotations_exact_zeros(
 }
 
 #[test]
-fn an_arm_with_exact_right_angles_is_returned_unchanged() {
-    // The Panda arm's constant rotations are permutations and its translations have
-    // nothing to trade: no turn, slide or offset lowers the cost.
-    let Some(text) = robot_text("panda_description/urdf/panda.urdf") else {
-        return;
-    };
-    let urdf = parse_urdf(&text).unwrap_or_else(|e| panic!("{e}"));
-    let options = ChainOptions {
-        tip: Some("panda_link8".to_owned()),
-        ..ChainOptions::default()
-    };
-    let chain = urdf.tree(&options).unwrap_or_else(|e| panic!("{e}")).0;
-    let reduced = reduce_body_frames(&chain);
-    assert_eq!(reduced.chain, chain);
-    assert!(reduced.angle_offsets.iter().all(Option::is_none));
-    assert_eq!((reduced.turned_frames, reduced.slid_frames), (0, 0));
+fn arms_with_nothing_to_gain_are_returned_unchanged() {
+    // The Panda arm's constant rotations are exact permutations; UR5's are permutations
+    // times turns of 4.9e-12 about the joints' own axes (`1.57079632679`), which cost what
+    // an offset would. No turn, slide or offset lowers the cost of either.
+    let arms = [
+        ("panda_description/urdf/panda.urdf", "panda_link8"),
+        ("ur_description/urdf/ur5_robot.urdf", "tool0"),
+    ];
+    for (path, tip) in arms {
+        let Some(text) = robot_text(path) else {
+            return;
+        };
+        let urdf = parse_urdf(&text).unwrap_or_else(|e| panic!("{e}"));
+        let options = ChainOptions {
+            tip: Some(tip.to_owned()),
+            ..ChainOptions::default()
+        };
+        let chain = urdf.tree(&options).unwrap_or_else(|e| panic!("{e}")).0;
+        let reduced = reduce_body_frames(&chain);
+        assert_eq!(reduced.chain, chain, "{path}");
+        assert!(reduced.angle_offsets.iter().all(Option::is_none), "{path}");
+        assert_eq!(
+            (reduced.turned_frames, reduced.slid_frames),
+            (0, 0),
+            "{path}"
+        );
+    }
 }
 
 #[test]
