@@ -1,14 +1,17 @@
 //! Body-frame reduction: the freedom that the modified Denavit–Hartenberg convention
 //! uses, applied to a tree whose URDF frames were chosen for other reasons.
 //!
-//! Two constant reparameterisations leave every world pose, Jacobian, M, c and g
+//! Three constant reparameterisations leave every world pose, Jacobian, M, c and g
 //! unchanged:
 //! - **turning a body frame about its own joint axis** u by G = Rot(u, ψ):
 //!   ^{p}T_k ← ^{p}T_k · G (G commutes with the joint's motion about or along u), the
 //!   children's and task frames' transforms ← Gᵀ · T, the body inertia re-expressed;
 //! - **a joint angle offset** θ on a revolute joint: ^{p}R_k = A · Rot(u, θ), so the
 //!   constant part becomes A and the joint turns by q + θ (sin and cos of q + θ from
-//!   those of q: four products and two sums).
+//!   those of q: four products and two sums);
+//! - **sliding a body frame along its axis** by δ: p_k ← p_k + δ R_k u, the children's
+//!   and frames' p ← p − δu, the centre of mass c ← c − δu; only residues are slid
+//!   (at most `MAX_SLIDE`).
 //!
 //! A URDF that writes its right angles rounded (iCub: `rpy="1.5708 … -1.5708"`) has a
 //! dense constant rotation at every joint. Choosing ψ so that the common normal of a
@@ -17,7 +20,8 @@
 //! that the derivations then skip. Each choice is kept only when it lowers a cost (the
 //! number of rotation entries other than 0 and ±1, weighted above translation
 //! components and the offset's arithmetic); a tree whose rotations are already
-//! permutations (the Panda) is returned unchanged.
+//! permutations (the Panda arm) or turns about the joints' own axes (UR5) is returned
+//! unchanged.
 //!
 //! The rounding residues of the construction (entries within [`RESIDUE`] of 0 or ±1)
 //! become exact: the model moves by at most that much.
@@ -32,8 +36,13 @@ use crate::transform_algebra::{from_parts, rotation_matrix, translation_vector};
 /// that value: the rounding residue of the construction (a few ulp of 1).
 pub const RESIDUE: f64 = 1e-14;
 
-/// The longest slide of a body frame along its axis that the reduction considers \[m\].
-const MAX_SLIDE: f64 = 1.0;
+/// The longest slide of a body frame along its axis that the reduction considers \[m\]:
+/// slides only remove residues (iCub's 5.5e-8 m, a link length times a rounded angle).
+/// A slide by a link length (DH's d = 0) saves about 3 % more operations on TIAGo, Talos
+/// and Kinova, but moves the frame origin away from the body, and on Kinova's
+/// ill-conditioned wrist (cond(M) ≈ 1e6) forward dynamics then differed from Pinocchio's
+/// `aba` by 2.5e-12 instead of 1.4e-13 (tests/test_pinocchio_agreement.py).
+const MAX_SLIDE: f64 = 1e-6;
 
 /// Cost of one rotation entry other than 0 or ±1 (it multiplies everything the
 /// transform carries across the joint).
@@ -374,7 +383,7 @@ fn best_frame_slide(chain: &Chain, k: usize) -> Option<f64> {
     }
     let without = slide_cost(chain, k, 0.0);
     let mut best: Option<(usize, f64)> = None;
-    // A slide no longer than the translations it trades (at most MAX_SLIDE).
+    // Residues only (MAX_SLIDE).
     for slide in candidates
         .into_iter()
         .filter(|d| *d != 0.0 && d.abs() <= MAX_SLIDE)

@@ -193,7 +193,7 @@ fn the_reduction_keeps_world_poses_and_inertias_and_gives_rotations_exact_zeros(
         after * 4 <= before * 3,
         "general rotation entries {before} → {after}"
     );
-    assert!(reduced.turned_frames > 0 && reduced.slid_frames > 0);
+    assert!(reduced.turned_frames > 0);
     assert!(reduced.angle_offsets.iter().flatten().count() > 0);
     // The prismatic joint has no angle offset.
     assert_eq!(reduced.angle_offsets[4], None);
@@ -288,6 +288,13 @@ fn real_robots_keep_their_kinematics_and_inertias() {
             assert!(
                 after * 3 <= before,
                 "{path}: general rotation entries {before} → {after}"
+            );
+            // Its forearms' 5.5e-8 m offsets along the wrist axes (a link length times a
+            // rounded angle) are slid away.
+            assert!(
+                reduced.slid_frames >= 2,
+                "{path}: {} slides",
+                reduced.slid_frames
             );
         }
     }
