@@ -57,9 +57,9 @@ pub struct ChainModel<S> {
 
 impl<S: Scalar> ChainModel<S> {
     /// Converts the chain's f64 data to scalar constants, after the body-frame reduction
-    /// ([`reduce_body_frames`]: body frames turned about their joint axes and joint
-    /// angle offsets that give the constant rotations exact zeros; same kinematics and
-    /// dynamics).
+    /// ([`reduce_body_frames`]: body frames turned about and slid along their joint axes
+    /// and joint angle offsets, which give the constant transforms exact zeros; same
+    /// kinematics and dynamics).
     pub fn new(chain: &Chain) -> Self {
         let reduced = reduce_body_frames(chain);
         let chain = &reduced.chain;

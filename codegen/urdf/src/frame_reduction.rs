@@ -55,7 +55,8 @@ const ANGLE_OFFSET_COST: usize = 2;
 /// A tree with reduced body frames.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReducedFrames {
-    /// The same tree with turned body frames and joints' constant rotations `A`.
+    /// The same tree with turned and slid body frames and the joints' constant
+    /// rotations `A`.
     pub chain: Chain,
     /// Per joint, (cos θ, sin θ) of its angle offset: the joint's rotation is
     /// Rot(u, q + θ). `None`: no offset.
@@ -66,9 +67,10 @@ pub struct ReducedFrames {
     pub slid_frames: usize,
 }
 
-/// Turns body frames about their joint axes and gives revolute joints angle offsets so
-/// that the constant rotations between bodies have as many exact zeros as the geometry
-/// allows (see the module documentation). Parents are processed before children.
+/// Turns body frames about their joint axes, gives revolute joints angle offsets and
+/// slides residues away, so that the constant transforms between bodies have as many
+/// exact zeros as the geometry allows (see the module documentation). Parents are
+/// processed before children.
 pub fn reduce_body_frames(chain: &Chain) -> ReducedFrames {
     let mut chain = chain.clone();
     let mut angle_offsets = vec![None; chain.joints.len()];
