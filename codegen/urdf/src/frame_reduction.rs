@@ -141,6 +141,26 @@ fn clean_vector(v: Vector3<f64>) -> Vector3<f64> {
     v.map(clean)
 }
 
+/// The placements body `k` carries: its children's `parent_to_joint`, then its task
+/// frames' offsets.
+fn placements_on(chain: &Chain, k: usize) -> impl Iterator<Item = &Transform> {
+    let children = chain.joints.iter().filter(move |j| j.parent == Some(k));
+    let frames = chain.frames.iter().filter(move |f| f.body == Some(k));
+    children
+        .map(|j| &j.parent_to_joint)
+        .chain(frames.map(|f| &f.offset))
+}
+
+/// Replaces every placement body `k` carries (see [`placements_on`]) by `f` of it.
+fn rewrite_placements_on(chain: &mut Chain, k: usize, f: impl Fn(&Transform) -> Transform) {
+    for child in chain.joints.iter_mut().filter(|j| j.parent == Some(k)) {
+        child.parent_to_joint = f(&child.parent_to_joint);
+    }
+    for frame in chain.frames.iter_mut().filter(|f| f.body == Some(k)) {
+        frame.offset = f(&frame.offset);
+    }
+}
+
 fn rotation_cost(m: &Matrix3<f64>) -> usize {
     m.iter()
         .filter(|v| !matches!(**v, 0.0 | 1.0 | -1.0))
@@ -316,18 +336,12 @@ fn turn_body_frame(chain: &mut Chain, k: usize, turn: &Matrix3<f64>) {
         &translation_vector(&joint.parent_to_joint),
     );
     joint.body = rotate_inertia(&joint.body, turn);
-    let left = |t: &Transform| {
+    rewrite_placements_on(chain, k, |t| {
         from_parts(
             &clean_matrix(back * rotation_matrix(t)),
             &clean_vector(back * translation_vector(t)),
         )
-    };
-    for child in chain.joints.iter_mut().filter(|j| j.parent == Some(k)) {
-        child.parent_to_joint = left(&child.parent_to_joint);
-    }
-    for frame in chain.frames.iter_mut().filter(|f| f.body == Some(k)) {
-        frame.offset = left(&frame.offset);
-    }
+    });
 }
 
 /// What sliding body `k`'s frame by δ along its axis u costs in translation components:
@@ -338,18 +352,7 @@ fn slide_cost(chain: &Chain, k: usize, slide: f64) -> usize {
     let u = Vector3::from(joint.axis);
     let own = translation_vector(&joint.parent_to_joint)
         + rotation_matrix(&joint.parent_to_joint) * u * slide;
-    let below = chain
-        .joints
-        .iter()
-        .filter(|j| j.parent == Some(k))
-        .map(|j| &j.parent_to_joint)
-        .chain(
-            chain
-                .frames
-                .iter()
-                .filter(|f| f.body == Some(k))
-                .map(|f| &f.offset),
-        )
+    let below = placements_on(chain, k)
         .map(|t| translation_cost(&clean_vector(translation_vector(t) - u * slide)));
     let com = clean_vector(Vector3::from(joint.body.com) - u * slide);
     translation_cost(&clean_vector(own)) + below.sum::<usize>() + translation_cost(&com)
@@ -368,19 +371,7 @@ fn best_frame_slide(chain: &Chain, k: usize) -> Option<f64> {
         .filter(|&i| along[i].abs() >= 0.1)
         .map(|i| -own[i] / along[i])
         .collect();
-    let below = chain
-        .joints
-        .iter()
-        .filter(|j| j.parent == Some(k))
-        .map(|j| translation_vector(&j.parent_to_joint))
-        .chain(
-            chain
-                .frames
-                .iter()
-                .filter(|f| f.body == Some(k))
-                .map(|f| translation_vector(&f.offset)),
-        );
-    for p in below {
+    for p in placements_on(chain, k).map(translation_vector) {
         candidates.extend((0..3).filter(|&i| u[i].abs() >= 0.1).map(|i| p[i] / u[i]));
     }
     let without = slide_cost(chain, k, 0.0);
@@ -408,16 +399,10 @@ fn slide_body_frame(chain: &mut Chain, k: usize, slide: f64) {
     joint.parent_to_joint = from_parts(&rotation, &own);
     let com = clean_vector(Vector3::from(joint.body.com) - u * slide);
     joint.body.com = [com[0], com[1], com[2]];
-    let shifted = |t: &Transform| {
+    rewrite_placements_on(chain, k, |t| {
         from_parts(
             &rotation_matrix(t),
             &clean_vector(translation_vector(t) - u * slide),
         )
-    };
-    for child in chain.joints.iter_mut().filter(|j| j.parent == Some(k)) {
-        child.parent_to_joint = shifted(&child.parent_to_joint);
-    }
-    for frame in chain.frames.iter_mut().filter(|f| f.body == Some(k)) {
-        frame.offset = shifted(&frame.offset);
-    }
+    });
 }

@@ -110,6 +110,22 @@ fn largest_world_difference(chain: &Chain, reduced: &ReducedFrames) -> f64 {
     worst
 }
 
+/// Reduces `chain`, asserts that its world quantities did not move (1e-13), and returns
+/// the reduction with the general rotation entries before and after.
+fn reduce_and_check(chain: &Chain, label: &str) -> (ReducedFrames, usize, usize) {
+    let reduced = reduce_body_frames(chain);
+    let difference = largest_world_difference(chain, &reduced);
+    assert!(
+        difference <= 1e-13,
+        "{label}: world quantities moved by {difference:e}"
+    );
+    let (before, after) = (
+        general_rotation_entries(chain),
+        general_rotation_entries(&reduced.chain),
+    );
+    (reduced, before, after)
+}
+
 fn chain_of(text: &str, frames: &[&str]) -> Chain {
     let urdf = parse_urdf(text).unwrap_or_else(|e| panic!("{e}"));
     let options = ChainOptions {
@@ -178,16 +194,7 @@ const ROUNDED_TREE: &str = r#"<robot name="rounded">
 #[test]
 fn the_reduction_keeps_world_poses_and_inertias_and_gives_rotations_exact_zeros() {
     let chain = chain_of(ROUNDED_TREE, &["left_tip", "tool"]);
-    let reduced = reduce_body_frames(&chain);
-    let difference = largest_world_difference(&chain, &reduced);
-    assert!(
-        difference <= 1e-13,
-        "world quantities moved by {difference:e}"
-    );
-    let (before, after) = (
-        general_rotation_entries(&chain),
-        general_rotation_entries(&reduced.chain),
-    );
+    let (reduced, before, after) = reduce_and_check(&chain, "rounded tree");
     // Measured 40 → 26: the branch point keeps one child's rotation dense.
     assert!(
         after * 4 <= before * 3,
@@ -199,11 +206,7 @@ fn the_reduction_keeps_world_poses_and_inertias_and_gives_rotations_exact_zeros(
     assert_eq!(reduced.angle_offsets[4], None);
     // The deterministic spatial test tree (0.6/0.8 rotations, rotated inertias).
     let chain = chain_of(&spatial_tree_urdf(2, 3, 3), &["tip_1", "tip_2", "tip_3"]);
-    let difference = largest_world_difference(&chain, &reduce_body_frames(&chain));
-    assert!(
-        difference <= 1e-13,
-        "spatial tree: world quantities moved by {difference:e}"
-    );
+    reduce_and_check(&chain, "spatial tree");
 }
 
 #[test]
@@ -268,16 +271,7 @@ fn real_robots_keep_their_kinematics_and_inertias() {
         let Some(chain) = robot(path, frames) else {
             return;
         };
-        let reduced = reduce_body_frames(&chain);
-        let difference = largest_world_difference(&chain, &reduced);
-        assert!(
-            difference <= 1e-13,
-            "{path}: world quantities moved by {difference:e}"
-        );
-        let (before, after) = (
-            general_rotation_entries(&chain),
-            general_rotation_entries(&reduced.chain),
-        );
+        let (reduced, before, after) = reduce_and_check(&chain, path);
         assert!(
             after <= before,
             "{path}: general rotation entries {before} → {after}"
