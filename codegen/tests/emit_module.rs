@@ -85,7 +85,10 @@ fn structural_zeros_are_written_not_computed() {
 fn sine_and_cosine_of_a_variable_share_one_sin_cos() {
     let code = emitted().code;
     let fk = function_body(&code, "forward_kinematics");
-    assert_eq!(fk.matches("robot_model::sin_cos(q[0]);").count(), 1, "{fk}");
+    // One call for q[0], alone or in a two-joint group (with q[0] + q[1] here).
+    let calls = fk.matches("robot_model::sin_cos(q[0]);").count()
+        + fk.matches("robot_model::sin_cos_n([q[0], ").count();
+    assert_eq!(calls, 1, "{fk}");
     assert!(
         !fk.contains("robot_model::sin_cos(q[0]).") && !fk.contains(".sin()"),
         "{fk}"

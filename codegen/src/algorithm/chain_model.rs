@@ -32,9 +32,9 @@ pub struct JointModel<S> {
     pub prefer_centre_of_mass_form: bool,
     /// Whether the fixed rotation is a signed permutation (entries 0, ±1 only).
     pub fixed_rotation_is_permutation: bool,
-    /// (cos θ, sin θ) of the joint's angle offset from the body-frame reduction: the
-    /// joint turns by q + θ about its axis. `None`: no offset.
-    pub angle_offset: Option<[f64; 2]>,
+    /// The joint's angle offset θ from the body-frame reduction: the joint turns by
+    /// q + θ about its axis. `None`: no offset.
+    pub angle_offset: Option<f64>,
 }
 
 /// A task frame's constants as scalars.
@@ -67,7 +67,7 @@ impl<S: Scalar> ChainModel<S> {
             .joints
             .iter()
             .zip(&reduced.angle_offsets)
-            .map(|(j, &angle_offset)| JointModel {
+            .map(|(j, angle_offset)| JointModel {
                 body_name: j.child_link.clone(),
                 parent: j.parent,
                 kind: j.kind,
@@ -85,7 +85,7 @@ impl<S: Scalar> ChainModel<S> {
                     .iter()
                     .flatten()
                     .all(|&x| x == 0.0 || x.abs() == 1.0),
-                angle_offset,
+                angle_offset: angle_offset.map(|[cos, sin]| sin.atan2(cos)),
             })
             .collect();
         let frames = chain

@@ -23,18 +23,14 @@ pub fn joint_transform<S: Scalar>(joint: &JointModel<S>, q: S) -> Transform<S> {
     }
 }
 
-/// (sin, cos) of the joint's rotation angle q + θ: those of q when it has no angle
-/// offset θ, otherwise sin(q + θ) = sin q cos θ + cos q sin θ and
-/// cos(q + θ) = cos q cos θ − sin q sin θ (the same sin/cos of q feed every term).
+/// (sin, cos) of the joint's rotation angle q + θ, θ its angle offset (0 without one):
+/// one addition in front of the joint's one sin/cos, which every term shares.
 pub fn joint_sin_cos<S: Scalar>(joint: &JointModel<S>, q: S) -> (S, S) {
-    let (sin, cos) = (q.sin(), q.cos());
-    match joint.angle_offset {
-        None => (sin, cos),
-        Some([cos_offset, sin_offset]) => {
-            let (c, s) = (S::constant(cos_offset), S::constant(sin_offset));
-            (sin * c + cos * s, cos * c - sin * s)
-        }
-    }
+    let angle = match joint.angle_offset {
+        None => q,
+        Some(offset) => q + S::constant(offset),
+    };
+    (angle.sin(), angle.cos())
 }
 
 /// Rotation by angle q about a unit axis from (sin q, cos q): for ±x/±y/±z the planar

@@ -32,7 +32,7 @@ fn is_identifier_char(c: u8) -> bool {
 }
 
 /// The emitted value names (`x` followed by digits, as whole words) in `text`.
-fn value_names(text: &str) -> impl Iterator<Item = &str> {
+pub(crate) fn value_names(text: &str) -> impl Iterator<Item = &str> {
     let bytes = text.as_bytes();
     let mut i = 0;
     std::iter::from_fn(move || {

@@ -10,6 +10,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use symbolic::{Expr, ExprMap, Graph, Node, OpCount};
 
+use super::chunking::value_names;
 use super::float_literal::{c_float_literal, float_literal};
 
 /// Longest inlined expression text; longer ones are bound to a `let`. Keeps every
@@ -189,12 +190,39 @@ pub(crate) fn group_sin_cos(body: &mut StraightLineBody) {
         .iter()
         .flat_map(|s| s.defined_names().into_iter().map(str::to_owned))
         .collect();
+    // An argument computed from inputs alone and read by its sin_cos only, such as a
+    // joint's q + θ: its `let` moves to just before the group, which then takes it.
+    let mut reads: BTreeMap<&str, usize> = BTreeMap::new();
+    for statement in body.lets.iter().chain(&body.writes) {
+        for name in value_names(statement.read_text()) {
+            *reads.entry(name).or_insert(0) += 1;
+        }
+    }
+    let from_inputs: BTreeMap<&str, usize> = body
+        .lets
+        .iter()
+        .enumerate()
+        .filter_map(|(index, statement)| match statement {
+            Statement::Let { name, value }
+                if value_names(value).next().is_none() && reads.get(name.as_str()) == Some(&1) =>
+            {
+                Some((name.as_str(), index))
+            }
+            _ => None,
+        })
+        .collect();
+    // Member statement index → index of the `let` of its argument, when it moves.
+    let mut argument_lets: BTreeMap<usize, usize> = BTreeMap::new();
     let candidates: Vec<(usize, &str)> = body
         .lets
         .iter()
         .enumerate()
         .filter_map(|(index, statement)| match statement {
             Statement::SinCos { arg, .. } if !defined.contains(arg) => Some((index, arg.as_str())),
+            Statement::SinCos { arg, .. } => {
+                argument_lets.insert(index, *from_inputs.get(arg.as_str())?);
+                Some((index, arg.as_str()))
+            }
             _ => None,
         })
         .collect();
@@ -203,8 +231,14 @@ pub(crate) fn group_sin_cos(body: &mut StraightLineBody) {
         return;
     }
     let members: Vec<usize> = chunks.iter().flatten().copied().collect();
-    let mut groups: BTreeMap<usize, Statement> = BTreeMap::new();
+    let moved_lets: BTreeSet<usize> = members
+        .iter()
+        .filter_map(|member| argument_lets.get(member).copied())
+        .collect();
+    // Per group (at its first member): the moved `let`s, then the group statement.
+    let mut groups: BTreeMap<usize, Vec<Statement>> = BTreeMap::new();
     for (group, chunk) in chunks.iter().enumerate() {
+        let mut statements = Vec::with_capacity(chunk.len() + 1);
         let mut pairs = Vec::with_capacity(chunk.len());
         let mut labels = Vec::with_capacity(chunk.len());
         let mut args = Vec::with_capacity(chunk.len());
@@ -213,32 +247,35 @@ pub(crate) fn group_sin_cos(body: &mut StraightLineBody) {
                 pairs.push((sine.clone(), cosine.clone()));
                 args.push(arg.clone());
             }
+            // The statement in front of the pair's own (or its argument's) statement.
+            let first = argument_lets.get(&index).copied().unwrap_or(index);
+            if let Some(&let_index) = argument_lets.get(&index) {
+                statements.push(body.lets[let_index].clone());
+            }
             // The first pair stays under the comment in front of the group.
-            let label = match index.checked_sub(1).map(|i| &body.lets[i]) {
+            let label = match first.checked_sub(1).map(|i| &body.lets[i]) {
                 Some(Statement::Comment { text }) if k > 0 => Some(text.clone()),
                 _ => None,
             };
             labels.push(label);
         }
-        groups.insert(
-            chunk[0],
-            Statement::SinCosGroup {
-                group,
-                pairs,
-                labels,
-                args: args.join(", "),
-            },
-        );
+        statements.push(Statement::SinCosGroup {
+            group,
+            pairs,
+            labels,
+            args: args.join(", "),
+        });
+        groups.insert(chunk[0], statements);
     }
     let members: BTreeSet<usize> = members.into_iter().collect();
     let lets = std::mem::take(&mut body.lets);
     let moved: Vec<Statement> = lets
         .into_iter()
         .enumerate()
-        .filter_map(|(index, statement)| match groups.remove(&index) {
-            Some(group) => Some(group),
-            None if members.contains(&index) => None,
-            None => Some(statement),
+        .flat_map(|(index, statement)| match groups.remove(&index) {
+            Some(group) => group,
+            None if members.contains(&index) || moved_lets.contains(&index) => Vec::new(),
+            None => vec![statement],
         })
         .collect();
     // A comment whose statements all moved into a group now heads nothing: drop it.
@@ -673,8 +710,14 @@ mod tests {
                 .enumerate()
                 .map(|(i, &qi)| (format!("out[{i}]"), qi.sin() * qi.cos()))
                 .collect();
-            let derived = q[0] * q[1];
-            outputs.push(("out[9]".to_owned(), derived.sin() + derived.cos()));
+            // An argument of inputs alone read only by its sin/cos (a joint's q + θ)
+            // joins a group; one built on a shared value keeps its own call.
+            let shifted = q[2] + 0.25;
+            outputs.push(("out[9]".to_owned(), shifted.sin() + shifted.cos()));
+            let shared = q[0] * q[1];
+            let derived = shared * q[3];
+            outputs.push(("out[10]".to_owned(), derived.sin() + derived.cos()));
+            outputs.push(("out[11]".to_owned(), shared));
             outputs
         });
         let mut body = straight_line_body(&graph, &outputs, Dialect::Rust);
@@ -693,7 +736,7 @@ mod tests {
                 _ => 0,
             })
             .collect();
-        assert_eq!(sizes.iter().sum::<usize>(), 9, "{sizes:?}");
+        assert_eq!(sizes.iter().sum::<usize>(), 10, "{sizes:?}");
         assert!(
             sizes[..sizes.len() - 1].iter().all(|n| n % 2 == 0),
             "{sizes:?}"
@@ -726,5 +769,25 @@ mod tests {
         let first = groups[0].render(Dialect::Rust);
         assert!(first.contains("sin_cos_n([q[0], q[1]"), "{first}");
         assert!(first.contains("= (sin_q0[1], cos_q0[1]);"), "{first}");
+        // The shifted argument's `let` moved to just before the group that reads it.
+        let shifted = after
+            .iter()
+            .position(|t| t.starts_with("let x") && t.contains("q[2]") && t.contains("0.25"))
+            .expect("the shifted argument keeps its let");
+        let name = after[shifted]
+            .strip_prefix("let ")
+            .and_then(|t| t.split(' ').next())
+            .unwrap_or_default();
+        let group = &after[shifted + 1..]
+            .iter()
+            .find(|t| !t.starts_with("let x"))
+            .expect("a group follows");
+        assert!(
+            group.contains("robot_model::sin_cos_n([")
+                && [",", "]"]
+                    .iter()
+                    .any(|end| group.contains(&format!(" {name}{end}"))),
+            "{after:?}"
+        );
     }
 }

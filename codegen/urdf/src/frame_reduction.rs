@@ -7,8 +7,8 @@
 //!   ^{p}T_k ← ^{p}T_k · G (G commutes with the joint's motion about or along u), the
 //!   children's and task frames' transforms ← Gᵀ · T, the body inertia re-expressed;
 //! - **a joint angle offset** θ on a revolute joint: ^{p}R_k = A · Rot(u, θ), so the
-//!   constant part becomes A and the joint turns by q + θ (sin and cos of q + θ from
-//!   those of q: four products and two sums);
+//!   constant part becomes A and the joint turns by q + θ (one addition in front of
+//!   the joint's sin and cos);
 //! - **sliding a body frame along its axis** by δ: p_k ← p_k + δ R_k u, the children's
 //!   and frames' p ← p − δu, the centre of mass c ← c − δu; only residues are slid
 //!   (at most `MAX_SLIDE`).
@@ -49,8 +49,8 @@ const MAX_SLIDE: f64 = 1e-6;
 const ROTATION_ENTRY_COST: usize = 3;
 /// Cost of one nonzero translation component.
 const TRANSLATION_ENTRY_COST: usize = 1;
-/// Cost of a joint angle offset (its sin/cos arithmetic), in the same units.
-const ANGLE_OFFSET_COST: usize = 2;
+/// Cost of a joint angle offset (one addition in front of its sin/cos), in the same units.
+const ANGLE_OFFSET_COST: usize = 1;
 
 /// A tree with reduced body frames.
 #[derive(Clone, Debug, PartialEq)]
@@ -87,7 +87,11 @@ pub fn reduce_body_frames(chain: &Chain) -> ReducedFrames {
             if let Some((cos_sin, reduced)) = best_angle_offset(&rotation, &axis) {
                 joint.parent_to_joint =
                     from_parts(&reduced, &translation_vector(&joint.parent_to_joint));
-                *angle_offset = Some(cos_sin);
+                // An offset within the residue (such as 4e-22 rad, zeroing an entry
+                // that small) leaves A equal to the rotation to rounding: A alone.
+                if cos_sin[1].atan2(cos_sin[0]).abs() > RESIDUE {
+                    *angle_offset = Some(cos_sin);
+                }
             }
         }
         if let Some(slide) = best_frame_slide(&chain, k) {
