@@ -1,6 +1,7 @@
 //! The emitted crate builds, and its Rust API, its C ABI and the C99 source of the
 //! same model compute bit for bit what the symbolic graph evaluates to (the emitted
-//! code performs the same operations in the same order), split or not.
+//! code performs the same operations in the same order), split or not, in both
+//! encodings of every function (AVX2 where the CPU has it, and the SSE2 baseline).
 
 #[path = "emit_fixture.rs"]
 mod emit_fixture;
@@ -30,6 +31,10 @@ fn main() {
     let mut m = [[0.0; 2]; 2];
     planar2_model::mass_matrix(&q, &mut m);
     assert_eq!(m, terms.mass_matrix, "mass_matrix and terms agree");
+    // The baseline (SSE2) encoding: the same bits as the one `terms` ran (AVX2 here).
+    let mut baseline = robot_model::Terms::<2>::default();
+    planar2_model::terms_baseline(&q, &dq, &mut baseline);
+    assert_eq!(format!("{baseline:?}"), format!("{terms:?}"), "the encodings agree");
     let flat = terms.position.iter()
         .chain(terms.rotation.as_flattened())
         .chain(terms.jacobian.as_flattened())

@@ -15,10 +15,11 @@ fn emitted() -> EmittedModule {
     emit_module(&graph, &exprs, &planar_meta()).expect("valid model")
 }
 
-/// Body of the generated function `name` (between its signature and the closing brace).
+/// Body of the generated function `name` (between its signature and the closing brace):
+/// its `NAME_body`, which both encodings compile.
 fn function_body<'a>(code: &'a str, name: &str) -> &'a str {
     let start = code
-        .find(&format!("pub fn {name}("))
+        .find(&format!("fn {name}_body("))
         .expect("function present");
     let end = code[start..].find("\n}\n").expect("function end") + start;
     &code[start..end]
@@ -126,9 +127,10 @@ fn each_function_only_computes_what_it_needs() {
     let mass_body = function_body(&module.code, "mass_matrix");
     assert!(!mass_body.contains("q[0]"), "{mass_body}");
     assert!(
-        mass_body.contains("pub fn mass_matrix(q: &[f64; DOF]"),
+        mass_body.contains("fn mass_matrix_body(q: &[f64; DOF]"),
         "{mass_body}"
     );
+    assert!(module.code.contains("pub fn mass_matrix(q: &[f64; DOF]"));
     for count in &module.op_counts {
         let line = format!("//   {}: {}", count.function, count.ops);
         assert!(module.code.contains(&line), "header lacks `{line}`");

@@ -14,7 +14,17 @@ use super::straight_line::{Dialect, StraightLineBody};
 use super::{EmitError, EmitOptions, EmittedModule, FunctionOpCount, ModuleMeta};
 use crate::ModelExprs;
 
+/// The attribute lines and the CPU check of the AVX2 encoding (x86-64 only).
+const AVX2_ATTRIBUTES: &str =
+    "#[cfg(target_arch = \"x86_64\")]\n#[inline(never)]\n#[target_feature(enable = \"avx2\")]\n";
+
 /// Emits the function text of `plan`, checking handles and variables.
+///
+/// Every function is emitted in two encodings of the same body: `NAME_baseline` for
+/// every x86-64 CPU (SSE2) and `NAME_avx2` (VEX three-operand forms, wider registers),
+/// and the public `NAME` picks the second when the running CPU has AVX2. Both perform
+/// the same IEEE operations in the same order (Rust never fuses a multiply and an add
+/// by itself), so they return the same bits.
 fn function_text(
     graph: &Graph,
     plan: &FunctionPlan,
@@ -22,7 +32,9 @@ fn function_text(
     options: &EmitOptions,
 ) -> Result<(String, StraightLineBody), EmitError> {
     let (body, used) = checked_body(graph, plan, dof, Dialect::Rust)?;
-    let mut params: Vec<String> = plan
+    let name = plan.name();
+    // The body's parameters mark unused inputs with `_`; the wrappers pass every input.
+    let mut body_params: Vec<String> = plan
         .interface
         .inputs
         .iter()
@@ -32,55 +44,111 @@ fn function_text(
             format!("{unused}{input}: &[f64; DOF]")
         })
         .collect();
-    params.push(plan.interface.rust_output_param.clone());
+    body_params.push(plan.interface.rust_output_param.clone());
+    let params: Vec<String> = body_params
+        .iter()
+        .map(|p| p.trim_start_matches('_').to_owned())
+        .collect();
+    let arguments: Vec<&str> = params
+        .iter()
+        .map(|p| p.split(':').next().unwrap_or(""))
+        .collect();
+    let arguments = arguments.join(", ");
     let mut text = String::new();
     let _ = writeln!(text, "/// {}", plan.interface.doc);
     let _ = writeln!(text, "///\n/// {}.", body.op_count);
-    text.push_str("#[allow(clippy::approx_constant, clippy::excessive_precision)]\n");
+    let _ = writeln!(
+        text,
+        "///\n/// Runs in AVX2 encoding where the CPU has it, else as\n/// [`{name}_baseline`]: the same bits either way."
+    );
+    text.push_str(&signature(&format!("pub fn {name}"), &params));
+    text.push_str("    #[cfg(target_arch = \"x86_64\")]\n");
+    text.push_str("    if std::arch::is_x86_feature_detected!(\"avx2\") {\n");
+    text.push_str("        // SAFETY: the CPU supports AVX2 (checked just above).\n");
+    let _ = writeln!(
+        text,
+        "        return unsafe {{ {name}_avx2({arguments}) }};"
+    );
+    text.push_str("    }\n");
+    let _ = writeln!(text, "    {name}_baseline({arguments})\n}}");
+    let baseline_doc = format!(
+        "\n/// [`{name}`] for every x86-64 CPU (SSE2): the same operations,\n/// so the same bits.\n"
+    );
+    let avx2_doc = format!(
+        "\n/// [`{name}`] compiled with AVX2 (no fused multiply–add):\n\
+         /// the same operations, so the same bits.\n///\n/// # Safety\n/// The CPU must support AVX2.\n"
+    );
     let Some(split) = split_body(&body, options.max_lets_per_function) else {
-        text.push_str(&signature(&format!("pub fn {}", plan.name()), &params));
+        text.push_str(&baseline_doc);
+        text.push_str(&signature(&format!("pub fn {name}_baseline"), &params));
+        let _ = writeln!(text, "    {name}_body({arguments})\n}}");
+        text.push_str(&avx2_doc);
+        text.push_str(AVX2_ATTRIBUTES);
+        text.push_str(&signature(&format!("unsafe fn {name}_avx2"), &params));
+        let _ = writeln!(text, "    {name}_body({arguments})\n}}");
+        let _ = writeln!(
+            text,
+            "\n/// The body of [`{name}`], compiled into each of its encodings."
+        );
+        text.push_str("#[inline(always)]\n");
+        text.push_str("#[allow(clippy::approx_constant, clippy::excessive_precision)]\n");
+        text.push_str(&signature(&format!("fn {name}_body"), &body_params));
         for statement in body.lets.iter().chain(&body.writes) {
             let _ = writeln!(text, "    {}", statement.render(Dialect::Rust));
         }
         text.push_str("}\n");
         return Ok((text, body));
     };
-    // Split: the public function runs the parts in order on one scratch array.
-    let arguments: Vec<&str> = params
-        .iter()
-        .map(|p| p.split(':').next().unwrap_or("").trim_start_matches('_'))
-        .collect();
-    let all_inputs: Vec<String> = params
-        .iter()
-        .map(|p| p.trim_start_matches('_').to_owned())
-        .collect();
-    text.push_str(&signature(&format!("pub fn {}", plan.name()), &all_inputs));
+    // Split: each encoding runs its parts in order on one scratch array.
+    let part_arguments = format!("{arguments}, &mut w");
+    text.push_str(&baseline_doc);
+    text.push_str(&signature(&format!("pub fn {name}_baseline"), &params));
     let _ = writeln!(text, "    let mut w = [0.0; {}];", split.scratch_len);
     for index in 0..split.parts.len() {
-        let _ = writeln!(
-            text,
-            "    {}_part{index}({}, &mut w);",
-            plan.name(),
-            arguments.join(", ")
-        );
+        let _ = writeln!(text, "    {name}_part{index}({part_arguments});");
     }
     text.push_str("}\n");
-    let mut part_params = all_inputs.clone();
+    text.push_str(&avx2_doc);
+    text.push_str(AVX2_ATTRIBUTES);
+    text.push_str(&signature(&format!("unsafe fn {name}_avx2"), &params));
+    let _ = writeln!(text, "    let mut w = [0.0; {}];", split.scratch_len);
+    text.push_str("    // SAFETY: the CPU supports AVX2 (this function's contract).\n");
+    text.push_str("    unsafe {\n");
+    for index in 0..split.parts.len() {
+        let _ = writeln!(text, "        {name}_part{index}_avx2({part_arguments});");
+    }
+    text.push_str("    }\n}\n");
+    let mut part_params = params.clone();
     part_params.push(format!("w: &mut [f64; {}]", split.scratch_len));
+    let part_arguments = format!("{arguments}, w");
     for (index, part) in split.parts.iter().enumerate() {
+        let part_name = format!("{name}_part{index}");
         let _ = writeln!(
             text,
-            "\n/// Part {index} of [`{}`] (split so the compiler handles it in pieces).",
-            plan.name()
+            "\n/// Part {index} of [`{name}_baseline`] (the compiler handles the body in pieces)."
         );
         text.push_str("#[inline(never)]\n");
+        text.push_str(&signature(&format!("fn {part_name}"), &part_params));
+        let _ = writeln!(text, "    {part_name}_body({part_arguments})\n}}");
+        let _ = writeln!(
+            text,
+            "\n/// Part {index} of [`{name}_avx2`].\n///\n/// # Safety\n/// The CPU must support AVX2."
+        );
+        text.push_str(AVX2_ATTRIBUTES);
+        text.push_str(&signature(
+            &format!("unsafe fn {part_name}_avx2"),
+            &part_params,
+        ));
+        let _ = writeln!(text, "    {part_name}_body({part_arguments})\n}}");
+        let _ = writeln!(
+            text,
+            "\n/// The body of part {index} of [`{name}`], compiled into each of its encodings."
+        );
+        text.push_str("#[inline(always)]\n");
         text.push_str(
             "#[allow(unused_variables, clippy::approx_constant, clippy::excessive_precision)]\n",
         );
-        text.push_str(&signature(
-            &format!("fn {}_part{index}", plan.name()),
-            &part_params,
-        ));
+        text.push_str(&signature(&format!("fn {part_name}_body"), &part_params));
         for statement in &part.statements {
             let _ = writeln!(text, "    {}", statement.render(Dialect::Rust));
         }

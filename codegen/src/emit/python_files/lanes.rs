@@ -20,9 +20,10 @@
 /// States per lane-kernel call.
 pub(super) const LANES: usize = 4;
 
-/// The first line of the generated `terms` function.
+/// The first line of the generated `terms` function's body (which its baseline and AVX2
+/// encodings share).
 const TERMS_HEADER: &str =
-    "pub fn terms(q: &[f64; DOF], dq: &[f64; DOF], out: &mut robot_model::Terms<DOF>) {";
+    "fn terms_body(q: &[f64; DOF], dq: &[f64; DOF], out: &mut robot_model::Terms<DOF>) {";
 
 /// Identifiers the rewritten statements may contain besides `x<digits>`.
 const KNOWN_IDENTIFIERS: &[&str] = &[
