@@ -182,3 +182,58 @@ fn sin_cos_n_equals_sin_cos_bit_for_bit() {
     assert_same_bits_as_scalar::<0>([]);
     assert_same_bits_as_scalar([1.0]);
 }
+
+/// The four-lane groups (AVX2, on a CPU that has it) and the pairs and the single element
+/// after them: every array length up to 13, and each edge value in each lane of a group.
+#[test]
+fn four_lane_groups_equal_sin_cos_bit_for_bit() {
+    fn check<const N: usize>(next: &mut impl FnMut() -> f64) {
+        for _ in 0..2_000 {
+            let x: [f64; N] = std::array::from_fn(|_| (next() * 2.0 - 1.0) * 50.0);
+            assert_same_bits_as_scalar(x);
+        }
+    }
+    let mut next = uniform(0x9e37_79b9_7f4a_7c15);
+    check::<3>(&mut next);
+    check::<4>(&mut next);
+    check::<5>(&mut next);
+    check::<6>(&mut next);
+    check::<7>(&mut next);
+    check::<8>(&mut next);
+    check::<9>(&mut next);
+    check::<10>(&mut next);
+    check::<11>(&mut next);
+    check::<12>(&mut next);
+    check::<13>(&mut next);
+    let edges = [
+        0.0,
+        -0.0,
+        1e-300,
+        -1e-20,
+        FRAC_PI_2,
+        -PI,
+        3.0 * FRAC_PI_2,
+        REDUCTION_LIMIT,
+        -REDUCTION_LIMIT,
+        f64::from_bits(REDUCTION_LIMIT.to_bits() + 1),
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        1e300,
+    ];
+    let same = |p: f64, q: f64| p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan());
+    for &edge in &edges {
+        for lane in 0..4 {
+            let mut x = [0.3, -1.7, 2.9, -0.4, 5.1];
+            x[lane] = edge;
+            let (sines, cosines) = robot_model::sin_cos_n(x);
+            for (k, &xk) in x.iter().enumerate() {
+                let (s, c) = sin_cos(xk);
+                assert!(
+                    same(sines[k], s) && same(cosines[k], c),
+                    "element {k} of {x:?}"
+                );
+            }
+        }
+    }
+}
