@@ -30,8 +30,14 @@ out=target/side-by-side
 mkdir -p "$out"
 cargo build --quiet --release -p codegen
 gen() { # name urdf args...: generate and build a crate, print its cdylib
+  # A name ending in _sse2 builds the same crate with the run-time AVX2 check replaced by
+  # false, so every function runs its SSE2 baseline encoding (docs/codegen.md §4).
   local name=$1 urdf=$2; shift 2
   ./target/release/codegen generate "$urdf" "$@" --name "$name" --crate "$out/$name" -q
+  if [[ $name == *_sse2 ]]; then
+    sed -i 's/if std::arch::is_x86_feature_detected!("avx2")/if false \&\& std::arch::is_x86_feature_detected!("avx2")/' \
+      "$out/$name/src/model.rs"
+  fi
   (cd "$out/$name" && CARGO_TARGET_DIR="$PWD/../target" cargo build --quiet --release)
   echo "$PWD/$out/target/release/lib${name}_model.so"  # (stdout: the library's path)
 }
@@ -41,6 +47,8 @@ icub_frames=(l_hand_dh_frame r_hand_dh_frame l_sole r_sole imu_frame)
 icub_args=(); for f in "${icub_frames[@]}"; do icub_args+=(--frame "$f"); done
 panda_lib=$(gen panda "$panda_urdf" --base panda_link0 --tip panda_link8)
 icub_lib=$(gen icub "$icub_urdf" "${icub_args[@]}")
+panda_sse2_lib=$(gen panda_sse2 "$panda_urdf" --base panda_link0 --tip panda_link8)
+icub_sse2_lib=$(gen icub_sse2 "$icub_urdf" "${icub_args[@]}")
 $python tests/bench/export_pinocchio_model.py "$panda_urdf" "$out/panda.txt" chain panda_link8 --crate "$out/panda"
 $python tests/bench/export_pinocchio_model.py "$icub_urdf" "$out/icub.txt" tree "${icub_frames[@]}" --crate "$out/icub"
 
@@ -61,4 +69,8 @@ echo "load before timing: $(cut -d' ' -f1-3 /proc/loadavg) (1/5/15 min)"
 "$out/side_by_side" fd "$out/panda.txt" "$panda_lib" panda
 "$out/side_by_side" terms "$out/panda.txt" "$panda_lib" panda "$PWD/$out/libcasadi_terms.so"
 "$out/side_by_side" tree "$out/icub.txt" "$icub_lib" icub
+echo "the same, every function in its SSE2 baseline encoding:"
+"$out/side_by_side" fd "$out/panda.txt" "$panda_sse2_lib" panda_sse2
+"$out/side_by_side" terms "$out/panda.txt" "$panda_sse2_lib" panda_sse2 "$PWD/$out/libcasadi_terms.so"
+"$out/side_by_side" tree "$out/icub.txt" "$icub_sse2_lib" icub_sse2
 echo "load after timing: $(cut -d' ' -f1-3 /proc/loadavg); script took $((SECONDS - start)) s"
