@@ -76,52 +76,11 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
-/// (sin xᵢ, cos xᵢ) of every element, bit for bit [`sin_cos`] of each: on x86-64 four
-/// elements at a time in the lanes of an AVX2 register when the CPU has AVX2 (checked at
-/// run time), then two at a time in the lanes of an SSE2 register (the same IEEE
-/// operations in the same order, so the same results); the last odd element and any
-/// group with a lane outside the reduction range (or NaN) by [`sin_cos`] itself.
-#[inline]
+/// (sin xᵢ, cos xᵢ) of every element, bit for bit [`sin_cos`] of each: two elements at a time
+/// in the two lanes of an SSE2 register on x86-64 (the same IEEE operations in the same
+/// order, so the same results), the last odd element and any lane outside the reduction
+/// range (or NaN) by [`sin_cos`] itself.
 pub fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-    if N >= 4 && std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe { sin_cos_n_avx2(x) };
-    }
-    sin_cos_n_pairs(x)
-}
-
-/// [`sin_cos_n`] by four-lane groups, then pairs.
-///
-/// # Safety
-/// The CPU must support AVX2.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-#[target_feature(enable = "avx2")]
-unsafe fn sin_cos_n_avx2<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    let mut sines = [0.0; N];
-    let mut cosines = [0.0; N];
-    let mut i = 0;
-    while i + 3 < N {
-        let group = [x[i], x[i + 1], x[i + 2], x[i + 3]];
-        // SAFETY: the CPU supports AVX2 (this function's contract).
-        let (s, c) = unsafe { sin_cos_quad_avx2(group) };
-        sines[i..i + 4].copy_from_slice(&s);
-        cosines[i..i + 4].copy_from_slice(&c);
-        i += 4;
-    }
-    if i + 1 < N {
-        let ((s0, c0), (s1, c1)) = sin_cos_pair(x[i], x[i + 1]);
-        (sines[i], cosines[i], sines[i + 1], cosines[i + 1]) = (s0, c0, s1, c1);
-        i += 2;
-    }
-    if i < N {
-        (sines[i], cosines[i]) = sin_cos(x[i]);
-    }
-    (sines, cosines)
-}
-
-/// [`sin_cos_n`] by pairs.
-fn sin_cos_n_pairs<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut sines = [0.0; N];
     let mut cosines = [0.0; N];
     let mut i = 0;
@@ -241,107 +200,6 @@ fn sin_cos_pair_sse2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
             _mm_cvtsd_f64(_mm_unpackhi_pd(cosines, cosines)),
         ),
     )
-}
-
-/// [`sin_cos`] of four arguments at once, in the lanes of AVX2 registers: the operations
-/// of [`sin_cos_pair_sse2`] (those of [`sin_cos`]) four lanes wide, so each lane is bit for
-/// bit [`sin_cos`] of its argument.
-///
-/// # Safety
-/// The CPU must support AVX2.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-#[target_feature(enable = "avx2")]
-unsafe fn sin_cos_quad_avx2(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    use core::arch::x86_64::{
-        __m256d, _mm256_add_epi64, _mm256_add_pd, _mm256_and_pd, _mm256_and_si256,
-        _mm256_andnot_si256, _mm256_castpd_si256, _mm256_castsi256_pd, _mm256_cmp_pd,
-        _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_si256, _mm256_set1_epi64x,
-        _mm256_set1_pd, _mm256_setzero_si256, _mm256_slli_epi64, _mm256_storeu_pd,
-        _mm256_sub_epi64, _mm256_sub_pd, _mm256_xor_si256, _CMP_LE_OQ,
-    };
-    let splat = |v: f64| _mm256_set1_pd(v);
-    let add = |p: __m256d, q: __m256d| _mm256_add_pd(p, q);
-    let sub = |p: __m256d, q: __m256d| _mm256_sub_pd(p, q);
-    let mul = |p: __m256d, q: __m256d| _mm256_mul_pd(p, q);
-    // SAFETY: `x` is four f64s; the load is unaligned.
-    let v = unsafe { _mm256_loadu_pd(x.as_ptr()) };
-    let magnitude = _mm256_and_pd(v, _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX)));
-    // Every lane in range (a NaN lane compares false): otherwise the scalar path.
-    let in_range = _mm256_cmp_pd::<_CMP_LE_OQ>(magnitude, splat(REDUCTION_LIMIT));
-    if _mm256_movemask_pd(in_range) != 0b1111 {
-        let pairs = x.map(sin_cos);
-        return (pairs.map(|p| p.0), pairs.map(|p| p.1));
-    }
-    let shifted = add(mul(magnitude, splat(TWO_OVER_PI)), splat(ROUNDING_SHIFT));
-    let quadrant = _mm256_and_si256(_mm256_castpd_si256(shifted), _mm256_set1_epi64x(3));
-    let n = sub(shifted, splat(ROUNDING_SHIFT));
-    // reduce().
-    let r = sub(magnitude, mul(n, splat(PIO2_1)));
-    let p2 = mul(n, splat(PIO2_2));
-    let s = sub(r, p2);
-    let back = sub(s, r);
-    let e = sub(sub(r, sub(s, back)), add(p2, back));
-    let lo = sub(sub(e, mul(n, splat(PIO2_3))), mul(n, splat(PIO2_3_TAIL)));
-    let hi = add(s, lo);
-    let lo = sub(lo, sub(hi, s));
-    // kernel_sin(hi, lo).
-    let z = mul(hi, hi);
-    let v3 = mul(z, hi);
-    let r = add(
-        splat(S2),
-        mul(
-            z,
-            add(
-                splat(S3),
-                mul(z, add(splat(S4), mul(z, add(splat(S5), mul(z, splat(S6)))))),
-            ),
-        ),
-    );
-    let sine = sub(
-        hi,
-        sub(
-            sub(mul(z, sub(mul(splat(0.5), lo), mul(v3, r))), lo),
-            mul(v3, splat(S1)),
-        ),
-    );
-    // kernel_cos(hi, lo).
-    let w = mul(z, z);
-    let r = add(
-        mul(z, add(splat(C1), mul(z, add(splat(C2), mul(z, splat(C3)))))),
-        mul(
-            mul(w, w),
-            add(splat(C4), mul(z, add(splat(C5), mul(z, splat(C6))))),
-        ),
-    );
-    let hz = mul(splat(0.5), z);
-    let w = sub(splat(1.0), hz);
-    let cosine = add(
-        w,
-        add(sub(sub(splat(1.0), w), hz), sub(mul(z, r), mul(hi, lo))),
-    );
-    // The quadrant's swap and signs.
-    let (s, c) = (_mm256_castpd_si256(sine), _mm256_castpd_si256(cosine));
-    let one = _mm256_set1_epi64x(1);
-    let two = _mm256_set1_epi64x(2);
-    let swap = _mm256_sub_epi64(_mm256_setzero_si256(), _mm256_and_si256(quadrant, one));
-    let first = _mm256_or_si256(_mm256_andnot_si256(swap, s), _mm256_and_si256(c, swap));
-    let second = _mm256_or_si256(_mm256_andnot_si256(swap, c), _mm256_and_si256(s, swap));
-    let first_sign = _mm256_slli_epi64::<62>(_mm256_and_si256(quadrant, two));
-    let second_sign =
-        _mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(quadrant, one), two));
-    let x_sign = _mm256_and_si256(_mm256_castpd_si256(v), _mm256_set1_epi64x(i64::MIN));
-    let sines = _mm256_castsi256_pd(_mm256_xor_si256(
-        _mm256_xor_si256(first, first_sign),
-        x_sign,
-    ));
-    let cosines = _mm256_castsi256_pd(_mm256_xor_si256(second, second_sign));
-    let (mut sine_lanes, mut cosine_lanes) = ([0.0; 4], [0.0; 4]);
-    // SAFETY: each destination holds four f64s; the stores are unaligned.
-    unsafe {
-        _mm256_storeu_pd(sine_lanes.as_mut_ptr(), sines);
-        _mm256_storeu_pd(cosine_lanes.as_mut_ptr(), cosines);
-    }
-    (sine_lanes, cosine_lanes)
 }
 
 /// y = x − n·π/2 as hi + lo, for 0 ≤ x ≤ [`REDUCTION_LIMIT`] and n = round(x·2/π).
