@@ -17,6 +17,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -37,15 +38,25 @@
 namespace pin = pinocchio;
 using Clock = std::chrono::steady_clock;
 
-// ns per call: the minimum over 2000 rounds of one pass over the 64 states (a round lasts
-// 10–100 µs, shorter than a scheduler time slice, so on a loaded machine the minimum is a
-// round that nobody interrupted; both sides are measured the same way).
-template <class F> double best_ns(F &&call, int calls) {
-  double best = 1e300;
+// ns per call of each function: the minimum over 2000 rounds of one pass over the 64
+// states (a round lasts 10–100 µs, shorter than a scheduler time slice, so on a loaded
+// machine the minimum is a round that nobody interrupted). The functions' rounds alternate
+// (ours, theirs, ours, …), so a slow spell of the shared machine slows every side alike
+// instead of whichever was being timed then.
+template <class... F> std::array<double, sizeof...(F)> best_ns(int calls, F &&...call) {
+  std::array<double, sizeof...(F)> best;
+  best.fill(1e300);
   for (int round = 0; round < 2000; ++round) {
-    auto start = Clock::now();
-    for (int k = 0; k < calls; ++k) call(k);
-    best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - start).count() / calls);
+    size_t index = 0;
+    (
+        [&] {
+          auto start = Clock::now();
+          for (int k = 0; k < calls; ++k) call(k);
+          double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count() / calls;
+          best[index] = std::min(best[index], ns);
+          ++index;
+        }(),
+        ...);
   }
   return best;
 }
@@ -153,8 +164,9 @@ int main(int argc, char **argv) {
   }
 
   if (mode == "fd") {
-    double ours = best_ns([&](int k) { int s = k % states; fd(q[s].data(), v[s].data(), u[s].data(), out.data()); }, calls);
-    double theirs = best_ns([&](int k) { int s = k % states; pin::aba(model, data, pq[s], pv[s], pu[s]); }, calls);
+    auto [ours, theirs] = best_ns(
+        calls, [&](int k) { int s = k % states; fd(q[s].data(), v[s].data(), u[s].data(), out.data()); },
+        [&](int k) { int s = k % states; pin::aba(model, data, pq[s], pv[s], pu[s]); });
     std::printf("forward dynamics (%zu DOF): generated %.1f ns, pinocchio::aba %.1f ns, ratio %.2fx\n", dof, ours,
                 theirs, theirs / ours);
     return 0;
@@ -169,12 +181,17 @@ int main(int argc, char **argv) {
   auto terms = reinterpret_cast<int (*)(const double *, const double *, double *)>(
       symbol(lib, prefix + (tree ? "_tree_terms" : "_terms")));
   PinocchioTerms pinocchio_terms(model);
-  double ours = best_ns([&](int k) { int s = k % states; terms(q[s].data(), v[s].data(), out.data()); }, calls);
-  double theirs = best_ns([&](int k) { int s = k % states; pinocchio_terms(pq[s], pv[s], ids); }, calls);
-  std::printf("%s (%zu DOF, %zu frame%s): generated %.1f ns, pinocchio %.1f ns, ratio %.2fx\n",
-              tree ? "whole-tree terms" : "fused terms", dof, ids.size(), ids.size() == 1 ? "" : "s", ours, theirs,
-              theirs / ours);
-  if (argc > 5) {
+  auto ours_call = [&](int k) { int s = k % states; terms(q[s].data(), v[s].data(), out.data()); };
+  auto theirs_call = [&](int k) { int s = k % states; pinocchio_terms(pq[s], pv[s], ids); };
+  auto print_pinocchio = [&](double ours, double theirs) {
+    std::printf("%s (%zu DOF, %zu frame%s): generated %.1f ns, pinocchio %.1f ns, ratio %.2fx\n",
+                tree ? "whole-tree terms" : "fused terms", dof, ids.size(), ids.size() == 1 ? "" : "s", ours,
+                theirs, theirs / ours);
+  };
+  if (argc <= 5) {
+    auto [ours, theirs] = best_ns(calls, ours_call, theirs_call);
+    print_pinocchio(ours, theirs);
+  } else {
     void *casadi = open_library(argv[5]);
     auto function = reinterpret_cast<CasadiFunction>(symbol(casadi, "casadi_terms"));
     auto work = reinterpret_cast<CasadiWork>(symbol(casadi, "casadi_terms_work"));
@@ -199,13 +216,13 @@ int main(int argc, char **argv) {
     std::printf("check: casadi vs pinocchio M %.1e\n", worst);
     // 10× the documented 1.4e-17 (docs/benchmarks.md, "checks before timing").
     if (!(worst < 1.4e-16)) { std::fprintf(stderr, "the CasADi code disagrees by more than 10x 1.4e-17\n"); return 1; }
-    double generated = best_ns(
-        [&](int k) {
-          int s = k % states;
-          arg[0] = pq[s].data(), arg[1] = pv[s].data();
-          function(arg.data(), res.data(), iw.data(), w.data(), 0);
-        },
-        calls);
+    auto casadi_call = [&](int k) {
+      int s = k % states;
+      arg[0] = pq[s].data(), arg[1] = pv[s].data();
+      function(arg.data(), res.data(), iw.data(), w.data(), 0);
+    };
+    auto [ours, theirs, generated] = best_ns(calls, ours_call, theirs_call, casadi_call);
+    print_pinocchio(ours, theirs);
     std::printf("fused terms (%zu DOF): generated %.1f ns, casadi-generated C %.1f ns, ratio %.2fx\n", dof, ours,
                 generated, generated / ours);
   }
