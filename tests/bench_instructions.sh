@@ -12,13 +12,18 @@ cargo build --release -q -p fmu-controller --lib --example exchange_instructions
 cargo build --release -q -p robots --example terms_instructions
 
 instructions() {
-    valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 \
-        | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
+    local log
+    log=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1) || {
+        # valgrind exits with the program's status; a program it stops (such as SIGILL on
+        # an instruction valgrind cannot decode) has no count worth printing.
+        echo "bench_instructions: valgrind could not run $*: $(grep -m1 -E 'signal|unhandled' <<<"$log")" >&2
+        return 1
+    }
+    sed -n 's/.*Collected : \([0-9]*\).*/\1/p' <<<"$log"
 }
 per_step() {
     local short long
-    short=$(instructions "$@" 1000)
-    long=$(instructions "$@" 11000)
+    short=$(instructions "$@" 1000) && long=$(instructions "$@" 11000) || { echo "n/a"; return; }
     echo $(( (long - short) / 10000 ))
 }
 # The generated model functions (the Panda and iCub with EXAMPLE_ROBOT_DATA_DIR at build

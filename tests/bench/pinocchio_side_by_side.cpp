@@ -153,10 +153,10 @@ int main(int argc, char **argv) {
   }
   std::printf("check: generated vs pinocchio, M %.1e, FD %.1e (relative, 8 states)\n", worst_m, worst_fd);
   // 10× the agreement docs/benchmarks.md documents ("checks before timing": Panda M 6.9e-16,
-  // FD 1.1e-15; iCub M 1.3e-15, FD 7.7e-15). Written as !(x < bound) so that NaN fails too.
+  // FD 1.1e-15; iCub M 1.3e-15, FD 4.4e-15). Written as !(x < bound) so that NaN fails too.
   const bool icub = prefix.rfind("icub", 0) == 0;  // icub or icub_sse2
   const double m_bound = icub ? 1.3e-14 : 6.9e-15;
-  const double fd_bound = icub ? 7.7e-14 : 1.1e-14;
+  const double fd_bound = icub ? 4.4e-14 : 1.1e-14;
   if (!(worst_m < m_bound) || !(worst_fd < fd_bound)) {
     std::fprintf(stderr, "the two sides disagree by more than 10x the documented M %.1e, FD %.1e\n", m_bound / 10,
                  fd_bound / 10);
