@@ -14,7 +14,7 @@ use super::straight_line::{Dialect, StraightLineBody};
 use super::{EmitError, EmitOptions, EmittedModule, FunctionOpCount, ModuleMeta};
 use crate::ModelExprs;
 
-/// The attribute lines and the CPU check of the AVX2 encoding (x86-64 only).
+/// The attributes of every function in the AVX2 encoding (compiled on x86-64 only).
 const AVX2_ATTRIBUTES: &str =
     "#[cfg(target_arch = \"x86_64\")]\n#[inline(never)]\n#[target_feature(enable = \"avx2\")]\n";
 

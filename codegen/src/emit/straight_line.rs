@@ -41,7 +41,8 @@ pub(crate) enum Statement {
         cosine: String,
         arg: String,
     },
-    /// The sines and cosines of up to [`SIN_COS_GROUP`] input arguments from one
+    /// The sines and cosines of up to [`SIN_COS_GROUP`] arguments (inputs, or values of
+    /// the inputs alone whose `let`s precede the group) from one
     /// `robot_model::sin_cos_n` call (Rust only, made by [`group_sin_cos`]): pair `k` is
     /// (sin, cos) of `args[k]`, bit for bit what [`Statement::SinCos`] gives.
     SinCosGroup {
@@ -180,10 +181,12 @@ fn sin_cos_groups(members: &[(usize, &str)]) -> Vec<Vec<usize>> {
 }
 
 /// Replaces the [`Statement::SinCos`] of the body's inputs (arguments no statement
-/// defines, such as `q[3]`) by [`Statement::SinCosGroup`]s, in their order, each where
-/// its first member was: `robot_model::sin_cos_n` computes two joints at a time with the
-/// same operations, so every value is unchanged. For the Rust back-end only; the C
-/// source keeps one call per joint.
+/// defines, such as `q[3]`) and of values of the inputs alone that only their sin/cos
+/// reads (such as `q[3] + θ`, whose `let` moves to just before the group) by
+/// [`Statement::SinCosGroup`]s, in their order, each where its first member was:
+/// `robot_model::sin_cos_n` computes two joints at a time with the same operations, so
+/// every value is unchanged. For the Rust back-end only; the C source keeps one call per
+/// joint.
 pub(crate) fn group_sin_cos(body: &mut StraightLineBody) {
     let defined: BTreeSet<String> = body
         .lets
