@@ -5,21 +5,9 @@
 //! `EXAMPLE_ROBOT_DATA_DIR` was set at build time), on random states, split or not. On a
 //! CPU without AVX2 both names run the baseline and the check holds trivially.
 
-/// xorshift64* in [lo, hi): deterministic, dependency-free.
-struct Rng(u64);
+mod support;
 
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
-    }
-    fn vector<const N: usize>(&mut self, amplitude: f64) -> [f64; N] {
-        std::array::from_fn(|_| self.uniform(-amplitude, amplitude))
-    }
-}
+use support::Rng;
 
 /// Compares two results bit for bit through their debug text: Rust prints every f64 as
 /// the shortest text that reads back to the same value (−0.0 included), so equal texts

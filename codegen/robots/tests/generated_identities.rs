@@ -8,28 +8,12 @@
 // Index loops mirror the matrix notation of the identities being checked.
 #![allow(clippy::needless_range_loop)]
 
+mod support;
+
 use robot_model::{Pose, RobotModel, Terms};
+use support::Rng;
 
 const STATES: usize = 100;
-
-/// xorshift64* in [lo, hi): deterministic, dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
-    }
-    fn vector<const N: usize>(&mut self, amplitude: f64) -> [f64; N] {
-        let mut v = [0.0; N];
-        v.iter_mut()
-            .for_each(|x| *x = self.uniform(-amplitude, amplitude));
-        v
-    }
-}
 
 fn add<const N: usize>(q: &[f64; N], dq: &[f64; N], h: f64) -> [f64; N] {
     let mut out = *q;

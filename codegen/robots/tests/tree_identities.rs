@@ -8,29 +8,13 @@
 // Index loops mirror the matrix notation of the identities being checked.
 #![allow(clippy::needless_range_loop)]
 
+mod support;
+
 use robot_model::{Pose, RobotModel, TreeModel, TreeTerms};
 use robots::spatial_tree::{Model, DOF, FRAMES, JOINT_PARENTS};
+use support::Rng;
 
 const STATES: usize = 100;
-
-/// xorshift64* in [lo, hi): deterministic, dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
-    }
-    fn vector(&mut self, amplitude: f64) -> [f64; DOF] {
-        let mut v = [0.0; DOF];
-        v.iter_mut()
-            .for_each(|x| *x = self.uniform(-amplitude, amplitude));
-        v
-    }
-}
 
 /// max_i |a_i − b_i| / max(1, max_i |b_i|).
 fn relative_error(a: &[f64], b: &[f64]) -> f64 {
