@@ -129,6 +129,7 @@ impl<const D: usize> CholeskyFactor<D> {
     /// envelope (set by [`Self::identity_in_envelope`]): the same factor as
     /// [`Self::from_columns_in_tree_envelope`], without building and copying a new one
     /// per step. False unless positive definite (the factor is then unspecified).
+    #[inline(always)]
     pub(crate) fn refactor_from_columns(&mut self, columns: &[[f64; D]; D]) -> bool {
         if self.envelope_start == [0; D] {
             return self.refactor_dense(columns);
@@ -278,7 +279,7 @@ impl<const D: usize> CholeskyFactor<D> {
     }
 
     /// x = A⁻¹ b by U z = b (forward), then Uᵀ x = E⁻¹ z (backward substitution).
-    #[inline]
+    #[inline(always)]
     pub fn solve(&self, b: &SVector<f64, D>) -> SVector<f64, D> {
         let mut x = [0.0; D];
         for i in 0..D {
@@ -304,7 +305,7 @@ impl<const D: usize> CholeskyFactor<D> {
     /// Z = U⁻¹ B by forward substitution (U unit lower triangular) for C right-hand sides at
     /// once: the step every solve shares (the columns are independent, so the inner loop
     /// over them keeps it from being latency-bound).
-    #[inline]
+    #[inline(always)]
     fn unit_forward<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> [[f64; C]; D] {
         let mut z = [[0.0; C]; D];
         for i in 0..D {
@@ -326,7 +327,7 @@ impl<const D: usize> CholeskyFactor<D> {
     /// X = A⁻¹ B for C right-hand sides at once, with the arithmetic of [`Self::solve`]
     /// per column (U z = b, z ← E⁻¹ z, Uᵀ x = z), so each column is bit-identical to a
     /// separate `solve` while the substitutions run over the columns together.
-    #[inline]
+    #[inline(always)]
     pub fn solve_many<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
         let mut x = self.unit_forward(b);
         for i in 0..D {
@@ -375,13 +376,13 @@ impl<const D: usize> CholeskyFactor<D> {
     }
 
     /// X = A⁻¹ B = U⁻ᵀ E⁻¹ U⁻¹ B for C right-hand sides at once.
-    #[inline]
+    #[inline(always)]
     pub fn solve_columns<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
         self.backward_columns(&self.forward_columns(b))
     }
 
     /// W = L⁻¹ = E^{-1/2} U⁻¹ (lower triangular): (U⁻¹)_ij = −Σ_{j≤k<i} U_ik (U⁻¹)_kj, (U⁻¹)_ii = 1.
-    #[inline]
+    #[inline(always)]
     pub fn inverse_factor(&self) -> [[f64; D]; D] {
         let mut w = [[0.0; D]; D];
         for i in 0..D {
@@ -422,7 +423,7 @@ impl<const D: usize> CholeskyFactor<D> {
     }
 
     /// x ← L⁻ᵀ x = U⁻ᵀ E^{-1/2} x in place for one column (backward substitution).
-    #[inline]
+    #[inline(always)]
     pub fn backward_in_place(&self, x: &mut [f64; D]) {
         for i in (0..D).rev() {
             let mut value = x[i] * self.inverse_diagonal[i];
@@ -437,7 +438,7 @@ impl<const D: usize> CholeskyFactor<D> {
     /// nonzero rows lie in `start..end`: rows before `start` stay zero, rows past the
     /// support that couple to no nonzero row (another branch of a tree) are skipped.
     /// Returns the end of the result's support.
-    #[inline]
+    #[inline(always)]
     pub fn forward_block<const M: usize>(
         &self,
         x: &mut [[f64; M]; D],
@@ -470,7 +471,7 @@ impl<const D: usize> CholeskyFactor<D> {
     }
 
     /// X ← L⁻ᵀ X for M right-hand sides held joint by joint (`x[joint][column]`).
-    #[inline]
+    #[inline(always)]
     pub fn backward_block<const M: usize>(&self, x: &mut [[f64; M]; D]) {
         for i in (0..D).rev() {
             let scale = self.inverse_diagonal[i];
@@ -489,7 +490,7 @@ impl<const D: usize> CholeskyFactor<D> {
     }
 
     /// x ← L⁻¹ x for one vector of the factor's own size (E^{-1/2} U⁻¹ x).
-    #[inline]
+    #[inline(always)]
     pub fn forward_vector(&self, x: &SVector<f64, D>) -> SVector<f64, D> {
         let mut y = [0.0; D];
         for i in 0..D {
@@ -503,7 +504,7 @@ impl<const D: usize> CholeskyFactor<D> {
     }
 
     /// L x = U (E^{1/2} x), the factor times a vector (x = L⁻¹ b back to b).
-    #[inline]
+    #[inline(always)]
     pub fn factor_times(&self, x: &SVector<f64, D>) -> SVector<f64, D> {
         let scaled: [f64; D] = std::array::from_fn(|i| x[i] / self.inverse_diagonal[i]);
         SVector::from_fn(|i, _| {

@@ -9,6 +9,7 @@ use crate::cholesky::CholeskyFactor;
 use crate::damped_least_squares::{damping_squared, SmallestSingularValueTracker};
 use crate::damped_pseudo_inverse::DampedPseudoInverse;
 use crate::error::ControlError;
+use crate::finite_values::{check_finite, finite_residue};
 use crate::gram_matrix::row_gram;
 use crate::io::{publish_step_outcome, Inputs, Outputs};
 use crate::laws;
@@ -145,15 +146,20 @@ pub struct Controller<R: RobotModel<N>, const N: usize> {
     sigma_tracker: SmallestSingularValueTracker,
 }
 
-fn check_finite(values: &[f64], name: &'static str) -> Result<(), ControlError> {
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(ControlError::NonFiniteInput(name))
-    }
-}
-
+#[inline(always)]
 fn check_model<const N: usize>(terms: &Terms<N>) -> Result<(), ControlError> {
+    // Every term finite (the common case) in one pass; only a failing step looks for
+    // the term to name.
+    let residue = finite_residue(&terms.position)
+        + finite_residue(terms.rotation.as_flattened())
+        + finite_residue(terms.jacobian.as_flattened())
+        + finite_residue(&terms.jacobian_dot_qdot)
+        + finite_residue(terms.mass_matrix.as_flattened())
+        + finite_residue(&terms.coriolis)
+        + finite_residue(&terms.gravity);
+    if residue == 0.0 {
+        return Ok(());
+    }
     let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
     if !finite(&terms.position) || !terms.rotation.iter().all(|c| finite(c)) {
         return Err(ControlError::NonFiniteModel("forward_kinematics"));
@@ -273,10 +279,49 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         input: &Inputs<N>,
         out: &mut Outputs<N>,
     ) -> Result<(), ControlError> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::encoding::has_avx2() {
+            // SAFETY: the CPU has AVX2 (checked at run time just above), the one feature
+            // `try_step_avx2` is compiled for.
+            let result = unsafe { self.try_step_avx2(t, dt, input, out) };
+            return publish_step_outcome(result, self.previous_tau, out);
+        }
+        self.step_baseline(t, dt, input, out)
+    }
+
+    /// [`Self::step`] in the baseline x86-64 encoding whatever the CPU has: the same
+    /// results bit for bit (`control/tests/encodings.rs`), for tests and for callers that
+    /// must pin the encoding.
+    pub fn step_baseline(
+        &mut self,
+        t: f64,
+        dt: f64,
+        input: &Inputs<N>,
+        out: &mut Outputs<N>,
+    ) -> Result<(), ControlError> {
         let result = self.try_step(t, dt, input, out);
         publish_step_outcome(result, self.previous_tau, out)
     }
 
+    /// [`Self::try_step`] in the AVX2 encoding (VEX three-operand forms; the same
+    /// operations in the same order, so the same bits: docs/codegen.md §4).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn try_step_avx2(
+        &mut self,
+        t: f64,
+        dt: f64,
+        input: &Inputs<N>,
+        out: &mut Outputs<N>,
+    ) -> Result<(), ControlError> {
+        self.try_step(t, dt, input, out)
+    }
+
+    #[inline(always)]
     fn reference(
         &self,
         t: f64,
@@ -317,6 +362,7 @@ impl<R: RobotModel<N>, const N: usize> Controller<R, N> {
         })
     }
 
+    #[inline(always)]
     fn try_step(
         &mut self,
         t: f64,

@@ -35,6 +35,7 @@ pub fn damping_squared(sigma_min: f64, sigma_threshold: f64, lambda_max: f64) ->
 ///
 /// `gram` is J_s J_sᵀ (6×6, zero rows/columns at unselected axes) and `selection` the
 /// diagonal of S (1 = axis controlled), so λ_min(G) = σ_min(J_s)².
+#[inline(always)]
 fn padded_gram(gram: &Matrix6<f64>, selection: &[f64; 6]) -> Matrix6<f64> {
     let mut padded = *gram;
     let padding = gram.trace().abs() + 1.0;
@@ -44,6 +45,25 @@ fn padded_gram(gram: &Matrix6<f64>, selection: &[f64; 6]) -> Matrix6<f64> {
         }
     }
     padded
+}
+
+/// G⁻¹x = Wᵀ(W x) for W = L⁻¹ (lower triangular, `w[row][col]`, G = L Lᵀ): two
+/// triangular matrix–vector products, each row independent of the others.
+#[inline(always)]
+fn apply_inverse_gram(w: &[[f64; 6]; 6], x: &Vector6<f64>) -> Vector6<f64> {
+    let mut whitened = [0.0; 6];
+    for i in 0..6 {
+        for k in 0..=i {
+            whitened[i] += w[i][k] * x[k];
+        }
+    }
+    let mut next = Vector6::<f64>::zeros();
+    for i in 0..6 {
+        for k in i..6 {
+            next[i] += w[k][i] * whitened[k];
+        }
+    }
+    next
 }
 
 /// Exact σ_min(J_s) = √λ_min(G) by a full symmetric eigen-decomposition (reference; ~3 µs).
@@ -94,7 +114,7 @@ impl SmallestSingularValueTracker {
     }
 
     /// σ̂_min of the selected Jacobian from its Gram matrix J_s J_sᵀ (algorithm above).
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, gram: &Matrix6<f64>, selection: &[f64; 6]) -> f64 {
         let padded = padded_gram(gram, selection);
         let Some(cholesky) = CholeskyFactor::new(&padded) else {
@@ -109,21 +129,7 @@ impl SmallestSingularValueTracker {
         // W = L⁻¹ once (G⁻¹ = WᵀW), then each iteration is two triangular matrix–vector
         // products x ← Wᵀ(W x), whose rows are independent (not latency-bound substitutions).
         let w = cholesky.inverse_factor();
-        let apply_inverse = |x: &Vector6<f64>| -> Vector6<f64> {
-            let mut whitened = [0.0; 6];
-            for i in 0..6 {
-                for k in 0..=i {
-                    whitened[i] += w[i][k] * x[k];
-                }
-            }
-            let mut next = Vector6::<f64>::zeros();
-            for i in 0..6 {
-                for k in i..6 {
-                    next[i] += w[k][i] * whitened[k];
-                }
-            }
-            next
-        };
+        let apply_inverse = |x: &Vector6<f64>| apply_inverse_gram(&w, x);
         // Scaling does not change the direction, so normalise once after all iterations
         // (G⁻ᵏx grows at most like σ_min^{-2k}); only if that over- or underflows, repeat
         // with a normalisation after every iteration.

@@ -7,7 +7,7 @@
 use nalgebra::{Matrix6, SMatrix};
 
 /// G = A Aᵀ, G_rc = Σ_k A_rk A_ck (the Jacobian Gram matrix J Jᵀ, seed 004 "Numerical inverse kinematics").
-#[inline]
+#[inline(always)]
 pub fn row_gram<const N: usize>(a: &SMatrix<f64, 6, N>) -> Matrix6<f64> {
     let mut gram = Matrix6::zeros();
     for r in 0..6 {
@@ -25,7 +25,7 @@ pub fn row_gram<const N: usize>(a: &SMatrix<f64, 6, N>) -> Matrix6<f64> {
 
 /// G = Yᵀ Y, G_rc = Σ_k Y_kr Y_kc (with Y = L⁻¹Jᵀ this is the mobility J M⁻¹ Jᵀ, seed 000
 /// "Dynamics of Redundant Robots").
-#[inline]
+#[inline(always)]
 pub fn column_gram<const N: usize>(y: &SMatrix<f64, N, 6>) -> Matrix6<f64> {
     let mut gram = Matrix6::zeros();
     for r in 0..6 {

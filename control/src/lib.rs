@@ -14,7 +14,9 @@
 pub mod cholesky;
 pub mod damped_least_squares;
 pub mod damped_pseudo_inverse;
+mod encoding;
 pub mod error;
+mod finite_values;
 pub mod gram_matrix;
 pub mod ik;
 pub mod integrators;

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::cholesky::CholeskyFactor;
 use crate::controller::joint_array;
 use crate::error::ControlError;
+use crate::finite_values::{check_finite, finite_residue};
 use crate::limits::{clip_norm, limit_torque_rate, saturate_torque};
 use crate::orientation_error::orientation_error;
 use crate::prioritized_operational_space::{
@@ -250,22 +251,7 @@ pub struct MultiTaskController<R: TreeModel<N, F>, const N: usize, const F: usiz
     previous_tau: Option<[f64; N]>,
 }
 
-#[inline]
-fn check_finite(values: &[f64], name: &'static str) -> Result<(), ControlError> {
-    if finite_residue(values) == 0.0 {
-        Ok(())
-    } else {
-        Err(ControlError::NonFiniteInput(name))
-    }
-}
-
-/// Σ 0·v over `values`: exactly ±0 when every value is finite, NaN otherwise (0·∞ and
-/// 0·NaN are NaN): one branch-free pass instead of a test per value.
-#[inline]
-fn finite_residue(values: &[f64]) -> f64 {
-    values.iter().fold(0.0, |sum, v| sum + v * 0.0)
-}
-
+#[inline(always)]
 fn check_model<const N: usize, const F: usize>(
     terms: &TreeTerms<N, F>,
 ) -> Result<(), ControlError> {
@@ -502,11 +488,50 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         dq: &[f64; N],
         out: &mut MultiTaskOutputs<N>,
     ) -> Result<(), ControlError> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::encoding::has_avx2() {
+            // SAFETY: the CPU has AVX2 (checked at run time just above), the one feature
+            // `try_step_avx2` is compiled for.
+            let result = unsafe { self.try_step_avx2(dt, q, dq, out) };
+            return crate::io::publish_step_outcome(result, self.previous_tau, out);
+        }
+        self.step_baseline(dt, q, dq, out)
+    }
+
+    /// [`Self::step`] in the baseline x86-64 encoding whatever the CPU has: the same
+    /// results bit for bit (`control/tests/encodings.rs`), for tests and for callers that
+    /// must pin the encoding.
+    pub fn step_baseline(
+        &mut self,
+        dt: f64,
+        q: &[f64; N],
+        dq: &[f64; N],
+        out: &mut MultiTaskOutputs<N>,
+    ) -> Result<(), ControlError> {
         let result = self.try_step(dt, q, dq, out);
         crate::io::publish_step_outcome(result, self.previous_tau, out)
     }
 
+    /// [`Self::try_step`] in the AVX2 encoding (VEX three-operand forms; the same
+    /// operations in the same order, so the same bits: docs/codegen.md §4).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn try_step_avx2(
+        &mut self,
+        dt: f64,
+        q: &[f64; N],
+        dq: &[f64; N],
+        out: &mut MultiTaskOutputs<N>,
+    ) -> Result<(), ControlError> {
+        self.try_step(dt, q, dq, out)
+    }
+
     /// Fill the stacked rows of every task (J row scaled, ẍ_cmd − J̇q̇ scaled, activity).
+    #[inline(always)]
     fn task_rows(
         &mut self,
         q: &[f64; N],
@@ -631,6 +656,7 @@ impl<R: TreeModel<N, F>, const N: usize, const F: usize> MultiTaskController<R, 
         Ok(())
     }
 
+    #[inline(always)]
     fn try_step(
         &mut self,
         dt: f64,

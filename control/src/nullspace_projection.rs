@@ -12,6 +12,7 @@ use crate::damped_pseudo_inverse::DampedPseudoInverse;
 use crate::operational_space_inertia::OperationalSpaceInertia;
 
 /// Posture torque τ₀ = K_q(q₀ − q) − K_q̇ q̇.
+#[inline(always)]
 pub fn posture_torque<const N: usize>(
     q: &SVector<f64, N>,
     dq: &SVector<f64, N>,
@@ -23,6 +24,7 @@ pub fn posture_torque<const N: usize>(
 }
 
 /// (I − Jᵀ J̄ᵀ) τ₀ with J̄ = M⁻¹JᵀΛ (dynamically consistent projector).
+#[inline(always)]
 pub fn project_dynamically_consistent<const N: usize>(
     selected_jacobian: &SMatrix<f64, 6, N>,
     inertia: &OperationalSpaceInertia<'_, N>,
@@ -43,6 +45,7 @@ pub fn project_kinematic<const N: usize>(
 }
 
 /// Scale τ_N uniformly so that max |τ_N,i| ≤ τ_N,max; scaling keeps it in the nullspace.
+#[inline(always)]
 pub fn clamp_nullspace_torque<const N: usize>(tau_null: &mut SVector<f64, N>, tau_null_max: f64) {
     let largest = tau_null.amax();
     if largest > tau_null_max {

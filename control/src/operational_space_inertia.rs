@@ -27,7 +27,7 @@ pub struct OperationalSpaceInertia<'m, const N: usize> {
 
 impl<'m, const N: usize> OperationalSpaceInertia<'m, N> {
     /// Λ and L⁻¹Jᵀ from the Cholesky factor of M, the selected J, S and λ² (equation above).
-    #[inline]
+    #[inline(always)]
     pub fn compute(
         mass_cholesky: &'m CholeskyFactor<N>,
         selected_jacobian: &SMatrix<f64, 6, N>,
@@ -59,7 +59,7 @@ impl<'m, const N: usize> OperationalSpaceInertia<'m, N> {
 
     /// J_s M⁻¹ X = Yᵀ(L⁻¹X) for C joint torques at once: one forward substitution through
     /// the shared factor of M for all of them (each column as [`Self::task_mobility`]).
-    #[inline]
+    #[inline(always)]
     pub fn task_mobility_columns<const C: usize>(
         &self,
         x: &SMatrix<f64, N, C>,

@@ -18,6 +18,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use crate::quaternion::rotation_vector;
 
 /// e_o = log(q_d ⊗ q⁻¹) as a base-frame rotation vector, shortest way (w ≥ 0 hemisphere).
+#[inline(always)]
 pub fn orientation_error(
     desired: &UnitQuaternion<f64>,
     actual: &UnitQuaternion<f64>,

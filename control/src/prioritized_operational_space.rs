@@ -135,7 +135,7 @@ fn dot_over<const N: usize>(a: &[f64; N], b: &[f64; N], _support: Support) -> f6
 }
 
 /// x ← x − coefficient z, z zero outside `_support` (over every joint, as [`dot_over`]).
-#[inline]
+#[inline(always)]
 fn subtract_over<const N: usize>(
     x: &mut [f64; N],
     coefficient: f64,
@@ -149,7 +149,7 @@ fn subtract_over<const N: usize>(
 
 /// x ← P x = x − Z (Zᵀ x), one direction of Z after the other (modified Gram–Schmidt),
 /// skipping the directions whose support does not meet x's; `support` grows with x's.
-#[inline]
+#[inline(always)]
 fn project_out<const N: usize>(
     taken: &[[f64; N]],
     taken_support: &[Support],
@@ -180,6 +180,7 @@ const FREE_PIVOT_TOLERANCE: f64 = 1e-6;
 
 /// B with B Bᵀ = P = I − Z Zᵀ by pivoted Cholesky of P (at most N − rank(Z) columns):
 /// for a projector the columns come out orthonormal. Returns their number.
+#[inline(always)]
 fn free_space_basis<const N: usize>(
     taken: &[[f64; N]],
     taken_support: &[Support],
@@ -376,6 +377,7 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
     /// the row is inactive), `rhs[r]` its ẍ_cmd − J̇q̇ (zero if inactive), `active[r]`
     /// whether the row takes part; `damping[k]` is level k's DLS schedule. Rows are level
     /// by level, as given to [`PrioritizedOperationalSpace::new`].
+    #[inline(always)]
     pub fn solve(
         &mut self,
         mass: &CholeskyFactor<N>,
@@ -470,6 +472,7 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
 
     /// Append a unit whitened direction (zero outside `support`) to Z: the levels below
     /// stay out of its way.
+    #[inline(always)]
     fn take(&mut self, direction: [f64; N], support: Support) {
         if self.taken_count < N {
             self.taken[self.taken_count] = direction;
@@ -505,6 +508,7 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
     /// so that every inner loop runs over the level's rows, and only over the joints of
     /// the level's support.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn row_space_level<const M: usize>(
         &mut self,
         level: usize,
@@ -781,6 +785,7 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
     /// `self.free_basis`: B (A Aᵀ + λ²I)⁻¹ A r with A = (L⁻ᵀ B)ᵀ J_kᵀ, a D × D system
     /// (D ≥ d, padded with zero directions) instead of m × m. Returns its whitened torque.
     #[allow(clippy::type_complexity)]
+    #[inline(always)]
     fn free_space_level<const D: usize>(
         &mut self,
         (level, mass, jacobian_rows, rhs, active, damping): (

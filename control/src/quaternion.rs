@@ -11,6 +11,7 @@ use crate::error::ControlError;
 pub const MIN_QUATERNION_NORM: f64 = 1e-9;
 
 /// Normalise a (w, x, y, z) quaternion, q/‖q‖; errors on NaN/Inf or a zero norm.
+#[inline(always)]
 pub fn normalized_from_wxyz(
     wxyz: &[f64; 4],
     name: &'static str,
@@ -33,6 +34,7 @@ pub fn to_wxyz_positive_w(q: &UnitQuaternion<f64>) -> [f64; 4] {
 }
 
 /// Unit quaternion of a column-major rotation matrix `rotation[col][row]`.
+#[inline(always)]
 pub fn from_column_major_rotation(rotation: &[[f64; 3]; 3]) -> UnitQuaternion<f64> {
     let m = Matrix3::from_fn(|row, col| rotation[col][row]);
     UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m))
@@ -48,6 +50,7 @@ pub fn wxyz_of_column_major_rotation(rotation: &[[f64; 3]; 3]) -> [f64; 4] {
 ///
 /// The double cover q ≡ −q is resolved by flipping to w ≥ 0 first, so the result is
 /// the shortest rotation; atan2 keeps it accurate near 0 and continuous up to π.
+#[inline(always)]
 pub fn rotation_vector(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     let (w, v) = if q.w < 0.0 {
         (-q.w, -q.imag())

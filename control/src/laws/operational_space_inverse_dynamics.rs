@@ -35,7 +35,7 @@ pub fn operational_space_inverse_dynamics<const N: usize>(
 /// [`operational_space_inverse_dynamics`] and
 /// [`crate::nullspace_projection::project_dynamically_consistent`] (unit test below).
 #[allow(clippy::too_many_arguments)]
-#[inline]
+#[inline(always)]
 pub fn operational_space_inverse_dynamics_with_posture<const N: usize>(
     selected_jacobian: &SMatrix<f64, 6, N>,
     inertia: &OperationalSpaceInertia<'_, N>,

@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 
 /// Scale `error` down to norm `max_norm` if it is longer; returns true when clipped.
+#[inline(always)]
 pub fn clip_norm(error: &mut Vector3<f64>, max_norm: f64) -> bool {
     let norm = error.norm();
     if norm > max_norm {

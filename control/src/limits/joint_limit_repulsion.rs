@@ -7,6 +7,7 @@
 use robot_model::JointLimit;
 
 /// Add the repulsive joint-limit torque (gain k = `gain`, margin d_m) to `tau`.
+#[inline(always)]
 pub fn joint_limit_repulsion<const N: usize>(
     q: &[f64; N],
     limits: &[JointLimit; N],

@@ -4,6 +4,7 @@
 ///
 /// The limit is a rate [N·m/s], so the allowed change scales with the step `dt` and the
 /// behaviour does not depend on the controller's sampling period.
+#[inline(always)]
 pub fn limit_torque_rate<const N: usize>(
     tau: &mut [f64; N],
     previous: &[f64; N],

@@ -1,6 +1,7 @@
 //! Joint torque saturation, τᵢ ← clamp(τᵢ, −τ_max,i, τ_max,i).
 
 /// Clamp each torque to ±τ_max,i in place; returns true when any component was clipped.
+#[inline(always)]
 pub fn saturate_torque<const N: usize>(tau: &mut [f64; N], tau_max: &[f64; N]) -> bool {
     let mut saturated = false;
     for (value, &limit) in tau.iter_mut().zip(tau_max) {
