@@ -6,9 +6,8 @@ use crate::fmu_state_serialization::{deserialize_state, serialize_state, StateRe
 use crate::logger::{Logger, LOG_EVENTS, LOG_STATUS_WARNING};
 use crate::model::FmuModel;
 use crate::state_machine::{Call, MachineState};
-use crate::variable::{
-    BaseType, Causality, Initial, ScalarVariable, Values, Variability, VariableKind,
-};
+pub use crate::variable::settable_in;
+use crate::variable::{BaseType, ScalarVariable, SetRule, Values, VariableKind};
 use std::path::PathBuf;
 
 /// A value of one base type passed to `set_values`.
@@ -21,6 +20,9 @@ pub trait FmiValue: Copy {
     fn store(self, values: &mut Values, slot: usize);
     /// Why `self` is not acceptable for `variable`, if it is not.
     fn rejection(self, variable: &ScalarVariable) -> Option<&'static str>;
+    /// Whether `self` is acceptable under `rule` (the same answer as
+    /// [`FmiValue::rejection`] on its variable, without the reason).
+    fn accepted(self, rule: &SetRule) -> bool;
 }
 
 impl FmiValue for f64 {
@@ -47,6 +49,11 @@ impl FmiValue for f64 {
         }
         None
     }
+    #[inline]
+    fn accepted(self, rule: &SetRule) -> bool {
+        // NaN fails both comparisons; ±∞ fails `is_finite`.
+        self.is_finite() && self >= rule.min && self <= rule.max
+    }
 }
 
 impl FmiValue for i32 {
@@ -70,6 +77,11 @@ impl FmiValue for i32 {
         }
         None
     }
+    #[inline]
+    fn accepted(self, rule: &SetRule) -> bool {
+        let value = f64::from(self);
+        value >= rule.min && value <= rule.max
+    }
 }
 
 impl FmiValue for bool {
@@ -84,6 +96,10 @@ impl FmiValue for bool {
     }
     fn rejection(self, _variable: &ScalarVariable) -> Option<&'static str> {
         None
+    }
+    #[inline]
+    fn accepted(self, _rule: &SetRule) -> bool {
+        true
     }
 }
 
@@ -109,32 +125,6 @@ pub struct Instance<M: FmuModel> {
     stop_time: Option<f64>,
     outputs_stale: bool,
     resource_dir: Option<PathBuf>,
-}
-
-/// Whether `variable` may be set in `state` (FMI 2.0 CS, fmi2SetXXX footnotes 7–9).
-pub fn settable_in(variable: &ScalarVariable, state: MachineState) -> bool {
-    if variable.variability == Variability::Constant {
-        return false;
-    }
-    let is_input = variable.causality == Causality::Input;
-    match state {
-        MachineState::Instantiated => {
-            is_input
-                || matches!(
-                    variable.effective_initial(),
-                    Some(Initial::Exact | Initial::Approx)
-                )
-        }
-        MachineState::InitializationMode => {
-            is_input || variable.effective_initial() == Some(Initial::Exact)
-        }
-        MachineState::StepComplete => {
-            is_input
-                || (variable.causality == Causality::Parameter
-                    && variable.variability == Variability::Tunable)
-        }
-        _ => false,
-    }
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -319,35 +309,53 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         let table = M::variables();
-        for (i, vr) in vrs.iter().enumerate() {
-            let value = source(i);
-            let Some(v) = table.get(*vr) else {
-                return self.fail(&format!("{function}: unknown value reference {vr}"));
-            };
-            if v.base_type() != T::BASE_TYPE {
-                return self.fail(&format!(
-                    "{function}: value reference {vr} ({}) is not of type {:?}",
-                    v.name,
-                    T::BASE_TYPE
-                ));
-            }
-            if !settable_in(v, self.state) {
-                return self.fail(&format!(
-                    "{function}: {} ({:?}, {:?}) cannot be set in state {:?}",
-                    v.name, v.causality, v.variability, self.state
-                ));
-            }
-            if let Some(reason) = value.rejection(v) {
-                return self.fail(&format!("{function}: value for {} {reason}", v.name));
+        // Every value against its packed rule first; only a refused one is looked at
+        // again, in full, for the error message.
+        let state = self.state.bit();
+        for (i, &vr) in vrs.iter().enumerate() {
+            let accepted = table.set_rule(vr).is_some_and(|rule| {
+                rule.base_type == T::BASE_TYPE
+                    && rule.settable_states & state != 0
+                    && source(i).accepted(rule)
+            });
+            if !accepted {
+                let message = self.set_refusal(function, vr, source(i));
+                return self.fail(&message);
             }
         }
-        for (i, vr) in vrs.iter().enumerate() {
-            if let Some(v) = table.get(*vr) {
-                source(i).store(&mut self.values, v.slot);
+        for (i, &vr) in vrs.iter().enumerate() {
+            if let Some(rule) = table.set_rule(vr) {
+                source(i).store(&mut self.values, rule.slot);
             }
         }
         self.outputs_stale = true;
         Fmi2Status::Ok
+    }
+
+    /// Why `fmi2Set*` refuses `value` for `vr` (the first rule it breaks, in the order
+    /// reference, type, state, value).
+    #[cold]
+    fn set_refusal<T: FmiValue>(&self, function: &str, vr: u32, value: T) -> String {
+        let Some(v) = M::variables().get(vr) else {
+            return format!("{function}: unknown value reference {vr}");
+        };
+        if v.base_type() != T::BASE_TYPE {
+            return format!(
+                "{function}: value reference {vr} ({}) is not of type {:?}",
+                v.name,
+                T::BASE_TYPE
+            );
+        }
+        if !settable_in(v, self.state) {
+            return format!(
+                "{function}: {} ({:?}, {:?}) cannot be set in state {:?}",
+                v.name, v.causality, v.variability, self.state
+            );
+        }
+        match value.rejection(v) {
+            Some(reason) => format!("{function}: value for {} {reason}", v.name),
+            None => format!("{function}: value for {} refused", v.name),
+        }
     }
 
     /// `fmi2DoStep` from `current` over `step` seconds.

@@ -77,6 +77,11 @@ impl MachineState {
         MachineState::Error,
     ];
 
+    /// This state's bit in a set of states (one bit per variant of [`MachineState::ALL`]).
+    pub fn bit(self) -> u8 {
+        1 << (self as u8)
+    }
+
     /// Stable name of the state (written into the serialized FMU state).
     pub fn name(self) -> &'static str {
         match self {

@@ -1,6 +1,8 @@
 //! The variable table: one row per FMI scalar variable. The same table drives
 //! value-reference dispatch in the binary and the modelDescription.xml writer.
 
+use crate::state_machine::MachineState;
+
 /// `causality` of a scalar variable (FMI 2.0 §2.2.7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
@@ -177,10 +179,75 @@ pub struct Attributes {
     pub initial: Option<Initial>,
 }
 
+/// What `fmi2Set{Real,Integer,Boolean}` checks of one variable, packed for the per-value
+/// path (a 40-input exchange checks 40 of them): derived from the [`ScalarVariable`] when
+/// it is added, so both always agree.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SetRule {
+    /// Index of the value in the storage array of its base type.
+    pub slot: usize,
+    /// The base type.
+    pub base_type: BaseType,
+    /// The states it may be set in ([`MachineState::bit`] of each; `settable_in`).
+    pub settable_states: u8,
+    /// Smallest allowed value (−∞ if none; exact for Integer, whose values are i32).
+    pub min: f64,
+    /// Largest allowed value (+∞ if none).
+    pub max: f64,
+}
+
+impl SetRule {
+    fn of(variable: &ScalarVariable) -> SetRule {
+        let (min, max) = match variable.kind {
+            VariableKind::Real { min, max, .. } => (min, max),
+            VariableKind::Integer { min, max, .. } => (min.map(f64::from), max.map(f64::from)),
+            VariableKind::Boolean { .. } => (None, None),
+        };
+        SetRule {
+            slot: variable.slot,
+            base_type: variable.base_type(),
+            settable_states: MachineState::ALL
+                .into_iter()
+                .filter(|&state| settable_in(variable, state))
+                .fold(0, |bits, state| bits | state.bit()),
+            min: min.unwrap_or(f64::NEG_INFINITY),
+            max: max.unwrap_or(f64::INFINITY),
+        }
+    }
+}
+
+/// Whether `variable` may be set in `state` (FMI 2.0 CS, fmi2SetXXX footnotes 7–9).
+pub fn settable_in(variable: &ScalarVariable, state: MachineState) -> bool {
+    if variable.variability == Variability::Constant {
+        return false;
+    }
+    let is_input = variable.causality == Causality::Input;
+    match state {
+        MachineState::Instantiated => {
+            is_input
+                || matches!(
+                    variable.effective_initial(),
+                    Some(Initial::Exact | Initial::Approx)
+                )
+        }
+        MachineState::InitializationMode => {
+            is_input || variable.effective_initial() == Some(Initial::Exact)
+        }
+        MachineState::StepComplete => {
+            is_input
+                || (variable.causality == Causality::Parameter
+                    && variable.variability == Variability::Tunable)
+        }
+        _ => false,
+    }
+}
+
 /// The whole variable table, with the number of storage slots per base type.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct VariableTable {
     variables: Vec<ScalarVariable>,
+    /// `set_rules[vr]` is [`SetRule::of`] `variables[vr]`.
+    set_rules: Vec<SetRule>,
     reals: usize,
     integers: usize,
     booleans: usize,
@@ -200,6 +267,12 @@ impl VariableTable {
     /// The variable with value reference `vr`, if any.
     pub fn get(&self, vr: u32) -> Option<&ScalarVariable> {
         self.variables.get(usize::try_from(vr).ok()?)
+    }
+
+    /// The set rule of value reference `vr`, if any.
+    #[inline]
+    pub fn set_rule(&self, vr: u32) -> Option<&SetRule> {
+        self.set_rules.get(usize::try_from(vr).ok()?)
     }
 
     /// The variable named `name`, if any.
@@ -238,7 +311,7 @@ impl VariableTable {
                 self.booleans - 1
             }
         };
-        self.variables.push(ScalarVariable {
+        let variable = ScalarVariable {
             name,
             description: attributes.description.clone(),
             causality,
@@ -248,7 +321,9 @@ impl VariableTable {
             slot,
             output_dependencies: Vec::new(),
             initial_dependencies: Vec::new(),
-        });
+        };
+        self.set_rules.push(SetRule::of(&variable));
+        self.variables.push(variable);
         slot
     }
 
