@@ -476,3 +476,113 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state_machine::MachineState;
+    use crate::variable::{Attributes, Causality, Initial, Variability, VariableTable};
+
+    /// The packed rule answers what the full variable answers, for every combination of
+    /// causality, variability and initial, every state, and values inside, at and beyond
+    /// the bounds.
+    #[test]
+    fn set_rules_agree_with_the_variables_they_are_derived_from() {
+        let causalities = [
+            Causality::Parameter,
+            Causality::CalculatedParameter,
+            Causality::Input,
+            Causality::Output,
+            Causality::Local,
+        ];
+        let variabilities = [
+            Variability::Constant,
+            Variability::Fixed,
+            Variability::Tunable,
+            Variability::Discrete,
+            Variability::Continuous,
+        ];
+        let initials = [
+            None,
+            Some(Initial::Exact),
+            Some(Initial::Approx),
+            Some(Initial::Calculated),
+        ];
+        let mut table = VariableTable::new();
+        for causality in causalities {
+            for variability in variabilities {
+                for initial in initials {
+                    for (min, max) in [(None, None), (Some(-1.5), Some(2.0)), (Some(0.0), None)] {
+                        let attributes = Attributes {
+                            min,
+                            max,
+                            initial,
+                            ..Attributes::default()
+                        };
+                        table.add_real("x", causality, variability, 0.0, &attributes);
+                        let bounds = min.zip(max).map(|(a, b)| (a as i32, b as i32));
+                        table.add_integer("n", causality, variability, 0, bounds, &attributes);
+                        table.add_boolean("b", causality, variability, false, &attributes);
+                    }
+                }
+            }
+        }
+        let reals = [
+            0.0,
+            -1.5,
+            2.0,
+            -1.5000001,
+            2.0000001,
+            1e300,
+            -1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let integers = [0, -1, 2, -2, 3, i32::MIN, i32::MAX];
+        let mut checked = 0;
+        for (index, variable) in table.variables().iter().enumerate() {
+            let vr = u32::try_from(index).expect("small table");
+            let Some(rule) = table.set_rule(vr) else {
+                panic!("no rule for {vr}");
+            };
+            assert_eq!(rule.slot, variable.slot);
+            assert_eq!(rule.base_type, variable.base_type());
+            for state in MachineState::ALL {
+                assert_eq!(
+                    rule.settable_states & state.bit() != 0,
+                    settable_in(variable, state),
+                    "{} ({:?}, {:?}, {:?}) in {state:?}",
+                    variable.name,
+                    variable.causality,
+                    variable.variability,
+                    variable.initial
+                );
+            }
+            match variable.base_type() {
+                BaseType::Real => {
+                    for value in reals {
+                        assert_eq!(value.accepted(rule), value.rejection(variable).is_none());
+                        checked += 1;
+                    }
+                }
+                BaseType::Integer => {
+                    for value in integers {
+                        assert_eq!(value.accepted(rule), value.rejection(variable).is_none());
+                        checked += 1;
+                    }
+                }
+                BaseType::Boolean => {
+                    for value in [false, true] {
+                        assert_eq!(value.accepted(rule), value.rejection(variable).is_none());
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(table
+            .set_rule(u32::try_from(table.variables().len()).expect("small"))
+            .is_none());
+        assert!(checked > 2000, "{checked} values checked");
+    }
+}
