@@ -553,15 +553,18 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
         // and tr(Y_kᵀY_k) = tr(J_k M⁻¹ J_kᵀ): the level's scale before projection,
         // against which a projected direction counts as lost.
         let mut force = SVector::<f64, M>::zeros();
-        let mut own_scale = 0.0;
+        // One partial sum per row: a single chain of N·M dependent additions would wait
+        // on each other.
+        let mut own_scale_rows = [0.0; M];
         for j in support.0..support.1 {
             let w = whitened_torque[j];
             for c in 0..M {
                 let y = projected[j][c];
                 force[c] -= y * w;
-                own_scale += y * y;
+                own_scale_rows[c] += y * y;
             }
         }
+        let own_scale: f64 = own_scale_rows.iter().sum();
         for c in 0..m {
             if is_active[c] {
                 force[c] += rhs[first + c];
@@ -626,15 +629,36 @@ impl<const N: usize> PrioritizedOperationalSpace<N> {
             } else {
                 COLD_ITERATIONS
             };
+            // Scaling does not change the direction, so normalise once after all
+            // iterations (Λ⁻ᵏx grows at most like σ_min^{-2k}); only if that over- or
+            // underflows, repeat with a normalisation after every iteration.
+            let start = direction;
             for _ in 0..iterations {
                 direction = factor.solve(&direction);
-                let norm = direction.norm();
-                if !(norm.is_finite() && norm > 0.0) {
-                    direction =
-                        SVector::from_fn(|r, _| if r < m { 1.0 / (m as f64).sqrt() } else { 0.0 });
-                    break;
-                }
+            }
+            let norm = direction.norm();
+            if norm.is_finite() && norm > f64::MIN_POSITIVE {
                 direction /= norm;
+            } else {
+                direction = start;
+                for _ in 0..iterations {
+                    direction = factor.solve(&direction);
+                    let norm = direction.norm();
+                    if !(norm.is_finite() && norm > 0.0) {
+                        direction =
+                            SVector::from_fn(
+                                |r, _| {
+                                    if r < m {
+                                        1.0 / (m as f64).sqrt()
+                                    } else {
+                                        0.0
+                                    }
+                                },
+                            );
+                        break;
+                    }
+                    direction /= norm;
+                }
             }
             self.sigma_warm[level] = true;
             self.sigma_direction[first..first + m].copy_from_slice(&direction.as_slice()[..m]);
