@@ -88,9 +88,18 @@ struct ParameterValues {
 }
 
 impl ParameterValues {
-    /// Whether `values` holds exactly these parameter values.
+    /// Whether `values` holds exactly these parameter values (the same bits: one
+    /// branch-free pass over the Reals instead of a comparison and a branch per value).
     fn matches(&self, values: &Values) -> bool {
-        values.real.get(parameter_real_slots()) == Some(&self.real[..])
+        let Some(real) = values.real.get(parameter_real_slots()) else {
+            return false;
+        };
+        real.len() == self.real.len()
+            && real
+                .iter()
+                .zip(&self.real)
+                .fold(0, |differ, (a, b)| differ | (a.to_bits() ^ b.to_bits()))
+                == 0
             && values.integer == self.integer
             && values.boolean == self.boolean
     }
