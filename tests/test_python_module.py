@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import threading
 import time
+import weakref
 import zlib
 
 import numpy as np
@@ -125,6 +126,46 @@ def test_terms_are_separate_arrays(robot):
     ours = robot.module.terms(q, dq)
     for key, array in ours.items():
         assert array.flags.c_contiguous and array.flags.owndata and array.flags.writeable, key
+
+
+def test_single_results_are_refilled_only_once_nothing_holds_them(robot):
+    """Single calls keep the arrays of their last two results and refill one only when
+    nothing else references it: a held result (or one kept alive by a view) keeps its
+    values, a dropped one is reused, and one whose shape, dtype or flags were changed
+    before it was dropped is replaced, never refilled."""
+    module = robot.module
+    (q1, dq1), (q2, dq2) = robot.states[0], robot.states[1]
+    expected = {key: value.copy() for key, value in module.terms(q1, dq1).items()}
+    held = module.terms(q1, dq1)
+    view = module.terms(q1, dq1)["M"][1:, :]  # the dict is dropped, M lives on as a base
+    for _ in range(2 * len(expected)):
+        other = module.terms(q2, dq2)
+    for key in expected:
+        np.testing.assert_array_equal(held[key], expected[key], err_msg=key)
+        assert held[key] is not other[key], key
+    np.testing.assert_array_equal(view, expected["M"][1:, :])
+    # A dropped result's arrays are kept (alive in the pool) and handed out again.
+    del held, view, other
+    dropped = module.terms(q2, dq2)
+    kept = {key: weakref.ref(value) for key, value in dropped.items()}
+    del dropped
+    again = module.terms(q1, dq1)
+    assert all(again[key] is kept[key]() for key in again), "a dropped result was not reused"
+    for key in expected:
+        np.testing.assert_array_equal(again[key], expected[key], err_msg=key)
+    # Changed before being dropped: never refilled, the next results are as documented.
+    changed = module.terms(q2, dq2)
+    changed["M"].shape = (module.DOF * module.DOF,)
+    changed["c"].flags.writeable = False
+    changed["g"].dtype = np.int64
+    changed_refs = [weakref.ref(changed[key]) for key in ("M", "c", "g")]
+    del changed, again
+    for _ in range(3):
+        result = module.terms(q1, dq1)
+        assert all(result[key] is not ref() for key, ref in zip(("M", "c", "g"), changed_refs))
+        for key, value in result.items():
+            assert value.dtype == np.float64 and value.flags.c_contiguous and value.flags.writeable, key
+            np.testing.assert_array_equal(value, expected[key], err_msg=key)
 
 
 def test_single_term_functions_agree_with_pinocchio(robot):

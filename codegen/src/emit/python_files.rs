@@ -735,6 +735,90 @@ unsafe fn data_of<'a, D: numpy::ndarray::Dimension>(
         .map_err(|e| PyRuntimeError::new_err(format!("new array not contiguous: {e}")))
 }
 
+/// The arrays that earlier single calls returned for one output, kept so that a call can
+/// refill one that nothing else references any more instead of creating a new array:
+/// creating and freeing NumPy arrays was most of a single call's time (docs/python.md).
+/// A Python list of [`POOL_DEPTH`] slots (None or an array made by [`array_of`]).
+type ArrayPool = pyo3::sync::PyOnceLock<Py<pyo3::types::PyList>>;
+
+/// Arrays kept per output: two, so that `r = terms(q, dq)` in a loop finds the result
+/// before the previous one free (that one is still bound to `r` during the call).
+const POOL_DEPTH: usize = 2;
+
+/// An array of `shape` filled from `source` as [`array_of`] does: one of `pool`'s arrays
+/// if nothing but the pool references it and it is still what this module made (shape,
+/// float64, C-contiguous, writeable, owning its data), else a new one, kept in the pool.
+fn pooled_array_of<'py, D: numpy::ndarray::Dimension>(
+    py: Python<'py>,
+    pool: &ArrayPool,
+    shape: D,
+    source: &[f64],
+    layout: (usize, usize, usize),
+) -> PyResult<Bound<'py, PyArray<f64, D>>> {
+    let list = pool
+        .get_or_try_init(py, || {
+            pyo3::types::PyList::new(py, (0..POOL_DEPTH).map(|_| py.None())).map(Bound::unbind)
+        })?
+        .bind(py);
+    let mut empty = None;
+    for slot in 0..POOL_DEPTH {
+        let entry = list.get_item(slot)?;
+        if entry.is_none() {
+            empty.get_or_insert(slot);
+            continue;
+        }
+        // Two references: the pool's and `entry`. Any other (a result dict, a variable,
+        // a view's base) means Python still holds the array.
+        // SAFETY: `entry` is a live object (the GIL is held).
+        if unsafe { pyo3::ffi::Py_REFCNT(entry.as_ptr()) } != 2 {
+            continue;
+        }
+        // SAFETY: only this function puts objects into the pool, each an array made by
+        // `array_of` (an ndarray's Python type cannot be reassigned); what Python could
+        // have changed since (shape, dtype, strides, flags) is checked before its data is
+        // touched.
+        let array = unsafe { entry.cast_unchecked::<PyArray<f64, D>>() };
+        if still_as_made(array, shape.slice()) {
+            // SAFETY: nothing but the pool references the array, the GIL is held, and it
+            // is C-contiguous float64 of `shape` (checked just above).
+            store(source, layout.0, layout.1, layout.2, unsafe { data_of(array) }?);
+            return Ok(array.clone());
+        }
+        empty.get_or_insert(slot);
+    }
+    let array = array_of(py, shape, source, layout)?;
+    if let Some(slot) = empty {
+        list.set_item(slot, &array)?;
+    }
+    Ok(array)
+}
+
+/// Whether `array` still has `shape`, float64 elements, C-contiguous writeable aligned
+/// data of its own and no base: what [`array_of`] made.
+fn still_as_made<D: numpy::ndarray::Dimension>(array: &Bound<'_, PyArray<f64, D>>, shape: &[usize]) -> bool {
+    const FLAGS: std::ffi::c_int = numpy::npyffi::NPY_ARRAY_C_CONTIGUOUS
+        | numpy::npyffi::NPY_ARRAY_WRITEABLE
+        | numpy::npyffi::NPY_ARRAY_ALIGNED
+        | numpy::npyffi::NPY_ARRAY_OWNDATA;
+    // SAFETY: `array` is a live ndarray (its type was checked when it was made); its
+    // header fields are read, not its data.
+    let raw = unsafe { &*array.as_array_ptr() };
+    raw.fields.flags & FLAGS == FLAGS
+        && raw.fields.base.is_null()
+        && std::ptr::eq(raw.fields.descr, float64_descr(array.py()))
+        && array.shape() == shape
+}
+
+/// NumPy's float64 descriptor, which every array of [`array_of`] points to (while its
+/// `dtype` is not reassigned).
+fn float64_descr(py: Python<'_>) -> *mut numpy::npyffi::PyArray_Descr {
+    static DESCR: pyo3::sync::PyOnceLock<Py<numpy::PyArrayDescr>> = pyo3::sync::PyOnceLock::new();
+    DESCR
+        .get_or_init(py, || numpy::dtype::<f64>(py).unbind())
+        .as_ptr()
+        .cast()
+}
+
 /// A new C-ordered float64 array of `shape`, filled from `source` (`blocks` column-major
 /// `rows` × `cols` matrices).
 fn array_of<'py, D: numpy::ndarray::Dimension>(
@@ -993,14 +1077,20 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
             let _ = write!(reads, "\n    let {variable} = [0.0; DOF];");
         }
     }
-    // Single state.
+    // Single state: each output from its own pool of arrays.
+    let mut pools = String::new();
     let arrays: Vec<String> = binding
         .outputs
         .iter()
-        .map(|o| {
+        .enumerate()
+        .map(|(k, o)| {
             let (blocks, rows, cols) = blocks_rows_cols(o.shape);
+            let _ = write!(
+                pools,
+                "static POOL_{k}: ArrayPool = ArrayPool::new();\n    "
+            );
             format!(
-                "array_of(py, numpy::ndarray::Dim({}), {}, ({blocks}, {rows}, {cols}))?",
+                "pooled_array_of(py, &POOL_{k}, numpy::ndarray::Dim({}), {}, ({blocks}, {rows}, {cols}))?",
                 shape_rust(o.shape),
                 o.source
             )
@@ -1010,7 +1100,7 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
         text,
         "{doc}#[pyfunction]\n\
          fn {name}<'py>(py: Python<'py>, {params}) -> PyResult<Bound<'py, PyAny>> {{\n    \
-             {reads}\n    \
+             {pools}{reads}\n    \
              let value = {name}_kernel(&q, &dq, &x);\n    \
              {ret}\n\
          }}\n",
