@@ -8,8 +8,9 @@ For each robot, on the same random states (q within the joint limits, q̇ ∈ [�
   + `computeFrameJacobian` + `forwardKinematics(q, v, 0)` + `getFrameClassicalAcceleration`;
 - a batch of `--batch` states: `terms_batch(Q, DQ)` (fresh output arrays) and
   `terms_batch(Q, DQ, out=previous)` (filled in place) against a Python loop of those calls.
-Times are the minimum over repeats of this thread's CPU time (robust on a loaded
-machine) and every ratio comes from the same run. Prints a Markdown table (docs/benchmarks.md) and whether the issue-13
+Times are the minimum over rounds of this thread's CPU time (robust on a loaded
+machine). The rounds alternate between ours and Pinocchio's, so a slow spell of the shared
+machine falls on both; each ratio is the median of the rounds' ratios. Prints a Markdown table (docs/benchmarks.md) and whether the issue-13
 targets hold (one call ≥ 5×, batch ≥ 100×); exit status 1 if one does not.
 """
 
@@ -43,6 +44,21 @@ def best_time(function, number: int, repeat: int) -> float:
     return min(timeit.repeat(function, number=number, repeat=repeat, timer=time.thread_time)) / number
 
 
+def alternating(functions, number: int, rounds: int) -> list[list[float]]:
+    """Time per call of each of `functions` (each called `number` times per round), the
+    functions taking turns in every round: one list of per-round times per function."""
+    times = [[] for _ in functions]
+    for _ in range(rounds):
+        for k, function in enumerate(functions):
+            times[k].append(timeit.timeit(function, number=number, timer=time.thread_time) / number)
+    return times
+
+
+def median_ratio(slower: list[float], faster: list[float]) -> float:
+    """The median over rounds of slower / faster (both timed in each round)."""
+    return float(np.median([s / f for s, f in zip(slower, faster)]))
+
+
 def bench_robot(case, batch: int) -> dict[str, float]:
     urdf = case.urdf()
     module = build_module(urdf, case.name, case.base, case.tip)
@@ -64,8 +80,8 @@ def bench_robot(case, batch: int) -> dict[str, float]:
 
     q0, dq0 = states[0]
     qp0, v0 = pin_states[0]
-    single_ours = best_time(lambda: module.terms(q0, dq0), number=20_000, repeat=7)
-    single_pin = best_time(lambda: pinocchio_call(qp0, v0), number=20_000, repeat=7)
+    single_ours, single_pin = alternating(
+        [lambda: module.terms(q0, dq0), lambda: pinocchio_call(qp0, v0)], number=5_000, rounds=21)
 
     def pinocchio_loop():
         for q_pin, v in pin_states:
@@ -75,14 +91,17 @@ def bench_robot(case, batch: int) -> dict[str, float]:
         for q, dq in states:
             module.terms(q, dq)
 
-    batch_ours = best_time(lambda: module.terms_batch(Q, DQ), number=5, repeat=5)
     out = module.terms_batch(Q, DQ)
-    batch_out = best_time(lambda: module.terms_batch(Q, DQ, out=out), number=5, repeat=5)
-    batch_pin = best_time(pinocchio_loop, number=1, repeat=3)
+    batch_ours, batch_out, batch_pin = alternating(
+        [lambda: module.terms_batch(Q, DQ), lambda: module.terms_batch(Q, DQ, out=out), pinocchio_loop],
+        number=1, rounds=5)
     loop_ours = best_time(ours_loop, number=1, repeat=3)
     return {
-        "dof": module.DOF, "single_ours": single_ours, "single_pin": single_pin,
-        "batch_ours": batch_ours, "batch_out": batch_out, "batch_pin": batch_pin, "loop_ours": loop_ours,
+        "dof": module.DOF, "single_ours": min(single_ours), "single_pin": min(single_pin),
+        "single_ratio": median_ratio(single_pin, single_ours),
+        "batch_ours": min(batch_ours), "batch_out": min(batch_out), "batch_pin": min(batch_pin),
+        "batch_ratio": median_ratio(batch_pin, batch_ours), "out_ratio": median_ratio(batch_pin, batch_out),
+        "loop_ours": loop_ours,
     }
 
 
@@ -94,15 +113,13 @@ def main() -> int:
     cases = {case.name: case for case in CHAINS}
     print(f"load average {os.getloadavg()[0]:.2f}; pinocchio {pin.__version__}; numpy {np.__version__}; "
           f"batch {args.batch} states")
-    print("| robot | N | `terms` one call | Pinocchio one call | ratio | `terms_batch` | with `out=` |"
-          " Pinocchio loop | ratio | ratio with `out=` | `terms` loop |")
+    print("| robot | N | `terms` one call | Pinocchio one call | ratio (median of rounds) | `terms_batch` |"
+          " with `out=` | Pinocchio loop | ratio | ratio with `out=` | `terms` loop |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     ok = True
     for name in args.robots:
         r = bench_robot(cases[name], args.batch)
-        single_ratio = r["single_pin"] / r["single_ours"]
-        batch_ratio = r["batch_pin"] / r["batch_ours"]
-        out_ratio = r["batch_pin"] / r["batch_out"]
+        single_ratio, batch_ratio, out_ratio = r["single_ratio"], r["batch_ratio"], r["out_ratio"]
         ok &= single_ratio >= SINGLE_TARGET and batch_ratio >= BATCH_TARGET
         print(f"| {name} | {r['dof']} | {r['single_ours'] * 1e6:.2f} µs | {r['single_pin'] * 1e6:.2f} µs | "
               f"{single_ratio:.1f}× | {r['batch_ours'] * 1e3:.2f} ms | {r['batch_out'] * 1e3:.2f} ms | "
