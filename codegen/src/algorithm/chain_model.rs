@@ -1,7 +1,8 @@
 //! The tree's constant data as scalars, and the joint transforms at a configuration.
 
+use super::base_parameters::base_parameters;
 use super::joint_transform::joint_transform;
-use super::spatial::{SpatialInertia, SymMat3, Transform, Vec3};
+use super::spatial::{SpatialInertia, Transform, Vec3};
 use super::{check_length, AlgorithmError};
 use crate::Scalar;
 use urdf_model::{reduce_body_frames, Chain, ChainJointKind};
@@ -21,15 +22,9 @@ pub struct JointModel<S> {
     pub axis: Vec3<S>,
     /// The same axis as numbers, to choose the cheapest rotation formula.
     pub axis_value: [f64; 3],
-    /// Spatial inertia of the body moved by the joint, about the joint frame origin.
+    /// Regrouped spatial inertia of the body moved by the joint, about the joint frame
+    /// origin ([`base_parameters`]: the same joint torques as the URDF's bodies).
     pub inertia: SpatialInertia<S>,
-    /// Centre of mass of the body in the joint frame.
-    pub centre_of_mass: Vec3<S>,
-    /// Rotational inertia of the body about its centre of mass, joint-frame axes.
-    pub inertia_about_com: SymMat3<S>,
-    /// Whether Newton–Euler at the centre of mass is the cheaper per-body formulation:
-    /// I_c has fewer structural nonzeros than the inertia about the origin.
-    pub prefer_centre_of_mass_form: bool,
     /// Whether the fixed rotation is a signed permutation (entries 0, ±1 only).
     pub fixed_rotation_is_permutation: bool,
     /// The joint's angle offset θ from the body-frame reduction: the joint turns by
@@ -59,26 +54,25 @@ impl<S: Scalar> ChainModel<S> {
     /// Converts the chain's f64 data to scalar constants, after the body-frame reduction
     /// ([`reduce_body_frames`]: body frames turned about and slid along their joint axes
     /// and joint angle offsets, which give the constant transforms exact zeros; same
-    /// kinematics and dynamics).
+    /// kinematics and dynamics) and the regrouping of the inertias ([`base_parameters`]:
+    /// same joint torques).
     pub fn new(chain: &Chain) -> Self {
         let reduced = reduce_body_frames(chain);
         let chain = &reduced.chain;
+        let inertias = base_parameters(chain);
         let joints = chain
             .joints
             .iter()
             .zip(&reduced.angle_offsets)
-            .map(|(j, angle_offset)| JointModel {
+            .zip(&inertias)
+            .map(|((j, angle_offset), inertia)| JointModel {
                 body_name: j.child_link.clone(),
                 parent: j.parent,
                 kind: j.kind,
                 parent_to_joint: Transform::constant(&j.parent_to_joint),
                 axis: Vec3::constant(j.axis),
                 axis_value: j.axis,
-                inertia: SpatialInertia::constant(&j.body),
-                centre_of_mass: Vec3::constant(j.body.com),
-                inertia_about_com: SymMat3::from_upper(|r, c| S::constant(j.body.inertia[r][c])),
-                prefer_centre_of_mass_form: nonzeros(&j.body.inertia)
-                    < nonzeros(&inertia_about_origin(&j.body)),
+                inertia: SpatialInertia::from_values(inertia),
                 fixed_rotation_is_permutation: j
                     .parent_to_joint
                     .rotation
@@ -132,23 +126,6 @@ impl<S: Scalar> ChainModel<S> {
     pub fn dof(&self) -> usize {
         self.joints.len()
     }
-}
-
-/// Structural nonzeros of a 3×3 matrix.
-fn nonzeros(m: &[[f64; 3]; 3]) -> usize {
-    m.iter().flatten().filter(|&&x| x != 0.0).count()
-}
-
-/// Ī = I_c + m((cᵀc)1 − c cᵀ) (parallel-axis theorem), as numbers.
-fn inertia_about_origin(body: &urdf_model::RigidInertia) -> [[f64; 3]; 3] {
-    let c = body.com;
-    let cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            let delta = if i == j { cc } else { 0.0 };
-            body.inertia[i][j] + body.mass * (delta - c[i] * c[j])
-        })
-    })
 }
 
 /// A chain at a configuration q: the parent-from-child transform of every body.

@@ -6,6 +6,7 @@
 //! [`Configuration::new`] (the joint transforms at q); every algorithm takes these.
 
 pub mod aba;
+pub mod base_parameters;
 pub mod body_accelerations;
 pub mod chain_model;
 pub mod crba;

@@ -23,8 +23,7 @@ pub fn inverse_dynamics<S: Scalar>(
 
 /// Forward pass [`body_accelerations`] from a base accelerating at −g; per body
 /// f_i = m a_i + ω̇_i × h + ω_i × (ω_i × h), n_i = Ī ω̇_i + ω_i × Ī ω_i + h × a_i about the
-/// origin, or, when I_c is sparser than Ī, at the centre of mass c:
-/// f_i = m (a_i + ω̇_i × c + ω_i × (ω_i × c)), n_i = I_c ω̇_i + ω_i × I_c ω_i + c × f_i;
+/// origin (with the regrouped inertias of [`super::base_parameters`], m = 0 for every body);
 /// backward to the parent λ(i): f_λ(i) += R f_i, n_λ(i) += R n_i + r × R f_i, τ_i = aᵀn_i or aᵀf_i.
 /// Lengths of `dq`, `ddq` must equal the configuration's (checked by the callers).
 pub(crate) fn newton_euler<S: Scalar>(
@@ -44,17 +43,6 @@ pub(crate) fn newton_euler<S: Scalar>(
                 omega_dot,
                 acceleration,
             } = *motion;
-            if joint.prefer_centre_of_mass_form {
-                let c = joint.centre_of_mass;
-                let inertia = &joint.inertia_about_com;
-                let com_acceleration =
-                    acceleration + omega_dot.cross(c) + omega.cross(omega.cross(c));
-                let force = com_acceleration.scale(joint.inertia.mass);
-                let moment = inertia.mul_vec(omega_dot)
-                    + omega.cross(inertia.mul_vec(omega))
-                    + c.cross(force);
-                return Force { moment, force };
-            }
             let inertia = &joint.inertia;
             let h = inertia.first_moment;
             let force =

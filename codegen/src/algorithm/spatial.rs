@@ -376,6 +376,15 @@ impl<S: Scalar> SpatialInertia<S> {
         }
     }
 
+    /// Constants of numeric values (m, h, Ī).
+    pub fn from_values(values: &SpatialInertia<f64>) -> Self {
+        SpatialInertia {
+            mass: S::constant(values.mass),
+            first_moment: Vec3(values.first_moment.0.map(S::constant)),
+            rotational: SymMat3(values.rotational.0.map(S::constant)),
+        }
+    }
+
     /// Spatial momentum I v = [Ī ω + h × v; m v − h × ω] (Featherstone eq. 2.63).
     pub fn mul_motion(&self, v: Motion<S>) -> Force<S> {
         Force {
