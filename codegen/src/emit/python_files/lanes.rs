@@ -157,7 +157,24 @@ fn rewrite_statement(text: &str) -> Option<String> {
     if place.contains('=') || place.contains(' ') {
         return None;
     }
-    Some(format!("out.{place} = Lanes::from({value});"))
+    if mentions_a_variable(value) {
+        Some(format!("out.{place} = {value};"))
+    } else {
+        Some(format!("out.{place} = V::from({value});"))
+    }
+}
+
+/// Whether `value` reads a variable (`x<digits>`, `q[…]`, `dq[…]`): then it has the lane
+/// type already; otherwise it is an `f64` constant to broadcast.
+fn mentions_a_variable(value: &str) -> bool {
+    let bytes = value.as_bytes();
+    (0..bytes.len()).any(|i| {
+        let starts_word = i == 0 || !(bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'_');
+        starts_word
+            && (value[i..].starts_with("q[")
+                || value[i..].starts_with("dq[")
+                || (bytes[i] == b'x' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit)))
+    })
 }
 
 /// The body of the function starting with line `header` in `code`, rewritten over
@@ -263,6 +280,34 @@ fn floor_non_negative(v: f64) -> f64 {
     }
 }
 
+/// What the body of `terms` needs of its number type: `+ − × ÷` and negation among lane
+/// values and with `f64` constants, broadcasting, and sin/cos. Implemented by [`Lanes`]
+/// (any number of lanes, element by element) and, on x86-64, by [`avx4::Avx4`] (four
+/// lanes in one AVX register). Both perform the same IEEE operations lane by lane.
+pub trait Lane:
+    Copy
+    + From<f64>
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::Neg<Output = Self>
+    + std::ops::Add<f64, Output = Self>
+    + std::ops::Sub<f64, Output = Self>
+    + std::ops::Mul<f64, Output = Self>
+    + std::ops::Div<f64, Output = Self>
+{
+    /// `(sin, cos)` of every lane (the lane polynomial of [`Lanes::sin_cos`]).
+    fn sin_cos(self) -> (Self, Self);
+}
+
+impl<const L: usize> Lane for Lanes<L> {
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        Lanes::sin_cos(self)
+    }
+}
+
 impl<const L: usize> Lanes<L> {
     /// `(sin, cos)` of every lane: Cody–Waite reduction to an octant and the Cephes
     /// polynomials for |x| ≤ 1e5 (else `f64::sin_cos`); the terms built on it are checked
@@ -357,16 +402,35 @@ impl<const L: usize> std::ops::Neg for Lanes<L> {
     }
 }
 
-/// `robot_model::Terms` with a `Lanes` per element (the same field names, so the
+/// `robot_model::Terms` with a lane value `V` per element (the same field names, so the
 /// bindings read both the same way).
-pub struct LaneTerms<const L: usize> {
-    pub position: [Lanes<L>; 3],
-    pub rotation: [[Lanes<L>; 3]; 3],
-    pub jacobian: [[Lanes<L>; 6]; DOF],
-    pub jacobian_dot_qdot: [Lanes<L>; 6],
-    pub mass_matrix: [[Lanes<L>; DOF]; DOF],
-    pub coriolis: [Lanes<L>; DOF],
-    pub gravity: [Lanes<L>; DOF],
+pub struct TermsOf<V> {
+    pub position: [V; 3],
+    pub rotation: [[V; 3]; 3],
+    pub jacobian: [[V; 6]; DOF],
+    pub jacobian_dot_qdot: [V; 6],
+    pub mass_matrix: [[V; DOF]; DOF],
+    pub coriolis: [V; DOF],
+    pub gravity: [V; DOF],
+}
+
+/// The terms of L states, one per lane, as arrays of numbers.
+pub type LaneTerms<const L: usize> = TermsOf<Lanes<L>>;
+
+impl<V: Copy> TermsOf<V> {
+    /// Every element `value`.
+    #[inline(always)]
+    fn filled(value: V) -> Self {
+        TermsOf {
+            position: [value; 3],
+            rotation: [[value; 3]; 3],
+            jacobian: [[value; 6]; DOF],
+            jacobian_dot_qdot: [value; 6],
+            mass_matrix: [[value; DOF]; DOF],
+            coriolis: [value; DOF],
+            gravity: [value; DOF],
+        }
+    }
 }
 
 /// Copies lane `k` of a column-major `rows` × `cols` matrix (`cols` = 1: a vector) to
@@ -393,21 +457,14 @@ pub fn store_lane<const L: usize>(
 fn terms_lanes<const L: usize>(q: &[[f64; DOF]; L], dq: &[[f64; DOF]; L]) -> LaneTerms<L> {
     let q: [Lanes<L>; DOF] = std::array::from_fn(|i| Lanes(std::array::from_fn(|k| q[k][i])));
     let dq: [Lanes<L>; DOF] = std::array::from_fn(|i| Lanes(std::array::from_fn(|k| dq[k][i])));
-    let zero = Lanes::from(0.0);
-    let mut lanes = LaneTerms {
-        position: [zero; 3],
-        rotation: [[zero; 3]; 3],
-        jacobian: [[zero; 6]; DOF],
-        jacobian_dot_qdot: [zero; 6],
-        mass_matrix: [[zero; DOF]; DOF],
-        coriolis: [zero; DOF],
-        gravity: [zero; DOF],
-    };
+    let mut lanes = LaneTerms::filled(Lanes::from(0.0));
     terms_body(&q, &dq, &mut lanes);
     lanes
 }
 
-/// [`terms_lanes`] of LANES states compiled with AVX2, so that four lanes are one register.
+/// [`terms_lanes`] of LANES states in AVX registers: the body over [`avx4::Avx4`], one
+/// instruction per operation for all four lanes (left to the compiler, the element-wise
+/// [`Lanes`] operators were vectorised for part of the body only).
 ///
 /// # Safety
 /// The CPU must support AVX2.
@@ -417,7 +474,235 @@ unsafe fn terms_lanes_avx2(
     q: &[[f64; DOF]; LANES],
     dq: &[[f64; DOF]; LANES],
 ) -> LaneTerms<LANES> {
-    terms_lanes(q, dq)
+    use avx4::Avx4;
+    // SAFETY (each `Avx4::new` and `Avx4::splat`): this function runs only on CPUs with
+    // AVX2 (its own contract), and every `Avx4` built here stays in this function.
+    let q: [Avx4; DOF] = std::array::from_fn(|i| unsafe { Avx4::new(std::array::from_fn(|k| q[k][i])) });
+    let dq: [Avx4; DOF] =
+        std::array::from_fn(|i| unsafe { Avx4::new(std::array::from_fn(|k| dq[k][i])) });
+    let mut registers = TermsOf::filled(unsafe { Avx4::splat(0.0) });
+    terms_body(&q, &dq, &mut registers);
+    let mut lanes = LaneTerms::filled(Lanes([0.0; LANES]));
+    fn copy(source: &[Avx4], target: &mut [Lanes<LANES>]) {
+        for (target, source) in target.iter_mut().zip(source) {
+            target.0 = source.to_array();
+        }
+    }
+    copy(&registers.position, &mut lanes.position);
+    copy(registers.rotation.as_flattened(), lanes.rotation.as_flattened_mut());
+    copy(registers.jacobian.as_flattened(), lanes.jacobian.as_flattened_mut());
+    copy(&registers.jacobian_dot_qdot, &mut lanes.jacobian_dot_qdot);
+    copy(registers.mass_matrix.as_flattened(), lanes.mass_matrix.as_flattened_mut());
+    copy(&registers.coriolis, &mut lanes.coriolis);
+    copy(&registers.gravity, &mut lanes.gravity);
+    lanes
+}
+
+/// Four lanes in one AVX register, for [`terms_lanes_avx2`].
+#[cfg(target_arch = "x86_64")]
+mod avx4 {
+    use super::{Lane, COS_POLY, FOUR_OVER_PI, PI_4_A, PI_4_B, PI_4_C, SIN_COS_LIMIT, SIN_POLY};
+    use core::arch::x86_64::*;
+
+    /// Four `f64` lanes in a `ymm` register; every operator is the AVX instruction of the
+    /// scalar IEEE operation (no FMA), so each lane rounds as [`super::Lanes`] does.
+    ///
+    /// Invariant: an `Avx4` exists only while the CPU supports AVX2. Only the `unsafe`
+    /// constructors below make one (called from `terms_lanes_avx2`, which runs after the
+    /// run-time check); the operators derive new values from existing ones.
+    #[derive(Clone, Copy)]
+    pub struct Avx4(__m256d);
+
+    impl Avx4 {
+        /// The four lanes of `values`.
+        ///
+        /// # Safety
+        /// The CPU must support AVX2.
+        #[inline(always)]
+        pub unsafe fn new(values: [f64; 4]) -> Self {
+            // SAFETY: AVX is available (the caller's contract); `values` is 4 readable f64.
+            Avx4(unsafe { _mm256_loadu_pd(values.as_ptr()) })
+        }
+
+        /// `value` in every lane.
+        ///
+        /// # Safety
+        /// The CPU must support AVX2.
+        #[inline(always)]
+        pub unsafe fn splat(value: f64) -> Self {
+            // SAFETY: AVX is available (the caller's contract).
+            Avx4(unsafe { _mm256_set1_pd(value) })
+        }
+
+        /// The four lanes as numbers.
+        #[inline(always)]
+        pub fn to_array(self) -> [f64; 4] {
+            let mut values = [0.0; 4];
+            // SAFETY: an `Avx4` exists, so AVX is available (the type's invariant);
+            // `values` has room for 4 f64.
+            unsafe { _mm256_storeu_pd(values.as_mut_ptr(), self.0) };
+            values
+        }
+
+        /// A register of `value` beside this one (AVX is available: `self` exists).
+        #[inline(always)]
+        fn broadcast(self, value: f64) -> __m256d {
+            // SAFETY: an `Avx4` exists, so AVX is available (the type's invariant).
+            unsafe { _mm256_set1_pd(value) }
+        }
+    }
+
+    impl From<f64> for Avx4 {
+        /// `value` in every lane. Only the body of `terms` calls this, on constants, and
+        /// only within `terms_lanes_avx2` (see the type's invariant).
+        #[inline(always)]
+        fn from(value: f64) -> Self {
+            // SAFETY: `From` is used by `terms_body` only, which `terms_lanes_avx2`
+            // instantiates with `Avx4` after the AVX2 check.
+            unsafe { Avx4::splat(value) }
+        }
+    }
+
+    macro_rules! avx4_operator {
+        ($trait:ident, $method:ident, $intrinsic:ident) => {
+            impl std::ops::$trait for Avx4 {
+                type Output = Avx4;
+                #[inline(always)]
+                fn $method(self, rhs: Avx4) -> Avx4 {
+                    // SAFETY: an `Avx4` exists, so AVX is available (the type's invariant).
+                    Avx4(unsafe { $intrinsic(self.0, rhs.0) })
+                }
+            }
+            impl std::ops::$trait<f64> for Avx4 {
+                type Output = Avx4;
+                #[inline(always)]
+                fn $method(self, rhs: f64) -> Avx4 {
+                    let rhs = self.broadcast(rhs);
+                    // SAFETY: an `Avx4` exists, so AVX is available (the type's invariant).
+                    Avx4(unsafe { $intrinsic(self.0, rhs) })
+                }
+            }
+            impl std::ops::$trait<Avx4> for f64 {
+                type Output = Avx4;
+                #[inline(always)]
+                fn $method(self, rhs: Avx4) -> Avx4 {
+                    let value = rhs.broadcast(self);
+                    // SAFETY: an `Avx4` exists, so AVX is available (the type's invariant).
+                    Avx4(unsafe { $intrinsic(value, rhs.0) })
+                }
+            }
+        };
+    }
+
+    avx4_operator!(Add, add, _mm256_add_pd);
+    avx4_operator!(Sub, sub, _mm256_sub_pd);
+    avx4_operator!(Mul, mul, _mm256_mul_pd);
+    avx4_operator!(Div, div, _mm256_div_pd);
+
+    impl std::ops::Neg for Avx4 {
+        type Output = Avx4;
+        #[inline(always)]
+        fn neg(self) -> Avx4 {
+            // −x flips the sign bit, as the scalar negation does.
+            let sign = self.broadcast(-0.0);
+            // SAFETY: an `Avx4` exists, so AVX is available (the type's invariant).
+            Avx4(unsafe { _mm256_xor_pd(self.0, sign) })
+        }
+    }
+
+    impl Lane for Avx4 {
+        /// [`super::Lanes::sin_cos`] four lanes at a time: the same IEEE operations, its
+        /// branches as blends and its multiplications by ±1 as sign-bit flips (exact
+        /// alike), so each lane's bits equal the scalar lane's.
+        #[inline(always)]
+        fn sin_cos(self) -> (Self, Self) {
+            // SAFETY: an `Avx4` exists, so AVX2 is available (the type's invariant).
+            unsafe {
+                let b = |value: f64| _mm256_set1_pd(value);
+                let x = self.0;
+                let sign = b(-0.0);
+                let magnitude = _mm256_andnot_pd(sign, x);
+                let a = _mm256_min_pd(magnitude, b(SIN_COS_LIMIT));
+                let m = floor_non_negative(_mm256_mul_pd(
+                    _mm256_add_pd(_mm256_mul_pd(a, b(FOUR_OVER_PI)), b(1.0)),
+                    b(0.5),
+                ));
+                let quadrant = _mm256_sub_pd(
+                    m,
+                    _mm256_mul_pd(b(4.0), floor_non_negative(_mm256_mul_pd(m, b(0.25)))),
+                );
+                let y = _mm256_mul_pd(b(2.0), m);
+                let z = _mm256_sub_pd(
+                    _mm256_sub_pd(
+                        _mm256_sub_pd(a, _mm256_mul_pd(y, b(PI_4_A))),
+                        _mm256_mul_pd(y, b(PI_4_B)),
+                    ),
+                    _mm256_mul_pd(y, b(PI_4_C)),
+                );
+                let zz = _mm256_mul_pd(z, z);
+                let sin_z = _mm256_add_pd(z, _mm256_mul_pd(_mm256_mul_pd(z, zz), horner(zz, &SIN_POLY)));
+                let cos_z = _mm256_add_pd(
+                    _mm256_sub_pd(b(1.0), _mm256_mul_pd(b(0.5), zz)),
+                    _mm256_mul_pd(_mm256_mul_pd(zz, zz), horner(zz, &COS_POLY)),
+                );
+                let quadrant_1 = _mm256_cmp_pd::<_CMP_EQ_OQ>(quadrant, b(1.0));
+                let quadrant_2 = _mm256_cmp_pd::<_CMP_EQ_OQ>(quadrant, b(2.0));
+                let quadrant_3 = _mm256_cmp_pd::<_CMP_EQ_OQ>(quadrant, b(3.0));
+                let odd = _mm256_or_pd(quadrant_1, quadrant_3);
+                let s = _mm256_blendv_pd(sin_z, cos_z, odd);
+                let c = _mm256_blendv_pd(cos_z, sin_z, odd);
+                // sin: negative when (quadrant ≥ 2) differs from x's sign bit.
+                let upper_half = _mm256_cmp_pd::<_CMP_GE_OQ>(quadrant, b(2.0));
+                let sin_flip = _mm256_xor_pd(_mm256_and_pd(x, sign), _mm256_and_pd(upper_half, sign));
+                let cos_flip = _mm256_and_pd(_mm256_or_pd(quadrant_1, quadrant_2), sign);
+                let mut sin = Avx4(_mm256_xor_pd(s, sin_flip));
+                let mut cos = Avx4(_mm256_xor_pd(c, cos_flip));
+                let large = _mm256_cmp_pd::<_CMP_GT_OQ>(magnitude, b(SIN_COS_LIMIT));
+                if _mm256_movemask_pd(large) != 0 {
+                    let arguments = self.to_array();
+                    let (mut sines, mut cosines) = (sin.to_array(), cos.to_array());
+                    for k in 0..4 {
+                        if arguments[k].abs() > SIN_COS_LIMIT {
+                            (sines[k], cosines[k]) = arguments[k].sin_cos();
+                        }
+                    }
+                    (sin, cos) = (Avx4::new(sines), Avx4::new(cosines));
+                }
+                (sin, cos)
+            }
+        }
+    }
+
+    /// [`super::floor_non_negative`] of every lane (the comparison as a blend).
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[inline(always)]
+    unsafe fn floor_non_negative(v: __m256d) -> __m256d {
+        // SAFETY: AVX is available (the caller's contract).
+        unsafe {
+            let two_52 = _mm256_set1_pd(4_503_599_627_370_496.0);
+            let nearest = _mm256_sub_pd(_mm256_add_pd(v, two_52), two_52);
+            let above = _mm256_cmp_pd::<_CMP_GT_OQ>(nearest, v);
+            _mm256_blendv_pd(nearest, _mm256_sub_pd(nearest, _mm256_set1_pd(1.0)), above)
+        }
+    }
+
+    /// [`super::horner`] of every lane.
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[inline(always)]
+    unsafe fn horner(z: __m256d, coefficients: &[f64; 6]) -> __m256d {
+        // SAFETY: AVX is available (the caller's contract).
+        unsafe {
+            let mut value = _mm256_set1_pd(coefficients[0]);
+            for c in &coefficients[1..] {
+                value = _mm256_add_pd(_mm256_mul_pd(value, z), _mm256_set1_pd(*c));
+            }
+            value
+        }
+    }
 }
 
 /// The terms of `q[k]`, `dq[k]` in lane k, with AVX2 if the CPU has it: the operations
@@ -480,13 +765,15 @@ pub(super) fn lanes_rs(code: &str, version: &str) -> Option<String> {
          //! do not edit, regenerate instead): the operations of `model::terms` in the same\n\
          //! order, lane by lane, with sin/cos by a polynomial; each lane depends on its state only.\n\n\
          {prelude}\n\
-         /// The body of `model::terms` over `Lanes`.\n\
+         /// The body of `model::terms` over a lane type ([`Lanes`] or [`avx4::Avx4`]).\n\
          #[inline(always)]\n\
-         fn terms_body<const L: usize>(\n    \
-             q: &[Lanes<L>; DOF],\n    \
-             dq: &[Lanes<L>; DOF],\n    \
-             out: &mut LaneTerms<L>,\n\
-         ) {{\n\
+         fn terms_body<V: Lane>(q: &[V; DOF], dq: &[V; DOF], out: &mut TermsOf<V>)\n\
+         where\n    \
+             f64: std::ops::Add<V, Output = V>\n        \
+                 + std::ops::Sub<V, Output = V>\n        \
+                 + std::ops::Mul<V, Output = V>\n        \
+                 + std::ops::Div<V, Output = V>,\n\
+         {{\n\
          {body}}}\n",
         prelude = LANES_PRELUDE.replace("__LANES__", &LANES.to_string()),
     ))
@@ -508,11 +795,19 @@ mod tests {
         );
         assert_eq!(
             rewrite_statement("out.jacobian[1][2] = -(x0 * x68 + 1.5e-3 * x67);").as_deref(),
-            Some("out.jacobian[1][2] = Lanes::from(-(x0 * x68 + 1.5e-3 * x67));")
+            Some("out.jacobian[1][2] = -(x0 * x68 + 1.5e-3 * x67);")
         );
         assert_eq!(
             rewrite_statement("out.position[0] = 0.0;").as_deref(),
-            Some("out.position[0] = Lanes::from(0.0);")
+            Some("out.position[0] = V::from(0.0);")
+        );
+        assert_eq!(
+            rewrite_statement("out.mass_matrix[0][0] = 0.0373 + x264;").as_deref(),
+            Some("out.mass_matrix[0][0] = 0.0373 + x264;")
+        );
+        assert_eq!(
+            rewrite_statement("out.gravity[2] = -(dq[1] * 2.5e-3);").as_deref(),
+            Some("out.gravity[2] = -(dq[1] * 2.5e-3);")
         );
     }
 
@@ -538,10 +833,7 @@ mod tests {
         let body = lanes_body(&code, TERMS_HEADER).expect("supported");
         assert!(body.contains("    // Body 1.\n"), "{body}");
         assert!(body.contains("let x2 = x0 * x1;"), "{body}");
-        assert!(
-            body.contains("out.gravity[0] = Lanes::from(x2 - 1.0);"),
-            "{body}"
-        );
+        assert!(body.contains("out.gravity[0] = x2 - 1.0;"), "{body}");
         let split = format!("{TERMS_HEADER}\n    terms_part_0(q, dq, &mut scratch);\n}}\n");
         assert!(lanes_body(&split, TERMS_HEADER).is_none());
     }
@@ -572,7 +864,7 @@ mod tests {
             .nth(1)
             .expect("the body is there");
         assert_eq!(body.matches("\n    let ").count(), lets);
-        assert!(lanes.contains("out.mass_matrix[6][6] = Lanes::from("));
+        assert!(lanes.contains("out.mass_matrix[6][6] = "));
         for joint in 0..7 {
             assert!(
                 body.contains(&format!(" = q[{joint}].sin_cos();")),
