@@ -7,9 +7,12 @@ For each robot, on the same random states (q within the joint limits, q̇ ∈ [�
   Pinocchio calls that give M, c + g, J and J̇q̇ from Python: `crba` + `nonLinearEffects`
   + `computeFrameJacobian` + `forwardKinematics(q, v, 0)` + `getFrameClassicalAcceleration`;
 - a batch of `--batch` states: `terms_batch(Q, DQ)` (fresh output arrays) and
-  `terms_batch(Q, DQ, out=previous)` (filled in place) against a Python loop of those calls.
+  `terms_batch(Q, DQ, out=previous)` (filled in place) against a Python loop of those calls;
+- the same with `out=` and `threads=0` (rows split over one thread per CPU core), timed in
+  wall-clock time against the Pinocchio loop timed the same way (five calls in a row).
 Times are the minimum over rounds of this thread's CPU time (robust on a loaded
-machine). The rounds alternate between ours and Pinocchio's, so a slow spell of the shared
+machine), except the threaded batch and its Pinocchio loop (wall time: the workers'
+CPU time is not the calling thread's). The rounds alternate between ours and Pinocchio's, so a slow spell of the shared
 machine falls on both; each ratio is the median of the rounds' ratios. Prints a Markdown table (docs/benchmarks.md) and whether the issue-13
 targets hold (one call ≥ 5×, batch ≥ 100×); exit status 1 if one does not.
 """
@@ -44,13 +47,13 @@ def best_time(function, number: int, repeat: int) -> float:
     return min(timeit.repeat(function, number=number, repeat=repeat, timer=time.thread_time)) / number
 
 
-def alternating(functions, number: int, rounds: int) -> list[list[float]]:
+def alternating(functions, number: int, rounds: int, timer=time.thread_time) -> list[list[float]]:
     """Time per call of each of `functions` (each called `number` times per round), the
     functions taking turns in every round: one list of per-round times per function."""
     times = [[] for _ in functions]
     for _ in range(rounds):
         for k, function in enumerate(functions):
-            times[k].append(timeit.timeit(function, number=number, timer=time.thread_time) / number)
+            times[k].append(timeit.timeit(function, number=number, timer=timer) / number)
     return times
 
 
@@ -95,12 +98,18 @@ def bench_robot(case, batch: int) -> dict[str, float]:
     batch_ours, batch_out, batch_pin = alternating(
         [lambda: module.terms_batch(Q, DQ), lambda: module.terms_batch(Q, DQ, out=out), pinocchio_loop],
         number=1, rounds=5)
+    # Five calls in a row per round: the first call after the single-threaded Pinocchio
+    # loop also pays for waking the idle second core (~1 ms on this VM, docs/benchmarks.md).
+    threaded_out, threaded_pin = alternating(
+        [lambda: module.terms_batch(Q, DQ, out=out, threads=0), pinocchio_loop],
+        number=5, rounds=5, timer=time.perf_counter)
     loop_ours = best_time(ours_loop, number=1, repeat=3)
     return {
         "dof": module.DOF, "single_ours": min(single_ours), "single_pin": min(single_pin),
         "single_ratio": median_ratio(single_pin, single_ours),
         "batch_ours": min(batch_ours), "batch_out": min(batch_out), "batch_pin": min(batch_pin),
         "batch_ratio": median_ratio(batch_pin, batch_ours), "out_ratio": median_ratio(batch_pin, batch_out),
+        "threaded_out": min(threaded_out), "threaded_ratio": median_ratio(threaded_pin, threaded_out),
         "loop_ours": loop_ours,
     }
 
@@ -114,8 +123,9 @@ def main() -> int:
     print(f"load average {os.getloadavg()[0]:.2f}; pinocchio {pin.__version__}; numpy {np.__version__}; "
           f"batch {args.batch} states")
     print("| robot | N | `terms` one call | Pinocchio one call | ratio (median of rounds) | `terms_batch` |"
-          " with `out=` | Pinocchio loop | ratio | ratio with `out=` | `terms` loop |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          " with `out=` | Pinocchio loop | ratio | ratio with `out=` | `out=`, threads=0 (wall) |"
+          " its ratio (wall) | `terms` loop |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     ok = True
     for name in args.robots:
         r = bench_robot(cases[name], args.batch)
@@ -124,6 +134,7 @@ def main() -> int:
         print(f"| {name} | {r['dof']} | {r['single_ours'] * 1e6:.2f} µs | {r['single_pin'] * 1e6:.2f} µs | "
               f"{single_ratio:.1f}× | {r['batch_ours'] * 1e3:.2f} ms | {r['batch_out'] * 1e3:.2f} ms | "
               f"{r['batch_pin'] * 1e3:.1f} ms | {batch_ratio:.0f}× | {out_ratio:.0f}× | "
+              f"{r['threaded_out'] * 1e3:.2f} ms | {r['threaded_ratio']:.0f}× | "
               f"{r['loop_ours'] * 1e3:.1f} ms |", flush=True)
     print(f"targets (one call ≥ {SINGLE_TARGET:.0f}×, batch ≥ {BATCH_TARGET:.0f}×): {'met' if ok else 'NOT met'}")
     return 0 if ok else 1

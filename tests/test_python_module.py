@@ -272,6 +272,51 @@ def test_large_fresh_batch_equals_single_calls(robot):
     assert_batch_equals_single_calls(robot.module, "terms", Q, DQ, Q)  # X unused by terms
 
 
+def batch_call(m, function: str, Q, DQ, X, **options):
+    """`<function>_batch` with the inputs it takes (its own result type)."""
+    if function in TAKES_THREE:
+        return getattr(m, f"{function}_batch")(Q, DQ, X, **options)
+    if function in TAKES_DQ:
+        return getattr(m, f"{function}_batch")(Q, DQ, **options)
+    return getattr(m, f"{function}_batch")(Q, **options)
+
+
+def as_dict(result) -> dict:
+    return result if isinstance(result, dict) else dict(enumerate(result)) if isinstance(result, tuple) else {0: result}
+
+
+@pytest.mark.parametrize("function", FUNCTIONS)
+def test_batch_threads_give_the_same_rows(robot, function):
+    """Split over 2, 3 or one thread per core (0), a 1,111-row batch (parts of at least 256
+    rows, the lane kernel's chunks of 4 not a divisor of every part) is the one-thread
+    result bit for bit, fresh and with `out=`."""
+    rng = np.random.default_rng(11)
+    B = 1111
+    rows = rng.integers(0, len(robot.Q), B)
+    Q = robot.Q[rows] + rng.uniform(-0.01, 0.01, (B, robot.module.DOF))
+    DQ, X = robot.DQ[rows], robot.DDQ[rows]
+    one = as_dict(batch_call(robot.module, function, Q, DQ, X))
+    for threads in (2, 3, 0):
+        split = as_dict(batch_call(robot.module, function, Q, DQ, X, threads=threads))
+        other = batch_call(robot.module, function, Q[::-1].copy(), DQ, X)
+        refilled = as_dict(batch_call(robot.module, function, Q, DQ, X, threads=threads, out=other))
+        for key, expected in one.items():
+            assert np.array_equal(split[key], expected), f"{function}[{key!r}], threads={threads}"
+            assert np.array_equal(refilled[key], expected), f"{function}[{key!r}], threads={threads}, out="
+
+
+def test_bad_batch_threads_raise_value_error(robot):
+    m = robot.module
+    Q = robot.Q[:5]
+    for threads in (-1, 1025):
+        with pytest.raises(ValueError, match=f"threads must be between 0 .* and 1024, got {threads}"):
+            m.terms_batch(Q, Q, threads=threads)
+        with pytest.raises(ValueError, match="threads must be"):
+            m.forward_kinematics_batch(Q, threads=threads)
+    with pytest.raises(TypeError, match="threads"):
+        m.terms_batch(Q, Q, threads="2")
+
+
 def test_dynamics_agree_with_pinocchio(robot):
     """inverse_dynamics vs rnea elementwise; forward_dynamics vs aba norm-wise (at the τ that
     rnea gives for q̈ ∈ [−5, 5]), max|ours − aba| ≤ 1e-9·max(1, max|aba|)."""

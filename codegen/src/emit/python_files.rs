@@ -688,6 +688,35 @@ fn prefault(data: &mut [f64]) {
 #[cfg(not(target_os = "linux"))]
 fn prefault(_data: &mut [f64]) {}
 
+/// Fewest rows a thread of a batch is given: below that, starting a thread costs more
+/// than the rows it would take over.
+const ROWS_PER_THREAD: usize = 256;
+/// Most threads a batch is split over.
+const MAX_THREADS: i64 = 1024;
+
+/// The rows of a batch of `rows` states as contiguous parts, one per thread: `threads`
+/// of them (0: one per CPU core, `std::thread::available_parallelism`), fewer when a part
+/// would have under ROWS_PER_THREAD rows; each part but the last a multiple of `align`
+/// rows (the lane kernel's chunk). ValueError for a negative or too large `threads`.
+fn batch_parts(threads: i64, rows: usize, align: usize) -> PyResult<Vec<std::ops::Range<usize>>> {
+    if !(0..=MAX_THREADS).contains(&threads) {
+        return Err(value_error(format!(
+            "threads must be between 0 (one per CPU core) and {MAX_THREADS}, got {threads}"
+        )));
+    }
+    let wanted = match usize::try_from(threads) {
+        Ok(0) | Err(_) => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        Ok(n) => n,
+    };
+    let count = wanted.min(rows / ROWS_PER_THREAD).max(1);
+    let per_part = rows.div_ceil(count).next_multiple_of(align.max(1));
+    Ok((0..count)
+        .map(|part| (part * per_part).min(rows)..((part + 1) * per_part).min(rows))
+        .filter(|range| !range.is_empty() || rows == 0)
+        .take(if rows == 0 { 1 } else { count })
+        .collect())
+}
+
 /// A new dict of `keys` in that order (values None, replaced by the caller), copied from
 /// a template built once in `template`: copying a dict of the final size clones its key
 /// table, ~30 ns cheaper than growing a new dict to seven keys (docs/benchmarks.md).
@@ -951,7 +980,10 @@ fn docstring(binding: &Binding, sizes: (usize, usize), batch: bool) -> String {
         text.push_str(
             "out: optional, a result of an earlier call with the same B: its arrays are\n\
              filled in place and returned (no new memory; do not touch them from another\n\
-             thread during the call).\n",
+             thread during the call).\n\
+             threads: rows are split over this many threads (default 1: the calling\n\
+             thread only; 0: one per CPU core), at least 256 rows each; every row's\n\
+             result is the same whatever the number.\n",
         );
     }
     text.push_str("Raises ValueError on a wrong shape or dtype or a non-finite value.");
@@ -1143,6 +1175,8 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
     let mut stores = String::new();
     let mut lane_stores = String::new();
     let mut drops = String::new();
+    let mut rests = String::new();
+    let mut splits = String::new();
     let mut arrays = Vec::new();
     for (k, output) in binding.outputs.iter().enumerate() {
         let dims: Vec<String> = output.shape.iter().map(|d| d.rust()).collect();
@@ -1180,6 +1214,16 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
             },
         );
         let _ = write!(drops, "drop(guard_{k});\n    ");
+        let _ = writeln!(
+            rests,
+            "            let mut rest_{k}: &mut [f64] = &mut data_{k}[..];"
+        );
+        let _ = writeln!(
+            splits,
+            "                let (data_{k}, tail) =\n                    \
+             std::mem::take(&mut rest_{k}).split_at_mut(rows.len() * size_{k});\n                \
+             rest_{k} = tail;"
+        );
         let _ = writeln!(
             stores,
             "            let range = b * size_{k}..(b + 1) * size_{k};\n            \
@@ -1223,19 +1267,37 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
     let _ = writeln!(
         text,
         "{doc}#[pyfunction]\n\
-         #[pyo3(name = \"{name}_batch\", signature = ({signature}, out = None))]\n\
+         #[pyo3(name = \"{name}_batch\", signature = ({signature}, out = None, threads = 1))]\n\
          fn {name}_batch<'py>(\n    \
              py: Python<'py>,\n    \
              {batch_params},\n    \
-             out: Option<&Bound<'py, PyAny>>,\n\
+             out: Option<&Bound<'py, PyAny>>,\n    \
+             threads: i64,\n\
          ) -> PyResult<Bound<'py, PyAny>> {{\n    \
-             {batch_reads}\n\
+             {batch_reads}\n    \
+             let parts = batch_parts(threads, q.len(), {align})?;\n\
          {allocations}    \
-             py.detach(|| {{\n\
-         {batch_loop}    \
+             py.detach(|| {{\n        \
+                 std::thread::scope(|scope| {{\n\
+         {rests}            \
+                     for (index, rows) in parts.iter().enumerate() {{\n\
+         {splits}                \
+                         let (q, dq, x) = (&q[rows.clone()], &dq[rows.clone()], &x[rows.clone()]);\n                \
+                         let mut run = move || {{\n                    \
+                             let _ = x;\n\
+         {batch_loop}                \
+                         }};\n                \
+                         if index + 1 == parts.len() {{\n                    \
+                             run();\n                \
+                         }} else {{\n                    \
+                             scope.spawn(run);\n                \
+                         }}\n            \
+                     }}\n        \
+                 }});\n    \
              }});\n    \
              {drops}{ret}\n\
          }}\n",
+        align = if binding.lanes && lanes { "lanes::LANES" } else { "1" },
         doc = rust_doc(&docstring(binding, sizes, true)),
         ret = return_expression(binding, &arrays),
         signature = inputs
@@ -1362,7 +1424,7 @@ fn pyi(meta: &ModuleMeta) -> String {
         let batch: Vec<String> = inputs.iter().map(|(_, n)| format!("{n}: Array")).collect();
         let (single, batch) = (single.join(", "), batch.join(", "));
         let ret = stub_return(binding);
-        let batch = format!("{batch}, out: Optional[{ret}] = None");
+        let batch = format!("{batch}, out: Optional[{ret}] = None, threads: int = 1");
         let _ = write!(
             text,
             "\ndef {name}({single}) -> {ret}:\n{doc}    ...\n\
