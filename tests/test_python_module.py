@@ -305,6 +305,56 @@ def test_batch_threads_give_the_same_rows(robot, function):
             assert np.array_equal(refilled[key], expected), f"{function}[{key!r}], threads={threads}, out="
 
 
+def test_fresh_batches_reuse_only_released_memory(robot):
+    """A fresh batch takes its outputs' memory from released batch outputs of the same size
+    (`batch_cache_bytes`): never from a result still held, or one a view still keeps alive;
+    `clear_batch_cache` empties the cache, and it never holds more than 64 MiB."""
+    m = robot.module
+    rng = np.random.default_rng(5)
+    B = 600
+
+    def batch():
+        rows = rng.integers(0, len(robot.Q), B)
+        Q = robot.Q[rows] + rng.uniform(-0.01, 0.01, (B, m.DOF))
+        return Q, robot.DQ[rows]
+
+    m.clear_batch_cache()
+    assert m.batch_cache_bytes() == 0
+    Q1, DQ1 = batch()
+    first = m.terms_batch(Q1, DQ1)
+    kept = {key: value.copy() for key, value in first.items()}
+    Q2, DQ2 = batch()
+    second = m.terms_batch(Q2, DQ2)
+    assert m.batch_cache_bytes() == 0  # both results are held: nothing was released
+    for key, value in kept.items():
+        assert np.array_equal(first[key], value), f"held result {key!r} changed"
+    expected_bytes = sum(value.nbytes for value in second.values())
+    del second
+    assert m.batch_cache_bytes() == expected_bytes
+    Q3, DQ3 = batch()
+    third = m.terms_batch(Q3, DQ3)  # reuses the memory of `second`
+    assert m.batch_cache_bytes() == 0
+    for b in range(B):
+        single = m.terms(Q3[b], DQ3[b])
+        for key in single:
+            assert np.array_equal(third[key][b], single[key]), f"reused {key!r} row {b}"
+    row = third["M"][7]  # a view: keeps the whole M buffer of `third` alive
+    row_copy = row.copy()
+    del third
+    assert m.batch_cache_bytes() == expected_bytes - Q3.shape[0] * m.DOF * m.DOF * 8
+    fourth = m.terms_batch(*batch())
+    assert np.array_equal(row, row_copy), "a view's memory was reused"
+    del fourth, row
+    assert m.batch_cache_bytes() > 0
+    m.clear_batch_cache()
+    assert m.batch_cache_bytes() == 0
+    huge = np.zeros((100_000, m.DOF))  # outputs of ~100 MB in all
+    result = m.terms_batch(huge, huge)
+    del result
+    assert 0 < m.batch_cache_bytes() <= 64 << 20
+    m.clear_batch_cache()
+
+
 def test_bad_batch_threads_raise_value_error(robot):
     m = robot.module
     Q = robot.Q[:5]

@@ -688,6 +688,93 @@ fn prefault(data: &mut [f64]) {
 #[cfg(not(target_os = "linux"))]
 fn prefault(_data: &mut [f64]) {}
 
+/// Most bytes of released batch outputs [`BATCH_CACHE`] keeps for the next batches.
+const BATCH_CACHE_LIMIT: usize = 64 << 20;
+
+/// The memory of batch outputs NumPy has released, for the next batch outputs of the same
+/// sizes: reused, it is already mapped, so a fresh batch costs no page faults (without
+/// it glibc returns the memory of each dropped 10,000-state result to the kernel, and the
+/// next batch faults all of it in again: docs/benchmarks.md, "Python module"). At most
+/// [`BATCH_CACHE_LIMIT`] bytes; `clear_batch_cache()` empties it.
+static BATCH_CACHE: std::sync::Mutex<Vec<Vec<f64>>> = std::sync::Mutex::new(Vec::new());
+
+/// The cached buffers, or `None` if a thread panicked while holding them (the cache is
+/// then skipped: a fresh buffer is always correct).
+fn batch_cache() -> Option<std::sync::MutexGuard<'static, Vec<Vec<f64>>>> {
+    BATCH_CACHE.lock().ok()
+}
+
+/// The memory of one batch output array (its NumPy base object): given back to
+/// [`BATCH_CACHE`] when NumPy frees the array and every view of it.
+#[pyclass(frozen)]
+struct BatchBuffer {
+    data: std::sync::Mutex<Vec<f64>>,
+}
+
+impl Drop for BatchBuffer {
+    fn drop(&mut self) {
+        let data = match self.data.get_mut() {
+            Ok(data) => std::mem::take(data),
+            Err(_) => return,
+        };
+        let bytes = std::mem::size_of_val(data.as_slice());
+        if bytes == 0 || bytes > BATCH_CACHE_LIMIT {
+            return;
+        }
+        let Some(mut cache) = batch_cache() else {
+            return;
+        };
+        // Oldest first out until the new buffer fits.
+        let mut cached: usize = cache.iter().map(|b| std::mem::size_of_val(b.as_slice())).sum();
+        while cached + bytes > BATCH_CACHE_LIMIT && !cache.is_empty() {
+            let oldest = cache.remove(0);
+            cached -= std::mem::size_of_val(oldest.as_slice());
+        }
+        cache.push(data);
+    }
+}
+
+/// A C-contiguous float64 array of `shape` for a fresh batch output: a released buffer of
+/// exactly that size from [`BATCH_CACHE`] if there is one, else a new zeroed buffer
+/// (mapped in one call on Linux, [`prefault`]). Every element is overwritten by the batch.
+fn batch_array<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let len: usize = shape.iter().product();
+    let reused = batch_cache().and_then(|mut cache| {
+        let position = cache.iter().rposition(|b| b.len() == len)?;
+        Some(cache.swap_remove(position))
+    });
+    let mut data = match reused {
+        Some(data) => data,
+        None => {
+            let mut data = vec![0.0; len];
+            prefault(&mut data);
+            data
+        }
+    };
+    let pointer = data.as_mut_ptr();
+    // Moving the Vec into the buffer object leaves its heap memory where it is.
+    let buffer = Bound::new(py, BatchBuffer { data: std::sync::Mutex::new(data) })?;
+    // SAFETY: `pointer` addresses the `len` initialised f64 owned by `buffer`, which never
+    // touches them again until NumPy drops it; the array takes `buffer` as its base, so
+    // the memory lives as long as the array and every view of it.
+    let view = unsafe { numpy::ndarray::ArrayViewMutD::from_shape_ptr(numpy::ndarray::IxDyn(shape), pointer) };
+    // SAFETY: as above; NumPy gets a writeable array over that memory with `buffer` as base.
+    Ok(unsafe { PyArrayDyn::borrow_from_array(&view, buffer.into_any()) })
+}
+
+/// Bytes of released batch outputs the module keeps for the next batches (at most 64 MiB).
+#[pyfunction]
+fn batch_cache_bytes() -> usize {
+    batch_cache().map_or(0, |cache| cache.iter().map(|b| std::mem::size_of_val(b.as_slice())).sum())
+}
+
+/// Gives the kept memory of released batch outputs back to the allocator.
+#[pyfunction]
+fn clear_batch_cache() {
+    let buffers = batch_cache().map(|mut cache| std::mem::take(&mut *cache));
+    drop(buffers);
+}
+
 /// Fewest rows a thread of a batch is given: below that, starting a thread costs more
 /// than the rows it would take over.
 const ROWS_PER_THREAD: usize = 256;
@@ -1184,11 +1271,7 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
         let _ = writeln!(
             allocations,
             "    let array_{k} = match out {{\n        \
-                 // SAFETY: uninitialised until the batch loop writes all of its B·size_{k}\n        \
-                 // elements (row b of every output for every b); not handed out before.\n        \
-                 None => unsafe {{\n            \
-                     PyArrayDyn::<f64>::new(py, numpy::ndarray::IxDyn(&[q.len(), {dims}]), false)\n        \
-                 }},\n        \
+                 None => batch_array(py, &[q.len(), {dims}])?,\n        \
                  Some(out) => out_array({item}, {label:?}, &[q.len(), {dims}])?,\n    \
              }};\n    \
              let mut guard_{k} = array_{k}\n        \
@@ -1197,9 +1280,6 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
              let data_{k} = guard_{k}\n        \
                  .as_slice_mut()\n        \
                  .map_err(|e| value_error(format!(\"{label}: {{e}}\")))?;\n    \
-             if out.is_none() {{\n        \
-                 prefault(data_{k});\n    \
-             }}\n    \
              let size_{k} = {blocks} * {rows} * {cols};",
             dims = dims.join(", "),
             item = match binding.returns {
@@ -1346,7 +1426,9 @@ fn lib_rs(meta: &ModuleMeta, lanes: bool) -> String {
         );
     }
     text.push_str(
-        "    m.add(\"DOF\", DOF)?;\n    \
+        "    m.add_function(wrap_pyfunction!(batch_cache_bytes, m)?)?;\n    \
+         m.add_function(wrap_pyfunction!(clear_batch_cache, m)?)?;\n    \
+         m.add(\"DOF\", DOF)?;\n    \
          m.add(\"FRAMES\", model::FRAMES)?;\n    \
          m.add(\"FRAME_NAMES\", PyTuple::new(m.py(), model::FRAME_NAMES)?)?;\n    \
          m.add(\n        \
@@ -1414,7 +1496,15 @@ fn pyi(meta: &ModuleMeta) -> String {
          LOWER_LIMITS: Tuple[float, ...]\n\
          UPPER_LIMITS: Tuple[float, ...]\n\
          VELOCITY_LIMITS: Tuple[float, ...]\n\
-         EFFORT_LIMITS: Tuple[float, ...]\n",
+         EFFORT_LIMITS: Tuple[float, ...]\n\
+         \n\
+         def batch_cache_bytes() -> int:\n    \
+             \"\"\"Bytes of released batch outputs the module keeps for the next batches (at most 64 MiB).\"\"\"\n    \
+             ...\n\
+         \n\
+         def clear_batch_cache() -> None:\n    \
+             \"\"\"Gives the kept memory of released batch outputs back to the allocator.\"\"\"\n    \
+             ...\n",
         version = env!("CARGO_PKG_VERSION"),
         robot = meta.robot_name,
     );
