@@ -47,6 +47,14 @@ cargo test --workspace --release
 stage "pytest"
 "$python" -m pytest -q tests/
 
+stage "cargo clippy: the generated Python module projects pytest built"
+# The projects `codegen generate … --python` writes are code users build: a chain with the
+# lane kernel and a whole tree, warnings denied.
+for project in arm7 tiago_tree; do
+  CARGO_TARGET_DIR="$repo_root/target/generated-python" cargo clippy --quiet --release \
+    --manifest-path "target/generated-python-projects/$project/Cargo.toml" -- -D warnings
+done
+
 stage "docs tables vs this run's figures"
 # Every generated table of docs/ (tests/figures_table.py): each figure within 10× of what
 # this run measured, and no figure the run did not record.

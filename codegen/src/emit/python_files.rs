@@ -843,6 +843,9 @@ fn store(source: &[f64], blocks: usize, rows: usize, cols: usize, out: &mut [f64
 /// # Safety
 /// `array` must have been created by this module and not yet been handed to Python, so
 /// that the returned slice is the only access to its data while it is alive.
+// The exclusive slice from a shared handle is this function's unsafe contract (as for
+// rust-numpy's own `as_slice_mut`), which clippy cannot see.
+#[allow(clippy::mut_from_ref)]
 unsafe fn data_of<'a, D: numpy::ndarray::Dimension>(
     array: &'a Bound<'_, PyArray<f64, D>>,
 ) -> PyResult<&'a mut [f64]> {
@@ -981,6 +984,16 @@ fn shape_python(shape: &[Dim], sizes: (usize, usize), batch: bool) -> String {
 
 /// (blocks, rows, cols) of an output: a leading `Frames` axis makes one block per
 /// frame, each a column-major `rows` × `cols` matrix (`cols` = 1: a vector).
+/// `a * b * …` of Rust expressions, without the factors that are `1` (`1` if all are).
+fn product_text(factors: &[&str]) -> String {
+    let kept: Vec<&str> = factors.iter().copied().filter(|f| *f != "1").collect();
+    if kept.is_empty() {
+        "1".to_owned()
+    } else {
+        kept.join(" * ")
+    }
+}
+
 fn blocks_rows_cols(shape: &[Dim]) -> (String, String, String) {
     let (count, rest) = match shape {
         [Dim::Frames, rest @ ..] => (Dim::Frames.rust(), rest),
@@ -1280,7 +1293,8 @@ fn binding_rs(binding: &Binding, sizes: (usize, usize), lanes: bool) -> String {
              let data_{k} = guard_{k}\n        \
                  .as_slice_mut()\n        \
                  .map_err(|e| value_error(format!(\"{label}: {{e}}\")))?;\n    \
-             let size_{k} = {blocks} * {rows} * {cols};",
+             let size_{k} = {size};",
+            size = product_text(&[&blocks, &rows, &cols]),
             dims = dims.join(", "),
             item = match binding.returns {
                 Returns::Array => "out.clone()".to_owned(),
