@@ -15,25 +15,6 @@ use codegen::derive::{derive_symbolic, forward_dynamics_choice};
 use symbolic::{with_graph, Expr, Graph};
 use urdf_model::{parse_urdf, Chain, ChainOptions, FrameOption};
 
-/// A random tree: the random chain's joints re-parented to a random earlier joint (or
-/// the base), so branches start anywhere.
-fn random_tree(rng: &mut Rng, dof: usize) -> Chain {
-    let mut chain = random_chain(rng, dof);
-    for i in 0..dof {
-        let choice = rng.below(i + 1);
-        chain.joints[i].parent = if choice == i { None } else { Some(choice) };
-    }
-    chain
-}
-
-fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
-}
-
 #[test]
 fn aba_equals_the_mass_matrix_factorisation_on_random_chains_and_trees() {
     let mut rng = Rng::new(0xABA);

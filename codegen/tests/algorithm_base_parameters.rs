@@ -14,25 +14,19 @@ use codegen::algorithm::{
 };
 use urdf_model::{reduce_body_frames, Chain, ChainJointKind};
 
-/// Random chains, and the same joints re-parented into trees (every joint on a random
-/// earlier one or on the base).
+/// Random chains and random trees, alternately.
 fn random_models(seed: u64) -> Vec<Chain> {
     let mut rng = Rng::new(seed);
-    let mut models = Vec::new();
-    for c in 0..30 {
-        let dof = 1 + (c % 8);
-        let mut chain = random_chain(&mut rng, dof);
-        if c % 2 == 1 {
-            for i in 1..dof {
-                chain.joints[i].parent = match rng.below(i + 1) {
-                    0 => None,
-                    p => Some(p - 1),
-                };
+    (0..30)
+        .map(|c| {
+            let dof = 1 + (c % 8);
+            if c % 2 == 1 {
+                random_tree(&mut rng, dof)
+            } else {
+                random_chain(&mut rng, dof)
             }
-        }
-        models.push(chain);
-    }
-    models
+        })
+        .collect()
 }
 
 /// The chain's model with the URDF bodies' own inertias (after the same body-frame
@@ -44,15 +38,6 @@ fn model_with_urdf_inertias(chain: &Chain) -> ChainModel<f64> {
         joint.inertia = SpatialInertia::constant(&original.body);
     }
     model
-}
-
-/// max |a − b| / max(1, max |b|).
-fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(1.0f64, |s, x| s.max(x.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |d, (x, y)| d.max((x - y).abs()))
-        / scale
 }
 
 #[test]

@@ -347,3 +347,23 @@ pub fn panda_like_chain() -> Chain {
         },
     )
 }
+
+/// [`random_chain`] re-parented into a tree: every joint on a random earlier one or on
+/// the base.
+pub fn random_tree(rng: &mut Rng, dof: usize) -> Chain {
+    let mut chain = random_chain(rng, dof);
+    for i in 0..dof {
+        let choice = rng.below(i + 1);
+        chain.joints[i].parent = if choice == i { None } else { Some(choice) };
+    }
+    chain
+}
+
+/// max |a − b| / max(1, max |b|).
+pub fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
