@@ -355,6 +355,18 @@ def test_fresh_batches_reuse_only_released_memory(robot):
     m.clear_batch_cache()
 
 
+def test_a_batch_too_large_to_allocate_raises_memory_error(robot):
+    """2⁴⁰ rows (a zero-stride view of one state): copying them cannot be allocated, which
+    is a MemoryError as NumPy would raise, not an abort of the process."""
+    m = robot.module
+    huge = np.broadcast_to(robot.Q[0], (1 << 40, m.DOF))
+    with pytest.raises(MemoryError, match=r"Q has 1099511627776 rows: cannot allocate"):
+        m.terms_batch(huge, huge)
+    with pytest.raises(MemoryError, match=r"Q has 1099511627776 rows"):
+        m.forward_kinematics_batch(huge)
+    assert m.terms_batch(robot.Q[:3], robot.DQ[:3])["M"].shape == (3, m.DOF, m.DOF)
+
+
 def test_bad_batch_threads_raise_value_error(robot):
     m = robot.module
     Q = robot.Q[:5]

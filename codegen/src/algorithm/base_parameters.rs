@@ -23,8 +23,9 @@ use super::spatial::{SpatialInertia, SymMat3, Transform, Vec3};
 use urdf_model::{Chain, ChainJointKind};
 
 /// The regrouped inertia of every joint's body, about its joint frame origin (joint-frame
-/// axes), children's movable parts removed and their fixed parts added; same order as
-/// `chain.joints`. The chain's joints are depth-first (a parent before its children).
+/// axes): the URDF body plus what its children passed on, less what it passes on to its
+/// own parent (module doc); same order as `chain.joints`, which is depth-first (a parent
+/// before its children).
 pub fn base_parameters(chain: &Chain) -> Vec<SpatialInertia<f64>> {
     let n = chain.joints.len();
     // (m, h = m c, Ī = I_c + m((cᵀc)1 − c cᵀ)) of each URDF body, about its joint origin.

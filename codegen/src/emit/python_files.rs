@@ -565,7 +565,14 @@ fn states(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; DOF]>> {
             shape_text(array.shape())
         )));
     }
-    let mut out = vec![[0.0; DOF]; array.shape()[0]];
+    let rows = array.shape()[0];
+    let mut out: Vec<[f64; DOF]> = Vec::new();
+    out.try_reserve_exact(rows).map_err(|_| {
+        pyo3::exceptions::PyMemoryError::new_err(format!(
+            "{name} has {rows} rows: cannot allocate their copy"
+        ))
+    })?;
+    out.resize(rows, [0.0; DOF]);
     // SAFETY: the GIL is held and this module never holds a Rust borrow of a caller's
     // array, so nothing writes the data while it is copied.
     match unsafe { array.as_slice() } {
@@ -746,7 +753,7 @@ fn batch_array<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyA
     let mut data = match reused {
         Some(data) => data,
         None => {
-            let mut data = vec![0.0; len];
+            let mut data = zeroed_buffer(len)?;
             prefault(&mut data);
             data
         }
@@ -760,6 +767,28 @@ fn batch_array<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyA
     let view = unsafe { numpy::ndarray::ArrayViewMutD::from_shape_ptr(numpy::ndarray::IxDyn(shape), pointer) };
     // SAFETY: as above; NumPy gets a writeable array over that memory with `buffer` as base.
     Ok(unsafe { PyArrayDyn::borrow_from_array(&view, buffer.into_any()) })
+}
+
+/// `len` zeros as new memory (calloc-like: the pages are mapped as they are first written),
+/// or MemoryError if the allocator refuses, as NumPy itself would raise.
+fn zeroed_buffer(len: usize) -> PyResult<Vec<f64>> {
+    let refused = || {
+        pyo3::exceptions::PyMemoryError::new_err(format!(
+            "cannot allocate {len} float64 values for a batch output"
+        ))
+    };
+    if len == 0 {
+        return Ok(Vec::new());
+    }
+    let layout = std::alloc::Layout::array::<f64>(len).map_err(|_| refused())?;
+    // SAFETY: the layout has a non-zero size (len > 0).
+    let pointer = unsafe { std::alloc::alloc_zeroed(layout) }.cast::<f64>();
+    if pointer.is_null() {
+        return Err(refused());
+    }
+    // SAFETY: `pointer` was just allocated by the global allocator with the layout of
+    // `len` f64 (capacity `len`), and zeroed memory is `len` valid f64 values 0.0.
+    Ok(unsafe { Vec::from_raw_parts(pointer, len, len) })
 }
 
 /// Bytes of released batch outputs the module keeps for the next batches (at most 64 MiB).
@@ -982,8 +1011,6 @@ fn shape_python(shape: &[Dim], sizes: (usize, usize), batch: bool) -> String {
     }
 }
 
-/// (blocks, rows, cols) of an output: a leading `Frames` axis makes one block per
-/// frame, each a column-major `rows` × `cols` matrix (`cols` = 1: a vector).
 /// `a * b * …` of Rust expressions, without the factors that are `1` (`1` if all are).
 fn product_text(factors: &[&str]) -> String {
     let kept: Vec<&str> = factors.iter().copied().filter(|f| *f != "1").collect();
@@ -994,6 +1021,8 @@ fn product_text(factors: &[&str]) -> String {
     }
 }
 
+/// (blocks, rows, cols) of an output: a leading `Frames` axis makes one block per
+/// frame, each a column-major `rows` × `cols` matrix (`cols` = 1: a vector).
 fn blocks_rows_cols(shape: &[Dim]) -> (String, String, String) {
     let (count, rest) = match shape {
         [Dim::Frames, rest @ ..] => (Dim::Frames.rust(), rest),
