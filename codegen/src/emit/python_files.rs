@@ -711,19 +711,21 @@ fn batch_cache() -> Option<std::sync::MutexGuard<'static, Vec<Vec<f64>>>> {
     BATCH_CACHE.lock().ok()
 }
 
+/// Bytes held by `buffers`.
+fn bytes_of(buffers: &[Vec<f64>]) -> usize {
+    buffers.iter().map(|b| std::mem::size_of_val(b.as_slice())).sum()
+}
+
 /// The memory of one batch output array (its NumPy base object): given back to
 /// [`BATCH_CACHE`] when NumPy frees the array and every view of it.
 #[pyclass(frozen)]
 struct BatchBuffer {
-    data: std::sync::Mutex<Vec<f64>>,
+    data: Vec<f64>,
 }
 
 impl Drop for BatchBuffer {
     fn drop(&mut self) {
-        let data = match self.data.get_mut() {
-            Ok(data) => std::mem::take(data),
-            Err(_) => return,
-        };
+        let data = std::mem::take(&mut self.data);
         let bytes = std::mem::size_of_val(data.as_slice());
         if bytes == 0 || bytes > BATCH_CACHE_LIMIT {
             return;
@@ -732,7 +734,7 @@ impl Drop for BatchBuffer {
             return;
         };
         // Oldest first out until the new buffer fits.
-        let mut cached: usize = cache.iter().map(|b| std::mem::size_of_val(b.as_slice())).sum();
+        let mut cached = bytes_of(&cache);
         while cached + bytes > BATCH_CACHE_LIMIT && !cache.is_empty() {
             let oldest = cache.remove(0);
             cached -= std::mem::size_of_val(oldest.as_slice());
@@ -760,7 +762,7 @@ fn batch_array<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyA
     };
     let pointer = data.as_mut_ptr();
     // Moving the Vec into the buffer object leaves its heap memory where it is.
-    let buffer = Bound::new(py, BatchBuffer { data: std::sync::Mutex::new(data) })?;
+    let buffer = Bound::new(py, BatchBuffer { data })?;
     // SAFETY: `pointer` addresses the `len` initialised f64 owned by `buffer`, which never
     // touches them again until NumPy drops it; the array takes `buffer` as its base, so
     // the memory lives as long as the array and every view of it.
@@ -794,7 +796,7 @@ fn zeroed_buffer(len: usize) -> PyResult<Vec<f64>> {
 /// Bytes of released batch outputs the module keeps for the next batches (at most 64 MiB).
 #[pyfunction]
 fn batch_cache_bytes() -> usize {
-    batch_cache().map_or(0, |cache| cache.iter().map(|b| std::mem::size_of_val(b.as_slice())).sum())
+    batch_cache().map_or(0, |cache| bytes_of(&cache))
 }
 
 /// Gives the kept memory of released batch outputs back to the allocator.
@@ -825,11 +827,11 @@ fn batch_parts(threads: i64, rows: usize, align: usize) -> PyResult<Vec<std::ops
         Ok(n) => n,
     };
     let count = wanted.min(rows / ROWS_PER_THREAD).max(1);
-    let per_part = rows.div_ceil(count).next_multiple_of(align.max(1));
-    Ok((0..count)
-        .map(|part| (part * per_part).min(rows)..((part + 1) * per_part).min(rows))
-        .filter(|range| !range.is_empty() || rows == 0)
-        .take(if rows == 0 { 1 } else { count })
+    let per_part = rows.div_ceil(count).next_multiple_of(align.max(1)).max(1);
+    // An empty batch is one empty part.
+    Ok((0..rows.max(1))
+        .step_by(per_part)
+        .map(|start| start..(start + per_part).min(rows))
         .collect())
 }
 
