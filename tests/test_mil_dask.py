@@ -212,6 +212,35 @@ def test_ctrl_c_keeps_finished_runs_and_resume_recomputes_none_of_them(tmp_path)
     assert finished_keys <= set(runs["run_key"].to_pylist())
 
 
+def test_ctrl_c_while_a_result_is_fetched_keeps_that_result(dask_cluster, tmp_path, monkeypatch):
+    """A SIGINT that lands inside Future.result (a call that waits on the client's event
+    loop) is held until the result is stored and counted, then stops the campaign: the run
+    is kept, and distributed's sync() never sees the KeyboardInterrupt it cannot clean up
+    after."""
+    import distributed
+
+    address, _ = dask_cluster
+    campaign = load_campaign(write_campaign(tmp_path, campaign_text()))
+    context = make_context(campaign)
+    todo = keyed_runs(campaign, context)[:4]
+    fetch = distributed.Future.result
+
+    def interrupted_fetch(self, *args, **kwargs):
+        os.kill(os.getpid(), signal.SIGINT)
+        return fetch(self, *args, **kwargs)
+
+    monkeypatch.setattr(distributed.Future, "result", interrupted_fetch)
+    # Python's own Ctrl-C handler, also when the test runner inherited SIGINT ignored.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    stored = []
+    try:
+        outcome = run_on_dask(context, todo, lambda r: stored.append(r) or True, scheduler=address)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert outcome.interrupted and outcome.computed == 1 == len(stored), outcome
+    assert stored[0]["run_key"] in {key for _, key, _ in todo}
+
+
 def test_runs_that_cannot_execute_are_reported_not_fatal(dask_cluster, tmp_path):
     """A worker-side failure outside the co-simulation (here: a corrupt FMU archive) leaves
     those runs unfinished and named, instead of aborting the campaign with a traceback."""
