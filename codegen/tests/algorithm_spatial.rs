@@ -1,12 +1,15 @@
 //! Spatial-algebra helpers against direct matrix arithmetic: the planar congruence
 //! equals R A Rᵀ for every signed coordinate axis, the generic congruence and the
-//! inertia transform equal their definitions, and force/motion transforms are dual.
+//! inertia transform equal their definitions, force/motion transforms are dual, and the
+//! velocity-product operator equals its two cross products.
 
 mod algorithm_support;
 
 use algorithm_support::*;
 use codegen::algorithm::joint_transform::axis_rotation;
-use codegen::algorithm::spatial::{Mat3, Motion, SpatialInertia, SymMat3, Transform, Vec3};
+use codegen::algorithm::spatial::{
+    velocity_product_operator, Mat3, Motion, SpatialInertia, SymMat3, Transform, Vec3,
+};
 
 fn random_symmetric(rng: &mut Rng) -> SymMat3<f64> {
     SymMat3(std::array::from_fn(|_| rng.range(-1.0, 1.0)))
@@ -104,5 +107,21 @@ fn inertia_transform_preserves_power_and_matches_the_parallel_axis_theorem() {
         let m = joint.body.mass;
         let expected: Vec<f64> = (0..3).map(|k| rh[k] + m * p[k]).collect();
         assert_close("first moment", &parent.first_moment.0, &expected, 1e-14);
+    }
+}
+
+#[test]
+fn velocity_product_operator_equals_the_two_cross_products() {
+    let mut rng = Rng::new(43);
+    let random_vector = |rng: &mut Rng| Vec3(std::array::from_fn(|_| rng.range(-3.0, 3.0)));
+    for _ in 0..200 {
+        let (omega, omega_dot, x) = (
+            random_vector(&mut rng),
+            random_vector(&mut rng),
+            random_vector(&mut rng),
+        );
+        let expected = omega_dot.cross(x) + omega.cross(omega.cross(x));
+        let operator = velocity_product_operator(omega, omega_dot).mul_vec(x);
+        assert_close("U x", &operator.0, &expected.0, 1e-14);
     }
 }

@@ -6,7 +6,7 @@
 //! J̇q̇ reuses the Coriolis term's forward pass.
 
 use super::chain_model::Configuration;
-use super::spatial::Vec3;
+use super::spatial::{velocity_product_operator, Vec3};
 use crate::Scalar;
 use urdf_model::ChainJointKind;
 
@@ -56,7 +56,8 @@ pub fn body_accelerations<S: Scalar>(
         });
         let r = transform.translation;
         let rotation = &transform.rotation;
-        let origin_acceleration = acceleration + omega_dot.cross(r) + omega.cross(omega.cross(r));
+        let origin_acceleration =
+            acceleration + velocity_product_operator(omega, omega_dot).mul_vec(r);
         let omega_in_child = rotation.transpose_mul_vec(omega);
         let omega_dot_in_child = rotation.transpose_mul_vec(omega_dot);
         let axis = joint.axis;

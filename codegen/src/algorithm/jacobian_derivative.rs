@@ -6,7 +6,7 @@ use super::body_accelerations::body_accelerations;
 use super::chain_model::Configuration;
 use super::forward_kinematics::Kinematics;
 use super::jacobian::{joint_axes_world, stack};
-use super::spatial::Vec3;
+use super::spatial::{velocity_product_operator, Vec3};
 use super::{check_length, AlgorithmError};
 use crate::Scalar;
 use urdf_model::ChainJointKind;
@@ -166,8 +166,7 @@ pub(crate) fn frame_accelerations_with_checked_length<S: Scalar>(
             let motion = &motions[b];
             let r = frame.offset.translation;
             let a = motion.acceleration
-                + motion.omega_dot.cross(r)
-                + motion.omega.cross(motion.omega.cross(r));
+                + velocity_product_operator(motion.omega, motion.omega_dot).mul_vec(r);
             let rotation = kinematics.bodies[b].rotation;
             stack(rotation.mul_vec(a), rotation.mul_vec(motion.omega_dot))
         })

@@ -4,7 +4,7 @@
 
 use super::body_accelerations::{body_accelerations, BodyMotion};
 use super::chain_model::Configuration;
-use super::spatial::{Force, Vec3};
+use super::spatial::{velocity_product_operator, Force, Vec3};
 use super::{check_length, AlgorithmError};
 use crate::Scalar;
 use urdf_model::ChainJointKind;
@@ -45,8 +45,8 @@ pub(crate) fn newton_euler<S: Scalar>(
             } = *motion;
             let inertia = &joint.inertia;
             let h = inertia.first_moment;
-            let force =
-                acceleration.scale(inertia.mass) + omega_dot.cross(h) + omega.cross(omega.cross(h));
+            let force = acceleration.scale(inertia.mass)
+                + velocity_product_operator(omega, omega_dot).mul_vec(h);
             let moment = inertia.rotational.mul_vec(omega_dot)
                 + omega.cross(inertia.rotational.mul_vec(omega))
                 + h.cross(acceleration);

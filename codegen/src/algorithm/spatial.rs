@@ -127,6 +127,24 @@ impl<S: Scalar> Mat3<S> {
     }
 }
 
+/// The velocity-product operator U = [ω̇]× + [ω]×[ω]× of a body turning with (ω, ω̇)
+/// (Khalil and Kleinfinger 1987): U x = ω̇ × x + ω × (ω × x) for a point fixed at x.
+///
+/// Its nine entries share six products ωᵢωⱼ, and a body computes U once for every use:
+/// the acceleration of each child's origin (U r), its own Newton–Euler force (U h) and a
+/// task frame's acceleration, where the two cross products would cost nine products each.
+pub fn velocity_product_operator<S: Scalar>(omega: Vec3<S>, omega_dot: Vec3<S>) -> Mat3<S> {
+    let [wx, wy, wz] = omega.0;
+    let [ax, ay, az] = omega_dot.0;
+    let (xx, yy, zz) = (wx * wx, wy * wy, wz * wz);
+    let (xy, xz, yz) = (wx * wy, wx * wz, wy * wz);
+    Mat3([
+        [-(yy + zz), xy - az, xz + ay],
+        [xy + az, -(xx + zz), yz - ax],
+        [xz - ay, yz + ax, -(xx + yy)],
+    ])
+}
+
 /// A symmetric 3×3 matrix stored by its six distinct entries
 /// `[xx, yy, zz, xy, xz, yz]`, so symmetric results are computed once per entry.
 #[derive(Clone, Copy, Debug, PartialEq)]
