@@ -143,6 +143,12 @@ fn derive_with_checked_lengths<S: Scalar>(
         jacobian_derivative: vec![[S::zero(); 6]; q.len()],
         jacobian_dot_qdot: [S::zero(); 6],
     });
+    // c before M: the emitter writes nodes in the order they are built, and c's body
+    // forces read each body's velocity-product operator, which the forward pass (built
+    // with J̇q̇ just above) computes; building M in between kept those values live across
+    // all of M's statements (iCub's tree_terms: 24,508 instructions this way round, 22,686
+    // with c first; docs/benchmarks.md).
+    let coriolis = newton_euler(&config, dq, &zeros, [0.0; 3]);
     let mass = mass_matrix(&config);
     let bias = newton_euler(&config, dq, &zeros, gravity);
     let rhs: Vec<S> = tau.iter().zip(&bias).map(|(&t, &b)| t - b).collect();
@@ -155,7 +161,7 @@ fn derive_with_checked_lengths<S: Scalar>(
         jacobian_dot_qdot: primary.jacobian_dot_qdot,
         forward_dynamics: solve_mass_matrix(&parents, mass.clone(), rhs),
         mass_matrix: mass,
-        coriolis: newton_euler(&config, dq, &zeros, [0.0; 3]),
+        coriolis,
         gravity: gravity_torques(&config, &kinematics, gravity),
         inverse_dynamics: newton_euler(&config, dq, ddq, gravity),
         frames,
