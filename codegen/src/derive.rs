@@ -146,8 +146,8 @@ fn derive_with_checked_lengths<S: Scalar>(
     // c before M: the emitter writes nodes in the order they are built, and c's body
     // forces read each body's velocity-product operator, which the forward pass (built
     // with J̇q̇ just above) computes; building M in between kept those values live across
-    // all of M's statements (iCub's tree_terms: 24,508 instructions this way round, 22,686
-    // with c first; docs/benchmarks.md).
+    // all of M's statements (iCub's tree_terms: 24,508 instructions per call with M built
+    // first, 22,686 with c first; docs/benchmarks.md).
     let coriolis = newton_euler(&config, dq, &zeros, [0.0; 3]);
     let mass = mass_matrix(&config);
     let bias = newton_euler(&config, dq, &zeros, gravity);

@@ -24,7 +24,8 @@ pub struct BodyMotion<S> {
 /// With ^λ(i)T_i = (R, r) (λ(i) the parent, the base for a root joint), in body i's frame:
 /// ω_i = Rᵀω_λ(i) (+ a q̇, revolute),
 /// ω̇_i = Rᵀω̇_λ(i) (+ (Rᵀω_λ(i)) × a q̇ + a q̈, revolute),
-/// a_i = Rᵀ(a_λ(i) + ω̇_λ(i) × r + ω_λ(i) × (ω_λ(i) × r)) (+ 2 ω_i × a q̇ + a q̈, prismatic),
+/// a_i = Rᵀ(a_λ(i) + U_λ(i) r) with U r = ω̇_λ(i) × r + ω_λ(i) × (ω_λ(i) × r) (+ 2 ω_i × a q̇ + a q̈,
+/// prismatic; U the parent's [`velocity_product_operator`]),
 /// starting from a fixed base with linear acceleration `base_acceleration`.
 /// Iterates over the shortest of the joints, `dq` and `ddq`.
 pub fn body_accelerations<S: Scalar>(

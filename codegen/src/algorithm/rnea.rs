@@ -22,7 +22,7 @@ pub fn inverse_dynamics<S: Scalar>(
 }
 
 /// Forward pass [`body_accelerations`] from a base accelerating at −g; per body
-/// f_i = m a_i + ω̇_i × h + ω_i × (ω_i × h), n_i = Ī ω̇_i + ω_i × Ī ω_i + h × a_i about the
+/// f_i = m a_i + U_i h (U_i h = ω̇_i × h + ω_i × (ω_i × h), [`velocity_product_operator`]), n_i = Ī ω̇_i + ω_i × Ī ω_i + h × a_i about the
 /// origin (with the regrouped inertias of [`super::base_parameters`], m = 0 for every body);
 /// backward to the parent λ(i): f_λ(i) += R f_i, n_λ(i) += R n_i + r × R f_i, τ_i = aᵀn_i or aᵀf_i.
 /// Lengths of `dq`, `ddq` must equal the configuration's (checked by the callers).

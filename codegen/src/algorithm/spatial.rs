@@ -127,7 +127,7 @@ impl<S: Scalar> Mat3<S> {
     }
 }
 
-/// The velocity-product operator U = [ω̇]× + [ω]×[ω]× of a body turning with (ω, ω̇)
+/// The velocity-product operator U = \[ω̇\]× + \[ω\]×\[ω\]× of a body turning with (ω, ω̇)
 /// (Khalil and Kleinfinger 1987): U x = ω̇ × x + ω × (ω × x) for a point fixed at x.
 ///
 /// Its nine entries share six products ωᵢωⱼ, and a body computes U once for every use:
