@@ -219,7 +219,7 @@ CAMPAIGN_TESTS_ROWS = (
      ('real `dask scheduler` + two `dask worker` processes; a 40-run campaign with one worker SIGKILLed '
       'mid-run: every result once, identical to a one-worker run, each surviving worker having loaded each '
       'FMU once; the CLI on that scheduler; Ctrl-C (exit 130) then `--resume` recomputes none of the '
-      'finished runs (counted)',)),
+      'finished runs (counted); a SIGINT delivered inside `Future.result` keeps that run',)),
     (('`tests/test_mil_scenarios.py`',),
      ('minimum-jerk ends at home + offset and settles; circle and figure-eight start at the home tip with '
       'the right extent and are tracked to < 1 mm; a CSV line is fed as given (position and velocity); a '
