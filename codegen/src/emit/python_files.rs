@@ -854,8 +854,10 @@ fn dict_with_keys<'py>(
 }
 
 /// Copies `blocks` consecutive column-major `rows` × `cols` matrices (`cols` = 1: vectors)
-/// to `out`, each row-major.
-#[inline]
+/// to `out`, each row-major. Always inlined, like [`pooled_array_of`], so that every call
+/// site's sizes are constants: with run-time sizes the indexed double loop and its bounds
+/// checks were a quarter of a single call's instructions (docs/python.md).
+#[inline(always)]
 fn store(source: &[f64], blocks: usize, rows: usize, cols: usize, out: &mut [f64]) {
     let size = rows * cols;
     for block in 0..blocks {
@@ -898,6 +900,8 @@ const POOL_DEPTH: usize = 2;
 /// An array of `shape` filled from `source` as [`array_of`] does: one of `pool`'s arrays
 /// if nothing but the pool references it and it is still what this module made (shape,
 /// float64, C-contiguous, writeable, owning its data), else a new one, kept in the pool.
+/// Always inlined: the layout becomes a constant of each call site for [`store`].
+#[inline(always)]
 fn pooled_array_of<'py, D: numpy::ndarray::Dimension>(
     py: Python<'py>,
     pool: &ArrayPool,
