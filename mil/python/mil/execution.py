@@ -134,40 +134,39 @@ def run_on_dask(context: RunContext, todo: list[tuple[int, str, dict[str, Any]]]
         previous_handler = signal.getsignal(signal.SIGINT)
         futures: list[Any] = []
         try:
-            try:
-                # A KeyboardInterrupt is only taken while waiting for the next result: inside
-                # a call that waits on the client's event loop (scatter, map, result), it races
-                # with distributed's own clean-up (`sync` can run its cancel callback before
-                # the coroutine has begun, and logs a NameError traceback).
-                if todo:
-                    with sigint_deferred():
-                        context_future = client.scatter(context, broadcast=True, hash=False)
-                        futures = client.map(execute_run, [context_future] * len(todo),
-                                             [i for i, _, _ in todo], [k for _, k, _ in todo],
-                                             [v for _, _, v in todo], key=[f"mil-run-{k}" for _, k, _ in todo],
-                                             pure=False)
-                for future in as_completed(futures):
-                    with sigint_deferred():
-                        try:
-                            record = future.result()
-                        except Exception as error:  # noqa: BLE001 — e.g. KilledWorker, a worker without mil
-                            # The run could not be executed (not: it ran and failed). Keep going;
-                            # it stays unfinished, so --resume retries it.
-                            not_executed.append(f"{future.key}: {type(error).__name__}: {error}")
-                            record = None
-                        if record is not None:
-                            if on_result(record):
-                                computed += 1
-                            else:
-                                duplicates += 1
-                        future.release()
-                    if progress and record is not None:
-                        progress.update(progress.already + computed, passed_so_far())
-            except KeyboardInterrupt:
-                interrupted = True
-                signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not break the clean-up
-                if futures:
-                    client.cancel(futures)
+            # A KeyboardInterrupt is only taken while waiting for the next result: inside
+            # a call that waits on the client's event loop (scatter, map, result), it races
+            # with distributed's own clean-up (`sync` can run its cancel callback before
+            # the coroutine has begun, and logs a NameError traceback).
+            if todo:
+                with sigint_deferred():
+                    context_future = client.scatter(context, broadcast=True, hash=False)
+                    futures = client.map(execute_run, [context_future] * len(todo),
+                                         [i for i, _, _ in todo], [k for _, k, _ in todo],
+                                         [v for _, _, v in todo], key=[f"mil-run-{k}" for _, k, _ in todo],
+                                         pure=False)
+            for future in as_completed(futures):
+                with sigint_deferred():
+                    try:
+                        record = future.result()
+                    except Exception as error:  # noqa: BLE001 — e.g. KilledWorker, a worker without mil
+                        # The run could not be executed (not: it ran and failed). Keep going;
+                        # it stays unfinished, so --resume retries it.
+                        not_executed.append(f"{future.key}: {type(error).__name__}: {error}")
+                        record = None
+                    if record is not None:
+                        if on_result(record):
+                            computed += 1
+                        else:
+                            duplicates += 1
+                    future.release()
+                if progress and record is not None:
+                    progress.update(progress.already + computed, passed_so_far())
+        except KeyboardInterrupt:
+            interrupted = True
+            signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not break the clean-up
+            if futures:
+                client.cancel(futures)
         finally:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             try:
