@@ -856,7 +856,7 @@ fn dict_with_keys<'py>(
 /// Copies `blocks` consecutive column-major `rows` × `cols` matrices (`cols` = 1: vectors)
 /// to `out`, each row-major. Always inlined, like [`pooled_array_of`], so that every call
 /// site's sizes are constants: with run-time sizes the indexed double loop and its bounds
-/// checks were a quarter of a single call's instructions (docs/python.md).
+/// checks were a quarter of a single call's instructions (docs/benchmarks.md).
 #[inline(always)]
 fn store(source: &[f64], blocks: usize, rows: usize, cols: usize, out: &mut [f64]) {
     let size = rows * cols;
